@@ -1,0 +1,74 @@
+/* cli.h - shared pieces of the facetdb command (private to cli/).
+ *
+ * Each command lives in its own cli/cmd_<name>.c and exports
+ *     int cmd_<name>(int argc, char **argv);   argv[0] is the command name
+ *     extern const char cmd_<name>_usage[];    full help text
+ * The table in main.c lists them.  Commands return the process exit code:
+ * 0 ok, 1 failure, 2 usage error.  Messages to stderr read
+ * "facetdb: cannot open 'x.off': ..." (lower case, no full stop).
+ */
+#ifndef FACETDB_CLI_H
+#define FACETDB_CLI_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#define CLI_OK 0
+#define CLI_FAIL 1
+#define CLI_USAGE 2
+
+#define CLI_COMMANDS(X)                                                                        \
+    X(check, "report the facts and defects of a mesh")                                         \
+    X(convert, "convert a mesh between OFF, PLY, OBJ and STL")                                 \
+    X(polygonize, "merge quasi-coplanar triangles into polygons (Saha & Biswas)")              \
+    X(sweep, "one Table I row per threshold for a mesh")                                       \
+    X(synth, "generate a labelled sample collection of parametric shapes")                     \
+    X(index, "add a collection of models to a shape database")                                 \
+    X(query, "find the stored models most similar to a mesh")                                  \
+    X(signature, "export the polygon-size signature of a model")                               \
+    X(list, "list the models in a shape database")                                             \
+    X(info, "summarise a shape database")                                                      \
+    X(remove, "remove models from a shape database")                                           \
+    X(eval, "leave-one-out retrieval scores of a labelled database")                           \
+    X(render, "draw a polygonized model to PNG or SVG")
+
+#define CLI_DECLARE(name, summary)                                                             \
+    int cmd_##name(int argc, char **argv);                                                     \
+    extern const char cmd_##name##_usage[];
+CLI_COMMANDS(CLI_DECLARE)
+#undef CLI_DECLARE
+
+/* "facetdb: <message>\n" on stderr; returns CLI_FAIL. */
+int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* "facetdb: <fct_last_error()>\n" on stderr; returns CLI_FAIL. */
+int cli_error_last(void);
+
+/* "facetdb <cmd>: <message>\n" and the command's usage on stderr; returns
+ * CLI_USAGE. */
+int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Print the usage text of `cmd` to `fp`; returns 0, or CLI_USAGE if unknown. */
+int cli_print_usage(FILE *fp, const char *cmd);
+
+/* Parse "0.985,0.945" into out[0..cap); returns the count, or -1 when the
+ * text is not a list of finite numbers or holds more than cap. */
+int cli_parse_doubles(const char *s, double *out, int cap);
+
+/* Parse a whole decimal number in [lo, hi]; returns 0 on success, -1 otherwise. */
+int cli_parse_long(const char *s, long lo, long hi, long *out);
+
+/* JSON helpers: a quoted, escaped string (NULL -> null) and a number (NaN
+ * and infinities -> null, shortest round-trip form otherwise). */
+void cli_json_string(FILE *fp, const char *s);
+void cli_json_number(FILE *fp, double v);
+
+/* Progress on stderr only when it is a terminal: "label  done/total [####  ]".
+ * Call with done == total to finish the line. */
+void cli_progress(const char *label, size_t done, size_t total);
+
+/* Number of online CPUs (>= 1). */
+int cli_cpu_count(void);
+
+#endif

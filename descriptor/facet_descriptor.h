@@ -1,0 +1,147 @@
+/*
+ * facet_descriptor.h - the one public header of facetdb's descriptor module.
+ *
+ * Turns a model's polygonizations (engine/) into
+ *  - a polygon-size signature: its polygons in decreasing order of area with
+ *    their shape numbers, and
+ *  - fixed-length float vectors of a named kind and version, compared with a
+ *    distance the kind is designed for (L1 for every kind here),
+ * and scores retrieval with the Princeton Shape Benchmark's measures.
+ * It reads only engine/'s public header; it knows nothing of SQLite or FLANN.
+ * Conventions as in facet_engine.h (0 or negative fct_status, per-thread
+ * message, caller-sized buffers for numeric kernels).
+ */
+#ifndef FACET_DESCRIPTOR_H
+#define FACET_DESCRIPTOR_H
+
+#include "facet_engine.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------ */
+/* Signature                                                                 */
+/* ------------------------------------------------------------------------ */
+
+typedef struct fct_sig_polygon {
+    uint32_t rank;        /* 0 = largest */
+    uint32_t region;      /* region id in the polygonization */
+    double area;          /* area of the region's input triangles */
+    double area_share;    /* area / total area */
+    double perimeter;     /* length of all its loops (output vertices) */
+    uint32_t n_vertices;  /* boundary vertices over all loops (its share of P_s) */
+    uint32_t n_holes;     /* loops beyond the outer one */
+    uint32_t n_triangles; /* input triangles merged into it */
+    double compactness;   /* 4 pi area / perimeter^2, 1 for a disc; 0 when no boundary */
+    double elongation;    /* 1 - sqrt(l2 / l1) of the in-plane covariance of its
+                             triangles' area distribution: 0 round, -> 1 long */
+    double normal[3];     /* unit mean normal */
+    double centroid[3];   /* area-weighted centroid */
+} fct_sig_polygon;
+
+/* Write the polygons of `p` into out[0 .. min(cap, #regions)) in decreasing
+ * order of area (ties by region id, so the order is deterministic) and return
+ * the number of regions (which may exceed cap: call with cap 0 to size).
+ * O(R log R + n). */
+uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygonization *p);
+
+/* ------------------------------------------------------------------------ */
+/* Descriptor vectors                                                        */
+/* ------------------------------------------------------------------------ */
+
+typedef enum fct_desc_kind {
+    FCT_DESC_POLY = 1, /* blocks built from the area-sorted polygons (see docs/descriptor.md) */
+    FCT_DESC_D2 = 2    /* D2 shape distribution, Osada et al. 2002 (baseline) */
+} fct_desc_kind;
+
+#define FCT_DESC_MAX_EPS 8
+
+/* Parameters that shape a descriptor; stored with every vector so a query
+ * can use the same ones and a change is detected. */
+typedef struct fct_desc_params {
+    uint32_t n_eps;                /* polygonizations the descriptor expects */
+    double eps[FCT_DESC_MAX_EPS];  /* their thresholds, in this order */
+    uint32_t d2_samples;           /* D2: point pairs */
+    uint32_t d2_bins;              /* D2: histogram bins */
+    uint64_t seed;                 /* D2: sampler seed (fixed: deterministic vectors) */
+} fct_desc_params;
+
+/* Defaults: eps 0.985, 0.945, 0.905; D2 with a fixed seed. */
+void fct_desc_params_default(fct_desc_params *p);
+
+/* Canonical text form ("eps=0.985,0.945,0.905;d2_samples=...;...") written
+ * to `buf` (cap bytes, NUL-terminated); returns FCT_ERR_LIMIT if too small. */
+int fct_desc_params_format(const fct_desc_params *p, char *buf, size_t cap);
+
+/* Parse the canonical form (unknown keys are an error naming the key). */
+int fct_desc_params_parse(fct_desc_params *p, const char *text);
+
+/* "poly", "d2"; NULL for an unknown kind. */
+const char *fct_desc_kind_name(fct_desc_kind k);
+
+/* Kind from its name; FCT_ERR_INVALID (with message) when unknown. */
+int fct_desc_kind_parse(const char *name, fct_desc_kind *out);
+
+/* Version of the kind's encoding: bumped whenever vectors change. */
+uint32_t fct_desc_version(fct_desc_kind k);
+
+/* Length of the kind's vectors under `p`. */
+uint32_t fct_desc_dim(fct_desc_kind k, const fct_desc_params *p);
+
+/* What a descriptor is computed from.  poly[i] is the polygonization at
+ * params->eps[i] (paper rule, default options) of `mesh`; kinds that need no
+ * polygons (D2) ignore poly.  `he` may be NULL for kinds that do not use it. */
+typedef struct fct_desc_input {
+    const fct_mesh *mesh;
+    const fct_halfedge *he;
+    uint32_t n_poly;
+    const fct_polygonization *const *poly;
+} fct_desc_input;
+
+/* Compute the kind's vector into out[0 .. cap) and return its dimension, or
+ * a negative status (FCT_ERR_LIMIT when cap < dim, FCT_ERR_INVALID when the
+ * input does not match params).  Deterministic for the same input. */
+int fct_desc_compute(float *out, uint32_t cap, fct_desc_kind k, const fct_desc_params *params,
+                     const fct_desc_input *in);
+
+/* Distance between two vectors of kind k (L1). */
+float fct_desc_distance(fct_desc_kind k, const float *a, const float *b, uint32_t dim);
+
+/* ------------------------------------------------------------------------ */
+/* Retrieval evaluation (Princeton Shape Benchmark, psbTable definitions)    */
+/* ------------------------------------------------------------------------ */
+
+typedef struct fct_eval_scores {
+    double nn;   /* nearest neighbour: top match in the query's class */
+    double ft;   /* first tier: hits in the top |C|-1, over |C|-1 */
+    double st;   /* second tier: hits in the top 2(|C|-1), over |C|-1 */
+    double em;   /* E-measure over the top 32 */
+    double dcg;  /* discounted cumulative gain, normalised by the ideal */
+    double map;  /* mean average precision */
+} fct_eval_scores;
+
+typedef struct fct_eval_result {
+    uint32_t n_models;
+    uint32_t n_classes;
+    fct_eval_scores micro;        /* mean over queries */
+    fct_eval_scores macro;        /* mean over classes of the per-class means */
+    fct_eval_scores *per_class;   /* n_classes entries */
+    uint32_t *class_size;         /* n_classes entries */
+    uint32_t *nearest;            /* n_models: index of each query's top match */
+} fct_eval_result;
+
+/* Leave-one-out evaluation of an n x n distance matrix (row = query; the
+ * diagonal is ignored) with class ids labels[i] in [0, n_classes).  Ties in
+ * distance are broken by index.  Classes of one model are skipped as
+ * queries.  O(n^2 log n). */
+int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *labels, uint32_t n,
+                 uint32_t n_classes);
+
+/* Accepts NULL. */
+void fct_eval_free(fct_eval_result *r);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FACET_DESCRIPTOR_H */

@@ -1,0 +1,433 @@
+/*
+ * facet_engine.h - the one public header of facetdb's engine.
+ *
+ * The engine reads and writes triangle/polygon meshes, builds a half-edge
+ * (DCEL) view of them, checks them, and polygonizes them as in Saha & Biswas,
+ * "Polygonization of 3D Objects using Norm Similarity".  It knows nothing of
+ * SQLite, FLANN or the command line.
+ *
+ * Conventions (see docs/ and ../shared/STYLE.md):
+ *  - Functions return 0 (FCT_OK) or a negative fct_status; the message of the
+ *    last error is kept per thread and read with fct_last_error().
+ *  - fct_x_new(&out, ...) hands the caller an object to release with
+ *    fct_x_free(x); every fct_x_free accepts NULL.
+ *  - Getters return borrowed pointers valid while the parent object lives.
+ *  - Every function is reentrant: no globals, so models can be processed on
+ *    all cores at once (one object per thread, or shared read-only).
+ *  - Indices are 32-bit; FCT_NONE marks "no index".
+ */
+#ifndef FACET_ENGINE_H
+#define FACET_ENGINE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FCT_VERSION_STRING "0.1.0"
+#define FCT_NONE UINT32_MAX
+
+/* ------------------------------------------------------------------------ */
+/* Status and errors                                                         */
+/* ------------------------------------------------------------------------ */
+
+typedef enum fct_status {
+    FCT_OK = 0,
+    FCT_ERR_NOMEM = -1,       /* allocation failed */
+    FCT_ERR_IO = -2,          /* open/read/write failed (errno in message) */
+    FCT_ERR_PARSE = -3,       /* malformed file contents */
+    FCT_ERR_INVALID = -4,     /* invalid argument or unusable data */
+    FCT_ERR_LIMIT = -5,       /* declared size beyond what the input or limits allow */
+    FCT_ERR_UNSUPPORTED = -6, /* a feature or format we do not handle */
+    FCT_ERR_EMPTY = -7,       /* the input holds no faces */
+    FCT_ERR_DB = -8,          /* database failure (translated at the db/ boundary) */
+    FCT_ERR_INDEX = -9,       /* nearest-neighbour index failure */
+    FCT_ERR_NOTFOUND = -10,   /* a looked-up item does not exist */
+    FCT_ERR_BUSY = -11,       /* another process holds a lock past the timeout */
+    FCT_ERR_VERSION = -12,    /* data written by a newer or incompatible version */
+    FCT_ERR_MISMATCH = -13    /* stored parameters disagree with the requested ones */
+} fct_status;
+
+/* The message of the last error set on this thread ("" when none).
+ * Borrowed; valid until the next engine call on this thread. */
+const char *fct_last_error(void);
+
+/* Set the per-thread message (printf format) and return `status`, so callers
+ * can write `return fct_error_set(FCT_ERR_PARSE, "%s: line %u: ...", ...)`.
+ * Used by every module of facetdb; messages start lower-case, no full stop. */
+int fct_error_set(int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Prefix the current message with "prefix: " (keeps the status).  Returns
+ * `status`.  Lets a caller add context (a file name) to a lower error. */
+int fct_error_prefix(int status, const char *prefix);
+
+/* Clear this thread's message. */
+void fct_error_clear(void);
+
+/* Short constant name of a status ("parse error", ...). Never NULL. */
+const char *fct_status_name(int status);
+
+/* Monotonic wall clock in seconds, for phase timings. */
+double fct_time_now(void);
+
+/* ------------------------------------------------------------------------ */
+/* Meshes                                                                    */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * A mesh as read from a file: vertex positions, the input faces (polygons of
+ * any size) and their triangulation for the engine.  Struct of arrays with
+ * 32-bit indices.  Fields are public for speed; treat them as read-only
+ * unless you own the mesh, and build meshes with fct_mesh_new_* only.
+ *
+ * When every input face is a triangle, face_offsets, face_indices and
+ * tri_face are NULL: face f is triangle f.  Otherwise face f has vertices
+ * face_indices[face_offsets[f] .. face_offsets[f+1]) and triangle t came from
+ * input face tri_face[t].
+ */
+typedef struct fct_mesh {
+    uint32_t n_vertices;
+    uint32_t n_faces;     /* input faces (polygons) */
+    uint32_t n_triangles; /* triangles after splitting polygons */
+    double *positions;    /* 3 * n_vertices: x, y, z */
+    uint32_t *triangles;  /* 3 * n_triangles vertex indices, counter-clockwise */
+    uint32_t *tri_face;   /* n_triangles, or NULL (identity) */
+    uint32_t *face_offsets; /* n_faces + 1, or NULL (all triangles) */
+    uint32_t *face_indices; /* face_offsets[n_faces], or NULL */
+    uint8_t *face_colors;   /* 4 * n_faces RGBA, or NULL */
+    uint32_t n_dropped_faces; /* input faces with < 3 distinct vertices, not triangulated */
+} fct_mesh;
+
+/*
+ * Build a mesh by copying arrays.  `face_sizes` (n_faces entries) may be NULL
+ * when every face is a triangle; `indices` then holds 3 * n_faces entries,
+ * otherwise sum(face_sizes).  `colors` (4 * n_faces RGBA) may be NULL.
+ * Polygons are split into triangles (ear clipping in the polygon's best-fit
+ * projection, so non-convex faces stay inside their outline).  Fails with
+ * FCT_ERR_INVALID naming the face when an index is out of range.  O(n).
+ */
+int fct_mesh_new_copy(fct_mesh **out, uint32_t n_vertices, const double *positions,
+                      uint32_t n_faces, const uint32_t *face_sizes, const uint32_t *indices,
+                      const uint8_t *colors);
+
+/* Release a mesh and its arrays.  Accepts NULL. */
+void fct_mesh_free(fct_mesh *m);
+
+/* Number of vertices of input face f and a borrowed pointer to them. */
+static inline uint32_t fct_mesh_face_size(const fct_mesh *m, uint32_t f)
+{
+    return m->face_offsets ? m->face_offsets[f + 1] - m->face_offsets[f] : 3u;
+}
+static inline const uint32_t *fct_mesh_face_verts(const fct_mesh *m, uint32_t f)
+{
+    return m->face_offsets ? m->face_indices + m->face_offsets[f] : m->triangles + 3u * f;
+}
+/* Input face of triangle t. */
+static inline uint32_t fct_mesh_tri_face(const fct_mesh *m, uint32_t t)
+{
+    return m->tri_face ? m->tri_face[t] : t;
+}
+
+/* Axis-aligned bounding box of the vertices that faces use (all vertices if
+ * none is used).  lo and hi receive 3 doubles each. */
+void fct_mesh_bbox(const fct_mesh *m, double lo[3], double hi[3]);
+
+/* Surface area (sum of triangle areas) and signed enclosed volume (divergence
+ * theorem over the triangles; meaningful for closed, consistently oriented
+ * meshes).  Either output may be NULL. */
+void fct_mesh_area_volume(const fct_mesh *m, double *area, double *volume);
+
+/* Apply x' = s * R x + t in place (R row-major 3x3; NULL R = identity). */
+void fct_mesh_transform(fct_mesh *m, const double R[9], double s, const double t[3]);
+
+/* ------------------------------------------------------------------------ */
+/* Reading and writing mesh files                                            */
+/* ------------------------------------------------------------------------ */
+
+typedef enum fct_format {
+    FCT_FMT_AUTO = 0, /* by extension, then by content sniff */
+    FCT_FMT_OFF,
+    FCT_FMT_PLY,
+    FCT_FMT_OBJ,
+    FCT_FMT_STL
+} fct_format;
+
+/* Format from a file name's extension (case-insensitive); FCT_FMT_AUTO when
+ * unknown.  `path` may be NULL. */
+fct_format fct_format_from_path(const char *path);
+
+/* Format from the first bytes of a file; FCT_FMT_AUTO when unrecognised. */
+fct_format fct_format_sniff(const void *data, size_t size);
+
+/* Constant lower-case name ("off", "ply", ...). */
+const char *fct_format_name(fct_format f);
+
+/*
+ * Read a mesh file.  `path` "-" reads standard input.  `fmt` FCT_FMT_AUTO
+ * picks the format by extension and falls back to sniffing the content when
+ * the extension is missing or disagrees with it.  STL vertices are welded by
+ * exact position.  On error *out is NULL and the message names the file, the
+ * line (text) or byte offset (binary) and the problem.  Counts are checked
+ * against the bytes left before anything is allocated.
+ */
+int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt);
+
+/* Same, from memory (used by fuzzers and stdin).  `name` appears in error
+ * messages and selects the format by extension when fmt is AUTO; may be NULL.
+ * `data` is not retained. */
+int fct_mesh_read_memory(fct_mesh **out, const void *data, size_t size, fct_format fmt,
+                         const char *name);
+
+typedef struct fct_write_opts {
+    fct_format format; /* FCT_FMT_AUTO: by the path's extension (OFF if none) */
+    int binary;        /* PLY only: binary */
+    int big_endian;    /* PLY binary only */
+    int colors;        /* write face_colors when present */
+} fct_write_opts;
+
+/*
+ * Write the mesh's input faces (n-gons, not the triangulation) to `path`
+ * ("-" = standard output).  `opts` may be NULL (format by extension, ASCII,
+ * colours if present).  Coordinates are written so that reading them back
+ * gives the same doubles (ASCII uses 17 significant digits; binary PLY
+ * stores float64).
+ */
+int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *opts);
+
+/* Same, to an open stream; `name` is used in messages. */
+int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name,
+                        const fct_write_opts *opts);
+
+/* ------------------------------------------------------------------------ */
+/* Half-edge mesh (DCEL) and checks                                          */
+/* ------------------------------------------------------------------------ */
+
+/*
+ * Half-edges of triangle t are 3t, 3t+1, 3t+2; half-edge h runs from
+ * triangles[h] to triangles[next(h)].  next, prev, origin and face are
+ * arithmetic; only the twin is stored.  A border edge, and every half-edge of
+ * a non-manifold edge (more than two half-edges, or two with the same
+ * direction), has twin FCT_NONE: the mesh is cut there.
+ */
+static inline uint32_t fct_he_next(uint32_t h) { return h % 3u == 2u ? h - 2u : h + 1u; }
+static inline uint32_t fct_he_prev(uint32_t h) { return h % 3u == 0u ? h + 2u : h - 1u; }
+static inline uint32_t fct_he_face(uint32_t h) { return h / 3u; }
+
+typedef struct fct_halfedge fct_halfedge;
+
+/* Build the half-edge structure of m's triangles in O(n) (counting sort by the
+ * smaller vertex, then matching within buckets).  The mesh must outlive the
+ * result and not change while it lives. */
+int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m);
+
+/* Accepts NULL. */
+void fct_halfedge_free(fct_halfedge *he);
+
+/* Borrowed array of 3 * n_triangles twins (FCT_NONE where there is none). */
+const uint32_t *fct_halfedge_twins(const fct_halfedge *he);
+
+/* The mesh the structure was built from. */
+const fct_mesh *fct_halfedge_mesh(const fct_halfedge *he);
+
+/* Origin vertex of half-edge h. */
+static inline uint32_t fct_he_origin(const fct_mesh *m, uint32_t h) { return m->triangles[h]; }
+
+typedef struct fct_check_report {
+    uint32_t vertices, faces, triangles;
+    uint32_t edges;              /* undirected edges */
+    uint32_t border_edges;       /* edges with one incident triangle */
+    uint32_t border_loops;
+    uint32_t nonmanifold_edges;  /* edges with more than two incident triangles */
+    uint32_t nonmanifold_vertices; /* vertices whose incident triangles form > 1 fan */
+    uint32_t degenerate_faces;   /* triangles of zero area */
+    uint32_t duplicate_faces;    /* triangles with the same vertex set as an earlier one */
+    uint32_t unused_vertices;
+    uint32_t misoriented_edges;  /* manifold edges whose two triangles traverse it the same way */
+    uint32_t components;         /* edge-connected components of triangles */
+    int closed;                  /* no border, no non-manifold edge */
+    int orientable;              /* consistent orientation exists for every component */
+    int64_t euler;               /* V - E + F over used vertices */
+    int genus;                   /* (2C - euler) / 2 when closed and orientable, else -1 */
+    double bbox_lo[3], bbox_hi[3];
+    double area;
+    double volume; /* when closed; NAN otherwise */
+} fct_check_report;
+
+/* Fill `rep` with the facts about `m` (see the fields).  `he` must be built
+ * from `m`.  O(n). */
+int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge *he);
+
+/* Flip triangles so that every orientable component is consistently
+ * oriented (and, when closed, outward: positive volume).  Writes the number of
+ * triangles flipped to *n_flipped (may be NULL).  Any fct_halfedge built from
+ * m must be rebuilt afterwards.  Input polygon faces are flipped with their
+ * triangles. */
+int fct_mesh_orient(fct_mesh *m, uint32_t *n_flipped);
+
+/* ------------------------------------------------------------------------ */
+/* Polygonization (Saha & Biswas, Algorithm 1, and better)                   */
+/* ------------------------------------------------------------------------ */
+
+typedef enum fct_grow_rule {
+    FCT_GROW_BASE = 0, /* compare with the region's base face (paper) */
+    FCT_GROW_MEAN = 1  /* compare with the region's running area-weighted mean normal */
+} fct_grow_rule;
+
+typedef enum fct_place_rule {
+    FCT_PLACE_AVERAGE = 0, /* mean of the vertex's projections on its regions' planes (paper) */
+    FCT_PLACE_LSQ = 1      /* point nearest to all its regions' planes, regularised */
+} fct_place_rule;
+
+typedef struct fct_poly_opts {
+    double eps;           /* merge when cos(angle) >= eps; 1.0 = exactly coplanar (few ulps) */
+    fct_grow_rule rule;
+    double dist;          /* > 0: every region vertex within dist of the region's plane */
+    int dist_relative;    /* dist is a fraction of the bounding-box diagonal */
+    fct_place_rule place;
+    double lsq_weight;    /* FCT_PLACE_LSQ: weight of the pull toward the average */
+    int smooth_normals;   /* iterations of normal filtering before growth (0 = paper) */
+    int float_bytes;      /* eq. 2 sizes: bytes per coordinate (4) */
+    int int_bytes;        /* bytes per index (2) */
+} fct_poly_opts;
+
+/* Paper defaults: eps 0.985, base-face rule, no distance bound, averaging,
+ * no smoothing, 4-byte floats and 2-byte integers. */
+void fct_poly_opts_default(fct_poly_opts *o);
+
+typedef struct fct_polygonization fct_polygonization;
+
+/*
+ * Polygonize: grow regions breadth-first from the first face without a
+ * region (face order, deterministic), find each region's boundary loops,
+ * fit a total-least-squares plane per region and place the boundary
+ * vertices.  `he` must be built from `m`; both must outlive the result.
+ * `opts` may be NULL (defaults).  O(n) time and memory.
+ */
+int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge *he,
+                 const fct_poly_opts *opts);
+
+/* Accepts NULL. */
+void fct_poly_free(fct_polygonization *p);
+
+/*
+ * Read-only view of a polygonization; all pointers borrowed from `p`.
+ * Region r owns loops region_loops[r] .. region_loops[r+1]); the first is
+ * its outer loop (largest projected area), the others holes.  Loop l has
+ * output vertices loop_verts[loop_offsets[l] .. loop_offsets[l+1]), in the
+ * region's counter-clockwise order seen from its normal.  A region with no
+ * boundary (a closed piece) has no loops.
+ */
+typedef struct fct_poly_view {
+    uint32_t n_regions;
+    uint32_t n_loops;
+    uint32_t polygon_space;        /* P_s: loop_offsets[n_loops] */
+    uint32_t n_vertices;           /* output vertices (#v) */
+    uint32_t n_triangles;          /* input triangles */
+    const uint32_t *tri_region;    /* n_triangles: region of each input triangle */
+    const uint32_t *region_base;   /* n_regions: base (first) triangle of each region */
+    const uint32_t *region_size;   /* n_regions: triangles in each region */
+    const uint32_t *region_loops;  /* n_regions + 1 offsets into loops */
+    const uint32_t *loop_offsets;  /* n_loops + 1 offsets into loop_verts */
+    const uint32_t *loop_verts;    /* polygon_space output vertex ids */
+    const double *vertices;        /* 3 * n_vertices final positions */
+    const uint32_t *vertex_source; /* n_vertices: input vertex of each output vertex */
+    const double *plane;           /* 4 * n_regions: unit n and d with n.x + d = 0 */
+    const double *area;            /* n_regions: area of the region's input triangles */
+    const double *normal;          /* 3 * n_regions: unit area-weighted mean normal */
+    const double *centroid;        /* 3 * n_regions: area-weighted centroid */
+} fct_poly_view;
+
+/* Fill `v` with borrowed pointers into `p`. */
+void fct_poly_view_get(const fct_polygonization *p, fct_poly_view *v);
+
+typedef struct fct_poly_report {
+    double eps;
+    uint32_t v_in, f_in;                  /* input vertices (used) and triangles */
+    uint32_t v_out, n_polygons, polygon_space;
+    uint32_t n_loops, n_holes;
+    double area_in, area_out, dA_pct;     /* dA_pct signed: 100 (out - in) / in */
+    double volume_in, volume_out, dV_pct; /* volumes NAN when the input is not closed */
+    double compression;                   /* eq. 2 with opts' float/int sizes */
+    double plane_dist_max, plane_dist_mean; /* output vertices from their polygons' planes */
+    uint32_t region_min, region_max, region_median; /* triangles per region */
+    double region_mean;
+    double t_grow, t_boundary, t_fit, t_place; /* seconds per phase */
+} fct_poly_report;
+
+/* The paper's measures and ours for `p`.  Area of the result is the sum of
+ * the polygons' vector areas (holes subtracted); volume by the divergence
+ * theorem over the polygons (docs/polygonization.md). */
+int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep);
+
+enum {
+    FCT_POLYMESH_BRIDGE = 0,      /* one n-gon per region; holes bridged to the outer loop */
+    FCT_POLYMESH_TRIANGULATE = 1  /* ear-clipped triangles from boundary vertices only */
+};
+
+/* Turn the polygonization into a mesh of output vertices for the writers.
+ * `colors` non-zero gives every polygon its own deterministic colour. */
+int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int colors);
+
+/* ------------------------------------------------------------------------ */
+/* Generated meshes (tests, samples, benchmarks)                             */
+/* ------------------------------------------------------------------------ */
+
+/* Axis-aligned box [-sx/2,sx/2] x ... centred at the origin, each side split
+ * into an n x n grid of quads, two triangles each: 12 n^2 triangles, closed
+ * and outward-oriented. */
+int fct_gen_box(fct_mesh **out, double sx, double sy, double sz, uint32_t n);
+
+/* UV sphere of radius r with `stacks` (>= 2) and `slices` (>= 3): closed. */
+int fct_gen_sphere(fct_mesh **out, double r, uint32_t stacks, uint32_t slices);
+
+/* Closed cylinder along z, radius r, height h, `slices` around, `stacks`
+ * rings along the side; caps are fans from a centre vertex. */
+int fct_gen_cylinder(fct_mesh **out, double r, double h, uint32_t slices, uint32_t stacks);
+
+/* Closed cone along z (apex at +h/2), base radius r, capped. */
+int fct_gen_cone(fct_mesh **out, double r, double h, uint32_t slices, uint32_t stacks);
+
+/* Torus around z: major radius R, minor r, nu x nv quads split: genus 1. */
+int fct_gen_torus(fct_mesh **out, double R, double r, uint32_t nu, uint32_t nv);
+
+/* Flat square [-1,1]^2 at z = 0 in an n x n grid with the cells inside
+ * [-h,h]^2 removed (0 < h < 1): one border loop outside, one inside.
+ * h <= 0 gives the plain plate. */
+int fct_gen_plate_hole(fct_mesh **out, uint32_t n, double h);
+
+/* Flat square [-1,1]^2 in an n x n grid whose cells inside [-h,h]^2 are
+ * raised to a smooth bump of the given height: a plane with a bump. */
+int fct_gen_plate_bump(fct_mesh **out, uint32_t n, double h, double height);
+
+/* Randomly permute vertices and faces (and rotate each face's vertex list)
+ * with a seeded generator; the shape is unchanged. */
+int fct_mesh_shuffle(fct_mesh *m, uint64_t seed);
+
+/* A small deterministic PRNG (splitmix64) shared by generators and samplers. */
+static inline uint64_t fct_rand_next(uint64_t *state)
+{
+    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+/* Uniform double in [0, 1). */
+static inline double fct_rand_unit(uint64_t *state)
+{
+    return (double)(fct_rand_next(state) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* Rotation matrix (row-major) from an axis (need not be unit) and angle. */
+void fct_rotation_axis_angle(double R[9], const double axis[3], double angle);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* FACET_ENGINE_H */

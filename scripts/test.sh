@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The whole test suite on a fresh Debian machine: install what is missing,
+# build (warnings as errors), run every test with CTest; then the same suite
+# again under AddressSanitizer + UndefinedBehaviorSanitizer.
+#   FCT_NO_SANITIZE=1 scripts/test.sh   skips the sanitizer pass
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/deps.sh test
+jobs=$(nproc)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFCT_WERROR=ON >/dev/null
+cmake --build build -j"$jobs"
+(cd build && ctest --output-on-failure -j"$jobs")
+if [ -z "${FCT_NO_SANITIZE:-}" ]; then
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFCT_WERROR=ON -DFCT_SANITIZE=ON \
+        -DFCT_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-asan -j"$jobs"
+  (cd build-asan && FCT_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs")
+fi

@@ -1,0 +1,27 @@
+# Every tests/test_*.c is one CTest executable linked against all modules;
+# every tests/cli_*.sh is an end-to-end test of the facetdb command.
+# Exit code 77 means "skipped" (for example when ../shared/data is absent).
+set(FCT_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test meshes (optional)")
+
+file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FLANN_INCLUDE_DIR})
+  target_link_libraries(${name} PRIVATE facet_db facet_render facet_descriptor facet_engine Threads::Threads)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "FCT_SHARED_DATA=${FCT_SHARED_DATA};FCT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;FCT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
+
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
+foreach(src ${CLI_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${src} $<TARGET_FILE:facetdb>)
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "FCT_SHARED_DATA=${FCT_SHARED_DATA};FCT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;FCT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()
+
+if(FCT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
