@@ -23,4 +23,26 @@ int fcti_mesh_set_faces(fct_mesh *m, uint32_t n_faces, const uint32_t *face_size
 void *fcti_malloc_array(size_t n, size_t size);
 void *fcti_calloc_array(size_t n, size_t size);
 
+/*
+ * Polygons with holes in 2D (engine/earclip.c), shared by the triangulation
+ * of input polygon faces and by the polygonization's output.
+ *
+ * pts: 2 * n points (x, y); loop l is points loop_offsets[l] ..
+ * loop_offsets[l+1]); loop 0 is the outer boundary, the others holes; any
+ * orientation.  Points may repeat (pinched boundaries).
+ */
+
+/* Join the holes to the outer loop by bridge edges into one ring of point
+ * indices written to ring[0 .. n + 2 (n_loops - 1)) and return its length
+ * (negative status on failure).  The ring runs counter-clockwise. */
+int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
+                      uint32_t n_loops);
+
+/* Ear-clip the polygon with holes into triangles (point indices, counter-
+ * clockwise) written to tri[0 .. 3 * (n + 2 (n_loops - 1) - 2)); returns
+ * the number of triangles.  Never fails on degenerate input (collinear,
+ * repeated or self-touching points): it falls back to clipping the least bad
+ * ear, so it always terminates with ring length - 2 triangles. */
+int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets, uint32_t n_loops);
+
 #endif

@@ -1,4 +1,5 @@
-# Every tests/test_*.c is one CTest executable linked against all modules;
+# Every tests/test_*.c is one CTest executable (test_engine_*, test_desc_*,
+# test_render_* link their module only, test_db_* and others link all);
 # every tests/cli_*.sh is an end-to-end test of the facetdb command.
 # Exit code 77 means "skipped" (for example when ../shared/data is absent).
 set(FCT_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test meshes (optional)")
@@ -8,7 +9,17 @@ foreach(src ${UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${FLANN_INCLUDE_DIR})
-  target_link_libraries(${name} PRIVATE facet_db facet_render facet_descriptor facet_engine Threads::Threads)
+  # Link only the module under test, so a module being edited elsewhere does
+  # not stop another module's tests from building.
+  if(name MATCHES "^test_engine_")
+    target_link_libraries(${name} PRIVATE facet_engine Threads::Threads)
+  elseif(name MATCHES "^test_desc_")
+    target_link_libraries(${name} PRIVATE facet_descriptor facet_engine Threads::Threads)
+  elseif(name MATCHES "^test_render_")
+    target_link_libraries(${name} PRIVATE facet_render facet_engine Threads::Threads)
+  else()
+    target_link_libraries(${name} PRIVATE facet_db facet_render facet_descriptor facet_engine Threads::Threads)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "FCT_SHARED_DATA=${FCT_SHARED_DATA};FCT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;FCT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
