@@ -239,6 +239,34 @@ const fct_mesh *fct_halfedge_mesh(const fct_halfedge *he);
 /* Origin vertex of half-edge h. */
 static inline uint32_t fct_he_origin(const fct_mesh *m, uint32_t h) { return m->triangles[h]; }
 
+/* What lies across a half-edge.  Only FCT_HE_PAIRED half-edges have a twin. */
+enum fct_he_kind {
+    FCT_HE_PAIRED = 0,      /* the edge has exactly two half-edges, opposite directions */
+    FCT_HE_BORDER = 1,      /* the only half-edge on its edge */
+    FCT_HE_MISORIENTED = 2, /* two half-edges on the edge, same direction */
+    FCT_HE_NONMANIFOLD = 3  /* three or more half-edges on the edge */
+};
+
+/* Borrowed array of 3 * n_triangles kinds (enum fct_he_kind, one byte each). */
+const uint8_t *fct_halfedge_kinds(const fct_halfedge *he);
+
+typedef struct fct_halfedge_counts {
+    uint32_t edges;             /* undirected edges */
+    uint32_t border_edges;      /* one half-edge */
+    uint32_t misoriented_edges; /* two half-edges, same direction */
+    uint32_t nonmanifold_edges; /* three or more half-edges */
+} fct_halfedge_counts;
+
+/* Edge counts found while building.  O(1). */
+void fct_halfedge_counts_get(const fct_halfedge *he, fct_halfedge_counts *c);
+
+/* The cut edges that hold more than one half-edge (misoriented pairs and
+ * non-manifold edges) as groups: group g has half-edges
+ * hes[offsets[g] .. offsets[g+1]), ascending.  Returns the number of groups;
+ * offsets and hes (borrowed) may be NULL. */
+uint32_t fct_halfedge_cut_edges(const fct_halfedge *he, const uint32_t **offsets,
+                                const uint32_t **hes);
+
 typedef struct fct_check_report {
     uint32_t vertices, faces, triangles;
     uint32_t edges;              /* undirected edges */
