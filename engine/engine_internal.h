@@ -18,6 +18,146 @@ int fcti_mesh_alloc(fct_mesh **out, uint32_t n_vertices);
 int fcti_mesh_set_faces(fct_mesh *m, uint32_t n_faces, const uint32_t *face_sizes,
                         const uint32_t *indices, const uint8_t *colors, const char *name);
 
+/* Like fcti_mesh_set_faces but takes ownership of `face_sizes`, `indices`
+ * and `colors` (all malloc'ed; freed here on success and on failure), so a
+ * reader's arrays become the mesh's without a copy: an all-triangle index
+ * array becomes m->triangles.  `name` may be NULL (messages then start with
+ * "face N: ..."). */
+int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
+                         uint32_t *indices, uint8_t *colors, const char *name);
+
+/*
+ * Number parsing (engine/parse_num.c).  Each parses one token starting
+ * exactly at p (no leading blanks) and stops at `end` at the latest; returns
+ * the first byte after the token, or NULL when there is no number there.
+ * fcti_parse_double is exact (correctly rounded, like strtod in the C
+ * locale): a fast path for <= 2^53 mantissas with |exp10| <= 22, strtod on a
+ * bounded copy otherwise.  It accepts "nan", "inf" and "infinity" (any case,
+ * signed) so callers can reject them with a precise message.
+ */
+const char *fcti_parse_double(const char *p, const char *end, double *out);
+/* Unsigned decimal integer; sets *overflow (may be NULL) when > UINT64_MAX. */
+const char *fcti_parse_u64(const char *p, const char *end, uint64_t *out);
+/* Optionally signed decimal integer, saturating at +-INT64_MAX. */
+const char *fcti_parse_i64(const char *p, const char *end, int64_t *out);
+
+/*
+ * Readers (engine/mesh_io_*.c).  Each parses data[0..size) into a new mesh.
+ * Messages are "line N: what" or "offset N: what" without the file name;
+ * fct_mesh_read_memory prefixes "cannot read 'NAME'".
+ */
+int fcti_read_off(fct_mesh **out, const char *data, size_t size);
+int fcti_read_ply(fct_mesh **out, const char *data, size_t size);
+int fcti_read_obj(fct_mesh **out, const char *data, size_t size);
+int fcti_read_stl(fct_mesh **out, const char *data, size_t size);
+
+/* Line number (1-based) of byte offset `off` in data (counts '\n'). O(off). */
+uint32_t fcti_line_of(const char *data, size_t off);
+
+/* Triangulate one polygon face (vertex ids v[0..n), positions pos) into
+ * tri (room for 3 (n - 2) ids), skipping triangles that repeat a vertex id;
+ * returns the number written.  Uses a fan for convex faces and ear clipping
+ * in the Newell-normal projection otherwise.  `scratch` must hold
+ * fcti_face_scratch_size(n) bytes. */
+size_t fcti_face_scratch_size(uint32_t n);
+uint32_t fcti_triangulate_polygon(const uint32_t *v, uint32_t n, const double *pos,
+                                  uint32_t *tri, void *scratch);
+
+/* Readers call this now and then with their parse position: when the input
+ * is a file mapped by fct_mesh_read, pages already parsed are dropped from
+ * memory so peak RSS stays near the size of the mesh, not mesh + file.
+ * Harmless for memory input.  `p` must only move forward. */
+void fcti_io_progress(const char *p);
+
+/* A cursor over text input shared by the ASCII readers. */
+typedef struct fcti_text {
+    const char *p, *end, *data;
+    uint32_t line; /* 1-based line of p */
+} fcti_text;
+
+static inline void fcti_text_init(fcti_text *t, const char *data, size_t size)
+{
+    t->p = t->data = data;
+    t->end = data + size;
+    t->line = 1;
+}
+
+/* Skip blanks within the line (space, tab, CR, FF, VT). */
+static inline void fcti_skip_blank(fcti_text *t)
+{
+    const char *p = t->p, *e = t->end;
+    while (p < e && (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\f' || *p == '\v')) p++;
+    t->p = p;
+}
+
+/* Skip blanks, newlines and (when comment != 0) comments running from
+ * `comment` to the end of the line. */
+static inline void fcti_skip_space(fcti_text *t, char comment)
+{
+    const char *p = t->p, *e = t->end;
+    while (p < e) {
+        char c = *p;
+        if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+            p++;
+        } else if (c == '\n') {
+            p++;
+            t->line++;
+        } else if (comment && c == comment) {
+            while (p < e && *p != '\n') p++;
+        } else {
+            break;
+        }
+    }
+    t->p = p;
+}
+
+/* Move past the next newline (or to the end). */
+static inline void fcti_skip_line(fcti_text *t)
+{
+    const char *p = t->p, *e = t->end;
+    while (p < e && *p != '\n') p++;
+    if (p < e) {
+        p++;
+        t->line++;
+    }
+    t->p = p;
+}
+
+/* After blanks: at end of line, end of input or a comment? */
+static inline int fcti_at_eol(fcti_text *t, char comment)
+{
+    fcti_skip_blank(t);
+    return t->p >= t->end || *t->p == '\n' || (comment && *t->p == comment);
+}
+
+/* Is the byte a token separator (or are we at the end)? */
+static inline int fcti_is_sep(const fcti_text *t, const char *q)
+{
+    return q >= t->end || *q == ' ' || *q == '\t' || *q == '\n' || *q == '\r' || *q == '\f' ||
+           *q == '\v';
+}
+
+/* Growing face lists for the readers (engine/mesh_io.c): sizes stay NULL
+ * while every face is a triangle, colours NULL until a face has one. */
+typedef struct fcti_faces {
+    uint32_t n, cap;
+    uint32_t *sizes;
+    uint32_t *idx;
+    size_t n_idx, cap_idx;
+    uint8_t *colors;
+} fcti_faces;
+
+/* Room for `faces` faces and `indices` indices up front (hints; they grow). */
+int fcti_faces_init(fcti_faces *b, size_t faces, size_t indices);
+/* Append a face of `size` vertices; returns where to write its indices, or
+ * NULL (error set) when out of memory or beyond 32-bit counts. */
+uint32_t *fcti_faces_add(fcti_faces *b, uint32_t size);
+/* Set the colour of the last face added (earlier faces get opaque grey). */
+int fcti_faces_color(fcti_faces *b, const uint8_t rgba[4]);
+/* Hand the faces to m (fcti_mesh_take_faces) and empty b. */
+int fcti_faces_finish(fcti_faces *b, fct_mesh *m);
+void fcti_faces_free(fcti_faces *b);
+
 /* Checked allocation helpers: n * size with overflow check; NULL on failure
  * (and the per-thread error set). */
 void *fcti_malloc_array(size_t n, size_t size);

@@ -1,0 +1,10 @@
+/* OBJ reader (being written). */
+#include "engine_internal.h"
+
+int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
+{
+    (void)data;
+    (void)size;
+    *out = NULL;
+    return fct_error_set(FCT_ERR_UNSUPPORTED, "OBJ reading is not built yet");
+}
