@@ -35,7 +35,8 @@ typedef struct fct_sig_polygon {
     uint32_t n_triangles; /* input triangles merged into it */
     double compactness;   /* 4 pi area / perimeter^2, 1 for a disc; 0 when no boundary */
     double elongation;    /* 1 - sqrt(l2 / l1) of the in-plane covariance of its
-                             triangles' area distribution: 0 round, -> 1 long */
+                             area (second moments of its loops, holes subtracted,
+                             in its plane): 0 round, -> 1 long; 0 when no boundary */
     double normal[3];     /* unit mean normal */
     double centroid[3];   /* area-weighted centroid */
 } fct_sig_polygon;
@@ -52,8 +53,12 @@ uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygo
 
 typedef enum fct_desc_kind {
     FCT_DESC_POLY = 1, /* blocks built from the area-sorted polygons (see docs/descriptor.md) */
-    FCT_DESC_D2 = 2    /* D2 shape distribution, Osada et al. 2002 (baseline) */
+    FCT_DESC_D2 = 2,   /* D2 shape distribution, Osada et al. 2002 (baseline) */
+    FCT_DESC_COMBO = 3 /* poly blocks followed by the D2 histogram scaled by d2_weight */
 } fct_desc_kind;
+
+/* Number of kinds; kinds are 1 .. FCT_DESC_N_KINDS. */
+#define FCT_DESC_N_KINDS 3
 
 #define FCT_DESC_MAX_EPS 8
 
@@ -65,6 +70,7 @@ typedef struct fct_desc_params {
     uint32_t d2_samples;           /* D2: point pairs */
     uint32_t d2_bins;              /* D2: histogram bins */
     uint64_t seed;                 /* D2: sampler seed (fixed: deterministic vectors) */
+    double d2_weight;              /* combo: weight of the D2 block against the poly blocks */
 } fct_desc_params;
 
 /* Defaults: eps 0.985, 0.945, 0.905; D2 with a fixed seed. */
@@ -77,7 +83,7 @@ int fct_desc_params_format(const fct_desc_params *p, char *buf, size_t cap);
 /* Parse the canonical form (unknown keys are an error naming the key). */
 int fct_desc_params_parse(fct_desc_params *p, const char *text);
 
-/* "poly", "d2"; NULL for an unknown kind. */
+/* "poly", "d2", "combo"; NULL for an unknown kind. */
 const char *fct_desc_kind_name(fct_desc_kind k);
 
 /* Kind from its name; FCT_ERR_INVALID (with message) when unknown. */
@@ -140,6 +146,18 @@ int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *label
 
 /* Accepts NULL. */
 void fct_eval_free(fct_eval_result *r);
+
+/* Write an n x n distance matrix (row-major float32, native byte order: the
+ * binary matrix psbTable reads) to `path`. */
+int fct_eval_write_matrix(const char *path, const float *dist, uint32_t n);
+
+/* Write a Princeton Shape Benchmark class file: "PSB 1", "numClasses
+ * numModels", then per class a blank line, "name parent count" (parent "0")
+ * and the ids of its models, one a line.  labels[i] in [0, n_classes) is
+ * model i's class; class_names[c] is class c's name (no blanks; NULL entries
+ * or a NULL array give "class<c>"); ids may be NULL (model i has id i). */
+int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uint32_t n_classes,
+                       const char *const *class_names, const uint32_t *ids);
 
 #ifdef __cplusplus
 }

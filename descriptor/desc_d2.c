@@ -1,0 +1,76 @@
+/* D2 shape distribution (Osada, Funkhouser, Chazelle, Dobkin 2002): distances
+ * between pairs of random surface points (area-weighted, fixed seed), as a
+ * histogram of d / mean(d) over [0, D2_RANGE), normalised to sum 1. */
+#include "desc_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#define D2_RANGE 3.0
+
+uint32_t fcti_d2_dim(const fct_desc_params *p) { return p->d2_bins; }
+
+/* A uniform random point on the surface: pick a triangle by area (binary
+ * search in the cumulative areas), then a uniform point inside it. */
+static void sample_point(const fct_mesh *m, const double *cdf, uint64_t *rng, double x[3])
+{
+    uint32_t n = m->n_triangles;
+    double u = fct_rand_unit(rng) * cdf[n - 1];
+    uint32_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        uint32_t mid = lo + (hi - lo) / 2;
+        if (cdf[mid] > u) hi = mid;
+        else lo = mid + 1;
+    }
+    const uint32_t *t = m->triangles + 3u * lo;
+    const double *a = m->positions + 3u * t[0], *b = m->positions + 3u * t[1],
+                 *c = m->positions + 3u * t[2];
+    double r1 = sqrt(fct_rand_unit(rng)), r2 = fct_rand_unit(rng);
+    double wa = 1 - r1, wb = r1 * (1 - r2), wc = r1 * r2;
+    for (int k = 0; k < 3; k++) x[k] = wa * a[k] + wb * b[k] + wc * c[k];
+}
+
+int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *in)
+{
+    const fct_mesh *m = in->mesh;
+    uint32_t nb = p->d2_bins, ns = p->d2_samples;
+    if (nb < 2 || ns < 2) return fct_error_set(FCT_ERR_INVALID, "d2: bad parameters");
+    if (m->n_triangles == 0) return fct_error_set(FCT_ERR_EMPTY, "d2: mesh has no triangles");
+    int rc = FCT_OK;
+    double *cdf = malloc(sizeof(double) * m->n_triangles);
+    float *d = malloc(sizeof(float) * ns);
+    double *h = calloc(nb, sizeof(double));
+    if (!cdf || !d || !h) {
+        rc = fct_error_set(FCT_ERR_NOMEM, "d2: out of memory");
+        goto done;
+    }
+    double acc = 0;
+    for (uint32_t t = 0; t < m->n_triangles; t++) {
+        acc += fcti_tri_area(m, t, NULL);
+        cdf[t] = acc;
+    }
+    if (!(acc > 0) || !isfinite(acc)) {
+        rc = fct_error_set(FCT_ERR_INVALID, "d2: mesh has no area");
+        goto done;
+    }
+    uint64_t rng = p->seed;
+    double sum = 0;
+    for (uint32_t i = 0; i < ns; i++) {
+        double x[3], y[3];
+        sample_point(m, cdf, &rng, x);
+        sample_point(m, cdf, &rng, y);
+        double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
+        d[i] = (float)sqrt(dx * dx + dy * dy + dz * dz);
+        sum += d[i];
+    }
+    double mean = sum / ns;
+    if (!(mean > 0)) mean = 1;
+    for (uint32_t i = 0; i < ns; i++) fcti_hist_add(h, nb, 0, D2_RANGE, d[i] / mean, 1.0);
+    fcti_normalize(h, nb, 1.0);
+    for (uint32_t i = 0; i < nb; i++) out[i] = (float)h[i];
+done:
+    free(cdf);
+    free(d);
+    free(h);
+    return rc;
+}

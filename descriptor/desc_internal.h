@@ -1,0 +1,47 @@
+/* desc_internal.h - helpers shared by the descriptor module's sources only. */
+#ifndef FACET_DESC_INTERNAL_H
+#define FACET_DESC_INTERNAL_H
+
+#include "facet_descriptor.h"
+
+/* Until the engine's polygonization lands in every checkout, reference its
+ * view getter weakly so the descriptor library links either way; the poly
+ * kind reports an error at run time when it is absent. */
+#if defined(__GNUC__)
+void fct_poly_view_get(const fct_polygonization *p, fct_poly_view *v) __attribute__((weak));
+#define FCTI_HAVE_POLY() (fct_poly_view_get != NULL)
+#else
+#define FCTI_HAVE_POLY() 1
+#endif
+
+/* Dimension of the D2 histogram and of the poly blocks under p. */
+uint32_t fcti_d2_dim(const fct_desc_params *p);
+uint32_t fcti_poly_dim(const fct_desc_params *p);
+
+/* Compute the D2 histogram (fcti_d2_dim floats) of in->mesh into out. */
+int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *in);
+
+/* Compute the poly blocks (fcti_poly_dim floats) into out. */
+int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input *in);
+
+/* Area of triangle t of m; its centroid into centroid[3] when not NULL. */
+double fcti_tri_area(const fct_mesh *m, uint32_t t, double centroid[3]);
+
+typedef struct fcti_area_idx {
+    double a;   /* region area */
+    uint32_t r; /* region id */
+} fcti_area_idx;
+
+/* The regions of v in decreasing order of area (ties by id), malloc'ed (the
+ * caller frees), and their total area in *total (may be NULL).  NULL with
+ * the message set when out of memory.  O(R log R). */
+fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total);
+
+/* Add weight w, spread linearly between the two nearest bin centres, to a
+ * histogram of n bins covering [lo, hi) (values outside go to the end bins). */
+void fcti_hist_add(double *h, uint32_t n, double lo, double hi, double x, double w);
+
+/* Scale h[0..n) so its entries sum to `total` (left unchanged when it sums to 0). */
+void fcti_normalize(double *h, uint32_t n, double total);
+
+#endif

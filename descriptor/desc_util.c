@@ -1,0 +1,70 @@
+/* Small numeric helpers shared by the descriptor's sources. */
+#include "desc_internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+double fcti_tri_area(const fct_mesh *m, uint32_t t, double centroid[3])
+{
+    const uint32_t *v = m->triangles + 3u * t;
+    const double *a = m->positions + 3u * v[0], *b = m->positions + 3u * v[1],
+                 *c = m->positions + 3u * v[2];
+    double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double nx = e1[1] * e2[2] - e1[2] * e2[1], ny = e1[2] * e2[0] - e1[0] * e2[2],
+           nz = e1[0] * e2[1] - e1[1] * e2[0];
+    if (centroid)
+        for (int k = 0; k < 3; k++) centroid[k] = (a[k] + b[k] + c[k]) / 3;
+    return 0.5 * sqrt(nx * nx + ny * ny + nz * nz);
+}
+
+static int cmp_area_desc(const void *x, const void *y)
+{
+    const fcti_area_idx *a = x, *b = y;
+    if (a->a != b->a) return a->a > b->a ? -1 : 1;
+    return a->r < b->r ? -1 : a->r > b->r;
+}
+
+fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total)
+{
+    uint32_t R = v->n_regions;
+    fcti_area_idx *ord = malloc(sizeof *ord * (R ? R : 1));
+    if (!ord) {
+        fct_error_set(FCT_ERR_NOMEM, "descriptor: out of memory");
+        return NULL;
+    }
+    double s = 0;
+    for (uint32_t r = 0; r < R; r++) {
+        ord[r].a = v->area[r];
+        ord[r].r = r;
+        s += v->area[r];
+    }
+    qsort(ord, R, sizeof *ord, cmp_area_desc);
+    if (total) *total = s;
+    return ord;
+}
+
+void fcti_hist_add(double *h, uint32_t n, double lo, double hi, double x, double w)
+{
+    double t = (x - lo) / (hi - lo) * n - 0.5;
+    if (!(t > 0)) {
+        h[0] += w;
+        return;
+    }
+    if (t >= n - 1) {
+        h[n - 1] += w;
+        return;
+    }
+    uint32_t i = (uint32_t)t;
+    double f = t - i;
+    h[i] += w * (1 - f);
+    h[i + 1] += w * f;
+}
+
+void fcti_normalize(double *h, uint32_t n, double total)
+{
+    double s = 0;
+    for (uint32_t i = 0; i < n; i++) s += h[i];
+    if (!(s > 0)) return;
+    for (uint32_t i = 0; i < n; i++) h[i] *= total / s;
+}
