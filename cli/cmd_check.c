@@ -1,11 +1,197 @@
-/* facetdb check: placeholder until the command lands (its owner replaces this file). */
+/* facetdb check: the facts and defects of a mesh, and re-orientation. */
 #include "cli.h"
+#include "facet_engine.h"
 
-const char cmd_check_usage[] = "usage: facetdb check (not built yet)\n";
+#include <getopt.h>
+#include <math.h>
+#include <string.h>
+
+/* TEMPORARY until the writers land (engine/mesh_write*.c): a weak reference
+ * keeps the binary linking; -o reports the gap instead of failing the link. */
+#pragma weak fct_mesh_write
+
+const char cmd_check_usage[] =
+    "usage: facetdb check [--json] [--orient [-o OUT]] MESH\n"
+    "\n"
+    "Read MESH (OFF, PLY, OBJ or STL; '-' for standard input) and report its\n"
+    "vertices, faces, edges, border edges and loops, non-manifold edges and\n"
+    "vertices, degenerate, duplicate and misoriented faces, unused vertices,\n"
+    "components, Euler characteristic, genus (closed orientable meshes),\n"
+    "bounding box, area and volume (closed, consistently oriented meshes).\n"
+    "\n"
+    "    --json        print the report as one JSON object\n"
+    "    --orient      make each component's winding consistent (outward when\n"
+    "                  closed) and report how many triangles were flipped\n"
+    "    -o, --output OUT\n"
+    "                  with --orient: write the re-oriented mesh to OUT\n"
+    "                  (format by extension)\n"
+    "\n"
+    "Exit status: 0 when the mesh was read (whatever its defects), 1 when it\n"
+    "could not be read or written, 2 on a usage error.\n";
+
+typedef struct row {
+    const char *name; /* human label */
+    const char *key;  /* JSON key */
+    double value;
+    int kind; /* 0 count, 1 bool, 2 real, 3 integer or "-" when < 0 */
+} row;
+
+static void print_human(const char *path, const fct_check_report *r, const row *rows, size_t n)
+{
+    printf("%-22s %s\n", "mesh", path);
+    for (size_t i = 0; i < n; i++) {
+        printf("%-22s ", rows[i].name);
+        double v = rows[i].value;
+        switch (rows[i].kind) {
+        case 1: printf("%s\n", v != 0 ? "yes" : "no"); break;
+        case 2:
+            if (isnan(v)) printf("-\n");
+            else printf("%.9g\n", v);
+            break;
+        case 3:
+            if (v < 0) printf("-\n");
+            else printf("%.0f\n", v);
+            break;
+        default: printf("%.0f\n", v);
+        }
+    }
+    printf("%-22s %.9g %.9g %.9g\n", "bbox min", r->bbox_lo[0], r->bbox_lo[1], r->bbox_lo[2]);
+    printf("%-22s %.9g %.9g %.9g\n", "bbox max", r->bbox_hi[0], r->bbox_hi[1], r->bbox_hi[2]);
+}
+
+static void print_json(const char *path, const fct_check_report *r, const row *rows, size_t n)
+{
+    printf("{\"mesh\": ");
+    cli_json_string(stdout, path);
+    for (size_t i = 0; i < n; i++) {
+        printf(", \"%s\": ", rows[i].key);
+        double v = rows[i].value;
+        switch (rows[i].kind) {
+        case 1: fputs(v != 0 ? "true" : "false", stdout); break;
+        case 3:
+            if (v < 0) fputs("null", stdout);
+            else printf("%.0f", v);
+            break;
+        case 2: cli_json_number(stdout, v); break;
+        default: printf("%.0f", v);
+        }
+    }
+    printf(", \"bbox_min\": [");
+    for (int k = 0; k < 3; k++) {
+        if (k) fputs(", ", stdout);
+        cli_json_number(stdout, r->bbox_lo[k]);
+    }
+    printf("], \"bbox_max\": [");
+    for (int k = 0; k < 3; k++) {
+        if (k) fputs(", ", stdout);
+        cli_json_number(stdout, r->bbox_hi[k]);
+    }
+    printf("]");
+}
 
 int cmd_check(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error("'check' is not built yet");
+    static const struct option opts[] = {{"json", no_argument, NULL, 'j'},
+                                         {"orient", no_argument, NULL, 'r'},
+                                         {"output", required_argument, NULL, 'o'},
+                                         {NULL, 0, NULL, 0}};
+    int json = 0, orient = 0, c;
+    const char *outpath = NULL;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":o:", opts, NULL)) != -1) {
+        switch (c) {
+        case 'j': json = 1; break;
+        case 'r': orient = 1; break;
+        case 'o': outpath = optarg; break;
+        case ':': return cli_usage_error("check", "option '%s' needs a value", argv[optind - 1]);
+        default: return cli_usage_error("check", "unknown option '%s'", argv[optind - 1]);
+        }
+    }
+    if (optind != argc - 1)
+        return cli_usage_error("check", optind >= argc ? "missing MESH" : "too many arguments");
+    if (outpath && !orient) return cli_usage_error("check", "-o needs --orient");
+    const char *path = argv[optind];
+
+    int ret = CLI_FAIL;
+    fct_mesh *m = NULL;
+    fct_halfedge *he = NULL;
+    fct_check_report r;
+    uint32_t flipped = 0;
+    double vol_after = NAN;
+    if (fct_mesh_read(&m, path, FCT_FMT_AUTO) != 0) {
+        ret = cli_error_last();
+        goto done;
+    }
+    if (fct_halfedge_new(&he, m) != 0 || fct_mesh_check(&r, m, he) != 0) {
+        ret = cli_error_last();
+        goto done;
+    }
+    if (orient) {
+        fct_halfedge_free(he);
+        he = NULL;
+        fct_check_report after;
+        if (fct_mesh_orient(m, &flipped) != 0 || fct_halfedge_new(&he, m) != 0 ||
+            fct_mesh_check(&after, m, he) != 0) {
+            ret = cli_error_last();
+            goto done;
+        }
+        vol_after = after.volume;
+        if (outpath && !fct_mesh_write) {
+            ret = cli_error("cannot write '%s': mesh writers are not built yet", outpath);
+            goto done;
+        }
+        if (outpath && fct_mesh_write(m, outpath, NULL) != 0) {
+            ret = cli_error_last();
+            goto done;
+        }
+    }
+
+    const row rows[] = {
+        {"vertices", "vertices", r.vertices, 0},
+        {"faces", "faces", r.faces, 0},
+        {"triangles", "triangles", r.triangles, 0},
+        {"edges", "edges", r.edges, 0},
+        {"border edges", "border_edges", r.border_edges, 0},
+        {"border loops", "border_loops", r.border_loops, 0},
+        {"non-manifold edges", "nonmanifold_edges", r.nonmanifold_edges, 0},
+        {"non-manifold vertices", "nonmanifold_vertices", r.nonmanifold_vertices, 0},
+        {"degenerate faces", "degenerate_faces", r.degenerate_faces, 0},
+        {"duplicate faces", "duplicate_faces", r.duplicate_faces, 0},
+        {"unused vertices", "unused_vertices", r.unused_vertices, 0},
+        {"misoriented edges", "misoriented_edges", r.misoriented_edges, 0},
+        {"components", "components", r.components, 0},
+        {"closed", "closed", r.closed, 1},
+        {"orientable", "orientable", r.orientable, 1},
+        {"euler", "euler", (double)r.euler, 0},
+        {"genus", "genus", r.genus, 3},
+        {"area", "area", r.area, 2},
+        {"volume", "volume", r.volume, 2},
+    };
+    const size_t nrows = sizeof rows / sizeof rows[0];
+    if (json) {
+        print_json(path, &r, rows, nrows);
+        if (orient) {
+            printf(", \"orient\": {\"flipped\": %u, \"volume\": ", flipped);
+            cli_json_number(stdout, vol_after);
+            printf(", \"output\": ");
+            cli_json_string(stdout, outpath);
+            printf("}");
+        }
+        printf("}\n");
+    } else {
+        print_human(path, &r, rows, nrows);
+        if (orient) {
+            printf("%-22s %u\n", "flipped triangles", flipped);
+            if (isnan(vol_after)) printf("%-22s -\n", "volume after orient");
+            else printf("%-22s %.9g\n", "volume after orient", vol_after);
+            if (outpath) printf("%-22s %s\n", "written", outpath);
+        }
+    }
+    ret = fflush(stdout) == 0 ? CLI_OK : cli_error("cannot write the report");
+
+done:
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+    return ret;
 }

@@ -1,0 +1,151 @@
+#!/usr/bin/env bash
+# End-to-end test of `facetdb check`: human and JSON output, --orient,
+# exit codes 0 (readable), 1 (unreadable), 2 (usage).
+set -u
+BIN=${1:?usage: cli_check.sh FACETDB}
+TMP=${FCT_TEST_TMP:-/tmp}/cli_check.$$
+mkdir -p "$TMP"
+trap 'rm -rf "$TMP"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+
+# run EXPECTED_RC ARGS...: runs the binary, keeps stdout/stderr in $out/$err.
+run() {
+    local want=$1
+    shift
+    "$BIN" "$@" >"$TMP/out" 2>"$TMP/err"
+    rc=$?
+    out=$(cat "$TMP/out")
+    err=$(cat "$TMP/err")
+    if [ "$rc" -eq "$want" ]; then ok; else bad "facetdb $* -> exit $rc, want $want ($err)"; fi
+}
+has() { if grep -Eq -- "$2" <<<"$1"; then ok; else bad "output lacks /$2/: $1"; fi; }
+hasnt() { if grep -Eq -- "$2" <<<"$1"; then bad "output has /$2/: $1"; else ok; fi; }
+
+# A unit cube of quads, outward; and a tetrahedron wound inward.
+cat >"$TMP/cube.off" <<'EOF'
+OFF
+8 6 0
+-1 -1 -1
+1 -1 -1
+1 1 -1
+-1 1 -1
+-1 -1 1
+1 -1 1
+1 1 1
+-1 1 1
+4 0 3 2 1
+4 4 5 6 7
+4 0 1 5 4
+4 2 3 7 6
+4 1 2 6 5
+4 0 4 7 3
+EOF
+cat >"$TMP/tet_in.off" <<'EOF'
+OFF
+4 4 0
+0 0 0
+1 0 0
+0 1 0
+0 0 1
+3 0 1 2
+3 0 3 1
+3 0 2 3
+3 1 3 2
+EOF
+# Two triangles sharing an edge, open: one border loop of 4 edges.
+cat >"$TMP/open.off" <<'EOF'
+OFF
+4 2 0
+0 0 0
+1 0 0
+1 1 0
+0 1 0
+3 0 1 2
+3 0 2 3
+EOF
+printf 'OFF\n4 1 0\n0 0 0\n1 0 0\n0 1\n3 0 1 2\n' >"$TMP/short.off"
+
+# Human table.
+run 0 check "$TMP/cube.off"
+has "$out" '^vertices +8$'
+has "$out" '^faces +6$'
+has "$out" '^triangles +12$'
+has "$out" '^edges +18$'
+has "$out" '^border loops +0$'
+has "$out" '^closed +yes$'
+has "$out" '^orientable +yes$'
+has "$out" '^euler +2$'
+has "$out" '^genus +0$'
+has "$out" '^volume +8$'
+has "$out" '^area +24$'
+has "$out" '^bbox min +-1 -1 -1$'
+
+run 0 check "$TMP/open.off"
+has "$out" '^border edges +4$'
+has "$out" '^border loops +1$'
+has "$out" '^closed +no$'
+has "$out" '^genus +-$'
+has "$out" '^volume +-$'
+
+# JSON.
+run 0 check --json "$TMP/cube.off"
+has "$out" '^\{.*\}$'
+has "$out" '"vertices": 8,'
+has "$out" '"closed": true'
+has "$out" '"genus": 0,'
+has "$out" '"volume": 8'
+has "$out" '"bbox_max": \[1, 1, 1\]'
+[ "$(wc -l <"$TMP/out")" -eq 1 ] && ok || bad "json is not one line"
+run 0 check --json "$TMP/open.off"
+has "$out" '"genus": null'
+has "$out" '"volume": null'
+has "$out" '"border_loops": 1,'
+if command -v python3 >/dev/null; then
+    run 0 check --json "$TMP/tet_in.off"
+    if python3 -c 'import json,sys; d=json.load(sys.stdin); sys.exit(0 if d["triangles"]==4 and d["volume"]<0 else 1)' <"$TMP/out"; then ok; else bad "json does not parse or is wrong: $out"; fi
+fi
+
+# Standard input.
+run 0 check - <"$TMP/cube.off"
+has "$out" '^closed +yes$'
+
+# Re-orientation.
+run 0 check --orient "$TMP/tet_in.off"
+has "$out" '^flipped triangles +4$'
+has "$out" '^volume after orient +0.1666666'
+run 0 check --orient --json "$TMP/cube.off"
+has "$out" '"orient": \{"flipped": 0,'
+if "$BIN" check --orient -o "$TMP/tet_out.off" "$TMP/tet_in.off" 2>&1 | grep -q 'not built yet'; then
+    echo "note: writers not built yet, skipping the written-file check" >&2
+else
+    run 0 check --orient -o "$TMP/tet_out.off" "$TMP/tet_in.off"
+    has "$out" "^written +$TMP/tet_out.off"
+    run 0 check --json "$TMP/tet_out.off"
+    has "$out" '"misoriented_edges": 0'
+    hasnt "$out" '"volume": -'
+fi
+
+# Unreadable input: exit 1 with a "cannot read" message.
+run 1 check "$TMP/missing.off"
+has "$err" "^facetdb: cannot (read|open) '$TMP/missing.off'"
+run 1 check "$TMP"
+has "$err" "^facetdb: .*'$TMP'"
+run 1 check "$TMP/short.off"
+has "$err" "^facetdb: cannot read '$TMP/short.off': line [0-9]+: "
+[ -z "$out" ] && ok || bad "stdout not empty on failure: $out"
+
+# Usage errors: exit 2.
+run 2 check
+has "$err" 'usage: facetdb check'
+run 2 check --bogus "$TMP/cube.off"
+run 2 check "$TMP/cube.off" "$TMP/open.off"
+run 2 check -o "$TMP/x.off" "$TMP/cube.off"
+run 2 check --orient -o
+run 0 help check
+has "$out" '--orient'
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
