@@ -1,5 +1,6 @@
 /* D2 shape distribution (Osada, Funkhouser, Chazelle, Dobkin 2002): distances
- * between pairs of random surface points (area-weighted, fixed seed), as a
+ * between pairs of random surface points (area-weighted, fixed seed; all pairs
+ * of sqrt(2 d2_samples) points), as a
  * histogram of d / mean(d) over [0, D2_RANGE), normalised to sum 1. */
 #include "desc_internal.h"
 
@@ -37,6 +38,7 @@ int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *
     if (nb < 2 || ns < 2) return fct_error_set(FCT_ERR_INVALID, "d2: bad parameters");
     if (m->n_triangles == 0) return fct_error_set(FCT_ERR_EMPTY, "d2: mesh has no triangles");
     int rc = FCT_OK;
+    double *pts = NULL;
     double *cdf = malloc(sizeof(double) * m->n_triangles);
     float *d = malloc(sizeof(float) * ns);
     double *h = calloc(nb, sizeof(double));
@@ -53,16 +55,26 @@ int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *
         rc = fct_error_set(FCT_ERR_INVALID, "d2: mesh has no area");
         goto done;
     }
-    uint64_t rng = p->seed;
-    double sum = 0;
-    for (uint32_t i = 0; i < ns; i++) {
-        double x[3], y[3];
-        sample_point(m, cdf, &rng, x);
-        sample_point(m, cdf, &rng, y);
-        double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
-        d[i] = (float)sqrt(dx * dx + dy * dy + dz * dz);
-        sum += d[i];
+    /* P points and all their pairs (P(P-1)/2 >= d2_samples): sampling is the
+     * expensive part, so this costs sqrt(2 ns) samples instead of 2 ns. */
+    uint32_t np = 2;
+    while ((uint64_t)np * (np - 1) / 2 < ns) np++;
+    pts = malloc(sizeof(double) * 3 * np);
+    if (!pts) {
+        rc = fct_error_set(FCT_ERR_NOMEM, "d2: out of memory");
+        goto done;
     }
+    uint64_t rng = p->seed;
+    for (uint32_t i = 0; i < np; i++) sample_point(m, cdf, &rng, pts + 3u * i);
+    double sum = 0;
+    uint32_t k = 0;
+    for (uint32_t i = 1; i < np && k < ns; i++)
+        for (uint32_t j = 0; j < i && k < ns; j++) {
+            const double *x = pts + 3u * i, *y = pts + 3u * j;
+            double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
+            d[k] = (float)sqrt(dx * dx + dy * dy + dz * dz);
+            sum += d[k++];
+        }
     double mean = sum / ns;
     if (!(mean > 0)) mean = 1;
     for (uint32_t i = 0; i < ns; i++) fcti_hist_add(h, nb, 0, D2_RANGE, d[i] / mean, 1.0);
@@ -70,6 +82,7 @@ int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *
     for (uint32_t i = 0; i < nb; i++) out[i] = (float)h[i];
 done:
     free(cdf);
+    free(pts);
     free(d);
     free(h);
     return rc;

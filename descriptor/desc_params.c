@@ -14,7 +14,7 @@ void fct_desc_params_default(fct_desc_params *p)
     p->eps[0] = 0.985;
     p->eps[1] = 0.945;
     p->eps[2] = 0.905;
-    p->d2_samples = 1u << 17;
+    p->d2_samples = 1u << 19;
     p->d2_bins = 64;
     p->seed = 0x5eed2002ull;
     p->d2_weight = 1.0;
@@ -154,9 +154,10 @@ int fct_desc_kind_parse(const char *name, fct_desc_kind *out)
 }
 
 /* Encoding versions.  poly: 1 = four blocks per eps from the paper-mode
- * polygonizations (docs/descriptor.md has the history). */
+ * polygonizations.  d2: 1 = independent pairs, 2 = all pairs of
+ * sqrt(2 d2_samples) points (docs/descriptor.md has the history). */
 #define POLY_VERSION 1u
-#define D2_VERSION 1u
+#define D2_VERSION 2u
 
 uint32_t fct_desc_version(fct_desc_kind k)
 {
