@@ -350,7 +350,10 @@ void fct_poly_free(fct_polygonization *p);
  * its outer loop (largest projected area), the others holes.  Loop l has
  * output vertices loop_verts[loop_offsets[l] .. loop_offsets[l+1]), in the
  * region's counter-clockwise order seen from its normal.  A region with no
- * boundary (a closed piece) has no loops.
+ * boundary (a closed piece) has no loops.  Every loop keeps its region on the
+ * left: the outer loop runs counter-clockwise, holes clockwise, so summing
+ * loop vector areas subtracts the holes.  A loop may pass a vertex twice
+ * where the region touches itself (docs/polygonization.md).
  */
 typedef struct fct_poly_view {
     uint32_t n_regions;
@@ -370,6 +373,12 @@ typedef struct fct_poly_view {
     const double *area;            /* n_regions: area of the region's input triangles */
     const double *normal;          /* 3 * n_regions: unit area-weighted mean normal */
     const double *centroid;        /* 3 * n_regions: area-weighted centroid */
+    /* Added after the first draft (fields only ever appended): */
+    const uint32_t *region_tri_offsets; /* n_regions + 1 offsets into region_tris */
+    const uint32_t *region_tris;   /* n_triangles: triangles grouped by region, BFS order */
+    const double *poly_area;       /* n_regions: area of the output polygon (|vector area|,
+                                      holes subtracted, final vertices; 0 without loops) */
+    const double *poly_vecarea;    /* 3 * n_regions: vector area of the output polygon */
 } fct_poly_view;
 
 /* Fill `v` with borrowed pointers into `p`. */
@@ -387,6 +396,13 @@ typedef struct fct_poly_report {
     uint32_t region_min, region_max, region_median; /* triangles per region */
     double region_mean;
     double t_grow, t_boundary, t_fit, t_place; /* seconds per phase */
+    /* Added after the first draft (fields only ever appended): */
+    uint32_t n_regions;        /* regions; n_polygons counts those with a loop */
+    uint32_t n_closed_regions; /* regions with no boundary (closed flat pieces): no polygon */
+    int input_closed;          /* every input half-edge has a twin */
+    double lsq_weight;         /* opts used */
+    int rule, place, smooth_normals;
+    double dist;               /* absolute distance bound used (0 = none) */
 } fct_poly_report;
 
 /* The paper's measures and ours for `p`.  Area of the result is the sum of

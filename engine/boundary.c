@@ -1,0 +1,111 @@
+/* Phase 2 of the polygonization: the boundary loops of every region.
+ *
+ * A half-edge is on its region's boundary when it has no twin (mesh border,
+ * non-manifold or misoriented edge) or its twin lies in another region.  The
+ * loop through a boundary half-edge h continues at the boundary half-edge
+ * that leaves h's end vertex v inside the same wedge of region faces: start
+ * at next(h) and, while its twin is in the region, step to next(twin).  This
+ * map is a bijection on the region's boundary half-edges, so every boundary
+ * half-edge lies in exactly one loop and P_s equals their number.
+ *
+ * Pinches: where a region touches itself at a vertex, the walk keeps to the
+ * wedge it is in, so each loop is weakly simple; a loop may then visit the
+ * vertex twice (a hole touching the outer boundary at a vertex becomes part
+ * of the outer loop), and two wedges meeting only at a vertex give separate
+ * loops.  A region with no boundary half-edge (a closed piece) has no loop.
+ *
+ * Two passes: count the boundary half-edges (sizes loop_verts exactly), then
+ * walk the loops region by region in BFS order, so loops are grouped by
+ * region and the output is deterministic. */
+#include "poly_internal.h"
+
+#include <string.h>
+
+static inline int is_border(const uint32_t *twins, const uint32_t *region, uint32_t h, uint32_t r)
+{
+    uint32_t tw = twins[h];
+    return tw == FCT_NONE || region[fct_he_face(tw)] != r;
+}
+
+int fcti_find_boundaries(fct_polygonization *p)
+{
+    const uint32_t *twins = fct_halfedge_twins(p->he);
+    const uint32_t *region = p->tri_region;
+    const uint32_t *tris = p->mesh->triangles;
+    const size_t n_he = 3 * (size_t)p->n_triangles;
+    int rc = FCT_OK;
+    uint64_t *seen = NULL;
+
+    size_t nb = 0;
+    for (size_t h = 0; h < n_he; h++)
+        nb += is_border(twins, region, (uint32_t)h, region[h / 3]);
+    p->polygon_space = (uint32_t)nb;
+    p->loop_verts = fcti_malloc_array(nb, sizeof(uint32_t));
+    p->region_loops = fcti_malloc_array((size_t)p->n_regions + 1, sizeof(uint32_t));
+    seen = fcti_calloc_array((n_he + 63) / 64, sizeof(uint64_t));
+    size_t cap = (size_t)p->n_regions + 16;
+    p->loop_offsets = fcti_malloc_array(cap + 1, sizeof(uint32_t));
+    if (!p->loop_verts || !p->region_loops || !seen || !p->loop_offsets) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+
+    size_t pos = 0, nl = 0;
+    for (uint32_t r = 0; r < p->n_regions; r++) {
+        p->region_loops[r] = (uint32_t)nl;
+        for (uint32_t i = p->region_tri_offsets[r]; i < p->region_tri_offsets[r + 1]; i++) {
+            uint32_t t = p->region_tris[i];
+            for (uint32_t k = 0; k < 3; k++) {
+                uint32_t h0 = 3 * t + k;
+                if ((seen[h0 >> 6] >> (h0 & 63)) & 1u) continue;
+                if (!is_border(twins, region, h0, r)) continue;
+                if (nl == cap) {
+                    cap *= 2;
+                    uint32_t *a = realloc(p->loop_offsets, (cap + 1) * sizeof *a);
+                    if (!a) {
+                        rc = fct_error_set(FCT_ERR_NOMEM, "out of memory growing loops");
+                        goto done;
+                    }
+                    p->loop_offsets = a;
+                }
+                p->loop_offsets[nl++] = (uint32_t)pos;
+                uint32_t h = h0;
+                do {
+                    if (pos >= nb || ((seen[h >> 6] >> (h & 63)) & 1u)) {
+                        rc = fct_error_set(FCT_ERR_INVALID,
+                                           "boundary walk of region %u: inconsistent twins", r);
+                        goto done;
+                    }
+                    seen[h >> 6] |= (uint64_t)1 << (h & 63);
+                    p->loop_verts[pos++] = tris[h];
+                    /* Rotate around the end vertex inside the region's wedge. */
+                    uint32_t g = fct_he_next(h);
+                    size_t steps = 0;
+                    for (;;) {
+                        uint32_t tw = twins[g];
+                        if (tw == FCT_NONE || region[fct_he_face(tw)] != r) break;
+                        g = fct_he_next(tw);
+                        if (++steps > n_he) {
+                            rc = fct_error_set(FCT_ERR_INVALID,
+                                               "boundary walk of region %u: twins do not close a "
+                                               "fan",
+                                               r);
+                            goto done;
+                        }
+                    }
+                    h = g;
+                } while (h != h0);
+            }
+        }
+    }
+    p->region_loops[p->n_regions] = (uint32_t)nl;
+    p->loop_offsets[nl] = (uint32_t)pos;
+    p->n_loops = (uint32_t)nl;
+    {
+        uint32_t *a = realloc(p->loop_offsets, (nl + 1) * sizeof *a);
+        if (a) p->loop_offsets = a;
+    }
+done:
+    free(seen);
+    return rc;
+}

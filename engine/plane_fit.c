@@ -1,0 +1,233 @@
+/* Phase 3 of the polygonization: one plane per region, by total least
+ * squares on the region's boundary vertices (the paper fits the boundary
+ * vertices; a region without loops uses the vertices of its triangles).
+ *
+ * The plane passes through the points' centroid; its normal is the
+ * eigenvector of the smallest eigenvalue of the centred covariance (cyclic
+ * Jacobi, robust for any symmetric 3x3).  The paper's eq. 1,
+ * (A^T A)^-1 A^T B, regresses one coordinate on the other two: it minimises
+ * vertical offsets, not distances, and breaks down when the plane is
+ * parallel to the regressed axis (a vertical wall for z = ax + by + c).  TLS
+ * treats the three axes alike and is rotation invariant.
+ *
+ * When the two smallest eigenvalues are (nearly) equal the smallest
+ * eigenvector is not determined: nearly collinear boundary points (a sliver
+ * region), or a boundary that is as far from planar in two directions.  Then
+ * the normal is the region's area-weighted mean normal projected onto the
+ * span of those two eigenvectors: the plane still contains the points'
+ * principal line and faces the way the triangles do.  The normal is finally
+ * oriented to agree with the mean normal.  Also puts each region's outer
+ * loop (largest |area| projected on the plane) first. */
+#include "poly_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+void fcti_sym3_eigen(const double A[9], double w[3], double V[9])
+{
+    double a[3][3] = {{A[0], A[1], A[2]}, {A[1], A[4], A[5]}, {A[2], A[5], A[8]}};
+    double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (int sweep = 0; sweep < 50; sweep++) {
+        double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
+        double diag = fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]);
+        if (off == 0.0 || off <= 1e-300 || off < 1e-18 * diag) break;
+        for (int p = 0; p < 2; p++)
+            for (int q = p + 1; q < 3; q++) {
+                double apq = a[p][q];
+                if (apq == 0.0) continue;
+                double theta = (a[q][q] - a[p][p]) / (2.0 * apq);
+                double t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
+                if (!isfinite(theta)) t = 0.5 / theta; /* huge theta: t ~ 1/(2 theta) */
+                double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
+                for (int k = 0; k < 3; k++) { /* A <- A J (columns p, q) */
+                    double akp = a[k][p], akq = a[k][q];
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for (int k = 0; k < 3; k++) { /* A <- J^T A (rows p, q) */
+                    double apk = a[p][k], aqk = a[q][k];
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+                a[p][q] = a[q][p] = 0.0;
+                for (int k = 0; k < 3; k++) {
+                    double vkp = v[k][p], vkq = v[k][q];
+                    v[k][p] = c * vkp - s * vkq;
+                    v[k][q] = s * vkp + c * vkq;
+                }
+            }
+    }
+    int idx[3] = {0, 1, 2};
+    for (int i = 0; i < 2; i++) /* sort three entries ascending */
+        for (int j = 0; j < 2 - i; j++)
+            if (a[idx[j]][idx[j]] > a[idx[j + 1]][idx[j + 1]]) {
+                int t = idx[j];
+                idx[j] = idx[j + 1];
+                idx[j + 1] = t;
+            }
+    for (int i = 0; i < 3; i++) {
+        w[i] = a[idx[i]][idx[i]];
+        for (int k = 0; k < 3; k++) V[3 * k + i] = v[k][idx[i]];
+    }
+}
+
+void fcti_loop_vector_area(const double *pos, const uint32_t *ids, uint32_t n,
+                           const double origin[3], double va[3])
+{
+    va[0] = va[1] = va[2] = 0.0;
+    if (n < 3) return;
+    const double *q = pos + 3 * (size_t)ids[n - 1];
+    double b[3] = {q[0] - origin[0], q[1] - origin[1], q[2] - origin[2]};
+    for (uint32_t i = 0; i < n; i++) {
+        const double *x = pos + 3 * (size_t)ids[i];
+        double c[3] = {x[0] - origin[0], x[1] - origin[1], x[2] - origin[2]};
+        va[0] += b[1] * c[2] - b[2] * c[1];
+        va[1] += b[2] * c[0] - b[0] * c[2];
+        va[2] += b[0] * c[1] - b[1] * c[0];
+        b[0] = c[0];
+        b[1] = c[1];
+        b[2] = c[2];
+    }
+    va[0] *= 0.5;
+    va[1] *= 0.5;
+    va[2] *= 0.5;
+}
+
+void fcti_plane_basis(const double n[3], double u[3], double v[3])
+{
+    /* Cross with the axis least aligned with n. */
+    double ax[3] = {0, 0, 0};
+    double x = fabs(n[0]), y = fabs(n[1]), z = fabs(n[2]);
+    ax[x <= y && x <= z ? 0 : (y <= z ? 1 : 2)] = 1.0;
+    u[0] = n[1] * ax[2] - n[2] * ax[1];
+    u[1] = n[2] * ax[0] - n[0] * ax[2];
+    u[2] = n[0] * ax[1] - n[1] * ax[0];
+    double l = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (!(l > 0)) { /* n is zero: any frame */
+        u[0] = 1, u[1] = 0, u[2] = 0;
+        v[0] = 0, v[1] = 1, v[2] = 0;
+        return;
+    }
+    u[0] /= l, u[1] /= l, u[2] /= l;
+    v[0] = n[1] * u[2] - n[2] * u[1];
+    v[1] = n[2] * u[0] - n[0] * u[2];
+    v[2] = n[0] * u[1] - n[1] * u[0];
+}
+
+/* Accumulate the points of region r: its loop vertices, or its triangles'
+ * vertices when it has no loop.  pass 0: sum; pass 1: covariance about c. */
+static void region_points(const fct_polygonization *p, uint32_t r, const double *c, double *acc,
+                          uint32_t *count)
+{
+    const double *pos = p->mesh->positions;
+    uint32_t l0 = p->region_loops[r], l1 = p->region_loops[r + 1];
+    uint32_t a, b;
+    const uint32_t *ids;
+    if (l1 > l0) {
+        ids = p->loop_verts;
+        a = p->loop_offsets[l0];
+        b = p->loop_offsets[l1];
+    } else {
+        ids = NULL;
+        a = 3 * p->region_tri_offsets[r];
+        b = 3 * p->region_tri_offsets[r + 1];
+    }
+    for (uint32_t i = a; i < b; i++) {
+        uint32_t v = ids ? ids[i] : p->mesh->triangles[3 * (size_t)p->region_tris[i / 3] + i % 3];
+        const double *x = pos + 3 * (size_t)v;
+        if (!c) {
+            acc[0] += x[0], acc[1] += x[1], acc[2] += x[2];
+        } else {
+            double d0 = x[0] - c[0], d1 = x[1] - c[1], d2 = x[2] - c[2];
+            acc[0] += d0 * d0, acc[1] += d0 * d1, acc[2] += d0 * d2;
+            acc[4] += d1 * d1, acc[5] += d1 * d2, acc[8] += d2 * d2;
+        }
+    }
+    *count = b - a;
+}
+
+static void fit_one(fct_polygonization *p, uint32_t r)
+{
+    double s[3] = {0, 0, 0}, C[9] = {0};
+    uint32_t n = 0;
+    region_points(p, r, NULL, s, &n);
+    double c[3] = {s[0] / n, s[1] / n, s[2] / n};
+    region_points(p, r, c, C, &n);
+    double w[3], V[9];
+    fcti_sym3_eigen(C, w, V);
+    const double *mn = p->normal + 3 * (size_t)r;
+    double nr[3] = {V[0], V[3], V[6]};
+    double scale = fabs(w[2]);
+    if (!(scale > 0)) {
+        /* All points equal: only the triangles' direction is known. */
+        if (mn[0] != 0 || mn[1] != 0 || mn[2] != 0) nr[0] = mn[0], nr[1] = mn[1], nr[2] = mn[2];
+    } else if (w[1] - w[0] <= 1e-9 * scale) {
+        /* Smallest eigenvector undetermined: mean normal within span(V0, V1). */
+        double e0[3] = {V[0], V[3], V[6]}, e1[3] = {V[1], V[4], V[7]};
+        double a0 = mn[0] * e0[0] + mn[1] * e0[1] + mn[2] * e0[2];
+        double a1 = mn[0] * e1[0] + mn[1] * e1[1] + mn[2] * e1[2];
+        double q[3] = {a0 * e0[0] + a1 * e1[0], a0 * e0[1] + a1 * e1[1], a0 * e0[2] + a1 * e1[2]};
+        double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        if (l > 1e-12) nr[0] = q[0] / l, nr[1] = q[1] / l, nr[2] = q[2] / l;
+    }
+    if (nr[0] * mn[0] + nr[1] * mn[1] + nr[2] * mn[2] < 0) nr[0] = -nr[0], nr[1] = -nr[1], nr[2] = -nr[2];
+    double *pl = p->plane + 4 * (size_t)r;
+    pl[0] = nr[0], pl[1] = nr[1], pl[2] = nr[2];
+    pl[3] = -(nr[0] * c[0] + nr[1] * c[1] + nr[2] * c[2]);
+}
+
+/* Move region r's outer loop (largest |projected area|) to the front. */
+static void outer_first(fct_polygonization *p, uint32_t r, uint32_t *scratch)
+{
+    uint32_t l0 = p->region_loops[r], l1 = p->region_loops[r + 1];
+    if (l1 - l0 < 2) return;
+    const double *n = p->plane + 4 * (size_t)r;
+    const double *o = p->centroid + 3 * (size_t)r;
+    uint32_t best = l0;
+    double best_a = -1.0;
+    for (uint32_t l = l0; l < l1; l++) {
+        double va[3];
+        uint32_t a = p->loop_offsets[l], b = p->loop_offsets[l + 1];
+        fcti_loop_vector_area(p->mesh->positions, p->loop_verts + a, b - a, o, va);
+        double s = fabs(va[0] * n[0] + va[1] * n[1] + va[2] * n[2]);
+        if (s > best_a) best_a = s, best = l;
+    }
+    if (best == l0) return;
+    /* Rebuild the region's block: best loop, then the others in order. */
+    uint32_t base = p->loop_offsets[l0], k;
+    uint32_t len_best = p->loop_offsets[best + 1] - p->loop_offsets[best];
+    memcpy(scratch, p->loop_verts + p->loop_offsets[best], len_best * sizeof(uint32_t));
+    k = len_best;
+    for (uint32_t l = l0; l < l1; l++) {
+        if (l == best) continue;
+        uint32_t a = p->loop_offsets[l], b = p->loop_offsets[l + 1];
+        memcpy(scratch + k, p->loop_verts + a, (b - a) * sizeof(uint32_t));
+        k += b - a;
+    }
+    memcpy(p->loop_verts + base, scratch, k * sizeof(uint32_t));
+    /* Offsets: loops l0 .. best-1 shift right by len_best; best becomes l0. */
+    for (uint32_t l = best; l > l0; l--)
+        p->loop_offsets[l] = p->loop_offsets[l - 1] + len_best;
+    p->loop_offsets[l0] = base;
+}
+
+int fcti_fit_planes(fct_polygonization *p)
+{
+    p->plane = fcti_malloc_array((size_t)p->n_regions, 4 * sizeof(double));
+    if (!p->plane) return FCT_ERR_NOMEM;
+    uint32_t max_len = 0;
+    for (uint32_t r = 0; r < p->n_regions; r++) {
+        fit_one(p, r);
+        uint32_t l0 = p->region_loops[r], l1 = p->region_loops[r + 1];
+        if (l1 - l0 >= 2) {
+            uint32_t len = p->loop_offsets[l1] - p->loop_offsets[l0];
+            if (len > max_len) max_len = len;
+        }
+    }
+    if (max_len == 0) return FCT_OK;
+    uint32_t *scratch = fcti_malloc_array(max_len, sizeof(uint32_t));
+    if (!scratch) return FCT_ERR_NOMEM;
+    for (uint32_t r = 0; r < p->n_regions; r++) outer_first(p, r, scratch);
+    free(scratch);
+    return FCT_OK;
+}

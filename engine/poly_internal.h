@@ -1,0 +1,106 @@
+/* poly_internal.h - the polygonization object and its phases, private to
+ * engine/ (region_grow.c, normal_filter.c, boundary.c, plane_fit.c,
+ * vertex_place.c, poly.c, poly_report.c, poly_mesh.c).
+ *
+ * Everything is a flat array sized once from the mesh; no phase allocates per
+ * face, none recurses, none uses globals.  See docs/polygonization.md. */
+#ifndef FACET_POLY_INTERNAL_H
+#define FACET_POLY_INTERNAL_H
+
+#include "engine_internal.h"
+
+/* Region ids of triangles still without a region carry this bit; the low bits
+ * then hold the last region that tested and rejected the triangle, so each
+ * triangle is tested at most once per region without a second array.
+ * n_triangles < 2^31 (the mesh caps 3 n at UINT32_MAX), so real ids never
+ * have the bit. */
+#define FCTI_UNASSIGNED 0x80000000u
+
+struct fct_polygonization {
+    const fct_mesh *mesh;
+    const fct_halfedge *he;
+    fct_poly_opts opts;
+    uint32_t n_triangles;
+    uint32_t v_in;         /* input vertices used by a triangle */
+    int input_closed;      /* every half-edge has a twin */
+    double dist_abs;       /* distance bound used by growth (0 = none) */
+    uint32_t n_regions;
+    uint32_t n_loops;
+    uint32_t polygon_space; /* P_s */
+    uint32_t n_vout;
+
+    /* per triangle */
+    uint32_t *tri_region;  /* n_triangles */
+    uint32_t *region_tris; /* n_triangles: triangles grouped by region, BFS order */
+
+    /* per region */
+    uint32_t *region_tri_offsets; /* n_regions + 1 into region_tris */
+    uint32_t *region_base;        /* n_regions */
+    uint32_t *region_size;        /* n_regions */
+    uint32_t *region_loops;       /* n_regions + 1 */
+    double *plane;                /* 4 n_regions */
+    double *area;                 /* n_regions */
+    double *normal;               /* 3 n_regions */
+    double *centroid;             /* 3 n_regions */
+    double *poly_area;            /* n_regions: |vector area| of the output polygon */
+    double *poly_vecarea;         /* 3 n_regions: vector area of the output polygon */
+    double *poly_center;          /* 3 n_regions: mean of the output loop vertices */
+
+    /* loops */
+    uint32_t *loop_offsets; /* n_loops + 1 */
+    uint32_t *loop_verts;   /* polygon_space: input vertex ids until placement, then output ids */
+
+    /* output vertices */
+    double *vertices;        /* 3 n_vout */
+    uint32_t *vertex_source; /* n_vout */
+
+    double t_grow, t_boundary, t_fit, t_place;
+};
+
+/* Cross product (q - p) x (r - p) of triangle t into c; returns its length
+ * (twice the area). */
+double fcti_tri_cross(const fct_mesh *m, uint32_t t, double c[3]);
+
+/* Unit face normals of m's triangles into n (3 per triangle); a triangle of
+ * zero (or non-finite) area gets (0,0,0).  Returns the number of degenerate
+ * triangles. */
+uint32_t fcti_face_normals(const fct_mesh *m, double *n);
+
+/* `iters` rounds of similarity-weighted neighbour averaging of the unit
+ * normals n (in place; `tmp` is scratch of the same size). */
+void fcti_filter_normals(const fct_mesh *m, const uint32_t *twins, double *n, double *tmp,
+                         int iters);
+
+/* Phase 1: fill tri_region, region_tris, region_tri_offsets, region_base,
+ * region_size, area, normal, centroid and n_regions.  `cmp` are the normals
+ * compared by the angle rule (raw or filtered).  Arrays are sized
+ * n_triangles (+1) by the caller; region arrays are shrunk afterwards. */
+int fcti_grow_regions(fct_polygonization *p, const double *cmp);
+
+/* Phase 2: the boundary loops of every region (loop_offsets, loop_verts as
+ * input vertex ids, region_loops, n_loops, polygon_space). */
+int fcti_find_boundaries(fct_polygonization *p);
+
+/* Phase 3: one total-least-squares plane per region; also puts each region's
+ * outer loop (largest projected area) first. */
+int fcti_fit_planes(fct_polygonization *p);
+
+/* Phase 4: output vertices (renumbering loop_verts), placed by opts.place;
+ * also the output polygons' vector areas. */
+int fcti_place_vertices(fct_polygonization *p);
+
+/* Eigen-decomposition of the symmetric 3x3 matrix A (row-major; only the
+ * upper triangle is read) by cyclic Jacobi rotations: eigenvalues ascending
+ * in w[0..2], unit eigenvectors as the columns of V (row-major). */
+void fcti_sym3_eigen(const double A[9], double w[3], double V[9]);
+
+/* Vector area (half the sum of p_i x p_{i+1}) of the closed loop of `n`
+ * points given by vertex ids `ids` into `pos` (3 doubles per vertex),
+ * computed relative to `origin` for accuracy. */
+void fcti_loop_vector_area(const double *pos, const uint32_t *ids, uint32_t n,
+                           const double origin[3], double va[3]);
+
+/* Orthonormal u, v with u x v = n (n unit). */
+void fcti_plane_basis(const double n[3], double u[3], double v[3]);
+
+#endif

@@ -1,0 +1,185 @@
+/* Phase 1 of the polygonization: breadth-first region growing (Saha &
+ * Biswas, Algorithm 1, steps 1-24).
+ *
+ * Regions start at the first triangle without a region in triangle order;
+ * the BFS queue is the region_tris array itself (every triangle is pushed
+ * exactly once, when it joins), so after growth region_tris lists the
+ * triangles grouped by region in BFS order.  A triangle is tested at most
+ * once per region (see FCTI_UNASSIGNED); with the base-face rule a second test
+ * could not change the answer.  Degenerate triangles (zero normal) pass the
+ * angle test of any region that reaches them (they carry no direction and no
+ * area); they never seed a region while a non-degenerate triangle is left, and
+ * those never reached form regions of their own at the end. */
+#include "poly_internal.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+typedef struct grow_acc {
+    double va[3];  /* sum of triangle vector areas (true normals) */
+    double cn[3];  /* area-weighted sum of the compared normals (mean rule) */
+    double area;   /* sum of triangle areas */
+    double ac[3];  /* area-weighted sum of triangle centroids */
+    double uc[3];  /* unweighted sum of triangle centroids (zero-area regions) */
+    uint32_t n;
+} grow_acc;
+
+static int reserve_regions(fct_polygonization *p, uint32_t *cap, uint32_t need)
+{
+    if (need <= *cap) return FCT_OK;
+    size_t nc = (size_t)*cap * 2;
+    if (nc < need) nc = need;
+    if (nc > p->n_triangles) nc = p->n_triangles;
+    void *a;
+#define GROW(field, per)                                                                       \
+    a = realloc(p->field, (nc + 1) * (per) * sizeof *p->field);                                \
+    if (!a) return fct_error_set(FCT_ERR_NOMEM, "out of memory growing regions");            \
+    p->field = a;
+    GROW(region_tri_offsets, 1)
+    GROW(region_base, 1)
+    GROW(region_size, 1)
+    GROW(area, 1)
+    GROW(normal, 3)
+    GROW(centroid, 3)
+#undef GROW
+    *cap = (uint32_t)nc;
+    return FCT_OK;
+}
+
+static void accumulate(grow_acc *g, const fct_mesh *m, uint32_t t, const double *cmp_n)
+{
+    const uint32_t *v = m->triangles + 3 * (size_t)t;
+    const double *p = m->positions + 3 * (size_t)v[0];
+    const double *q = m->positions + 3 * (size_t)v[1];
+    const double *r = m->positions + 3 * (size_t)v[2];
+    double c[3];
+    double a = 0.5 * fcti_tri_cross(m, t, c);
+    c[0] *= 0.5, c[1] *= 0.5, c[2] *= 0.5;
+    if (!isfinite(a)) a = 0.0;
+    for (int k = 0; k < 3; k++) {
+        double ctr = (p[k] + q[k] + r[k]) / 3.0;
+        if (a > 0) g->va[k] += c[k];
+        g->cn[k] += a * cmp_n[k];
+        g->ac[k] += a * ctr;
+        g->uc[k] += ctr;
+    }
+    g->area += a;
+    g->n++;
+}
+
+/* Does triangle u pass the distance bound of the region so far? */
+static int within_dist(const grow_acc *g, const fct_mesh *m, uint32_t u, double dmax)
+{
+    double len = sqrt(g->va[0] * g->va[0] + g->va[1] * g->va[1] + g->va[2] * g->va[2]);
+    if (!(g->area > 0) || !(len > 0)) return 1;
+    double n[3] = {g->va[0] / len, g->va[1] / len, g->va[2] / len};
+    double c[3] = {g->ac[0] / g->area, g->ac[1] / g->area, g->ac[2] / g->area};
+    for (int k = 0; k < 3; k++) {
+        const double *x = m->positions + 3 * (size_t)m->triangles[3 * (size_t)u + k];
+        double d = n[0] * (x[0] - c[0]) + n[1] * (x[1] - c[1]) + n[2] * (x[2] - c[2]);
+        if (fabs(d) > dmax) return 0;
+    }
+    return 1;
+}
+
+int fcti_grow_regions(fct_polygonization *p, const double *cmp)
+{
+    const fct_mesh *m = p->mesh;
+    const uint32_t *twins = fct_halfedge_twins(p->he);
+    const uint32_t nt = p->n_triangles;
+    const fct_poly_opts *o = &p->opts;
+    /* eps = 1 means "exactly coplanar": the dot product of two unit normals
+     * of coplanar triangles computed in double lands within a few ulps of 1. */
+    const double thr = o->eps >= 1.0 ? 1.0 - 4.0 * DBL_EPSILON : o->eps;
+    double dmax = 0.0;
+    if (o->dist > 0) {
+        dmax = o->dist;
+        if (o->dist_relative) {
+            double lo[3], hi[3];
+            fct_mesh_bbox(m, lo, hi);
+            double dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
+            dmax *= sqrt(dx * dx + dy * dy + dz * dz);
+        }
+    }
+    p->dist_abs = dmax;
+    uint32_t *region = p->tri_region, *queue = p->region_tris;
+    for (uint32_t t = 0; t < nt; t++) region[t] = FCT_NONE; /* FCTI_UNASSIGNED | all ones */
+    uint32_t cap = 0, nr = 0, tail = 0;
+    int rc = reserve_regions(p, &cap, nt < 1024 ? nt : nt / 64 + 1024);
+    if (rc) return rc;
+
+    for (int pass = 0; pass < 2; pass++)
+        for (uint32_t seed = 0; seed < nt; seed++) {
+            if (!(region[seed] & FCTI_UNASSIGNED)) continue;
+            const double *nb = cmp + 3 * (size_t)seed;
+            int degen = nb[0] == 0 && nb[1] == 0 && nb[2] == 0;
+            if (pass == 0 && degen) continue;
+            if ((rc = reserve_regions(p, &cap, nr + 1))) return rc;
+            uint32_t r = nr++;
+            grow_acc g;
+            memset(&g, 0, sizeof g);
+            uint32_t head = tail;
+            p->region_tri_offsets[r] = head;
+            p->region_base[r] = seed;
+            region[seed] = r;
+            queue[tail++] = seed;
+            accumulate(&g, m, seed, nb);
+            while (head < tail) {
+                uint32_t t = queue[head++];
+                for (uint32_t k = 0; k < 3; k++) {
+                    uint32_t tw = twins[3 * (size_t)t + k];
+                    if (tw == FCT_NONE) continue;
+                    uint32_t u = fct_he_face(tw);
+                    uint32_t ru = region[u];
+                    if (!(ru & FCTI_UNASSIGNED) || ru == (r | FCTI_UNASSIGNED)) continue;
+                    const double *nu = cmp + 3 * (size_t)u;
+                    int ok = 1;
+                    if (nu[0] != 0 || nu[1] != 0 || nu[2] != 0) {
+                        double d;
+                        if (o->rule == FCT_GROW_MEAN) {
+                            double l = sqrt(g.cn[0] * g.cn[0] + g.cn[1] * g.cn[1] +
+                                            g.cn[2] * g.cn[2]);
+                            d = l > 0 ? (nu[0] * g.cn[0] + nu[1] * g.cn[1] + nu[2] * g.cn[2]) / l
+                                      : 0.0;
+                        } else {
+                            d = nu[0] * nb[0] + nu[1] * nb[1] + nu[2] * nb[2];
+                        }
+                        ok = d >= thr;
+                    }
+                    if (ok && dmax > 0) ok = within_dist(&g, m, u, dmax);
+                    if (!ok) {
+                        region[u] = r | FCTI_UNASSIGNED;
+                        continue;
+                    }
+                    region[u] = r;
+                    queue[tail++] = u;
+                    accumulate(&g, m, u, nu);
+                }
+            }
+            p->region_size[r] = tail - p->region_tri_offsets[r];
+            p->area[r] = g.area;
+            double l = sqrt(g.va[0] * g.va[0] + g.va[1] * g.va[1] + g.va[2] * g.va[2]);
+            for (int k = 0; k < 3; k++) {
+                p->normal[3 * (size_t)r + k] = l > 0 ? g.va[k] / l : 0.0;
+                p->centroid[3 * (size_t)r + k] =
+                    g.area > 0 ? g.ac[k] / g.area : g.uc[k] / (double)g.n;
+            }
+        }
+    p->region_tri_offsets[nr] = tail;
+    p->n_regions = nr;
+    /* Shrink to the final count (never fails in practice; keep the old
+     * block if it does). */
+    void *a;
+#define SHRINK(field, per)                                                                     \
+    a = realloc(p->field, ((size_t)nr + 1) * (per) * sizeof *p->field);                       \
+    if (a) p->field = a;
+    SHRINK(region_tri_offsets, 1)
+    SHRINK(region_base, 1)
+    SHRINK(region_size, 1)
+    SHRINK(area, 1)
+    SHRINK(normal, 3)
+    SHRINK(centroid, 3)
+#undef SHRINK
+    return FCT_OK;
+}

@@ -1,0 +1,176 @@
+/* Phase 4 of the polygonization: the output vertices.
+ *
+ * Output vertices are the input vertices on some loop, numbered in input
+ * order (so at eps = 1 on a mesh without coplanar neighbours the output
+ * vertices are the input vertices in the same order); interior vertices are
+ * dropped.  An "incarnation" of a vertex is its orthogonal projection on the
+ * plane of one region it bounds (counted once per region, even where a loop
+ * passes the vertex twice).
+ *
+ * FCT_PLACE_AVERAGE (paper): the mean of the incarnations.
+ * FCT_PLACE_LSQ: the x minimising sum_r (n_r.x + d_r)^2 + w |x - a|^2, with a
+ * the average and w = opts.lsq_weight: the normal equations
+ * (sum n n^T + w I) x = w a - sum d_r n_r are symmetric positive definite for
+ * w > 0 and solved by Cholesky.  A vertex on three or more regions moves near
+ * the corner where their planes meet, one on two regions near their common
+ * line, so polygons stay flat where planes meet.
+ *
+ * Incarnations are gathered in a vertex -> regions list (counting pass,
+ * offsets, fill pass): O(P_s) time and memory, no per-vertex allocation. */
+#include "poly_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Solve the SPD system M x = b (M row-major, upper triangle read).  Returns 0
+ * when M was not positive definite (x untouched). */
+static int solve_spd3(const double M[9], const double b[3], double x[3])
+{
+    double l00 = M[0];
+    if (!(l00 > 0)) return 0;
+    l00 = sqrt(l00);
+    double l10 = M[1] / l00, l20 = M[2] / l00;
+    double d11 = M[4] - l10 * l10;
+    if (!(d11 > 0)) return 0;
+    double l11 = sqrt(d11);
+    double l21 = (M[5] - l20 * l10) / l11;
+    double d22 = M[8] - l20 * l20 - l21 * l21;
+    if (!(d22 > 0)) return 0;
+    double l22 = sqrt(d22);
+    double y0 = b[0] / l00, y1 = (b[1] - l10 * y0) / l11, y2 = (b[2] - l20 * y0 - l21 * y1) / l22;
+    x[2] = y2 / l22;
+    x[1] = (y1 - l21 * x[2]) / l11;
+    x[0] = (y0 - l10 * x[1] - l20 * x[2]) / l00;
+    return 1;
+}
+
+/* Vector area (outer plus holes, which run the other way), |area| and loop
+ * vertex mean of every output polygon, from the final positions. */
+static int poly_areas(fct_polygonization *p)
+{
+    p->poly_vecarea = fcti_malloc_array(p->n_regions, 3 * sizeof(double));
+    p->poly_area = fcti_malloc_array(p->n_regions, sizeof(double));
+    p->poly_center = fcti_malloc_array(p->n_regions, 3 * sizeof(double));
+    if (!p->poly_vecarea || !p->poly_area || !p->poly_center) return FCT_ERR_NOMEM;
+    for (uint32_t r = 0; r < p->n_regions; r++) {
+        double *va = p->poly_vecarea + 3 * (size_t)r, *c = p->poly_center + 3 * (size_t)r;
+        const double *o = p->centroid + 3 * (size_t)r;
+        va[0] = va[1] = va[2] = c[0] = c[1] = c[2] = 0.0;
+        uint32_t l0 = p->region_loops[r], l1 = p->region_loops[r + 1];
+        uint32_t a = p->loop_offsets[l0], b = p->loop_offsets[l1];
+        for (uint32_t l = l0; l < l1; l++) {
+            double lv[3];
+            uint32_t la = p->loop_offsets[l], lb = p->loop_offsets[l + 1];
+            fcti_loop_vector_area(p->vertices, p->loop_verts + la, lb - la, o, lv);
+            va[0] += lv[0], va[1] += lv[1], va[2] += lv[2];
+        }
+        for (uint32_t i = a; i < b; i++)
+            for (int k = 0; k < 3; k++) c[k] += p->vertices[3 * (size_t)p->loop_verts[i] + k];
+        for (int k = 0; k < 3; k++) c[k] = b > a ? c[k] / (b - a) : o[k];
+        p->poly_area[r] = sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]);
+    }
+    return FCT_OK;
+}
+
+/* For every region r and every distinct vertex v on r's loops: count
+ * (inc == NULL: inc_off[v + 1]++) or append r to v's list (inc_off[v] is the
+ * fill cursor, and ends at the start of v + 1). */
+static void gather(const fct_polygonization *p, uint32_t *last, uint32_t *inc_off, uint32_t *inc)
+{
+    for (uint32_t v = 0; v < p->n_vout; v++) last[v] = FCT_NONE;
+    for (uint32_t r = 0; r < p->n_regions; r++) {
+        uint32_t a = p->loop_offsets[p->region_loops[r]];
+        uint32_t b = p->loop_offsets[p->region_loops[r + 1]];
+        for (uint32_t i = a; i < b; i++) {
+            uint32_t v = p->loop_verts[i];
+            if (last[v] == r) continue;
+            last[v] = r;
+            if (inc)
+                inc[inc_off[v]++] = r;
+            else
+                inc_off[v + 1]++;
+        }
+    }
+}
+
+int fcti_place_vertices(fct_polygonization *p)
+{
+    const fct_mesh *m = p->mesh;
+    int rc = FCT_OK;
+    uint32_t *vmap = NULL, *last = NULL, *inc_off = NULL, *inc = NULL;
+    const size_t ps = p->polygon_space;
+
+    vmap = fcti_malloc_array(m->n_vertices, sizeof(uint32_t));
+    if (!vmap) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+    for (uint32_t v = 0; v < m->n_vertices; v++) vmap[v] = FCT_NONE;
+    for (size_t i = 0; i < ps; i++) vmap[p->loop_verts[i]] = 0;
+    uint32_t nv = 0;
+    for (uint32_t v = 0; v < m->n_vertices; v++)
+        if (vmap[v] != FCT_NONE) vmap[v] = nv++;
+    p->n_vout = nv;
+    p->vertices = fcti_malloc_array(nv, 3 * sizeof(double));
+    p->vertex_source = fcti_malloc_array(nv, sizeof(uint32_t));
+    last = fcti_malloc_array(nv, sizeof(uint32_t));
+    inc_off = fcti_calloc_array((size_t)nv + 1, sizeof(uint32_t));
+    if (!p->vertices || !p->vertex_source || !last || !inc_off) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+    for (uint32_t v = 0; v < m->n_vertices; v++)
+        if (vmap[v] != FCT_NONE) p->vertex_source[vmap[v]] = v;
+    for (size_t i = 0; i < ps; i++) p->loop_verts[i] = vmap[p->loop_verts[i]];
+
+    /* Count incarnations (distinct regions per vertex), then fill. */
+    gather(p, last, inc_off, NULL);
+    for (uint32_t v = 0; v < nv; v++) inc_off[v + 1] += inc_off[v];
+    inc = fcti_malloc_array(inc_off[nv], sizeof(uint32_t));
+    if (!inc) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+    gather(p, last, inc_off, inc);
+    /* inc_off[v] now holds the end of v's list; its start is inc_off[v-1]. */
+    const int lsq = p->opts.place == FCT_PLACE_LSQ;
+    const double w = p->opts.lsq_weight;
+    for (uint32_t v = 0; v < nv; v++) {
+        uint32_t a = v ? inc_off[v - 1] : 0, b = inc_off[v];
+        const double *x = m->positions + 3 * (size_t)p->vertex_source[v];
+        double avg[3] = {0, 0, 0};
+        double M[9] = {0}, rhs[3] = {0, 0, 0};
+        for (uint32_t i = a; i < b; i++) {
+            const double *pl = p->plane + 4 * (size_t)inc[i];
+            double s = pl[0] * x[0] + pl[1] * x[1] + pl[2] * x[2] + pl[3];
+            for (int k = 0; k < 3; k++) avg[k] += x[k] - s * pl[k];
+            if (lsq) {
+                M[0] += pl[0] * pl[0], M[1] += pl[0] * pl[1], M[2] += pl[0] * pl[2];
+                M[4] += pl[1] * pl[1], M[5] += pl[1] * pl[2], M[8] += pl[2] * pl[2];
+                for (int k = 0; k < 3; k++) rhs[k] -= pl[3] * pl[k];
+            }
+        }
+        double *o = p->vertices + 3 * (size_t)v;
+        uint32_t cnt = b - a;
+        for (int k = 0; k < 3; k++) o[k] = cnt ? avg[k] / cnt : x[k];
+        if (lsq && cnt > 1) {
+            /* Solve for the offset from the average: better conditioned
+             * when the model sits far from the origin. */
+            double y[3];
+            double Ms[9] = {M[0] + w, M[1], M[2], M[1], M[4] + w, M[5], M[2], M[5], M[8] + w};
+            double r2[3]; /* rhs - N a, N = sum n n^T */
+            for (int k = 0; k < 3; k++)
+                r2[k] = rhs[k] - (Ms[3 * k] * o[0] + Ms[3 * k + 1] * o[1] + Ms[3 * k + 2] * o[2]) +
+                        w * o[k];
+            if (solve_spd3(Ms, r2, y))
+                for (int k = 0; k < 3; k++) o[k] += y[k];
+        }
+    }
+    rc = poly_areas(p);
+done:
+    free(vmap);
+    free(last);
+    free(inc_off);
+    free(inc);
+    return rc;
+}

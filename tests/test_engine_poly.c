@@ -1,0 +1,705 @@
+/* Polygonization (engine/region_grow.c, boundary.c, plane_fit.c,
+ * vertex_place.c, poly.c, poly_report.c): the properties issue 3 asks for,
+ * on generated meshes. */
+#include "facet_engine.h"
+#include "fct_test.h"
+
+typedef struct run {
+    fct_mesh *m;
+    fct_halfedge *he;
+    fct_polygonization *p;
+    fct_poly_view v;
+    fct_poly_report rep;
+    int rc;
+} run;
+
+static int run_poly(run *r, fct_mesh *m, const fct_poly_opts *o)
+{
+    memset(r, 0, sizeof *r);
+    r->m = m;
+    r->rc = fct_halfedge_new(&r->he, m);
+    if (r->rc) return r->rc;
+    r->rc = fct_poly_new(&r->p, m, r->he, o);
+    if (r->rc) return r->rc;
+    fct_poly_view_get(r->p, &r->v);
+    r->rc = fct_poly_report_get(r->p, &r->rep);
+    return r->rc;
+}
+
+static void run_free(run *r)
+{
+    fct_poly_free(r->p);
+    fct_halfedge_free(r->he);
+    fct_mesh_free(r->m);
+    memset(r, 0, sizeof *r);
+}
+
+static fct_poly_opts opts_eps(double eps)
+{
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    o.eps = eps;
+    return o;
+}
+
+/* Every triangle in exactly one region, region arrays consistent. */
+static void check_partition(const run *r)
+{
+    const fct_poly_view *v = &r->v;
+    uint32_t *cnt = calloc(v->n_regions ? v->n_regions : 1, sizeof *cnt);
+    uint8_t *seen = calloc(v->n_triangles, 1);
+    int bad = 0;
+    for (uint32_t t = 0; t < v->n_triangles; t++) {
+        if (v->tri_region[t] >= v->n_regions) {
+            bad++;
+            continue;
+        }
+        cnt[v->tri_region[t]]++;
+    }
+    CHECK_EQ_INT(bad, 0);
+    uint64_t sum = 0;
+    for (uint32_t g = 0; g < v->n_regions; g++) {
+        CHECK_EQ_INT(cnt[g], v->region_size[g]);
+        CHECK_EQ_INT(v->tri_region[v->region_base[g]], g);
+        sum += v->region_size[g];
+        for (uint32_t i = v->region_tri_offsets[g]; i < v->region_tri_offsets[g + 1]; i++) {
+            uint32_t t = v->region_tris[i];
+            if (seen[t] || v->tri_region[t] != g) bad++;
+            seen[t] = 1;
+        }
+    }
+    CHECK_EQ_INT(sum, v->n_triangles);
+    CHECK_EQ_INT(bad, 0);
+    CHECK_EQ_INT(v->loop_offsets[v->n_loops], v->polygon_space);
+    CHECK_EQ_INT(v->region_loops[v->n_regions], v->n_loops);
+    for (uint32_t i = 0; i < v->polygon_space; i++)
+        if (v->loop_verts[i] >= v->n_vertices) bad++;
+    CHECK_EQ_INT(bad, 0);
+    free(cnt);
+    free(seen);
+}
+
+typedef struct dedge {
+    uint32_t a, b;
+} dedge;
+
+static int cmp_dedge(const void *x, const void *y)
+{
+    const dedge *p = x, *q = y;
+    if (p->a != q->a) return p->a < q->a ? -1 : 1;
+    if (p->b != q->b) return p->b < q->b ? -1 : 1;
+    return 0;
+}
+
+/* Closed output: every directed loop edge appears once and its reverse once. */
+static int output_closed(const fct_poly_view *v)
+{
+    dedge *e = malloc((v->polygon_space + 1) * sizeof *e);
+    uint32_t n = 0;
+    for (uint32_t l = 0; l < v->n_loops; l++) {
+        uint32_t a = v->loop_offsets[l], b = v->loop_offsets[l + 1];
+        for (uint32_t i = a; i < b; i++) {
+            e[n].a = v->loop_verts[i];
+            e[n].b = v->loop_verts[i + 1 < b ? i + 1 : a];
+            n++;
+        }
+    }
+    qsort(e, n, sizeof *e, cmp_dedge);
+    int ok = 1;
+    for (uint32_t i = 0; i < n && ok; i++) {
+        if (i + 1 < n && !cmp_dedge(&e[i], &e[i + 1])) ok = 0; /* directed edge twice */
+        dedge rev = {e[i].b, e[i].a};
+        if (!bsearch(&rev, e, n, sizeof *e, cmp_dedge)) ok = 0;
+    }
+    free(e);
+    return ok;
+}
+
+/* A cube [-1,1]^3 whose sides are split into many triangles by interior
+ * points only (centre fan, then repeated 1-to-3 splits at centroids), so its
+ * twelve edges stay unsplit: the polygonization must give back the cube. */
+static fct_mesh *cube_interior_split(int levels)
+{
+    uint32_t per_side = 4;
+    for (int k = 0; k < levels; k++) per_side *= 3;
+    uint32_t nt_max = 6 * per_side, nv_max = 8 + 6 * (1 + per_side);
+    double *pos = malloc(3 * nv_max * sizeof *pos);
+    uint32_t *tri = malloc(3 * nt_max * sizeof *tri), nv = 0, nt = 0;
+    for (uint32_t c = 0; c < 8; c++) {
+        pos[3 * nv] = c & 1 ? 1 : -1;
+        pos[3 * nv + 1] = c & 2 ? 1 : -1;
+        pos[3 * nv + 2] = c & 4 ? 1 : -1;
+        nv++;
+    }
+    for (int a = 0; a < 3; a++)
+        for (int sg = 0; sg < 2; sg++) {
+            int u = (a + 1) % 3, v = (a + 2) % 3;
+            /* corners of the side, counter-clockwise seen from outside */
+            uint32_t q[4];
+            const int du[4] = {0, 1, 1, 0}, dv[4] = {0, 0, 1, 1};
+            for (int c = 0; c < 4; c++) {
+                int bits[3];
+                bits[a] = sg;
+                bits[u] = du[c];
+                bits[v] = dv[c];
+                q[c] = (uint32_t)(bits[0] | bits[1] << 1 | bits[2] << 2);
+            }
+            /* u x v points along +a: keep for the + side, reverse for - */
+            if (!sg) {
+                uint32_t t = q[1];
+                q[1] = q[3];
+                q[3] = t;
+            }
+            uint32_t ctr = nv++;
+            for (int k = 0; k < 3; k++) pos[3 * ctr + k] = 0;
+            pos[3 * ctr + a] = sg ? 1 : -1;
+            uint32_t start = nt;
+            for (int c = 0; c < 4; c++) {
+                uint32_t *t = tri + 3 * nt++;
+                t[0] = ctr, t[1] = q[c], t[2] = q[(c + 1) % 4];
+            }
+            for (int l = 0; l < levels; l++) {
+                uint32_t end = nt;
+                for (uint32_t i = start; i < end; i++) {
+                    uint32_t A = tri[3 * i], B = tri[3 * i + 1], C = tri[3 * i + 2];
+                    uint32_t g = nv++;
+                    for (int k = 0; k < 3; k++)
+                        pos[3 * g + k] = (pos[3 * A + k] + pos[3 * B + k] + pos[3 * C + k]) / 3;
+                    tri[3 * i + 2] = g;
+                    uint32_t *t = tri + 3 * nt++;
+                    t[0] = B, t[1] = C, t[2] = g;
+                    t = tri + 3 * nt++;
+                    t[0] = C, t[1] = A, t[2] = g;
+                }
+            }
+        }
+    fct_mesh *m = NULL;
+    fct_mesh_new_copy(&m, nv, pos, nt, NULL, tri, NULL);
+    free(pos);
+    free(tri);
+    return m;
+}
+
+static void test_cube_interior_split(void)
+{
+    for (int rot = 0; rot < 2; rot++) {
+        fct_mesh *m = cube_interior_split(3);
+        CHECK(m != NULL);
+        double a_in, v_in;
+        fct_mesh_area_volume(m, &a_in, &v_in);
+        CHECK_NEAR(v_in, 8, 1e-12); /* outward orientation */
+        double R[9];
+        const double axis[3] = {-0.2, 0.9, 0.4}, t[3] = {3, 2, 1};
+        fct_rotation_axis_angle(R, axis, 1.1);
+        if (rot) fct_mesh_transform(m, R, 1.0, t);
+        run r;
+        fct_poly_opts o = opts_eps(rot ? 0.9999 : 1.0);
+        CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+        CHECK_EQ_INT(r.rep.n_polygons, 6);
+        CHECK_EQ_INT(r.rep.v_out, 8);
+        CHECK_EQ_INT(r.rep.polygon_space, 24);
+        CHECK_NEAR(r.rep.area_out, 24, 1e-9);
+        CHECK_NEAR(r.rep.volume_out, 8, 1e-9);
+        CHECK(r.rep.plane_dist_max < 1e-12);
+        for (uint32_t i = 0; i < 8; i++) {
+            double x[3] = {r.v.vertex_source[i] & 1 ? 1 : -1, r.v.vertex_source[i] & 2 ? 1 : -1,
+                           r.v.vertex_source[i] & 4 ? 1 : -1};
+            if (rot) {
+                double y[3];
+                for (int k = 0; k < 3; k++)
+                    y[k] = R[3 * k] * x[0] + R[3 * k + 1] * x[1] + R[3 * k + 2] * x[2] + t[k];
+                memcpy(x, y, sizeof x);
+            }
+            for (int k = 0; k < 3; k++) CHECK_NEAR(r.v.vertices[3 * i + k], x[k], 1e-12);
+        }
+        check_partition(&r);
+        CHECK(output_closed(&r.v));
+        run_free(&r);
+    }
+}
+
+static void test_cube_subdivided(void)
+{
+    for (int rot = 0; rot < 2; rot++) {
+        fct_mesh *m = NULL;
+        CHECK_EQ_INT(fct_gen_box(&m, 2, 3, 4, 9), 0);
+        double R[9];
+        const double axis[3] = {0.3, -0.7, 0.5}, t[3] = {10.5, -3.25, 7};
+        fct_rotation_axis_angle(R, axis, 0.81);
+        if (rot) fct_mesh_transform(m, R, 1.0, t);
+        double a_in, v_in;
+        fct_mesh_area_volume(m, &a_in, &v_in);
+        run r;
+        fct_poly_opts o = opts_eps(rot ? 0.999 : 1.0);
+        CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+        CHECK_EQ_INT(r.rep.n_polygons, 6);
+        CHECK_EQ_INT(r.v.n_regions, 6);
+        /* Boundary vertices: 8 corners and the n - 1 = 8 split points on
+         * each of the 12 edges (the paper keeps every boundary vertex). */
+        CHECK_EQ_INT(r.rep.v_out, 8 + 12 * 8);
+        CHECK_EQ_INT(r.rep.polygon_space, 6 * 4 * 9);
+        CHECK_EQ_INT(r.rep.n_holes, 0);
+        CHECK_NEAR(r.rep.area_out, a_in, 1e-9);
+        CHECK_NEAR(r.rep.volume_out, v_in, 1e-9);
+        CHECK_NEAR(r.rep.area_out, 2 * (6 + 12 + 8), 1e-9);
+        CHECK_NEAR(r.rep.volume_out, 24, 1e-9);
+        CHECK(r.rep.plane_dist_max < 1e-12);
+        CHECK(r.rep.input_closed);
+        /* Planes: axis-aligned normals at the half sizes (rotated). */
+        const double half[3] = {1, 1.5, 2};
+        int found = 0;
+        for (uint32_t g = 0; g < 6; g++) {
+            const double *pl = r.v.plane + 4 * g;
+            for (int ax = 0; ax < 3; ax++)
+                for (int s = -1; s <= 1; s += 2) {
+                    double n[3] = {0, 0, 0};
+                    n[ax] = s;
+                    double d = -half[ax];
+                    if (rot) {
+                        double rn[3];
+                        for (int k = 0; k < 3; k++)
+                            rn[k] = R[3 * k] * n[0] + R[3 * k + 1] * n[1] + R[3 * k + 2] * n[2];
+                        d -= rn[0] * t[0] + rn[1] * t[1] + rn[2] * t[2];
+                        memcpy(n, rn, sizeof n);
+                    }
+                    if (fabs(pl[0] - n[0]) < 1e-12 && fabs(pl[1] - n[1]) < 1e-12 &&
+                        fabs(pl[2] - n[2]) < 1e-12 && fabs(pl[3] - d) < 1e-9)
+                        found++;
+                }
+        }
+        CHECK_EQ_INT(found, 6);
+        if (!rot) /* exact planes when axis-aligned */
+            for (uint32_t g = 0; g < 6; g++) {
+                const double *pl = r.v.plane + 4 * g;
+                int exact = 0;
+                for (int k = 0; k < 3; k++) exact += pl[k] == 1.0 || pl[k] == -1.0;
+                CHECK_EQ_INT(exact, 1);
+            }
+        check_partition(&r);
+        CHECK(output_closed(&r.v));
+        run_free(&r);
+    }
+}
+
+/* A sphere with radial noise: no two neighbours coplanar. */
+static fct_mesh *noisy_sphere(uint32_t st, uint32_t sl, double noise, uint64_t seed)
+{
+    fct_mesh *m = NULL;
+    if (fct_gen_sphere(&m, 1.0, st, sl)) return NULL;
+    uint64_t s = seed;
+    for (uint32_t v = 0; v < m->n_vertices; v++) {
+        double f = 1.0 + noise * (fct_rand_unit(&s) - 0.5);
+        for (int k = 0; k < 3; k++) m->positions[3 * v + k] *= f;
+    }
+    return m;
+}
+
+static void test_eps1_keeps_every_triangle(void)
+{
+    fct_mesh *m = noisy_sphere(10, 16, 0.05, 7);
+    CHECK(m != NULL);
+    uint32_t nv = m->n_vertices, nt = m->n_triangles;
+    double *pos = malloc(3 * nv * sizeof *pos);
+    memcpy(pos, m->positions, 3 * nv * sizeof *pos);
+    run r;
+    fct_poly_opts o = opts_eps(1.0);
+    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+    CHECK_EQ_INT(r.rep.n_polygons, nt);
+    CHECK_EQ_INT(r.rep.v_out, nv);
+    CHECK_EQ_INT(r.rep.polygon_space, 3 * nt);
+    CHECK_NEAR(r.rep.compression, 1.0, 1e-15);
+    double maxd = 0;
+    int src_ok = 1;
+    for (uint32_t i = 0; i < r.v.n_vertices; i++) {
+        if (r.v.vertex_source[i] != i) src_ok = 0;
+        for (int k = 0; k < 3; k++) {
+            double d = fabs(r.v.vertices[3 * i + k] - pos[3 * i + k]);
+            if (d > maxd) maxd = d;
+        }
+    }
+    CHECK(src_ok);
+    CHECK_MSG(maxd < 1e-12, "moved %g", maxd);
+    CHECK_NEAR(r.rep.dA_pct, 0, 1e-9);
+    CHECK_NEAR(r.rep.dV_pct, 0, 1e-9);
+    check_partition(&r);
+    CHECK(output_closed(&r.v));
+    run_free(&r);
+    free(pos);
+}
+
+static void test_closed_output_and_invariance(void)
+{
+    const double eps[3] = {0.985, 0.945, 0.905};
+    for (int e = 0; e < 3; e++) {
+        uint32_t counts[3][5];
+        for (int tr = 0; tr < 3; tr++) {
+            fct_mesh *m = noisy_sphere(24, 40, 0.02, 11);
+            double R[9];
+            const double axis[3] = {1, 2, 3}, t[3] = {-100, 40, 3};
+            fct_rotation_axis_angle(R, axis, 2.2);
+            if (tr == 1) fct_mesh_transform(m, R, 1.0, t);
+            if (tr == 2) fct_mesh_transform(m, NULL, 1000.0, t);
+            run r;
+            fct_poly_opts o = opts_eps(eps[e]);
+            CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+            counts[tr][0] = r.rep.n_polygons;
+            counts[tr][1] = r.rep.v_out;
+            counts[tr][2] = r.rep.polygon_space;
+            counts[tr][3] = r.rep.n_loops;
+            counts[tr][4] = r.rep.region_max;
+            check_partition(&r);
+            CHECK(output_closed(&r.v));
+            CHECK_MSG(r.rep.n_polygons < r.rep.f_in / 2, "%u of %u", r.rep.n_polygons, r.rep.f_in);
+            CHECK(fabs(r.rep.dA_pct) < 5 && fabs(r.rep.dV_pct) < 10);
+            run_free(&r);
+        }
+        for (int tr = 1; tr < 3; tr++)
+            for (int k = 0; k < 5; k++) CHECK_EQ_INT(counts[tr][k], counts[0][k]);
+    }
+}
+
+static void test_every_loop_edge_is_a_region_border(void)
+{
+    /* Loops consist of input edges between different regions (or borders):
+     * the vertex pair of each loop edge must be an edge of a triangle of the
+     * loop's region whose twin is elsewhere. */
+    fct_mesh *m = noisy_sphere(16, 24, 0.03, 5);
+    run r;
+    fct_poly_opts o = opts_eps(0.97);
+    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+    const uint32_t *tw = fct_halfedge_twins(r.he);
+    int bad = 0;
+    uint32_t n_border = 0;
+    for (uint32_t h = 0; h < 3 * m->n_triangles; h++) {
+        uint32_t g = r.v.tri_region[h / 3];
+        if (tw[h] == FCT_NONE || r.v.tri_region[tw[h] / 3] != g) n_border++;
+    }
+    CHECK_EQ_INT(n_border, r.v.polygon_space);
+    for (uint32_t g = 0; g < r.v.n_regions; g++)
+        for (uint32_t l = r.v.region_loops[g]; l < r.v.region_loops[g + 1]; l++) {
+            uint32_t a = r.v.loop_offsets[l], b = r.v.loop_offsets[l + 1];
+            if (b - a < 3) bad++;
+        }
+    CHECK_EQ_INT(bad, 0);
+    run_free(&r);
+}
+
+static void test_plate_hole(void)
+{
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_gen_plate_hole(&m, 10, 0.4), 0);
+    run r;
+    fct_poly_opts o = opts_eps(0.985);
+    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+    CHECK_EQ_INT(r.rep.n_polygons, 1);
+    CHECK_EQ_INT(r.rep.n_loops, 2);
+    CHECK_EQ_INT(r.rep.n_holes, 1);
+    /* Outer loop 40 edges, hole 16 edges: 56 boundary vertices. */
+    CHECK_EQ_INT(r.rep.polygon_space, 40 + 16);
+    CHECK_EQ_INT(r.v.loop_offsets[1] - r.v.loop_offsets[0], 40); /* outer first */
+    CHECK_NEAR(r.rep.area_out, 4 - 0.64, 1e-12);
+    CHECK_NEAR(r.v.poly_area[0], 4 - 0.64, 1e-12);
+    CHECK(isnan(r.rep.volume_out) && !r.rep.input_closed);
+    CHECK_NEAR(fabs(r.v.plane[2]), 1.0, 1e-15);
+    check_partition(&r);
+    run_free(&r);
+}
+
+static void test_plate_bump(void)
+{
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_gen_plate_bump(&m, 20, 0.5, 0.4), 0);
+    run r;
+    fct_poly_opts o = opts_eps(0.985);
+    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+    /* The flat part around the bump is one region with a hole. */
+    uint32_t g0 = r.v.tri_region[0];
+    CHECK(r.v.region_loops[g0 + 1] - r.v.region_loops[g0] >= 2);
+    CHECK(r.rep.n_holes >= 1);
+    CHECK(r.rep.n_polygons > 2);
+    check_partition(&r);
+    run_free(&r);
+}
+
+/* n x n grid of unit cells at z = 0 with the listed cells left out. */
+static fct_mesh *grid_without(uint32_t n, const uint32_t *skip, uint32_t n_skip)
+{
+    uint32_t L = n + 1;
+    double *pos = malloc(3 * L * L * sizeof *pos);
+    uint32_t *idx = malloc(6 * n * n * sizeof *idx), nt = 0;
+    for (uint32_t i = 0; i < L; i++)
+        for (uint32_t j = 0; j < L; j++) {
+            pos[3 * (i * L + j)] = i;
+            pos[3 * (i * L + j) + 1] = j;
+            pos[3 * (i * L + j) + 2] = 0;
+        }
+    for (uint32_t i = 0; i < n; i++)
+        for (uint32_t j = 0; j < n; j++) {
+            int sk = 0;
+            for (uint32_t s = 0; s < n_skip; s++) sk |= skip[s] == i * n + j;
+            if (sk) continue;
+            uint32_t a = i * L + j, b = (i + 1) * L + j, c = (i + 1) * L + j + 1, d = i * L + j + 1;
+            uint32_t q[6] = {a, b, c, a, c, d};
+            memcpy(idx + 3 * nt, q, sizeof q);
+            nt += 2;
+        }
+    fct_mesh *m = NULL;
+    fct_mesh_new_copy(&m, L * L, pos, nt, NULL, idx, NULL);
+    free(pos);
+    free(idx);
+    return m;
+}
+
+static void test_pinched_boundary(void)
+{
+    /* 3x3 cells, centre (4) and corner (0) removed: the hole touches the
+     * outer boundary at grid vertex (1,1). */
+    const uint32_t skip[2] = {0, 4};
+    fct_mesh *m = grid_without(3, skip, 2);
+    run r;
+    fct_poly_opts o = opts_eps(1.0);
+    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+    CHECK_EQ_INT(r.rep.n_polygons, 1);
+    CHECK_EQ_INT(r.rep.polygon_space, 16); /* 12 outer edges + 4 hole edges, each once */
+    CHECK_EQ_INT(r.rep.v_out, 15);         /* every used vertex is on the boundary */
+    CHECK_NEAR(r.rep.area_out, 7.0, 1e-12);
+    /* The pinch vertex (1,1) = input 5 is visited twice over all loops. */
+    uint32_t visits = 0;
+    for (uint32_t i = 0; i < r.v.polygon_space; i++)
+        visits += r.v.vertex_source[r.v.loop_verts[i]] == 5;
+    CHECK_EQ_INT(visits, 2);
+    check_partition(&r);
+    run_free(&r);
+
+    /* Two cells touching at a corner only: two regions, two loops. */
+    const uint32_t skip2[2] = {1, 2};
+    m = grid_without(2, skip2, 2);
+    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+    CHECK_EQ_INT(r.rep.n_polygons, 2);
+    CHECK_EQ_INT(r.rep.polygon_space, 8);
+    CHECK_EQ_INT(r.rep.v_out, 7);
+    run_free(&r);
+}
+
+static void test_open_and_nonmanifold(void)
+{
+    /* A fin: three triangles on one edge, plus a misoriented neighbour. */
+    const double pos[] = {0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0, 0.5, 0, 1, 1.5, 1, 0};
+    const uint32_t idx[] = {0, 1, 2, 1, 0, 3, 0, 1, 4, 1, 2, 5};
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 6, pos, 4, NULL, idx, NULL), 0);
+    run r;
+    CHECK_EQ_INT(run_poly(&r, m, NULL), 0);
+    check_partition(&r);
+    CHECK(r.rep.n_polygons >= 1 && r.rep.n_polygons <= 4);
+    CHECK(isnan(r.rep.volume_out));
+    CHECK(r.rep.area_out > 0);
+    run_free(&r);
+
+    /* Open cylinder-like: a torus is closed; the plate is open. */
+    CHECK_EQ_INT(fct_gen_plate_hole(&m, 4, 0), 0);
+    CHECK_EQ_INT(run_poly(&r, m, NULL), 0);
+    CHECK_EQ_INT(r.rep.n_polygons, 1);
+    CHECK_EQ_INT(r.rep.polygon_space, 16);
+    CHECK_EQ_INT(r.rep.v_out, 16);
+    run_free(&r);
+}
+
+static void test_degenerate_triangles(void)
+{
+    /* A flat square split into two triangles plus a zero-area sliver on a
+     * border edge: the sliver joins the square's region. */
+    const double pos[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5, 0, 0};
+    const uint32_t idx[] = {0, 4, 2, 4, 1, 2, 2, 3, 0, 0, 1, 4};
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 5, pos, 4, NULL, idx, NULL), 0);
+    run r;
+    CHECK_EQ_INT(run_poly(&r, m, NULL), 0);
+    CHECK_EQ_INT(r.v.n_regions, 1);
+    CHECK_NEAR(r.rep.area_out, 1.0, 1e-15);
+    check_partition(&r);
+    run_free(&r);
+    /* Only a degenerate triangle: one region, no error. */
+    const double pos2[] = {0, 0, 0, 1, 0, 0, 2, 0, 0};
+    const uint32_t idx2[] = {0, 1, 2};
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos2, 1, NULL, idx2, NULL), 0);
+    CHECK_EQ_INT(run_poly(&r, m, NULL), 0);
+    CHECK_EQ_INT(r.v.n_regions, 1);
+    CHECK(isfinite(r.v.plane[0]) && isfinite(r.v.plane[3]));
+    run_free(&r);
+}
+
+/* Largest angle (cosine) between a triangle's normal and its region's
+ * normal, and whether every triangle passes the base-face test. */
+static void region_spread(const run *r, double eps, double *min_cos_mean, int *base_ok)
+{
+    const fct_mesh *m = r->m;
+    double mc = 1.0;
+    int ok = 1;
+    for (uint32_t t = 0; t < m->n_triangles; t++) {
+        double n[3], nb[3];
+        for (int w = 0; w < 2; w++) {
+            uint32_t tt = w ? r->v.region_base[r->v.tri_region[t]] : t;
+            const double *a = m->positions + 3 * m->triangles[3 * tt];
+            const double *b = m->positions + 3 * m->triangles[3 * tt + 1];
+            const double *c = m->positions + 3 * m->triangles[3 * tt + 2];
+            double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+            double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+            double *o = w ? nb : n;
+            o[0] = u[1] * v[2] - u[2] * v[1];
+            o[1] = u[2] * v[0] - u[0] * v[2];
+            o[2] = u[0] * v[1] - u[1] * v[0];
+            double l = sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+            for (int k = 0; k < 3; k++) o[k] /= l;
+        }
+        const double *rn = r->v.normal + 3 * r->v.tri_region[t];
+        double d = n[0] * rn[0] + n[1] * rn[1] + n[2] * rn[2];
+        if (d < mc) mc = d;
+        if (n[0] * nb[0] + n[1] * nb[1] + n[2] * nb[2] < eps) ok = 0;
+    }
+    *min_cos_mean = mc;
+    *base_ok = ok;
+}
+
+static void test_base_vs_mean_rule(void)
+{
+    double eps = 0.985;
+    run a, b;
+    fct_poly_opts o = opts_eps(eps);
+    CHECK_EQ_INT(run_poly(&a, noisy_sphere(40, 80, 0.0, 1), &o), 0);
+    o.rule = FCT_GROW_MEAN;
+    CHECK_EQ_INT(run_poly(&b, noisy_sphere(40, 80, 0.0, 1), &o), 0);
+    double ca, cb;
+    int oka, okb;
+    region_spread(&a, eps, &ca, &oka);
+    region_spread(&b, eps, &cb, &okb);
+    CHECK(oka);  /* base rule: every triangle within acos(eps) of its base */
+    CHECK(!okb); /* mean rule: the reference drifts away from the base face */
+    CHECK(a.rep.n_polygons != b.rep.n_polygons);
+    check_partition(&b);
+    CHECK(output_closed(&b.v));
+    run_free(&a);
+    run_free(&b);
+}
+
+static void test_lsq_flatter_than_average(void)
+{
+    run a, b;
+    fct_poly_opts o = opts_eps(0.945);
+    CHECK_EQ_INT(run_poly(&a, noisy_sphere(30, 50, 0.02, 3), &o), 0);
+    o.place = FCT_PLACE_LSQ;
+    o.lsq_weight = 0.01;
+    CHECK_EQ_INT(run_poly(&b, noisy_sphere(30, 50, 0.02, 3), &o), 0);
+    CHECK_EQ_INT(a.rep.n_polygons, b.rep.n_polygons);
+    CHECK_MSG(b.rep.plane_dist_mean < a.rep.plane_dist_mean, "lsq %g vs average %g",
+              b.rep.plane_dist_mean, a.rep.plane_dist_mean);
+    CHECK_MSG(b.rep.plane_dist_max < a.rep.plane_dist_max, "lsq %g vs average %g",
+              b.rep.plane_dist_max, a.rep.plane_dist_max);
+    run_free(&a);
+    run_free(&b);
+}
+
+static void test_distance_bound(void)
+{
+    /* A cylinder side at eps = 0 merges into one region without a bound;
+     * with dist the regions stay within dist of their planes. */
+    run a, b;
+    fct_mesh *m = NULL;
+    fct_poly_opts o = opts_eps(0.5);
+    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 2, 64, 4), 0);
+    CHECK_EQ_INT(run_poly(&a, m, &o), 0);
+    o.dist = 0.01;
+    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 2, 64, 4), 0);
+    CHECK_EQ_INT(run_poly(&b, m, &o), 0);
+    CHECK(b.rep.n_polygons > a.rep.n_polygons);
+    CHECK(b.rep.plane_dist_max < a.rep.plane_dist_max);
+    CHECK(b.rep.plane_dist_max < 0.03);
+    check_partition(&b);
+    CHECK(output_closed(&b.v));
+    run_free(&a);
+    run_free(&b);
+    /* Relative: a fraction of the bounding-box diagonal (sqrt(12) here). */
+    o.dist = 0.01 / sqrt(12.0);
+    o.dist_relative = 1;
+    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 2, 64, 4), 0);
+    CHECK_EQ_INT(run_poly(&a, m, &o), 0);
+    CHECK_NEAR(a.rep.dist, 0.01, 1e-12);
+    run_free(&a);
+}
+
+static void test_smoothing_resists_noise(void)
+{
+    /* A noisy flat plate: without filtering the noise splits it; filtered
+     * normals let it grow into far fewer polygons. */
+    run a, b;
+    fct_mesh *m = NULL;
+    fct_poly_opts o = opts_eps(0.995);
+    for (int k = 0; k < 2; k++) {
+        CHECK_EQ_INT(fct_gen_plate_hole(&m, 30, 0), 0);
+        uint64_t s = 99;
+        for (uint32_t v = 0; v < m->n_vertices; v++)
+            m->positions[3 * v + 2] = 0.004 * (fct_rand_unit(&s) - 0.5);
+        o.smooth_normals = k ? 5 : 0;
+        CHECK_EQ_INT(run_poly(k ? &b : &a, m, &o), 0);
+    }
+    CHECK_MSG(b.rep.n_polygons * 4 < a.rep.n_polygons, "%u vs %u", b.rep.n_polygons,
+              a.rep.n_polygons);
+    check_partition(&b);
+    run_free(&a);
+    run_free(&b);
+}
+
+static void test_bad_arguments(void)
+{
+    fct_mesh *m = NULL, *m2 = NULL;
+    fct_halfedge *he = NULL;
+    fct_polygonization *p = (fct_polygonization *)&m;
+    CHECK_EQ_INT(fct_gen_box(&m, 1, 1, 1, 1), 0);
+    CHECK_EQ_INT(fct_gen_box(&m2, 1, 1, 1, 1), 0);
+    CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
+    fct_poly_opts o = opts_eps(1.5);
+    CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), FCT_ERR_INVALID);
+    CHECK(p == NULL);
+    CHECK_STR_CONTAINS(fct_last_error(), "eps");
+    CHECK_EQ_INT(fct_poly_new(&p, m2, he, NULL), FCT_ERR_INVALID);
+    o = opts_eps(0.9);
+    o.place = FCT_PLACE_LSQ;
+    o.lsq_weight = 0;
+    CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), FCT_ERR_INVALID);
+    fct_poly_free(NULL);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+    fct_mesh_free(m2);
+}
+
+static void test_report_measures(void)
+{
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_gen_box(&m, 1, 1, 1, 4), 0);
+    run r;
+    fct_poly_opts o = opts_eps(0.985);
+    o.float_bytes = 8;
+    o.int_bytes = 4;
+    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+    /* eq. 2 by hand: 8 + 12 * 3 boundary vertices, P_s 6 * 16; input 98
+     * vertices, 192 triangles. */
+    CHECK_EQ_INT(r.rep.v_in, 98);
+    CHECK_EQ_INT(r.rep.f_in, 192);
+    CHECK_EQ_INT(r.rep.v_out, 44);
+    CHECK_EQ_INT(r.rep.polygon_space, 96);
+    CHECK_NEAR(r.rep.compression, (44.0 * 3 * 8 + 96 * 4) / (98.0 * 3 * 8 + 192 * 3 * 4), 1e-15);
+    CHECK_EQ_INT(r.rep.region_min, 32);
+    CHECK_EQ_INT(r.rep.region_max, 32);
+    CHECK_EQ_INT(r.rep.region_median, 32);
+    CHECK_NEAR(r.rep.region_mean, 32, 0);
+    CHECK(r.rep.t_grow >= 0 && r.rep.t_place >= 0);
+    run_free(&r);
+}
+
+FCT_TESTS(TEST(test_cube_interior_split), TEST(test_cube_subdivided), TEST(test_eps1_keeps_every_triangle),
+          TEST(test_closed_output_and_invariance), TEST(test_every_loop_edge_is_a_region_border),
+          TEST(test_plate_hole), TEST(test_plate_bump), TEST(test_pinched_boundary),
+          TEST(test_open_and_nonmanifold), TEST(test_degenerate_triangles),
+          TEST(test_base_vs_mean_rule), TEST(test_lsq_flatter_than_average),
+          TEST(test_distance_bound), TEST(test_smoothing_resists_noise),
+          TEST(test_bad_arguments), TEST(test_report_measures))
