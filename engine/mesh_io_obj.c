@@ -1,10 +1,204 @@
-/* OBJ reader (being written). */
+/* Wavefront OBJ reader: `v x y z [w | r g b]`, `f` with a, a/b, a//c, a/b/c
+ * and negative (relative) indices, polygons of any size, a backslash at the
+ * end of a line continues it; every other statement (vt, vn, g, o, s,
+ * usemtl, l, ...) and '#' comments are ignored. */
 #include "engine_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <string.h>
+
+static int oerr(int st, const fcti_text *t, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int oerr(int st, const fcti_text *t, const char *fmt, ...)
+{
+    char msg[600];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return fct_error_set(st, "line %u: %s", t->line, msg);
+}
+
+/* Blanks within a statement, including "\\\n" continuations. */
+static void skip_blank_cont(fcti_text *t)
+{
+    for (;;) {
+        fcti_skip_blank(t);
+        const char *p = t->p;
+        if (p < t->end && *p == '\\') {
+            const char *q = p + 1;
+            while (q < t->end && *q == '\r') q++;
+            if (q < t->end && *q == '\n') {
+                t->p = q + 1;
+                t->line++;
+                continue;
+            }
+        }
+        return;
+    }
+}
+
+static int at_stmt_end(fcti_text *t)
+{
+    skip_blank_cont(t);
+    return t->p >= t->end || *t->p == '\n' || *t->p == '#';
+}
+
+/* Skip the rest of a statement, honouring continuations. */
+static void skip_stmt(fcti_text *t)
+{
+    const char *p = t->p, *e = t->end;
+    while (p < e) {
+        if (*p == '\n') {
+            t->line++;
+            if (p > t->p && (p[-1] == '\\' || (p[-1] == '\r' && p - 1 > t->p && p[-2] == '\\'))) {
+                p++;
+                continue;
+            }
+            p++;
+            break;
+        }
+        p++;
+    }
+    t->p = p;
+}
 
 int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
 {
-    (void)data;
-    (void)size;
+    fcti_text t;
+    fct_mesh *m = NULL;
+    fcti_faces fb;
+    memset(&fb, 0, sizeof fb);
+    double *pos = NULL;
+    size_t nv = 0, cap_v = 0;
+    uint32_t *fv = NULL;
+    size_t cap_fv = 0;
+    uint32_t bad_line = 0;
+    uint64_t bad_idx = 0;
+    int rc = FCT_OK;
     *out = NULL;
-    return fct_error_set(FCT_ERR_UNSUPPORTED, "OBJ reading is not built yet");
+    fcti_text_init(&t, data, size);
+    /* Rough hints so that typical files never reallocate: ~40 bytes per
+     * vertex line, ~2 faces per vertex. */
+    cap_v = size / 40 + 16;
+    pos = fcti_malloc_array(cap_v, 3 * sizeof(double));
+    if (!pos || (rc = fcti_faces_init(&fb, size / 40 + 16, 0))) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+    for (uint64_t nstmt = 0;; nstmt++) {
+        fcti_skip_space(&t, '#');
+        if (t.p >= t.end) break;
+        if ((nstmt & 0xffff) == 0) fcti_io_progress(t.p);
+        const char *p = t.p;
+        char c0 = p[0], c1 = p + 1 < t.end ? p[1] : '\n';
+        int blank1 = c1 == ' ' || c1 == '\t';
+        if (c0 == 'v' && blank1) {
+            if (nv == cap_v) {
+                size_t nc = cap_v + cap_v / 2 + 16;
+                double *np = nv >= UINT32_MAX - 1 ? NULL : realloc(pos, nc * 3 * sizeof(double));
+                if (!np) {
+                    rc = nv >= UINT32_MAX - 1 ? oerr(FCT_ERR_LIMIT, &t, "more than 2^32 vertices")
+                                              : fct_error_set(FCT_ERR_NOMEM, "out of memory");
+                    goto done;
+                }
+                pos = np;
+                cap_v = nc;
+            }
+            t.p += 2;
+            for (int k = 0; k < 3; k++) {
+                skip_blank_cont(&t);
+                double *d = pos + 3 * nv + k;
+                const char *q = fcti_parse_double(t.p, t.end, d);
+                if (!q || !fcti_is_sep(&t, q)) {
+                    rc = oerr(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'v'");
+                    goto done;
+                }
+                if (!isfinite(*d)) {
+                    rc = oerr(FCT_ERR_PARSE, &t, "coordinate is not finite");
+                    goto done;
+                }
+                t.p = q;
+            }
+            nv++;
+            skip_stmt(&t); /* w or vertex colours */
+            continue;
+        }
+        if (c0 == 'f' && blank1) {
+            t.p += 2;
+            size_t n = 0;
+            while (!at_stmt_end(&t)) {
+                int64_t v;
+                const char *q = fcti_parse_i64(t.p, t.end, &v);
+                if (!q) {
+                    rc = oerr(FCT_ERR_PARSE, &t, "expected a vertex index in 'f'");
+                    goto done;
+                }
+                /* a/b, a//c, a/b/c: only a matters */
+                while (q < t.end && (*q == '/' || (unsigned)(*q - '0') < 10 || *q == '-')) q++;
+                if (!fcti_is_sep(&t, q)) {
+                    rc = oerr(FCT_ERR_PARSE, &t, "bad vertex reference in 'f'");
+                    goto done;
+                }
+                t.p = q;
+                if (v == 0) {
+                    rc = oerr(FCT_ERR_PARSE, &t, "vertex index 0 (OBJ indices start at 1)");
+                    goto done;
+                }
+                int64_t idx = v < 0 ? (int64_t)nv + v : v - 1;
+                if (idx < 0 || idx > (int64_t)UINT32_MAX - 1) {
+                    rc = oerr(FCT_ERR_INVALID, &t, "vertex index %lld out of range (%zu vertices so far)",
+                              (long long)v, nv);
+                    goto done;
+                }
+                if ((uint64_t)idx >= nv && !bad_line) {
+                    bad_line = t.line;
+                    bad_idx = (uint64_t)idx;
+                }
+                if (n == cap_fv) {
+                    size_t nc = cap_fv * 2 + 16;
+                    uint32_t *nf = n > UINT32_MAX / 2 ? NULL : realloc(fv, nc * sizeof *fv);
+                    if (!nf) {
+                        rc = fct_error_set(FCT_ERR_NOMEM, "out of memory");
+                        goto done;
+                    }
+                    fv = nf;
+                    cap_fv = nc;
+                }
+                fv[n++] = (uint32_t)idx;
+            }
+            uint32_t *ix = fcti_faces_add(&fb, (uint32_t)n);
+            if (!ix) {
+                rc = FCT_ERR_NOMEM;
+                goto done;
+            }
+            memcpy(ix, fv, n * sizeof *fv);
+            skip_stmt(&t);
+            continue;
+        }
+        skip_stmt(&t);
+    }
+    if (bad_line && bad_idx >= nv) {
+        fct_error_set(FCT_ERR_INVALID, "line %u: vertex index %llu out of range (%zu vertices)",
+                      bad_line, (unsigned long long)bad_idx + 1, nv);
+        rc = FCT_ERR_INVALID;
+        goto done;
+    }
+    if ((rc = fcti_mesh_alloc(&m, 0))) goto done;
+    free(m->positions);
+    m->positions = nv < cap_v ? realloc(pos, (nv ? nv : 1) * 3 * sizeof(double)) : pos;
+    if (!m->positions) m->positions = pos;
+    pos = NULL;
+    m->n_vertices = (uint32_t)nv;
+    rc = fcti_faces_finish(&fb, m);
+done:
+    free(pos);
+    free(fv);
+    fcti_faces_free(&fb);
+    if (rc) {
+        fct_mesh_free(m);
+        return rc;
+    }
+    *out = m;
+    return FCT_OK;
 }

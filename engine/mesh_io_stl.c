@@ -1,10 +1,307 @@
-/* STL reader (being written). */
+/* STL reader, ASCII and binary.  A file whose size is 84 + 50 n, n being the
+ * count at offset 80, is binary even when its header starts with "solid"
+ * (many exporters write that).  STL is a triangle soup: vertices are welded
+ * by exact position (-0.0 == 0.0) with a hash on the coordinates' bit
+ * patterns, O(n), so a closed STL becomes a closed mesh. */
 #include "engine_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <string.h>
+#include <strings.h>
+
+/* ---- welding ----------------------------------------------------------------- */
+
+typedef struct welder {
+    double *pos;
+    uint32_t nv, cap_v;
+    uint32_t *slot; /* open addressing: vertex id + 1, 0 = empty */
+    uint32_t mask;
+} welder;
+
+static uint64_t hash3(const double *p)
+{
+    uint64_t h = 0x9E3779B97F4A7C15ull, b;
+    for (int k = 0; k < 3; k++) {
+        memcpy(&b, p + k, 8);
+        h = (h ^ b) * 0xBF58476D1CE4E5B9ull;
+        h ^= h >> 29;
+    }
+    return h;
+}
+
+static int weld_init(welder *w, uint64_t expect)
+{
+    memset(w, 0, sizeof *w);
+    uint32_t cap = 1u << 12;
+    while (cap < expect * 2 && cap < (1u << 31)) cap <<= 1;
+    w->slot = calloc(cap, sizeof *w->slot);
+    w->cap_v = cap / 2;
+    w->pos = fcti_malloc_array(w->cap_v, 3 * sizeof(double));
+    if (!w->slot || !w->pos) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    w->mask = cap - 1;
+    return FCT_OK;
+}
+
+static int weld_rehash(welder *w)
+{
+    if (w->mask >= (1u << 31) - 1) return fct_error_set(FCT_ERR_LIMIT, "too many vertices");
+    uint32_t cap = (w->mask + 1) * 2;
+    uint32_t *s = calloc(cap, sizeof *s);
+    double *p = realloc(w->pos, (size_t)(cap / 2) * 3 * sizeof(double));
+    if (!s || !p) {
+        free(s);
+        if (p) w->pos = p;
+        return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    }
+    w->pos = p;
+    w->cap_v = cap / 2;
+    free(w->slot);
+    w->slot = s;
+    w->mask = cap - 1;
+    for (uint32_t v = 0; v < w->nv; v++) {
+        uint32_t h = (uint32_t)hash3(w->pos + 3 * (size_t)v) & w->mask;
+        while (w->slot[h]) h = (h + 1) & w->mask;
+        w->slot[h] = v + 1;
+    }
+    return FCT_OK;
+}
+
+/* Index of the vertex at p (added when new), or FCT_NONE when out of memory. */
+static uint32_t weld(welder *w, double x, double y, double z)
+{
+    double p[3] = {x + 0.0, y + 0.0, z + 0.0}; /* -0.0 + 0.0 == +0.0 */
+    if (w->nv >= w->cap_v && weld_rehash(w)) return FCT_NONE;
+    uint32_t h = (uint32_t)hash3(p) & w->mask;
+    for (;;) {
+        uint32_t s = w->slot[h];
+        if (!s) break;
+        const double *q = w->pos + 3 * (size_t)(s - 1);
+        if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return s - 1;
+        h = (h + 1) & w->mask;
+    }
+    memcpy(w->pos + 3 * (size_t)w->nv, p, sizeof p);
+    w->slot[h] = w->nv + 1;
+    return w->nv++;
+}
+
+/* Move the welded positions into a new mesh (trimmed to size). */
+static int weld_finish(welder *w, fct_mesh **m)
+{
+    free(w->slot);
+    w->slot = NULL;
+    int rc = fcti_mesh_alloc(m, 0);
+    if (rc) return rc;
+    free((*m)->positions);
+    double *p = realloc(w->pos, ((size_t)w->nv ? w->nv : 1) * 3 * sizeof(double));
+    (*m)->positions = p ? p : w->pos;
+    (*m)->n_vertices = w->nv;
+    w->pos = NULL;
+    return FCT_OK;
+}
+
+static void weld_free(welder *w)
+{
+    free(w->slot);
+    free(w->pos);
+}
+
+/* ---- binary ------------------------------------------------------------------- */
+
+static int read_binary(fct_mesh **out, const char *data, size_t size)
+{
+    uint32_t n;
+    memcpy(&n, data + 80, 4);
+    if (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__) n = __builtin_bswap32(n);
+    if ((uint64_t)n * 50 + 84 != size)
+        return fct_error_set(FCT_ERR_PARSE,
+                             "offset 80: binary STL declares %u triangles (%llu bytes) but the "
+                             "file has %zu bytes",
+                             n, (unsigned long long)n * 50 + 84, size);
+    welder w;
+    fct_mesh *m = NULL;
+    uint32_t *tri = NULL;
+    int rc = weld_init(&w, (uint64_t)n / 2 + 16);
+    if (rc) goto done;
+    tri = fcti_malloc_array(n, 3 * sizeof(uint32_t));
+    if (!tri) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+    const unsigned char *b = (const unsigned char *)data + 84;
+    for (uint32_t t = 0; t < n; t++, b += 50) {
+        for (int k = 0; k < 3; k++) {
+            float c[3];
+            memcpy(c, b + 12 + 12 * k, 12);
+            if (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)
+                for (int j = 0; j < 3; j++) {
+                    uint32_t u;
+                    memcpy(&u, c + j, 4);
+                    u = __builtin_bswap32(u);
+                    memcpy(c + j, &u, 4);
+                }
+            if (!isfinite(c[0]) || !isfinite(c[1]) || !isfinite(c[2])) {
+                rc = fct_error_set(FCT_ERR_PARSE, "offset %zu: triangle %u: coordinate is not finite",
+                                   (size_t)(b + 12 + 12 * k - (const unsigned char *)data), t);
+                goto done;
+            }
+            uint32_t v = weld(&w, c[0], c[1], c[2]);
+            if (v == FCT_NONE) {
+                rc = FCT_ERR_NOMEM;
+                goto done;
+            }
+            tri[3 * (size_t)t + k] = v;
+        }
+        if ((t & 0xffff) == 0) fcti_io_progress((const char *)b);
+    }
+    if ((rc = weld_finish(&w, &m))) goto done;
+    rc = fcti_mesh_take_faces(m, n, NULL, tri, NULL, NULL);
+    tri = NULL;
+done:
+    free(tri);
+    weld_free(&w);
+    if (rc) {
+        fct_mesh_free(m);
+        return rc;
+    }
+    *out = m;
+    return FCT_OK;
+}
+
+/* ---- ASCII -------------------------------------------------------------------- */
+
+static int serr(int st, const fcti_text *t, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int serr(int st, const fcti_text *t, const char *fmt, ...)
+{
+    char msg[600];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return fct_error_set(st, "line %u: %s", t->line, msg);
+}
+
+static int kw(fcti_text *t, const char *w)
+{
+    size_t n = strlen(w);
+    if ((size_t)(t->end - t->p) < n || strncasecmp(t->p, w, n) || !fcti_is_sep(t, t->p + n))
+        return 0;
+    t->p += n;
+    return 1;
+}
+
+static int read_ascii(fct_mesh **out, const char *data, size_t size)
+{
+    fcti_text t;
+    welder w;
+    fcti_faces fb;
+    fct_mesh *m = NULL;
+    uint32_t loop[64];
+    int rc;
+    memset(&fb, 0, sizeof fb);
+    fcti_text_init(&t, data, size);
+    /* ~ 250 bytes per facet in typical ASCII STL */
+    if ((rc = weld_init(&w, size / 500 + 16)) || (rc = fcti_faces_init(&fb, size / 250 + 16, 0)))
+        goto done;
+    int in_solid = 0, in_loop = 0, nloop = 0;
+    for (uint64_t k = 0;; k++) {
+        fcti_skip_space(&t, 0);
+        if (t.p >= t.end) break;
+        if ((k & 0xffff) == 0) fcti_io_progress(t.p);
+        if (kw(&t, "vertex")) {
+            if (!in_loop) {
+                rc = serr(FCT_ERR_PARSE, &t, "'vertex' outside 'outer loop'");
+                goto done;
+            }
+            double c[3];
+            for (int j = 0; j < 3; j++) {
+                fcti_skip_blank(&t);
+                const char *q = fcti_parse_double(t.p, t.end, c + j);
+                if (!q || !fcti_is_sep(&t, q)) {
+                    rc = serr(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'vertex'");
+                    goto done;
+                }
+                if (!isfinite(c[j])) {
+                    rc = serr(FCT_ERR_PARSE, &t, "coordinate is not finite");
+                    goto done;
+                }
+                t.p = q;
+            }
+            if (nloop == (int)(sizeof loop / sizeof loop[0])) {
+                rc = serr(FCT_ERR_LIMIT, &t, "more than %d vertices in one facet", nloop);
+                goto done;
+            }
+            uint32_t v = weld(&w, c[0], c[1], c[2]);
+            if (v == FCT_NONE) {
+                rc = FCT_ERR_NOMEM;
+                goto done;
+            }
+            loop[nloop++] = v;
+        } else if (kw(&t, "facet") || kw(&t, "solid")) {
+            in_solid = 1;
+            fcti_skip_line(&t);
+        } else if (kw(&t, "outer")) {
+            if (!in_solid) {
+                rc = serr(FCT_ERR_PARSE, &t, "'outer loop' outside a solid");
+                goto done;
+            }
+            in_loop = 1;
+            nloop = 0;
+            fcti_skip_line(&t);
+        } else if (kw(&t, "endloop")) {
+            if (!in_loop || nloop < 3) {
+                rc = serr(FCT_ERR_PARSE, &t, "facet with %d vertices", nloop);
+                goto done;
+            }
+            uint32_t *ix = fcti_faces_add(&fb, (uint32_t)nloop);
+            if (!ix) {
+                rc = FCT_ERR_NOMEM;
+                goto done;
+            }
+            memcpy(ix, loop, (size_t)nloop * sizeof *loop);
+            in_loop = 0;
+        } else if (kw(&t, "endfacet") || kw(&t, "endsolid")) {
+            if (in_loop) {
+                rc = serr(FCT_ERR_PARSE, &t, "missing 'endloop'");
+                goto done;
+            }
+            fcti_skip_line(&t);
+        } else {
+            const char *s = t.p;
+            while (!fcti_is_sep(&t, s) && s - t.p < 20) s++;
+            rc = serr(FCT_ERR_PARSE, &t, "unexpected '%.*s' in ASCII STL", (int)(s - t.p), t.p);
+            goto done;
+        }
+    }
+    if (in_loop) {
+        rc = serr(FCT_ERR_PARSE, &t, "unexpected end of file inside a facet");
+        goto done;
+    }
+    if ((rc = weld_finish(&w, &m))) goto done;
+    rc = fcti_faces_finish(&fb, m);
+done:
+    weld_free(&w);
+    fcti_faces_free(&fb);
+    if (rc) {
+        fct_mesh_free(m);
+        return rc;
+    }
+    *out = m;
+    return FCT_OK;
+}
 
 int fcti_read_stl(fct_mesh **out, const char *data, size_t size)
 {
-    (void)data;
-    (void)size;
     *out = NULL;
-    return fct_error_set(FCT_ERR_UNSUPPORTED, "STL reading is not built yet");
+    if (size >= 84) {
+        uint32_t n;
+        memcpy(&n, data + 80, 4);
+        if (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__) n = __builtin_bswap32(n);
+        if ((uint64_t)n * 50 + 84 == size) return read_binary(out, data, size);
+    }
+    const char *p = data, *e = data + size;
+    while (p < e && (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n')) p++;
+    if (e - p >= 5 && !strncasecmp(p, "solid", 5)) return read_ascii(out, data, size);
+    if (size >= 84) return read_binary(out, data, size);
+    return fct_error_set(FCT_ERR_PARSE, "offset 0: not an STL file (too short for binary, no 'solid')");
 }
