@@ -1,0 +1,403 @@
+/* The nearest-neighbour index over the vectors of one kind: exact linear
+ * scan for small collections, a FLANN randomized kd-tree forest (L1) for
+ * large ones, saved as "<db>.<kind>.flann" = FLANN's own file followed by
+ * our 80-byte trailer.  The trailer ties the file to the database (its uid
+ * and generation) and to the exact vectors (count, dimension, checksum), and
+ * checksums FLANN's payload, so every byte is verified before FLANN parses
+ * it: flann_load_index trusts its input and can crash on garbage. */
+#include "db_internal.h"
+
+#include <flann/flann.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define TRAILER_SIZE 80
+#define TRAILER_MAGIC "FCTFLANN"
+#define TRAILER_FORMAT 1u
+/* FLANN returns wrong neighbours for k > 250; answer those exactly. */
+#define FLANN_MAX_K 250
+
+struct fct_db_index {
+    fct_db_vectors *v;
+    fct_index_method method;
+    flann_index_t fl;
+    struct FLANNParameters fp;
+};
+
+void fct_index_opts_default(fct_index_opts *o)
+{
+    o->method = FCT_INDEX_AUTO;
+    o->exact_below = 2000;
+    o->trees = 8;
+    o->checks = 256;
+    o->save = 1;
+}
+
+float fcti_l1(const float *a, const float *b, uint32_t dim)
+{
+    /* Eight independent sums so the compiler can keep them in vector lanes
+     * without reassociating one sum (which it may not do for floats). */
+    float s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    uint32_t i = 0;
+    for (; i + 8 <= dim; i += 8)
+        for (int j = 0; j < 8; j++) {
+            float d = a[i + j] - b[i + j];
+            s[j] += d < 0 ? -d : d;
+        }
+    float t = 0;
+    for (; i < dim; i++) {
+        float d = a[i] - b[i];
+        t += d < 0 ? -d : d;
+    }
+    return ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7])) + t;
+}
+
+static pthread_once_t flann_once = PTHREAD_ONCE_INIT;
+static void flann_init(void)
+{
+    /* Global to the process: set once, before any index exists. */
+    flann_set_distance_type(FLANN_DIST_MANHATTAN, 0);
+}
+
+int fct_db_index_file(char *buf, size_t cap, const char *db_path, fct_desc_kind kind)
+{
+    const char *name = fct_desc_kind_name(kind);
+    if (!name) return fct_error_set(FCT_ERR_INVALID, "unknown descriptor kind %d", (int)kind);
+    int n = snprintf(buf, cap, "%s.%s.flann", db_path, name);
+    if (n < 0 || (size_t)n >= cap) return fct_error_set(FCT_ERR_LIMIT, "path too long");
+    return 0;
+}
+
+/* ---- trailer ----------------------------------------------------------- */
+
+typedef struct trailer {
+    uint32_t format, kind;
+    uint64_t uid;
+    int64_t generation;
+    uint64_t n;
+    uint32_t dim, trees;
+    uint64_t data_hash, payload_size, payload_hash;
+} trailer;
+
+static void put64(unsigned char *p, uint64_t v)
+{
+    for (int i = 0; i < 8; i++) p[i] = (unsigned char)(v >> (8 * i));
+}
+static void put32(unsigned char *p, uint32_t v)
+{
+    for (int i = 0; i < 4; i++) p[i] = (unsigned char)(v >> (8 * i));
+}
+static uint64_t get64(const unsigned char *p)
+{
+    uint64_t v = 0;
+    for (int i = 7; i >= 0; i--) v = v << 8 | p[i];
+    return v;
+}
+static uint32_t get32(const unsigned char *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static void trailer_encode(unsigned char b[TRAILER_SIZE], const trailer *t)
+{
+    memcpy(b, TRAILER_MAGIC, 8);
+    put32(b + 8, t->format);
+    put32(b + 12, t->kind);
+    put64(b + 16, t->uid);
+    put64(b + 24, (uint64_t)t->generation);
+    put64(b + 32, t->n);
+    put32(b + 40, t->dim);
+    put32(b + 44, t->trees);
+    put64(b + 48, t->data_hash);
+    put64(b + 56, t->payload_size);
+    put64(b + 64, t->payload_hash);
+    put64(b + 72, fct_hash64(b, 72));
+}
+
+static int trailer_decode(trailer *t, const unsigned char b[TRAILER_SIZE])
+{
+    if (memcmp(b, TRAILER_MAGIC, 8) || get64(b + 72) != fct_hash64(b, 72)) return -1;
+    t->format = get32(b + 8);
+    t->kind = get32(b + 12);
+    t->uid = get64(b + 16);
+    t->generation = (int64_t)get64(b + 24);
+    t->n = get64(b + 32);
+    t->dim = get32(b + 40);
+    t->trees = get32(b + 44);
+    t->data_hash = get64(b + 48);
+    t->payload_size = get64(b + 56);
+    t->payload_hash = get64(b + 64);
+    return 0;
+}
+
+static uint64_t vectors_hash(const fct_db_vectors *v)
+{
+    uint64_t a = fct_hash64(v->data, v->n * v->dim * sizeof(float));
+    uint64_t b = fct_hash64(v->ids, v->n * sizeof *v->ids);
+    return a ^ (b << 1 | b >> 63);
+}
+
+/* ---- build, save, load ------------------------------------------------- */
+
+static void params_init(struct FLANNParameters *fp, const fct_index_opts *o)
+{
+    *fp = DEFAULT_FLANN_PARAMETERS;
+    fp->algorithm = FLANN_INDEX_KDTREE;
+    fp->trees = (int)o->trees;
+    fp->checks = o->checks;
+    fp->random_seed = 20070101; /* deterministic forests */
+    fp->log_level = FLANN_LOG_NONE;
+    fp->cores = 1;
+}
+
+static int build(fct_db_index *ix)
+{
+    float speedup = 0;
+    ix->fl = flann_build_index(ix->v->data, (int)ix->v->n, (int)ix->v->dim, &speedup, &ix->fp);
+    if (!ix->fl)
+        return fct_error_set(FCT_ERR_INDEX, "cannot build the nearest-neighbour index of %zu "
+                                            "vectors", ix->v->n);
+    return 0;
+}
+
+/* Hash a whole file region through mmap (0 on failure, *ok cleared). */
+static uint64_t hash_fd(int fd, uint64_t size, int *ok)
+{
+    *ok = 0;
+    if (size == 0) {
+        *ok = 1;
+        return fct_hash64("", 0);
+    }
+    void *p = mmap(NULL, (size_t)size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (p == MAP_FAILED) return 0;
+    uint64_t h = fct_hash64(p, (size_t)size);
+    munmap(p, (size_t)size);
+    *ok = 1;
+    return h;
+}
+
+/* Write FLANN's file to a temporary name, append the trailer, fsync and
+ * rename over the final name: readers see the old file or the new one. */
+static int save(fct_db_index *ix, fct_db *db, const char *file)
+{
+    char tmp[4400];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", file, (long)getpid());
+    int st = 0, fd = -1;
+    if (flann_save_index(ix->fl, tmp) != 0) {
+        st = fct_error_set(FCT_ERR_INDEX, "cannot write index file '%s'", tmp);
+        goto done;
+    }
+    fd = open(tmp, O_RDWR);
+    struct stat sb;
+    if (fd < 0 || fstat(fd, &sb) != 0) {
+        st = fct_error_set(FCT_ERR_IO, "cannot reopen '%s': %s", tmp, strerror(errno));
+        goto done;
+    }
+    int ok;
+    trailer t = {TRAILER_FORMAT, (uint32_t)ix->v->kind, db->uid, ix->v->generation, ix->v->n,
+                 ix->v->dim, (uint32_t)ix->fp.trees, vectors_hash(ix->v),
+                 (uint64_t)sb.st_size, hash_fd(fd, (uint64_t)sb.st_size, &ok)};
+    unsigned char b[TRAILER_SIZE];
+    trailer_encode(b, &t);
+    if (!ok || pwrite(fd, b, TRAILER_SIZE, sb.st_size) != TRAILER_SIZE || fsync(fd) != 0) {
+        st = fct_error_set(FCT_ERR_IO, "cannot write index file '%s': %s", tmp, strerror(errno));
+        goto done;
+    }
+    close(fd);
+    fd = -1;
+    if (rename(tmp, file) != 0)
+        st = fct_error_set(FCT_ERR_IO, "cannot rename '%s' to '%s': %s", tmp, file,
+                           strerror(errno));
+done:
+    if (fd >= 0) close(fd);
+    if (st) unlink(tmp);
+    return st;
+}
+
+/* Verify the file against the vectors and load it.  Returns 0 when loaded;
+ * otherwise 1 with the reason in why. */
+static int try_load(fct_db_index *ix, fct_db *db, const char *file, char *why, size_t cap)
+{
+    int fd = open(file, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        snprintf(why, cap, "%s", errno == ENOENT ? "is missing" : strerror(errno));
+        return 1;
+    }
+    int r = 1, ok;
+    struct stat sb;
+    unsigned char b[TRAILER_SIZE];
+    trailer t;
+    if (fstat(fd, &sb) != 0 || sb.st_size < TRAILER_SIZE ||
+        pread(fd, b, TRAILER_SIZE, sb.st_size - TRAILER_SIZE) != TRAILER_SIZE ||
+        trailer_decode(&t, b) != 0) {
+        snprintf(why, cap, "has no valid trailer (truncated or corrupt)");
+        goto done;
+    }
+    if (t.format != TRAILER_FORMAT) {
+        snprintf(why, cap, "has format %u, not %u", t.format, TRAILER_FORMAT);
+        goto done;
+    }
+    if (t.uid != db->uid) {
+        snprintf(why, cap, "belongs to another database");
+        goto done;
+    }
+    if (t.generation != ix->v->generation || t.n != ix->v->n || t.dim != ix->v->dim ||
+        t.kind != (uint32_t)ix->v->kind) {
+        snprintf(why, cap, "is stale (generation %lld, %llu vectors; the database is at %lld, "
+                           "%zu vectors)",
+                 (long long)t.generation, (unsigned long long)t.n,
+                 (long long)ix->v->generation, ix->v->n);
+        goto done;
+    }
+    if (t.trees != (uint32_t)ix->fp.trees) {
+        snprintf(why, cap, "has %u trees, %d wanted", t.trees, ix->fp.trees);
+        goto done;
+    }
+    if (t.data_hash != vectors_hash(ix->v)) {
+        snprintf(why, cap, "was built from other vectors");
+        goto done;
+    }
+    if (t.payload_size + TRAILER_SIZE != (uint64_t)sb.st_size) {
+        snprintf(why, cap, "has the wrong size (truncated or extended)");
+        goto done;
+    }
+    if (hash_fd(fd, t.payload_size, &ok) != t.payload_hash || !ok) {
+        snprintf(why, cap, "is corrupt (checksum mismatch)");
+        goto done;
+    }
+    /* Load the very file just verified, even if it is renamed over now. */
+    char fdpath[64];
+    snprintf(fdpath, sizeof fdpath, "/proc/self/fd/%d", fd);
+    ix->fl = flann_load_index(access(fdpath, R_OK) == 0 ? fdpath : (char *)file, ix->v->data,
+                              (int)ix->v->n, (int)ix->v->dim);
+    if (!ix->fl) {
+        snprintf(why, cap, "could not be read by FLANN");
+        goto done;
+    }
+    r = 0;
+done:
+    close(fd);
+    return r;
+}
+
+static int dir_writable(const char *file)
+{
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s", file);
+    char *slash = strrchr(dir, '/');
+    if (!slash) return access(".", W_OK) == 0;
+    if (slash == dir) slash[1] = '\0';
+    else *slash = '\0';
+    return access(dir, W_OK) == 0;
+}
+
+int fct_db_index_open(fct_db_index **out, fct_db *db, fct_desc_kind kind,
+                      const fct_index_opts *opts, char *notice, size_t notice_cap)
+{
+    *out = NULL;
+    if (notice && notice_cap) notice[0] = '\0';
+    fct_index_opts o;
+    if (opts)
+        o = *opts;
+    else
+        fct_index_opts_default(&o);
+    pthread_once(&flann_once, flann_init);
+    fct_db_index *ix = calloc(1, sizeof *ix);
+    if (!ix) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    params_init(&ix->fp, &o);
+    int st = fct_db_vectors_load(&ix->v, db, kind);
+    if (st) goto done;
+    ix->method = o.method;
+    if (ix->method == FCT_INDEX_AUTO)
+        ix->method = ix->v->n < o.exact_below ? FCT_INDEX_EXACT : FCT_INDEX_KDTREE;
+    if (ix->v->n < 2 || ix->v->dim == 0) ix->method = FCT_INDEX_EXACT;
+    if (ix->method == FCT_INDEX_EXACT) goto done;
+    char file[4200], why[256];
+    if ((st = fct_db_index_file(file, sizeof file, db->path, kind))) goto done;
+    if (try_load(ix, db, file, why, sizeof why) == 0) goto done;
+    if ((st = build(ix))) goto done;
+    int saved = 0;
+    if (o.save && dir_writable(file)) {
+        if (save(ix, db, file) == 0)
+            saved = 1;
+        else
+            snprintf(why + strlen(why), sizeof why - strlen(why), " (%s)", fct_last_error());
+    }
+    if (notice && notice_cap)
+        snprintf(notice, notice_cap, "index file '%s' %s: %s", file, why,
+                 saved ? "rebuilt" : "rebuilt in memory");
+done:
+    if (st) {
+        fct_db_index_free(ix);
+        return st;
+    }
+    *out = ix;
+    return 0;
+}
+
+void fct_db_index_free(fct_db_index *ix)
+{
+    if (!ix) return;
+    if (ix->fl) flann_free_index(ix->fl, &ix->fp);
+    fct_db_vectors_free(ix->v);
+    free(ix);
+}
+
+const fct_db_vectors *fct_db_index_vectors(const fct_db_index *ix) { return ix->v; }
+
+fct_index_method fct_db_index_method(const fct_db_index *ix) { return ix->method; }
+
+/* (distance, id) order: nearest first, ties by model id. */
+static int hit_less(const fct_db_hit *a, const fct_db_hit *b)
+{
+    return a->distance < b->distance || (a->distance == b->distance && a->id < b->id);
+}
+
+static void insert_hit(fct_db_hit *hits, uint32_t *n, uint32_t k, fct_db_hit h)
+{
+    if (*n == k && !hit_less(&h, &hits[k - 1])) return;
+    uint32_t i = *n < k ? (*n)++ : k - 1;
+    while (i > 0 && hit_less(&h, &hits[i - 1])) {
+        hits[i] = hits[i - 1];
+        i--;
+    }
+    hits[i] = h;
+}
+
+int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
+                        fct_db_hit *hits)
+{
+    const fct_db_vectors *v = ix->v;
+    if (k > v->n) k = (uint32_t)v->n;
+    if (k == 0) return 0;
+    uint32_t n = 0;
+    if (exact || ix->method != FCT_INDEX_KDTREE || !ix->fl || k > FLANN_MAX_K) {
+        for (size_t r = 0; r < v->n; r++) {
+            fct_db_hit h = {v->ids[r], r, fcti_l1(q, v->data + r * v->dim, v->dim)};
+            insert_hit(hits, &n, k, h);
+        }
+        return (int)n;
+    }
+    int idx[FLANN_MAX_K];
+    float dist[FLANN_MAX_K];
+    struct FLANNParameters fp = ix->fp;
+    if (flann_find_nearest_neighbors_index(ix->fl, (float *)q, 1, idx, dist, (int)k, &fp) != 0)
+        return fct_error_set(FCT_ERR_INDEX, "nearest-neighbour search failed");
+    /* Recompute the distances ourselves so exact and approximate answers
+     * agree to the bit, and order them by (distance, id). */
+    for (uint32_t i = 0; i < k; i++) {
+        if (idx[i] < 0 || (size_t)idx[i] >= v->n) continue;
+        size_t r = (size_t)idx[i];
+        fct_db_hit h = {v->ids[r], r, fcti_l1(q, v->data + r * v->dim, v->dim)};
+        insert_hit(hits, &n, k, h);
+    }
+    return (int)n;
+}

@@ -1,0 +1,439 @@
+/* The SQLite store and the FLANN index layer, without the engine: models put
+ * and read back (odd paths included), replacement, generations, settings
+ * mismatch, schema version refusal, corrupt files, and the index file's
+ * fault detection with synthetic vectors. */
+#include "facet_db.h"
+#include "fct_test.h"
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+static const char *tmp_db(char *buf, size_t cap, const char *name)
+{
+    fct_t_tmp_path(buf, cap, name);
+    char side[4400];
+    unlink(buf);
+    snprintf(side, sizeof side, "%s-wal", buf);
+    unlink(side);
+    snprintf(side, sizeof side, "%s-shm", buf);
+    unlink(side);
+    for (int k = 1; fct_desc_kind_name((fct_desc_kind)k); k++) {
+        fct_db_index_file(side, sizeof side, buf, (fct_desc_kind)k);
+        unlink(side);
+    }
+    return buf;
+}
+
+static void test_hash(void)
+{
+    CHECK(fct_hash64("", 0) == 0xEF46DB3751D8E999ull);
+    const char *s = "Nobody inspects the spammish repetition";
+    CHECK(fct_hash64(s, strlen(s)) == 0xFBCEA83C8A378BF1ull);
+    /* Every tail length path differs from its neighbours. */
+    char buf[100];
+    for (int i = 0; i < 100; i++) buf[i] = (char)i;
+    for (int n = 1; n < 100; n++) CHECK(fct_hash64(buf, (size_t)n) != fct_hash64(buf, (size_t)n - 1));
+}
+
+static void test_open_errors(void)
+{
+    char path[4200];
+    fct_db *db = NULL;
+    tmp_db(path, sizeof path, "store_missing.db");
+    CHECK_EQ_INT(fct_db_open(&db, path, 0), FCT_ERR_NOTFOUND);
+    CHECK(db == NULL);
+    CHECK_STR_CONTAINS(fct_last_error(), "does not exist");
+
+    tmp_db(path, sizeof path, "store_garbage.db");
+    FILE *fp = fopen(path, "wb");
+    for (int i = 0; i < 8192; i++) fputc((i * 7919) & 0xff, fp);
+    fclose(fp);
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), FCT_ERR_DB);
+    CHECK_STR_CONTAINS(fct_last_error(), "not a facetdb database or is corrupt");
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_DB);
+
+    /* Another application's SQLite file. */
+    tmp_db(path, sizeof path, "store_foreign.db");
+    sqlite3 *h;
+    sqlite3_open(path, &h);
+    sqlite3_exec(h, "CREATE TABLE t(x)", NULL, NULL, NULL);
+    sqlite3_close(h);
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), FCT_ERR_DB);
+    CHECK_STR_CONTAINS(fct_last_error(), "another application");
+
+    /* A database from the future. */
+    tmp_db(path, sizeof path, "store_future.db");
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
+    fct_db_close(db);
+    db = NULL;
+    sqlite3_open(path, &h);
+    sqlite3_exec(h, "PRAGMA user_version = 99", NULL, NULL, NULL);
+    sqlite3_close(h);
+    CHECK_EQ_INT(fct_db_open(&db, path, 0), FCT_ERR_VERSION);
+    CHECK_STR_CONTAINS(fct_last_error(), "schema version 99");
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_VERSION);
+    fct_db_close(NULL);
+}
+
+/* A fake model with two levels and one vector of every kind. */
+typedef struct fake {
+    fct_db_entry e;
+    fct_db_level lv[2];
+    fct_sig_polygon poly[2][3];
+    fct_db_vector vec[8];
+    float data[8][512];
+} fake;
+
+static void fake_init(fake *f, const char *path, const char *label, uint64_t seed,
+                      const fct_desc_params *p)
+{
+    memset(f, 0, sizeof *f);
+    uint64_t s = seed;
+    f->e.model.path = path;
+    f->e.model.name = "m";
+    f->e.model.label = label;
+    f->e.model.hash = fct_rand_next(&s);
+    f->e.model.size = 1234;
+    f->e.model.n_vertices = 8;
+    f->e.model.n_faces = 12;
+    f->e.model.n_triangles = 12;
+    f->e.model.area = 6;
+    f->e.model.volume = NAN;
+    f->e.model.bbox_hi[0] = f->e.model.bbox_hi[1] = f->e.model.bbox_hi[2] = 1;
+    f->e.model.added = 1e9;
+    for (int l = 0; l < 2; l++) {
+        f->lv[l].report.eps = p->eps[l];
+        f->lv[l].report.n_polygons = 3;
+        f->lv[l].report.compression = 0.5 + l;
+        f->lv[l].report.volume_in = NAN;
+        f->lv[l].n_polygons = 3;
+        f->lv[l].polygons = f->poly[l];
+        for (int i = 0; i < 3; i++) {
+            f->poly[l][i].rank = (uint32_t)i;
+            f->poly[l][i].area = 3 - i;
+            f->poly[l][i].n_vertices = 4 + (uint32_t)i;
+            f->poly[l][i].normal[2] = 1;
+            f->poly[l][i].elongation = 0.25 * i;
+        }
+    }
+    f->e.n_levels = 2;
+    f->e.levels = f->lv;
+    uint32_t nk = 0;
+    for (int k = 1; fct_desc_kind_name((fct_desc_kind)k) && nk < 8; k++, nk++) {
+        uint32_t dim = fct_desc_dim((fct_desc_kind)k, p);
+        if (dim > 512) dim = 512;
+        for (uint32_t j = 0; j < dim; j++) f->data[nk][j] = (float)fct_rand_unit(&s);
+        f->vec[nk] = (fct_db_vector){(fct_desc_kind)k, fct_desc_version((fct_desc_kind)k), dim,
+                                     f->data[nk]};
+    }
+    f->e.n_vectors = nk;
+    f->e.vectors = f->vec;
+}
+
+static int count_polys(void *ctx, int64_t id, double eps, const fct_sig_polygon *p)
+{
+    (void)id;
+    (void)eps;
+    int *n = ctx;
+    if (p->rank == 0) CHECK_NEAR(p->area, 3, 0);
+    (*n)++;
+    return 0;
+}
+
+static void test_roundtrip(void)
+{
+    char path[4200];
+    fct_db *db = NULL;
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    tmp_db(path, sizeof path, "store_rt.db");
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
+    if (!db) return;
+    CHECK_EQ_INT(fct_db_params_get(db, &p), FCT_ERR_NOTFOUND);
+    fct_desc_params_default(&p);
+    CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
+    CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
+    fct_desc_params q = p;
+    q.eps[0] = 0.99;
+    CHECK_EQ_INT(fct_db_params_check_set(db, &q), FCT_ERR_MISMATCH);
+    CHECK_STR_CONTAINS(fct_last_error(), "other thresholds");
+
+    static const char *const paths[] = {"/tmp/it's a \"quoted\" name.off",
+                                        "/tmp/spaces  and\ttabs.ply", "/tmp/ünïcödé-形状.obj",
+                                        "/tmp/new\nline.stl", "/tmp/semi;colon'); DROP TABLE models;--"};
+    const size_t n = sizeof paths / sizeof paths[0];
+    static fake f[5];
+    int64_t ids[5], g0 = -1, g1 = -1;
+    CHECK_EQ_INT(fct_db_generation(db, &g0), 0);
+    CHECK_EQ_INT(fct_db_begin(db), 0);
+    for (size_t i = 0; i < n; i++) {
+        fake_init(&f[i], paths[i], i % 2 ? "b" : "a", i + 1, &p);
+        CHECK_EQ_INT(fct_db_put(db, &f[i].e, &ids[i]), 0);
+    }
+    CHECK_EQ_INT(fct_db_commit(db), 0);
+    CHECK_EQ_INT(fct_db_generation(db, &g1), 0);
+    CHECK_EQ_INT(g1, g0 + 1);
+
+    fct_db_models *m = NULL;
+    CHECK_EQ_INT(fct_db_models_get(&m, db, NULL), 0);
+    CHECK_EQ_INT(m ? m->n : 0, n);
+    for (size_t i = 0; m && i < n && i < m->n; i++) {
+        CHECK(!strcmp(m->items[i].path, paths[i]));
+        CHECK_EQ_INT(m->items[i].id, ids[i]);
+        CHECK(m->items[i].hash == f[i].e.model.hash);
+        CHECK(isnan(m->items[i].volume));
+        CHECK_NEAR(m->items[i].bbox_hi[1], 1, 0);
+    }
+    fct_db_models_free(m);
+    for (size_t i = 0; i < n; i++) {
+        fct_db_filter flt = {0, paths[i], 0, 0};
+        CHECK_EQ_INT(fct_db_models_get(&m, db, &flt), 0);
+        CHECK_EQ_INT(m->n, 1);
+        CHECK_EQ_INT(m->items[0].id, ids[i]);
+        fct_db_models_free(m);
+        fct_db_filter fh = {0, NULL, 1, f[i].e.model.hash};
+        CHECK_EQ_INT(fct_db_models_get(&m, db, &fh), 0);
+        CHECK_EQ_INT(m->n, 1);
+        fct_db_models_free(m);
+    }
+    int np = 0;
+    CHECK_EQ_INT(fct_db_polygons_foreach(db, ids[2], count_polys, &np), 0);
+    CHECK_EQ_INT(np, 6);
+    fct_poly_report r[4];
+    CHECK_EQ_INT(fct_db_reports_get(db, ids[1], r, 4), 2);
+    CHECK_NEAR(r[1].compression, 1.5, 0);
+    CHECK(isnan(r[0].volume_in));
+
+    /* Vectors of the first kind come back bit for bit, with labels. */
+    fct_db_vectors *v = NULL;
+    CHECK_EQ_INT(fct_db_vectors_load(&v, db, f[0].vec[0].kind), 0);
+    if (v) {
+        CHECK_EQ_INT(v->n, n);
+        CHECK_EQ_INT(v->n_labels, 2);
+        CHECK(!strcmp(v->label_names[0], "a") && !strcmp(v->label_names[1], "b"));
+        for (size_t i = 0; i < v->n; i++) {
+            CHECK_EQ_INT(v->ids[i], ids[i]);
+            CHECK_EQ_INT(v->labels[i], i % 2);
+            CHECK(!memcmp(v->data + i * v->dim, f[i].data[0], v->dim * sizeof(float)));
+        }
+        CHECK_EQ_INT(v->generation, g1);
+    }
+    fct_db_vectors_free(v);
+
+    /* Replace by path keeps the id and leaves one copy of every row. */
+    fake_init(&f[0], paths[0], NULL, 99, &p);
+    int64_t id2 = 0;
+    CHECK_EQ_INT(fct_db_put(db, &f[0].e, &id2), 0);
+    CHECK_EQ_INT(id2, ids[0]);
+    np = 0;
+    CHECK_EQ_INT(fct_db_polygons_foreach(db, 0, count_polys, &np), 0);
+    CHECK_EQ_INT(np, 6 * (int)n);
+    fct_db_info info;
+    CHECK_EQ_INT(fct_db_info_get(db, &info), 0);
+    CHECK_EQ_INT(info.n_models, n);
+    CHECK_EQ_INT(info.n_labelled, n - 1);
+    CHECK_EQ_INT(info.schema_version, FCT_DB_SCHEMA_VERSION);
+    CHECK_EQ_INT(info.generation, g1 + 1);
+
+    /* Move, label, remove. */
+    CHECK_EQ_INT(fct_db_move(db, ids[1], "/elsewhere/x.off", "x"), 0);
+    CHECK_EQ_INT(fct_db_set_label(db, ids[1], "z"), 0);
+    fct_db_filter flt = {ids[1], NULL, 0, 0};
+    CHECK_EQ_INT(fct_db_models_get(&m, db, &flt), 0);
+    CHECK(m->n == 1 && !strcmp(m->items[0].path, "/elsewhere/x.off") &&
+          !strcmp(m->items[0].label, "z"));
+    fct_db_models_free(m);
+    CHECK_EQ_INT(fct_db_generation(db, &g0), 0);
+    CHECK_EQ_INT(g0, g1 + 1); /* moves and labels keep the descriptor set */
+    CHECK_EQ_INT(fct_db_remove(db, ids[3]), 0);
+    CHECK_EQ_INT(fct_db_remove(db, ids[3]), FCT_ERR_NOTFOUND);
+    CHECK_EQ_INT(fct_db_move(db, 12345, "/x", "x"), FCT_ERR_NOTFOUND);
+    CHECK_EQ_INT(fct_db_generation(db, &g0), 0);
+    CHECK_EQ_INT(g0, g1 + 2);
+    np = 0;
+    CHECK_EQ_INT(fct_db_polygons_foreach(db, ids[3], count_polys, &np), 0);
+    CHECK_EQ_INT(np, 0);
+
+    /* A rolled-back batch leaves nothing. */
+    CHECK_EQ_INT(fct_db_begin(db), 0);
+    fake_init(&f[4], "/tmp/rolled-back.off", NULL, 7, &p);
+    CHECK_EQ_INT(fct_db_put(db, &f[4].e, NULL), 0);
+    CHECK_EQ_INT(fct_db_rollback(db), 0);
+    fct_db_filter fr = {0, "/tmp/rolled-back.off", 0, 0};
+    CHECK_EQ_INT(fct_db_models_get(&m, db, &fr), 0);
+    CHECK_EQ_INT(m->n, 0);
+    fct_db_models_free(m);
+    fct_db_close(db);
+
+    /* Reopen read-only: everything is still there. */
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), 0);
+    CHECK_EQ_INT(fct_db_models_get(&m, db, NULL), 0);
+    CHECK_EQ_INT(m ? m->n : 0, n - 1);
+    fct_db_models_free(m);
+    CHECK(fct_db_put(db, &f[4].e, NULL) != 0);
+    fct_db_close(db);
+}
+
+/* ---- index ---------------------------------------------------------------- */
+
+static int fill_random(fct_db *db, uint32_t n, uint64_t seed, fct_desc_kind *kind_out)
+{
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    if (fct_db_params_check_set(db, &p)) return -1;
+    fct_desc_kind kind = (fct_desc_kind)1;
+    uint32_t dim = fct_desc_dim(kind, &p);
+    float *x = malloc(dim * sizeof *x);
+    char path[64];
+    uint64_t s = seed;
+    if (fct_db_begin(db)) return -1;
+    for (uint32_t i = 0; i < n; i++) {
+        /* Clustered data, like descriptors of shape classes. */
+        uint64_t c = i % 20, cs = c * 7 + 1;
+        for (uint32_t j = 0; j < dim; j++)
+            x[j] = (float)(fct_rand_unit(&cs) + 0.15 * fct_rand_unit(&s));
+        fct_db_vector v = {kind, fct_desc_version(kind), dim, x};
+        fct_db_entry e;
+        memset(&e, 0, sizeof e);
+        snprintf(path, sizeof path, "/synthetic/%u.off", i);
+        e.model.path = path;
+        e.model.name = path + 11;
+        e.model.hash = fct_rand_next(&s);
+        e.n_vectors = 1;
+        e.vectors = &v;
+        if (fct_db_put(db, &e, NULL)) return -1;
+    }
+    free(x);
+    *kind_out = kind;
+    return fct_db_commit(db);
+}
+
+static void test_index_recall(void)
+{
+    char path[4200];
+    fct_db *db = NULL;
+    fct_desc_kind kind;
+    uint32_t n = getenv("FCT_SANITIZED") ? 2500 : 5000;
+    tmp_db(path, sizeof path, "store_index.db");
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
+    if (!db) return;
+    CHECK_EQ_INT(fill_random(db, n, 5, &kind), 0);
+    fct_db_index *ix = NULL;
+    char notice[512];
+    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    if (!ix) return;
+    CHECK_EQ_INT(fct_db_index_method(ix), FCT_INDEX_KDTREE);
+    CHECK_STR_CONTAINS(notice, "is missing");
+    const fct_db_vectors *v = fct_db_index_vectors(ix);
+    CHECK_EQ_INT(v->n, n);
+    /* Queries: stored vectors perturbed a little; recall@10 vs exact. */
+    uint64_t s = 77;
+    float *q = malloc(v->dim * sizeof *q);
+    fct_db_hit a[10], b[10];
+    int hits = 0, total = 0, top_ok = 0, nq = 200;
+    for (int t = 0; t < nq; t++) {
+        size_t r = (size_t)(fct_rand_next(&s) % v->n);
+        for (uint32_t j = 0; j < v->dim; j++)
+            q[j] = v->data[r * v->dim + j] + (float)(0.05 * (fct_rand_unit(&s) - 0.5));
+        int na = fct_db_index_search(ix, q, 10, 1, a), nb = fct_db_index_search(ix, q, 10, 0, b);
+        CHECK_EQ_INT(na, 10);
+        CHECK_EQ_INT(nb, 10);
+        for (int i = 0; i < na; i++)
+            for (int j = 0; j < nb; j++)
+                if (a[i].id == b[j].id) hits++;
+        total += na;
+        top_ok += a[0].id == b[0].id;
+        for (int i = 1; i < na; i++) CHECK(a[i - 1].distance <= a[i].distance);
+    }
+    double recall = (double)hits / total;
+    printf("recall@10 (kd-forest vs exact, %u vectors of dim %u): %.3f, top-1 agreement %d/%d\n",
+           n, v->dim, recall, top_ok, nq);
+    CHECK(recall >= 0.95);
+    /* Stored vector queried exactly: itself at distance 0. */
+    CHECK_EQ_INT(fct_db_index_search(ix, v->data + 17 * v->dim, 3, 0, a), 3);
+    CHECK(a[0].id == v->ids[17] && a[0].distance == 0);
+    /* k > 250 falls back to the exact scan and stays ordered. */
+    fct_db_hit *big = malloc(300 * sizeof *big);
+    CHECK_EQ_INT(fct_db_index_search(ix, q, 300, 0, big), 300);
+    for (int i = 1; i < 300; i++) CHECK(big[i - 1].distance <= big[i].distance);
+    free(big);
+    free(q);
+    fct_db_index_free(ix);
+
+    /* Reopened: the saved file is used as is. */
+    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    CHECK_MSG(notice[0] == '\0', "notice: %s", notice);
+    fct_db_index_free(ix);
+
+    char file[4400], copy[4500];
+    fct_db_index_file(file, sizeof file, path, kind);
+    snprintf(copy, sizeof copy, "%s.good", file);
+    char cmd[9100];
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", file, copy);
+    CHECK_EQ_INT(system(cmd), 0);
+    FILE *fp = fopen(file, "rb");
+    fseek(fp, 0, SEEK_END);
+    long size = ftell(fp);
+    fclose(fp);
+
+    struct {
+        const char *what, *expect;
+    } faults[] = {{"truncate", "truncated"},   {"flip", "corrupt"},
+                  {"delete", "missing"},       {"garbage", "trailer"},
+                  {"payload-trunc", "trailer"}};
+    for (size_t fi = 0; fi < sizeof faults / sizeof faults[0]; fi++) {
+        snprintf(cmd, sizeof cmd, "cp '%s' '%s'", copy, file);
+        CHECK_EQ_INT(system(cmd), 0);
+        if (!strcmp(faults[fi].what, "truncate")) {
+            CHECK_EQ_INT(truncate(file, size / 2), 0);
+        } else if (!strcmp(faults[fi].what, "payload-trunc")) {
+            CHECK_EQ_INT(truncate(file, size - 1), 0);
+        } else if (!strcmp(faults[fi].what, "flip")) {
+            fp = fopen(file, "r+b");
+            fseek(fp, size / 3, SEEK_SET);
+            int c = fgetc(fp);
+            fseek(fp, size / 3, SEEK_SET);
+            fputc(c ^ 0x10, fp);
+            fclose(fp);
+        } else if (!strcmp(faults[fi].what, "delete")) {
+            CHECK_EQ_INT(unlink(file), 0);
+        } else {
+            fp = fopen(file, "wb");
+            for (long i = 0; i < size; i++) fputc((int)((i * 131) & 0xff), fp);
+            fclose(fp);
+        }
+        CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+        CHECK_MSG(strstr(notice, faults[fi].expect) && strstr(notice, "rebuilt"),
+                  "%s: notice '%s'", faults[fi].what, notice);
+        fct_db_index_free(ix);
+        /* The rebuilt file is good again. */
+        CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+        CHECK_MSG(notice[0] == '\0', "%s: after rebuild: %s", faults[fi].what, notice);
+        fct_db_index_free(ix);
+    }
+
+    /* Stale: the database changed after the file was written. */
+    CHECK_EQ_INT(fct_db_remove(db, 5), 0);
+    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    CHECK_STR_CONTAINS(notice, "stale");
+    fct_db_index_free(ix);
+    fct_db_close(db);
+
+    /* From another database: same vectors, other uid. */
+    char other[4200], ofile[4400];
+    tmp_db(other, sizeof other, "store_index_other.db");
+    CHECK_EQ_INT(fct_db_open(&db, other, FCT_DB_CREATE), 0);
+    CHECK_EQ_INT(fill_random(db, n, 5, &kind), 0);
+    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    fct_db_index_free(ix);
+    fct_db_index_file(ofile, sizeof ofile, other, kind);
+    snprintf(cmd, sizeof cmd, "cp '%s' '%s'", copy, ofile);
+    CHECK_EQ_INT(system(cmd), 0);
+    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    CHECK_STR_CONTAINS(notice, "another database");
+    fct_db_index_free(ix);
+    fct_db_close(db);
+    unlink(copy);
+}
+
+FCT_TESTS(TEST(test_hash), TEST(test_open_errors), TEST(test_roundtrip), TEST(test_index_recall))
