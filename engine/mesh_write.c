@@ -1,0 +1,290 @@
+/* Mesh writers: OFF, OBJ, PLY (ascii, binary little/big endian) and STL.
+ *
+ * The input faces (n-gons) are written, not the triangulation (STL excepted:
+ * it only knows triangles).  ASCII coordinates use the shortest of %.15g,
+ * %.16g and %.17g that reads back to the same double, so a round trip is
+ * bit-exact; binary PLY stores float64.  Binary STL stores float32 (its
+ * format), so it is exact only for coordinates that are floats already. */
+#include "engine_internal.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Shortest round-trip text of d into buf (>= 32 bytes); returns its length. */
+static int fmt_double(char *buf, double d)
+{
+    int n = 0;
+    for (int prec = 15; prec <= 17; prec++) {
+        n = snprintf(buf, 32, "%.*g", prec, d);
+        if (prec == 17 || strtod(buf, NULL) == d) break;
+    }
+    return n;
+}
+
+static char *put_u32(char *p, uint32_t v)
+{
+    char tmp[12];
+    int n = 0;
+    do {
+        tmp[n++] = (char)('0' + v % 10);
+        v /= 10;
+    } while (v);
+    while (n) *p++ = tmp[--n];
+    return p;
+}
+
+static char *put_xyz(char *p, const double *x, char sep)
+{
+    for (int k = 0; k < 3; k++) {
+        if (k) *p++ = sep;
+        p += fmt_double(p, x[k]);
+    }
+    return p;
+}
+
+typedef struct wctx {
+    const fct_mesh *m;
+    FILE *fp;
+    int colors;
+    uint32_t max_face;
+} wctx;
+
+static void write_off(const wctx *w)
+{
+    const fct_mesh *m = w->m;
+    char line[256];
+    fprintf(w->fp, "%s\n%u %u 0\n", "OFF", m->n_vertices, m->n_faces);
+    for (uint32_t v = 0; v < m->n_vertices; v++) {
+        char *p = put_xyz(line, m->positions + 3 * (size_t)v, ' ');
+        *p++ = '\n';
+        fwrite(line, 1, (size_t)(p - line), w->fp);
+    }
+    for (uint32_t f = 0; f < m->n_faces; f++) {
+        uint32_t n = fct_mesh_face_size(m, f);
+        const uint32_t *iv = fct_mesh_face_verts(m, f);
+        char *p = put_u32(line, n);
+        for (uint32_t i = 0; i < n; i++) {
+            *p++ = ' ';
+            p = put_u32(p, iv[i]);
+            if (p - line > 200) {
+                fwrite(line, 1, (size_t)(p - line), w->fp);
+                p = line;
+            }
+        }
+        if (w->colors)
+            for (int k = 0; k < 4; k++) {
+                *p++ = ' ';
+                p = put_u32(p, m->face_colors[4 * (size_t)f + k]);
+            }
+        *p++ = '\n';
+        fwrite(line, 1, (size_t)(p - line), w->fp);
+    }
+}
+
+static void write_obj(const wctx *w)
+{
+    const fct_mesh *m = w->m;
+    char line[256];
+    fputs("# written by facetdb\n", w->fp);
+    for (uint32_t v = 0; v < m->n_vertices; v++) {
+        char *p = line;
+        *p++ = 'v';
+        *p++ = ' ';
+        p = put_xyz(p, m->positions + 3 * (size_t)v, ' ');
+        *p++ = '\n';
+        fwrite(line, 1, (size_t)(p - line), w->fp);
+    }
+    for (uint32_t f = 0; f < m->n_faces; f++) {
+        uint32_t n = fct_mesh_face_size(m, f);
+        const uint32_t *iv = fct_mesh_face_verts(m, f);
+        char *p = line;
+        *p++ = 'f';
+        for (uint32_t i = 0; i < n; i++) {
+            *p++ = ' ';
+            p = put_u32(p, iv[i] + 1);
+            if (p - line > 200) {
+                fwrite(line, 1, (size_t)(p - line), w->fp);
+                p = line;
+            }
+        }
+        *p++ = '\n';
+        fwrite(line, 1, (size_t)(p - line), w->fp);
+    }
+}
+
+static void put_be_le(FILE *fp, const void *src, size_t size, int swap)
+{
+    unsigned char b[8];
+    memcpy(b, src, size);
+    if (swap)
+        for (size_t i = 0; i < size / 2; i++) {
+            unsigned char t = b[i];
+            b[i] = b[size - 1 - i];
+            b[size - 1 - i] = t;
+        }
+    fwrite(b, 1, size, fp);
+}
+
+static void write_ply(const wctx *w, int binary, int big)
+{
+    const fct_mesh *m = w->m;
+    FILE *fp = w->fp;
+    int wide_count = w->max_face > 255;
+    int swap = binary && (big != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__));
+    fprintf(fp, "ply\nformat %s 1.0\ncomment written by facetdb\n",
+            !binary ? "ascii" : big ? "binary_big_endian" : "binary_little_endian");
+    fprintf(fp, "element vertex %u\nproperty double x\nproperty double y\nproperty double z\n",
+            m->n_vertices);
+    fprintf(fp, "element face %u\nproperty list %s %s vertex_indices\n", m->n_faces,
+            wide_count ? "uint" : "uchar", m->n_vertices > INT32_MAX ? "uint" : "int");
+    if (w->colors)
+        fputs("property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n",
+              fp);
+    fputs("end_header\n", fp);
+    char line[256];
+    for (uint32_t v = 0; v < m->n_vertices; v++) {
+        const double *x = m->positions + 3 * (size_t)v;
+        if (binary) {
+            for (int k = 0; k < 3; k++) put_be_le(fp, x + k, 8, swap);
+            continue;
+        }
+        char *p = put_xyz(line, x, ' ');
+        *p++ = '\n';
+        fwrite(line, 1, (size_t)(p - line), fp);
+    }
+    for (uint32_t f = 0; f < m->n_faces; f++) {
+        uint32_t n = fct_mesh_face_size(m, f);
+        const uint32_t *iv = fct_mesh_face_verts(m, f);
+        const uint8_t *c = w->colors ? m->face_colors + 4 * (size_t)f : NULL;
+        if (binary) {
+            if (wide_count) put_be_le(fp, &n, 4, swap);
+            else fputc((int)n, fp);
+            if (!swap) fwrite(iv, sizeof *iv, n, fp);
+            else
+                for (uint32_t i = 0; i < n; i++) put_be_le(fp, iv + i, 4, 1);
+            if (c) fwrite(c, 1, 4, fp);
+            continue;
+        }
+        char *p = put_u32(line, n);
+        for (uint32_t i = 0; i < n; i++) {
+            *p++ = ' ';
+            p = put_u32(p, iv[i]);
+            if (p - line > 200) {
+                fwrite(line, 1, (size_t)(p - line), fp);
+                p = line;
+            }
+        }
+        for (int k = 0; c && k < 4; k++) {
+            *p++ = ' ';
+            p = put_u32(p, c[k]);
+        }
+        *p++ = '\n';
+        fwrite(line, 1, (size_t)(p - line), fp);
+    }
+}
+
+static void tri_normal(const fct_mesh *m, uint32_t t, double n[3])
+{
+    const double *a = m->positions + 3 * (size_t)m->triangles[3 * (size_t)t];
+    const double *b = m->positions + 3 * (size_t)m->triangles[3 * (size_t)t + 1];
+    const double *c = m->positions + 3 * (size_t)m->triangles[3 * (size_t)t + 2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    n[0] = u[1] * v[2] - u[2] * v[1];
+    n[1] = u[2] * v[0] - u[0] * v[2];
+    n[2] = u[0] * v[1] - u[1] * v[0];
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int k = 0; k < 3; k++) n[k] = l > 0 ? n[k] / l : 0;
+}
+
+static void write_stl(const wctx *w, int binary)
+{
+    const fct_mesh *m = w->m;
+    FILE *fp = w->fp;
+    if (binary) {
+        char header[80];
+        memset(header, 0, sizeof header);
+        memcpy(header, "binary STL written by facetdb", 29);
+        fwrite(header, 1, 80, fp);
+        uint32_t n = m->n_triangles;
+        put_be_le(fp, &n, 4, __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__);
+        for (uint32_t t = 0; t < m->n_triangles; t++) {
+            unsigned char rec[50];
+            double nn[3];
+            float f[12];
+            tri_normal(m, t, nn);
+            for (int k = 0; k < 3; k++) f[k] = (float)nn[k];
+            for (int j = 0; j < 3; j++)
+                for (int k = 0; k < 3; k++)
+                    f[3 + 3 * j + k] = (float)m->positions[3 * (size_t)m->triangles[3 * (size_t)t + j] + k];
+            memcpy(rec, f, 48);
+            rec[48] = rec[49] = 0;
+            fwrite(rec, 1, 50, fp);
+        }
+        return;
+    }
+    char line[256];
+    fputs("solid facetdb\n", fp);
+    for (uint32_t t = 0; t < m->n_triangles; t++) {
+        double nn[3];
+        tri_normal(m, t, nn);
+        char *p = line + sprintf(line, "facet normal ");
+        p = put_xyz(p, nn, ' ');
+        p += sprintf(p, "\n outer loop\n");
+        fwrite(line, 1, (size_t)(p - line), fp);
+        for (int j = 0; j < 3; j++) {
+            p = line + sprintf(line, "  vertex ");
+            p = put_xyz(p, m->positions + 3 * (size_t)m->triangles[3 * (size_t)t + j], ' ');
+            *p++ = '\n';
+            fwrite(line, 1, (size_t)(p - line), fp);
+        }
+        fputs(" endloop\nendfacet\n", fp);
+    }
+    fputs("endsolid facetdb\n", fp);
+}
+
+int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct_write_opts *opts)
+{
+    const char *nm = name ? name : "<stream>";
+    if (!m || !fp) return fct_error_set(FCT_ERR_INVALID, "cannot write '%s': no mesh or stream", nm);
+    fct_format fmt = opts ? opts->format : FCT_FMT_AUTO;
+    if (fmt == FCT_FMT_AUTO) fmt = fct_format_from_path(name);
+    if (fmt == FCT_FMT_AUTO) fmt = FCT_FMT_OFF;
+    wctx w = {m, fp, (opts ? opts->colors : 1) && m->face_colors, 0};
+    for (uint32_t f = 0; f < m->n_faces; f++) {
+        uint32_t n = fct_mesh_face_size(m, f);
+        if (n > w.max_face) w.max_face = n;
+    }
+    switch (fmt) {
+    case FCT_FMT_OFF: write_off(&w); break;
+    case FCT_FMT_OBJ: write_obj(&w); break;
+    case FCT_FMT_PLY: write_ply(&w, opts && opts->binary, opts && opts->big_endian); break;
+    case FCT_FMT_STL: write_stl(&w, opts && opts->binary); break;
+    default: return fct_error_set(FCT_ERR_INVALID, "cannot write '%s': unknown format", nm);
+    }
+    if (fflush(fp) != 0 || ferror(fp))
+        return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", nm, strerror(errno ? errno : EIO));
+    return FCT_OK;
+}
+
+int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *opts)
+{
+    if (!path) return fct_error_set(FCT_ERR_INVALID, "cannot write: no path given");
+    fct_write_opts o = {FCT_FMT_AUTO, 0, 0, 1};
+    if (opts) o = *opts;
+    if (o.format == FCT_FMT_AUTO) o.format = fct_format_from_path(path);
+    if (o.format == FCT_FMT_AUTO) o.format = FCT_FMT_OFF;
+    if (!strcmp(path, "-")) return fct_mesh_write_file(m, stdout, "<stdout>", &o);
+    FILE *fp = fopen(path, "wb");
+    if (!fp) return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    static const size_t bufsize = 1 << 20;
+    char *buf = malloc(bufsize);
+    if (buf) setvbuf(fp, buf, _IOFBF, bufsize);
+    int rc = fct_mesh_write_file(m, fp, path, &o);
+    if (fclose(fp) != 0 && !rc) rc = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    free(buf);
+    if (rc) remove(path);
+    return rc;
+}
