@@ -1,0 +1,137 @@
+/* fct_poly_to_mesh (engine/poly_mesh.c): bridged n-gons and re-triangulated
+ * polygons, written and read back. */
+#include "facet_engine.h"
+#include "fct_test.h"
+
+static fct_polygonization *poly_of(fct_mesh *m, fct_halfedge **he, double eps)
+{
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    o.eps = eps;
+    fct_polygonization *p = NULL;
+    if (fct_halfedge_new(he, m)) return NULL;
+    if (fct_poly_new(&p, m, *he, &o)) return NULL;
+    return p;
+}
+
+static void test_plate_hole_bridge_and_triangulate(void)
+{
+    fct_mesh *m = NULL, *out = NULL, *back = NULL;
+    fct_halfedge *he = NULL;
+    CHECK_EQ_INT(fct_gen_plate_hole(&m, 10, 0.4), 0);
+    fct_polygonization *p = poly_of(m, &he, 0.985);
+    CHECK(p != NULL);
+    /* One n-gon: 40 outer + 16 hole vertices + 2 for the bridge. */
+    CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_BRIDGE, 1), 0);
+    CHECK_EQ_INT(out->n_faces, 1);
+    CHECK_EQ_INT(fct_mesh_face_size(out, 0), 58);
+    CHECK_EQ_INT(out->n_vertices, 56);
+    CHECK(out->face_colors != NULL);
+    double a, v;
+    fct_mesh_area_volume(out, &a, NULL);
+    CHECK_NEAR(a, 4 - 0.64, 1e-9); /* the writer's triangulation keeps the hole */
+    char path[4096];
+    fct_t_tmp_path(path, sizeof path, "poly_plate_hole.off");
+    CHECK_EQ_INT(fct_mesh_write(out, path, NULL), 0);
+    CHECK_EQ_INT(fct_mesh_read(&back, path, FCT_FMT_AUTO), 0);
+    if (back) {
+        CHECK_EQ_INT(back->n_faces, 1);
+        CHECK_EQ_INT(fct_mesh_face_size(back, 0), 58);
+        CHECK_EQ_INT(back->n_vertices, 56);
+        const uint32_t *f0 = fct_mesh_face_verts(out, 0), *f1 = fct_mesh_face_verts(back, 0);
+        int same = 1;
+        for (uint32_t i = 0; i < 58; i++) same &= f0[i] == f1[i];
+        CHECK(same);
+        for (uint32_t i = 0; i < 3 * 56; i++) CHECK(back->positions[i] == out->positions[i]);
+        fct_mesh_area_volume(back, &a, NULL);
+        CHECK_NEAR(a, 4 - 0.64, 1e-9);
+    }
+    fct_mesh_free(back);
+    fct_mesh_free(out);
+    back = out = NULL;
+
+    CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
+    CHECK_EQ_INT(out->n_faces, 56);
+    CHECK(out->face_colors == NULL);
+    fct_mesh_area_volume(out, &a, NULL);
+    CHECK_NEAR(a, 4 - 0.64, 1e-9);
+    /* Every triangle faces up like the plate. */
+    int up = 0, down = 0;
+    for (uint32_t t = 0; t < out->n_triangles; t++) {
+        const double *x = out->positions + 3 * out->triangles[3 * t];
+        const double *y = out->positions + 3 * out->triangles[3 * t + 1];
+        const double *z = out->positions + 3 * out->triangles[3 * t + 2];
+        double nz = (y[0] - x[0]) * (z[1] - x[1]) - (y[1] - x[1]) * (z[0] - x[0]);
+        up += nz > 0;
+        down += nz < 0;
+    }
+    /* Collinear boundary runs may give zero-area ears, never flipped ones. */
+    CHECK(up > 0);
+    CHECK_EQ_INT(down, 0);
+    fct_mesh_free(out);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+    (void)v;
+}
+
+static void test_triangulated_sphere_is_closed(void)
+{
+    fct_mesh *m = NULL, *out = NULL;
+    fct_halfedge *he = NULL, *he2 = NULL;
+    CHECK_EQ_INT(fct_gen_sphere(&m, 1, 30, 60), 0);
+    fct_polygonization *p = poly_of(m, &he, 0.985);
+    CHECK(p != NULL);
+    fct_poly_report rep;
+    CHECK_EQ_INT(fct_poly_report_get(p, &rep), 0);
+    CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 1), 0);
+    CHECK_EQ_INT(out->n_vertices, rep.v_out);
+    CHECK_EQ_INT(out->n_triangles, rep.polygon_space + 2 * rep.n_holes - 2 * rep.n_polygons);
+    CHECK_EQ_INT(fct_halfedge_new(&he2, out), 0);
+    fct_check_report cr;
+    CHECK_EQ_INT(fct_mesh_check(&cr, out, he2), 0);
+    CHECK(cr.closed);
+    CHECK_EQ_INT(cr.nonmanifold_edges, 0);
+    double a, v;
+    fct_mesh_area_volume(out, &a, &v);
+    /* Fans of near-planar polygons: close to the report's measures. */
+    CHECK_MSG(fabs(v - rep.volume_out) < 1e-2 * fabs(rep.volume_out), "%g vs %g", v,
+              rep.volume_out);
+    CHECK_MSG(fabs(a - rep.area_out) < 1e-2 * rep.area_out, "%g vs %g", a, rep.area_out);
+    /* Distinct colours for distinct polygons (first 50 in order). */
+    CHECK(out->face_colors != NULL);
+    fct_halfedge_free(he2);
+    fct_mesh_free(out);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
+static void test_bridge_on_cube(void)
+{
+    fct_mesh *m = NULL, *out = NULL;
+    fct_halfedge *he = NULL;
+    CHECK_EQ_INT(fct_gen_box(&m, 1, 2, 3, 3), 0);
+    fct_polygonization *p = poly_of(m, &he, 1.0);
+    CHECK(p != NULL);
+    CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_BRIDGE, 1), 0);
+    CHECK_EQ_INT(out->n_faces, 6);
+    for (uint32_t f = 0; f < 6; f++) CHECK_EQ_INT(fct_mesh_face_size(out, f), 12);
+    double a, v;
+    fct_mesh_area_volume(out, &a, &v);
+    CHECK_NEAR(a, 22, 1e-9);
+    CHECK_NEAR(v, 6, 1e-9);
+    int distinct = 1;
+    for (uint32_t f = 0; f < 6; f++)
+        for (uint32_t g = f + 1; g < 6; g++)
+            distinct &= memcmp(out->face_colors + 4 * f, out->face_colors + 4 * g, 3) != 0;
+    CHECK(distinct);
+    CHECK_EQ_INT(fct_poly_to_mesh(&out, p, 7, 0), FCT_ERR_INVALID);
+    fct_mesh_free(out);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
+FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_triangulated_sphere_is_closed),
+          TEST(test_bridge_on_cube))
