@@ -1,0 +1,271 @@
+/* Ear clipping of polygons with holes: every case gives ring length - 2
+ * triangles, counter-clockwise, covering exactly the polygon's area, with
+ * every non-degenerate triangle inside the polygon. */
+#include "engine_internal.h"
+#include "fct_test.h"
+
+typedef struct poly {
+    double pts[2 * 8192];
+    uint32_t off[64];
+    uint32_t n_loops, n;
+} poly;
+
+static void begin_loop(poly *p)
+{
+    p->off[p->n_loops++] = p->n;
+    p->off[p->n_loops] = p->n;
+}
+
+static void add_pt(poly *p, double x, double y)
+{
+    p->pts[2 * p->n] = x;
+    p->pts[2 * p->n + 1] = y;
+    p->n++;
+    p->off[p->n_loops] = p->n;
+}
+
+static void rect(poly *p, double x0, double y0, double x1, double y1, int ccw)
+{
+    begin_loop(p);
+    if (ccw) {
+        add_pt(p, x0, y0), add_pt(p, x1, y0), add_pt(p, x1, y1), add_pt(p, x0, y1);
+    } else {
+        add_pt(p, x0, y0), add_pt(p, x0, y1), add_pt(p, x1, y1), add_pt(p, x1, y0);
+    }
+}
+
+static double area2(const double *pts, uint32_t a, uint32_t b, uint32_t c)
+{
+    return (pts[2 * b] - pts[2 * a]) * (pts[2 * c + 1] - pts[2 * a + 1]) -
+           (pts[2 * b + 1] - pts[2 * a + 1]) * (pts[2 * c] - pts[2 * a]);
+}
+
+/* |signed area| of loop 0 minus those of the others. */
+static double poly_area(const poly *p)
+{
+    double total = 0;
+    for (uint32_t l = 0; l < p->n_loops; l++) {
+        double s = 0;
+        for (uint32_t i = p->off[l]; i < p->off[l + 1]; i++) {
+            uint32_t j = i + 1 == p->off[l + 1] ? p->off[l] : i + 1;
+            s += p->pts[2 * i] * p->pts[2 * j + 1] - p->pts[2 * j] * p->pts[2 * i + 1];
+        }
+        total += (l == 0 ? 1 : -1) * fabs(s) / 2;
+    }
+    return total;
+}
+
+/* Even-odd point in polygon (all loops). */
+static int inside(const poly *p, double x, double y)
+{
+    int in = 0;
+    for (uint32_t l = 0; l < p->n_loops; l++)
+        for (uint32_t i = p->off[l]; i < p->off[l + 1]; i++) {
+            uint32_t j = i + 1 == p->off[l + 1] ? p->off[l] : i + 1;
+            double xi = p->pts[2 * i], yi = p->pts[2 * i + 1], xj = p->pts[2 * j], yj = p->pts[2 * j + 1];
+            if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
+        }
+    return in;
+}
+
+/* Clip p and check the promises; `simple` = the polygon is simple (weakly),
+ * so the triangles must tile it exactly. */
+static void check_clip(const poly *p, int simple, const char *what)
+{
+    uint32_t L = p->n + 2 * (p->n_loops - 1);
+    uint32_t *tri = malloc(sizeof(uint32_t) * 3 * (L + 2));
+    int nt = fcti_earclip(tri, p->pts, p->off, p->n_loops);
+    CHECK_MSG(nt == (int)L - 2, "%s: %d triangles for ring %u", what, nt, L);
+    double sum = 0, bad = 0, scale = 0;
+    int outside = 0;
+    for (uint32_t i = 0; i < p->n; i++) {
+        double a = fabs(p->pts[2 * i]) + fabs(p->pts[2 * i + 1]);
+        if (a > scale) scale = a;
+    }
+    for (int t = 0; t < nt; t++) {
+        const uint32_t *v = tri + 3 * t;
+        CHECK_MSG(v[0] < p->n && v[1] < p->n && v[2] < p->n, "%s: index out of range", what);
+        double a = area2(p->pts, v[0], v[1], v[2]) / 2;
+        sum += a;
+        if (a < -1e-12 * scale * scale) bad += -a;
+        if (a > 1e-9 * scale * scale) {
+            double cx = (p->pts[2 * v[0]] + p->pts[2 * v[1]] + p->pts[2 * v[2]]) / 3;
+            double cy = (p->pts[2 * v[0] + 1] + p->pts[2 * v[1] + 1] + p->pts[2 * v[2] + 1]) / 3;
+            if (!inside(p, cx, cy)) outside++;
+        }
+    }
+    if (simple) {
+        double want = poly_area(p);
+        CHECK_MSG(fabs(sum - want) <= 1e-9 * (fabs(want) + scale * scale), "%s: area %.17g, want %.17g", what, sum, want);
+        CHECK_MSG(bad == 0, "%s: clockwise triangles of total area %g", what, bad);
+        CHECK_MSG(outside == 0, "%s: %d triangles outside", what, outside);
+    }
+    free(tri);
+}
+
+static poly P;
+
+static void test_square_and_hole(void)
+{
+    memset(&P, 0, sizeof P);
+    rect(&P, 0, 0, 1, 1, 1);
+    check_clip(&P, 1, "square");
+    memset(&P, 0, sizeof P);
+    rect(&P, 0, 0, 3, 3, 0); /* clockwise outer: any orientation is accepted */
+    rect(&P, 1, 1, 2, 2, 1);
+    check_clip(&P, 1, "square with hole");
+    uint32_t ring[16];
+    int len = fcti_bridge_holes(ring, P.pts, P.off, P.n_loops);
+    CHECK_EQ_INT(len, 10);
+    int seen[8] = {0};
+    for (int i = 0; i < len; i++) seen[ring[i]]++;
+    for (int i = 0; i < 8; i++) CHECK(seen[i] >= 1);
+    /* ring runs counter-clockwise */
+    double s = 0;
+    for (int i = 0; i < len; i++) {
+        uint32_t a = ring[i], b = ring[(i + 1) % len];
+        s += P.pts[2 * a] * P.pts[2 * b + 1] - P.pts[2 * b] * P.pts[2 * a + 1];
+    }
+    CHECK_NEAR(s / 2, 8, 1e-12);
+}
+
+static void test_many_holes(void)
+{
+    memset(&P, 0, sizeof P);
+    rect(&P, 0, 0, 10, 10, 1);
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) rect(&P, 1 + 2.2 * i, 1 + 2.2 * j, 2 + 2.2 * i, 2.5 + 2.2 * j, (i + j) & 1);
+    check_clip(&P, 1, "grid of 16 holes");
+    /* holes sharing an x coordinate with the outer's vertices and each other */
+    memset(&P, 0, sizeof P);
+    rect(&P, 0, 0, 4, 4, 1);
+    rect(&P, 1, 1, 2, 2, 1);
+    rect(&P, 1, 2.5, 2, 3.5, 1);
+    rect(&P, 2.5, 1, 3, 3, 0);
+    check_clip(&P, 1, "aligned holes");
+}
+
+static void test_l_and_comb(void)
+{
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    add_pt(&P, 0, 0), add_pt(&P, 2, 0), add_pt(&P, 2, 1), add_pt(&P, 1, 1), add_pt(&P, 1, 2), add_pt(&P, 0, 2);
+    check_clip(&P, 1, "L shape");
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    int teeth = 200;
+    add_pt(&P, 0, 0);
+    add_pt(&P, teeth, 0);
+    for (int i = teeth; i > 0; i--) {
+        add_pt(&P, i, 5);
+        add_pt(&P, i - 0.5, 5);
+        add_pt(&P, i - 0.5, 1);
+        add_pt(&P, i - 1, 1);
+    }
+    check_clip(&P, 1, "comb");
+}
+
+static void test_collinear_repeated(void)
+{
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    for (int i = 0; i < 10; i++) add_pt(&P, i, 0);
+    for (int i = 0; i < 10; i++) add_pt(&P, 10, i);
+    add_pt(&P, 10, 10);
+    add_pt(&P, 10, 10); /* repeated */
+    for (int i = 10; i > 0; i--) add_pt(&P, i, 10);
+    for (int i = 10; i > 0; i--) add_pt(&P, 0, i);
+    check_clip(&P, 1, "collinear runs");
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    for (int i = 0; i < 50; i++) add_pt(&P, i, 2 * i); /* zero area: must still terminate */
+    check_clip(&P, 0, "all collinear");
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    for (int i = 0; i < 20; i++) add_pt(&P, 1, 1); /* one point repeated */
+    check_clip(&P, 0, "one point");
+}
+
+static void test_pinched(void)
+{
+    /* Two squares touching at (1,1), walked as one loop through it twice. */
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    add_pt(&P, 0, 0), add_pt(&P, 1, 0), add_pt(&P, 1, 1), add_pt(&P, 2, 1), add_pt(&P, 2, 2);
+    add_pt(&P, 1, 2), add_pt(&P, 1, 1), add_pt(&P, 0, 1);
+    check_clip(&P, 1, "pinched");
+    /* A hole touching the outer boundary at a vertex. */
+    memset(&P, 0, sizeof P);
+    rect(&P, 0, 0, 4, 4, 1);
+    begin_loop(&P);
+    add_pt(&P, 4, 2), add_pt(&P, 2, 1), add_pt(&P, 2, 3);
+    check_clip(&P, 1, "hole touching outer");
+}
+
+static void test_self_intersecting_terminates(void)
+{
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    add_pt(&P, 0, 0), add_pt(&P, 1, 1), add_pt(&P, 1, 0), add_pt(&P, 0, 1); /* bow tie */
+    check_clip(&P, 0, "bow tie");
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    for (int i = 0; i < 5; i++) add_pt(&P, cos(i * 4 * M_PI / 5), sin(i * 4 * M_PI / 5)); /* pentagram */
+    check_clip(&P, 0, "pentagram");
+}
+
+static void test_large_star(void)
+{
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    uint64_t s = 7;
+    int n = 4000;
+    for (int i = 0; i < n; i++) {
+        double r = 1 + 0.8 * fct_rand_unit(&s), a = 2 * M_PI * i / n;
+        add_pt(&P, r * cos(a), r * sin(a));
+    }
+    begin_loop(&P);
+    for (int i = 0; i < 500; i++) {
+        double a = -2 * M_PI * i / 500;
+        add_pt(&P, 0.5 * cos(a), 0.5 * sin(a));
+    }
+    double t0 = fct_time_now();
+    check_clip(&P, 1, "star with hole");
+    CHECK_MSG(fct_time_now() - t0 < 10, "took %.1f s", fct_time_now() - t0);
+}
+
+static void test_mesh_polygon_faces(void)
+{
+    /* A non-convex planar polygon face (an arrow) through the mesh API:
+     * its triangles stay inside, so the area is the polygon's. */
+    double pos[] = {0, 0, 0, 4, 0, 0, 4, 3, 0, 2, 1, 0, 0, 3, 0};
+    uint32_t sizes[] = {5}, idx[] = {0, 1, 2, 3, 4};
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 5, pos, 1, sizes, idx, NULL), 0);
+    CHECK_EQ_INT(m->n_triangles, 3);
+    double a;
+    fct_mesh_area_volume(m, &a, NULL);
+    CHECK_NEAR(a, 12 - 0.5 * 4 * 2, 1e-12); /* 4x3 box minus the notch triangle */
+    for (uint32_t t = 0; t < m->n_triangles; t++) CHECK_EQ_INT(m->tri_face[t], 0);
+    /* triangles keep the face's orientation (+z) */
+    for (uint32_t t = 0; t < m->n_triangles; t++) {
+        const uint32_t *v = m->triangles + 3 * t;
+        CHECK(area2((double[]){pos[3 * v[0]], pos[3 * v[0] + 1], pos[3 * v[1]], pos[3 * v[1] + 1],
+                               pos[3 * v[2]], pos[3 * v[2] + 1]},
+                    0, 1, 2) > 0);
+    }
+    fct_mesh_free(m);
+    /* a non-convex quad (dart) in a tilted plane */
+    double q[] = {0, 0, 0, 2, 0, 2, 1, 0.5, 1, 0, 2, 0};
+    uint32_t s4[] = {4}, i4[] = {1, 2, 3, 0}; /* fan from vertex 1 would leave the face */
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 4, q, 1, s4, i4, NULL), 0);
+    CHECK_EQ_INT(m->n_triangles, 2);
+    fct_mesh_area_volume(m, &a, NULL);
+    /* the plane's area factor: the face lies in x = z, scaled by sqrt(2) */
+    CHECK_NEAR(a, sqrt(2.0) * (0.5 * 2 * 0.5 + 0.5 * 2 * 1.0) / 1.0 * 1.0, 1e-9);
+    fct_mesh_free(m);
+}
+
+FCT_TESTS(TEST(test_square_and_hole), TEST(test_many_holes), TEST(test_l_and_comb),
+          TEST(test_collinear_repeated), TEST(test_pinched), TEST(test_self_intersecting_terminates),
+          TEST(test_large_star), TEST(test_mesh_polygon_faces))
