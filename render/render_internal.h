@@ -48,4 +48,12 @@ static inline void fcti_scale_rgb(const uint8_t in[3], double shade, uint8_t out
 /* Normal (b - a) x (c - a) of triangle t of m (not normalised). */
 void fcti_tri_normal(const fct_mesh *m, uint32_t t, double n[3]);
 
+/* Write s (NULL = "") with XML's five special characters escaped (and
+ * control characters replaced): for SVG and HTML text and attributes. */
+void fcti_xml_text(FILE *fp, const char *s);
+
+/* Flush fp and return FCT_ERR_IO ("cannot write WHAT: ...") when the stream
+ * failed, else 0. */
+int fcti_stream_status(FILE *fp, const char *what);
+
 #endif
