@@ -1,11 +1,329 @@
-/* facetdb polygonize: placeholder until the command lands (its owner replaces this file). */
+/* facetdb polygonize: merge quasi-coplanar triangles into polygons (Saha &
+ * Biswas, Algorithm 1), print the paper's measures and ours, write the
+ * polygon mesh and the per-face region labels. */
 #include "cli.h"
+#include "facet_engine.h"
 
-const char cmd_polygonize_usage[] = "usage: facetdb polygonize (not built yet)\n";
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char cmd_polygonize_usage[] =
+    "usage: facetdb polygonize [options] MESH\n"
+    "\n"
+    "Grow regions of edge-adjacent triangles whose normals agree (cosine >= eps),\n"
+    "fit a plane to each region's boundary, place the boundary vertices and\n"
+    "report area, volume, #v, #P, polygon space P_s and compression C (Table I\n"
+    "and eq. 2 of Saha & Biswas), plane distances, region sizes, the mesh check\n"
+    "and the time of each phase.\n"
+    "\n"
+    "    -e, --eps E          merge threshold on the cosine (default 0.985;\n"
+    "                         1 = exactly coplanar, within a few ulps)\n"
+    "        --rule R         base: compare with the region's first triangle\n"
+    "                         (paper, default); mean: with the region's running\n"
+    "                         area-weighted mean normal\n"
+    "        --dist D         also keep every region within D of its running plane\n"
+    "        --dist-relative  D is a fraction of the bounding-box diagonal\n"
+    "        --place P        average: mean of the vertex's projections on its\n"
+    "                         regions' planes (paper, default); lsq: the point\n"
+    "                         nearest to all those planes, pulled toward the average\n"
+    "        --lsq-weight W   weight of that pull (default 0.1)\n"
+    "        --smooth N       N rounds of normal filtering before growing (default 0)\n"
+    "    -o, --output OUT     write the polygon mesh (format by extension): one\n"
+    "                         n-gon per polygon, holes bridged to the outer loop\n"
+    "        --triangulate    write ear-clipped triangles of the boundary vertices\n"
+    "        --colors         give every polygon its own colour\n"
+    "        --binary         binary PLY output\n"
+    "        --labels FILE    write the region of every input face, one per line\n"
+    "                         (.seg form; -1 for faces dropped as degenerate)\n"
+    "        --float-bytes N  bytes per coordinate in C (default 4)\n"
+    "        --int-bytes N    bytes per index in C (default 2)\n"
+    "        --json           print the report as one JSON object\n"
+    "\n"
+    "Exit status: 0 ok, 1 when the mesh cannot be read, polygonized or written,\n"
+    "2 on a usage error.\n";
+
+enum {
+    OPT_RULE = 256,
+    OPT_DIST,
+    OPT_DISTREL,
+    OPT_PLACE,
+    OPT_LSQW,
+    OPT_SMOOTH,
+    OPT_TRI,
+    OPT_COLORS,
+    OPT_BINARY,
+    OPT_LABELS,
+    OPT_FB,
+    OPT_IB,
+    OPT_JSON
+};
+
+static int write_labels(const char *path, const fct_mesh *m, const fct_poly_view *v)
+{
+    uint32_t *first = malloc(((size_t)m->n_faces + 1) * sizeof *first);
+    if (!first) return cli_error("out of memory");
+    for (uint32_t f = 0; f < m->n_faces; f++) first[f] = FCT_NONE;
+    for (uint32_t t = 0; t < m->n_triangles; t++) {
+        uint32_t f = fct_mesh_tri_face(m, t);
+        if (first[f] == FCT_NONE) first[f] = t;
+    }
+    FILE *fp = strcmp(path, "-") ? fopen(path, "w") : stdout;
+    if (!fp) {
+        free(first);
+        return cli_error("cannot write '%s': %s", path, strerror(errno));
+    }
+    for (uint32_t f = 0; f < m->n_faces; f++) {
+        if (first[f] == FCT_NONE)
+            fputs("-1\n", fp);
+        else
+            fprintf(fp, "%u\n", v->tri_region[first[f]]);
+    }
+    int bad = ferror(fp);
+    if (fp != stdout) bad |= fclose(fp) != 0;
+    else bad |= fflush(fp) != 0;
+    free(first);
+    if (bad) return cli_error("cannot write '%s': write failed", path);
+    return CLI_OK;
+}
+
+static const char *rule_name(int r) { return r == FCT_GROW_MEAN ? "mean" : "base"; }
+static const char *place_name(int p) { return p == FCT_PLACE_LSQ ? "lsq" : "average"; }
+
+static void print_human(const char *path, const fct_poly_report *r, const fct_check_report *c,
+                        double t_read, double t_write)
+{
+    printf("%-24s %s\n", "mesh", path);
+    printf("%-24s %.6g  (rule %s, place %s", "eps", r->eps, rule_name(r->rule),
+           place_name(r->place));
+    if (r->place == FCT_PLACE_LSQ) printf(" weight %g", r->lsq_weight);
+    if (r->smooth_normals) printf(", smooth %d", r->smooth_normals);
+    if (r->dist > 0) printf(", dist %.6g", r->dist);
+    printf(")\n");
+    printf("%-24s %14s %14s %10s\n", "", "input", "output", "change");
+    printf("%-24s %14.6g %14.6g %9.3f%%\n", "area A", r->area_in, r->area_out, r->dA_pct);
+    if (isnan(r->volume_in))
+        printf("%-24s %14s %14s %10s\n", "volume V", "-", "-", "-");
+    else
+        printf("%-24s %14.6g %14.6g %9.3f%%\n", "volume V", r->volume_in, r->volume_out, r->dV_pct);
+    printf("%-24s %14u %14u\n", "vertices #v", r->v_in, r->v_out);
+    printf("%-24s %14u %14u\n", "faces / polygons #P", r->f_in, r->n_polygons);
+    printf("%-24s %14llu %14u\n", "polygon space P_s", 3ull * r->f_in, r->polygon_space);
+    printf("%-24s %14s %14.4f\n", "compression C", "1", r->compression);
+    printf("%-24s %u loops, %u holes, %u closed regions\n", "boundaries", r->n_loops, r->n_holes,
+           r->n_closed_regions);
+    printf("%-24s max %.3g, mean %.3g\n", "plane distance", r->plane_dist_max,
+           r->plane_dist_mean);
+    printf("%-24s min %u, median %u, mean %.2f, max %u (triangles)\n", "region size",
+           r->region_min, r->region_median, r->region_mean, r->region_max);
+    if (c)
+        printf("%-24s %s, %u border edges, %u non-manifold edges, %u degenerate, %u duplicate, "
+               "%u components\n",
+               "mesh check", c->closed ? "closed" : "open", c->border_edges, c->nonmanifold_edges,
+               c->degenerate_faces, c->duplicate_faces, c->components);
+    printf("%-24s read %.1f, grow %.1f, boundary %.1f, fit %.1f, place %.1f, write %.1f ms\n",
+           "time", 1e3 * t_read, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
+           1e3 * r->t_place, 1e3 * t_write);
+}
+
+static void jnum(const char *key, double v)
+{
+    printf(", \"%s\": ", key);
+    cli_json_number(stdout, v);
+}
+
+static void print_json(const char *path, const fct_poly_report *r, const fct_check_report *c,
+                       double t_read, double t_write)
+{
+    printf("{\"mesh\": ");
+    cli_json_string(stdout, path);
+    jnum("eps", r->eps);
+    printf(", \"rule\": \"%s\", \"place\": \"%s\"", rule_name(r->rule), place_name(r->place));
+    jnum("lsq_weight", r->lsq_weight);
+    jnum("smooth", r->smooth_normals);
+    jnum("dist", r->dist);
+    jnum("area_in", r->area_in);
+    jnum("area", r->area_out);
+    jnum("dA_pct", r->dA_pct);
+    jnum("volume_in", r->volume_in);
+    jnum("volume", r->volume_out);
+    jnum("dV_pct", r->dV_pct);
+    jnum("vertices_in", r->v_in);
+    jnum("faces_in", r->f_in);
+    jnum("vertices", r->v_out);
+    jnum("polygons", r->n_polygons);
+    jnum("polygon_space", r->polygon_space);
+    jnum("compression", r->compression);
+    jnum("regions", r->n_regions);
+    jnum("closed_regions", r->n_closed_regions);
+    jnum("loops", r->n_loops);
+    jnum("holes", r->n_holes);
+    jnum("plane_dist_max", r->plane_dist_max);
+    jnum("plane_dist_mean", r->plane_dist_mean);
+    jnum("region_min", r->region_min);
+    jnum("region_median", r->region_median);
+    jnum("region_mean", r->region_mean);
+    jnum("region_max", r->region_max);
+    if (c) {
+        printf(", \"check\": {\"closed\": %s", c->closed ? "true" : "false");
+        jnum("edges", c->edges);
+        jnum("border_edges", c->border_edges);
+        jnum("border_loops", c->border_loops);
+        jnum("nonmanifold_edges", c->nonmanifold_edges);
+        jnum("nonmanifold_vertices", c->nonmanifold_vertices);
+        jnum("degenerate_faces", c->degenerate_faces);
+        jnum("duplicate_faces", c->duplicate_faces);
+        jnum("misoriented_edges", c->misoriented_edges);
+        jnum("components", c->components);
+        printf("}");
+    }
+    printf(", \"time\": {\"read\": ");
+    cli_json_number(stdout, t_read);
+    jnum("grow", r->t_grow);
+    jnum("boundary", r->t_boundary);
+    jnum("fit", r->t_fit);
+    jnum("place", r->t_place);
+    jnum("write", t_write);
+    printf("}}\n");
+}
 
 int cmd_polygonize(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error("'polygonize' is not built yet");
+    static const struct option lo[] = {{"eps", required_argument, NULL, 'e'},
+                                       {"rule", required_argument, NULL, OPT_RULE},
+                                       {"dist", required_argument, NULL, OPT_DIST},
+                                       {"dist-relative", no_argument, NULL, OPT_DISTREL},
+                                       {"place", required_argument, NULL, OPT_PLACE},
+                                       {"lsq-weight", required_argument, NULL, OPT_LSQW},
+                                       {"smooth", required_argument, NULL, OPT_SMOOTH},
+                                       {"output", required_argument, NULL, 'o'},
+                                       {"triangulate", no_argument, NULL, OPT_TRI},
+                                       {"colors", no_argument, NULL, OPT_COLORS},
+                                       {"colours", no_argument, NULL, OPT_COLORS},
+                                       {"binary", no_argument, NULL, OPT_BINARY},
+                                       {"labels", required_argument, NULL, OPT_LABELS},
+                                       {"float-bytes", required_argument, NULL, OPT_FB},
+                                       {"int-bytes", required_argument, NULL, OPT_IB},
+                                       {"json", no_argument, NULL, OPT_JSON},
+                                       {NULL, 0, NULL, 0}};
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    const char *outpath = NULL, *labels = NULL;
+    int tri = 0, colors = 0, binary = 0, json = 0, c;
+    long n;
+    double d;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":e:o:", lo, NULL)) != -1) {
+        switch (c) {
+        case 'e':
+            if (cli_parse_doubles(optarg, &d, 1) != 1 || d < -1 || d > 1)
+                return cli_usage_error("polygonize", "eps '%s' is not a number in [-1, 1]",
+                                       optarg);
+            o.eps = d;
+            break;
+        case OPT_RULE:
+            if (!strcmp(optarg, "base")) o.rule = FCT_GROW_BASE;
+            else if (!strcmp(optarg, "mean")) o.rule = FCT_GROW_MEAN;
+            else return cli_usage_error("polygonize", "rule '%s' is not base or mean", optarg);
+            break;
+        case OPT_DIST:
+            if (cli_parse_doubles(optarg, &d, 1) != 1 || d < 0)
+                return cli_usage_error("polygonize", "distance '%s' is not a number >= 0", optarg);
+            o.dist = d;
+            break;
+        case OPT_DISTREL: o.dist_relative = 1; break;
+        case OPT_PLACE:
+            if (!strcmp(optarg, "average")) o.place = FCT_PLACE_AVERAGE;
+            else if (!strcmp(optarg, "lsq")) o.place = FCT_PLACE_LSQ;
+            else return cli_usage_error("polygonize", "placement '%s' is not average or lsq", optarg);
+            break;
+        case OPT_LSQW:
+            if (cli_parse_doubles(optarg, &d, 1) != 1 || !(d > 0))
+                return cli_usage_error("polygonize", "lsq weight '%s' is not a number > 0", optarg);
+            o.lsq_weight = d;
+            break;
+        case OPT_SMOOTH:
+            if (cli_parse_long(optarg, 0, 1000, &n))
+                return cli_usage_error("polygonize", "smoothing '%s' is not in 0..1000", optarg);
+            o.smooth_normals = (int)n;
+            break;
+        case 'o': outpath = optarg; break;
+        case OPT_TRI: tri = 1; break;
+        case OPT_COLORS: colors = 1; break;
+        case OPT_BINARY: binary = 1; break;
+        case OPT_LABELS: labels = optarg; break;
+        case OPT_FB:
+        case OPT_IB:
+            if (cli_parse_long(optarg, 1, 64, &n))
+                return cli_usage_error("polygonize", "byte size '%s' is not in 1..64", optarg);
+            if (c == OPT_FB) o.float_bytes = (int)n;
+            else o.int_bytes = (int)n;
+            break;
+        case OPT_JSON: json = 1; break;
+        case ':':
+            return cli_usage_error("polygonize", "option '%s' needs a value", argv[optind - 1]);
+        default: return cli_usage_error("polygonize", "unknown option '%s'", argv[optind - 1]);
+        }
+    }
+    if (optind != argc - 1)
+        return cli_usage_error("polygonize", optind >= argc ? "missing MESH" : "too many arguments");
+    if ((tri || colors || binary) && !outpath)
+        return cli_usage_error("polygonize", "--triangulate, --colors and --binary need -o");
+    const char *path = argv[optind];
+
+    int ret = CLI_FAIL;
+    fct_mesh *m = NULL, *out = NULL;
+    fct_halfedge *he = NULL;
+    fct_polygonization *p = NULL;
+    fct_check_report chk;
+    int have_chk = 0;
+    double t0 = fct_time_now();
+    if (fct_mesh_read(&m, path, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {
+        ret = cli_error_last();
+        goto done;
+    }
+    double t_read = fct_time_now() - t0;
+    if (fct_poly_new(&p, m, he, &o) != 0) {
+        ret = cli_error_last();
+        goto done;
+    }
+    have_chk = fct_mesh_check(&chk, m, he) == 0;
+    fct_poly_report rep;
+    if (fct_poly_report_get(p, &rep) != 0) {
+        ret = cli_error_last();
+        goto done;
+    }
+    double t1 = fct_time_now();
+    if (outpath) {
+        fct_write_opts wo = {FCT_FMT_AUTO, binary, 0, colors};
+        if (fct_poly_to_mesh(&out, p, tri ? FCT_POLYMESH_TRIANGULATE : FCT_POLYMESH_BRIDGE,
+                             colors) != 0 ||
+            fct_mesh_write(out, outpath, &wo) != 0) {
+            ret = cli_error_last();
+            goto done;
+        }
+    }
+    if (labels) {
+        fct_poly_view v;
+        fct_poly_view_get(p, &v);
+        if (write_labels(labels, m, &v) != CLI_OK) goto done;
+    }
+    double t_write = fct_time_now() - t1;
+    /* Standard output holds the mesh or labels when asked for with "-". */
+    if ((!outpath || strcmp(outpath, "-")) && (!labels || strcmp(labels, "-"))) {
+        if (json)
+            print_json(path, &rep, have_chk ? &chk : NULL, t_read, t_write);
+        else
+            print_human(path, &rep, have_chk ? &chk : NULL, t_read, t_write);
+    }
+    ret = CLI_OK;
+done:
+    fct_mesh_free(out);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+    return ret;
 }

@@ -1,11 +1,175 @@
-/* facetdb sweep: placeholder until the command lands (its owner replaces this file). */
+/* facetdb sweep: one Table I row (Saha & Biswas) per threshold for a mesh. */
 #include "cli.h"
+#include "facet_engine.h"
 
-const char cmd_sweep_usage[] = "usage: facetdb sweep (not built yet)\n";
+#include <getopt.h>
+#include <math.h>
+#include <string.h>
+
+const char cmd_sweep_usage[] =
+    "usage: facetdb sweep [--eps LIST] [--format table|csv|json] [--rule base|mean]\n"
+    "                     [--place average|lsq] [--smooth N] MESH\n"
+    "\n"
+    "Polygonize MESH once per threshold and print one Table I row each: object,\n"
+    "eps, area A, %dA, volume V, %dV, #v, #P, P_s and compression C (eq. 2 with\n"
+    "4-byte floats and 2-byte integers).  %dA and %dV are signed (the paper\n"
+    "prints their magnitudes); V is empty/null when the mesh is not closed.\n"
+    "\n"
+    "    --eps LIST     comma-separated thresholds (default 1,0.985,0.945,0.905)\n"
+    "    --format F     table (default), csv (the columns of the paper's\n"
+    "                   table1.csv) or json (an array of objects)\n"
+    "    --rule, --place, --smooth\n"
+    "                   as for 'facetdb polygonize'\n"
+    "\n"
+    "Exit status: 0 ok, 1 when the mesh cannot be read or polygonized, 2 on a\n"
+    "usage error.\n";
+
+#define MAX_EPS 64
+
+/* Object name: the file name without folders and extension. */
+static void object_name(const char *path, char *buf, size_t cap)
+{
+    const char *b = strrchr(path, '/');
+    b = b ? b + 1 : path;
+    snprintf(buf, cap, "%s", b);
+    char *dot = strrchr(buf, '.');
+    if (dot && dot != buf) *dot = '\0';
+}
+
+/* Percentages to two decimals without a "-0.00". */
+static double pct(double v) { return fabs(v) < 0.005 ? 0.0 : v; }
+
+static void row_out(int fmt, const char *obj, const fct_poly_report *in, int first)
+{
+    fct_poly_report rr = *in, *r = &rr;
+    if (fmt != 2) {
+        rr.dA_pct = pct(rr.dA_pct);
+        rr.dV_pct = pct(rr.dV_pct);
+    }
+    int has_v = !isnan(r->volume_out);
+    if (fmt == 0) {
+        printf("%-16s %6.3f %14.7g %8.2f ", obj, r->eps, r->area_out, r->dA_pct);
+        if (has_v)
+            printf("%16.7g %8.2f", r->volume_out, r->dV_pct);
+        else
+            printf("%16s %8s", "-", "-");
+        printf(" %8u %8u %8u %6.3f\n", r->v_out, r->n_polygons, r->polygon_space,
+               r->compression);
+    } else if (fmt == 1) {
+        printf("%s,%.3f,%.7g,%.2f,", obj, r->eps, r->area_out, r->dA_pct);
+        if (has_v) printf("%.7g,%.2f", r->volume_out, r->dV_pct);
+        else printf(",");
+        printf(",%u,%u,%u,%.3f\n", r->v_out, r->n_polygons, r->polygon_space, r->compression);
+    } else {
+        printf("%s{\"object\": ", first ? "" : ",\n ");
+        cli_json_string(stdout, obj);
+        printf(", \"eps\": ");
+        cli_json_number(stdout, r->eps);
+        printf(", \"area\": ");
+        cli_json_number(stdout, r->area_out);
+        printf(", \"dA_pct\": ");
+        cli_json_number(stdout, r->dA_pct);
+        printf(", \"volume\": ");
+        cli_json_number(stdout, r->volume_out);
+        printf(", \"dV_pct\": ");
+        cli_json_number(stdout, r->dV_pct);
+        printf(", \"vertices\": %u, \"polygons\": %u, \"polygon_space\": %u, \"compression\": ",
+               r->v_out, r->n_polygons, r->polygon_space);
+        cli_json_number(stdout, r->compression);
+        printf("}");
+    }
+}
 
 int cmd_sweep(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error("'sweep' is not built yet");
+    static const struct option lo[] = {{"eps", required_argument, NULL, 'e'},
+                                       {"format", required_argument, NULL, 'f'},
+                                       {"rule", required_argument, NULL, 'r'},
+                                       {"place", required_argument, NULL, 'p'},
+                                       {"smooth", required_argument, NULL, 's'},
+                                       {NULL, 0, NULL, 0}};
+    double eps[MAX_EPS] = {1.0, 0.985, 0.945, 0.905};
+    int n_eps = 4, fmt = 0, c;
+    long n;
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":e:", lo, NULL)) != -1) {
+        switch (c) {
+        case 'e':
+            n_eps = cli_parse_doubles(optarg, eps, MAX_EPS);
+            if (n_eps < 1)
+                return cli_usage_error("sweep", "'%s' is not a list of up to %d numbers", optarg,
+                                       MAX_EPS);
+            for (int i = 0; i < n_eps; i++)
+                if (eps[i] < -1 || eps[i] > 1)
+                    return cli_usage_error("sweep", "eps %g is not in [-1, 1]", eps[i]);
+            break;
+        case 'f':
+            if (!strcmp(optarg, "table")) fmt = 0;
+            else if (!strcmp(optarg, "csv")) fmt = 1;
+            else if (!strcmp(optarg, "json")) fmt = 2;
+            else return cli_usage_error("sweep", "format '%s' is not table, csv or json", optarg);
+            break;
+        case 'r':
+            if (!strcmp(optarg, "base")) o.rule = FCT_GROW_BASE;
+            else if (!strcmp(optarg, "mean")) o.rule = FCT_GROW_MEAN;
+            else return cli_usage_error("sweep", "rule '%s' is not base or mean", optarg);
+            break;
+        case 'p':
+            if (!strcmp(optarg, "average")) o.place = FCT_PLACE_AVERAGE;
+            else if (!strcmp(optarg, "lsq")) o.place = FCT_PLACE_LSQ;
+            else return cli_usage_error("sweep", "placement '%s' is not average or lsq", optarg);
+            break;
+        case 's':
+            if (cli_parse_long(optarg, 0, 1000, &n))
+                return cli_usage_error("sweep", "smoothing '%s' is not in 0..1000", optarg);
+            o.smooth_normals = (int)n;
+            break;
+        case ':': return cli_usage_error("sweep", "option '%s' needs a value", argv[optind - 1]);
+        default: return cli_usage_error("sweep", "unknown option '%s'", argv[optind - 1]);
+        }
+    }
+    if (optind != argc - 1)
+        return cli_usage_error("sweep", optind >= argc ? "missing MESH" : "too many arguments");
+    const char *path = argv[optind];
+    char obj[256];
+    object_name(path, obj, sizeof obj);
+
+    int ret = CLI_FAIL;
+    fct_mesh *m = NULL;
+    fct_halfedge *he = NULL;
+    if (fct_mesh_read(&m, path, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {
+        ret = cli_error_last();
+        goto done;
+    }
+    if (fmt == 0)
+        printf("%-16s %6s %14s %8s %16s %8s %8s %8s %8s %6s\n", "object", "eps", "A", "%dA", "V",
+               "%dV", "#v", "#P", "P_s", "C");
+    else if (fmt == 1)
+        printf("object,eps,area,dA_pct,volume,dV_pct,vertices,polygons,polygon_space,"
+               "compression\n");
+    else
+        printf("[");
+    for (int i = 0; i < n_eps; i++) {
+        fct_polygonization *p = NULL;
+        fct_poly_report r;
+        o.eps = eps[i];
+        if (fct_poly_new(&p, m, he, &o) != 0 || fct_poly_report_get(p, &r) != 0) {
+            fct_poly_free(p);
+            if (fmt == 2) printf("]\n");
+            ret = cli_error_last();
+            goto done;
+        }
+        row_out(fmt, obj, &r, i == 0);
+        fct_poly_free(p);
+        cli_progress("sweep", (size_t)i + 1, (size_t)n_eps);
+    }
+    if (fmt == 2) printf("]\n");
+    ret = CLI_OK;
+done:
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+    return ret;
 }

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# End-to-end test of `facetdb sweep`: one Table I row per eps as a table, CSV
+# (the columns of the paper's table1.csv) and JSON; exit codes.
+set -u
+BIN=${1:?usage: cli_sweep.sh FACETDB}
+TMP=${FCT_TEST_TMP:-/tmp}/cli_sweep.$$
+mkdir -p "$TMP"
+trap 'rm -rf "$TMP"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+run() {
+    local want=$1
+    shift
+    "$BIN" "$@" >"$TMP/out" 2>"$TMP/err"
+    rc=$?
+    out=$(cat "$TMP/out")
+    err=$(cat "$TMP/err")
+    if [ "$rc" -eq "$want" ]; then ok; else bad "facetdb $* -> exit $rc, want $want ($err)"; fi
+}
+has() { if grep -Eq -- "$2" <<<"$1"; then ok; else bad "output lacks /$2/: $1"; fi; }
+eq() { if [ "$1" = "$2" ]; then ok; else bad "$3: got '$1', want '$2'"; fi; }
+
+# An octagonal prism: 8 side quads and two octagon caps, read as triangles.
+awk 'BEGIN {
+    pi = atan2(0, -1); print "OFF"; print 16, 10, 0
+    for (z = 0; z <= 1; z++) for (i = 0; i < 8; i++) print cos(2 * pi * i / 8), sin(2 * pi * i / 8), z
+    for (i = 0; i < 8; i++) { j = (i + 1) % 8; print 4, i, j, j + 8, i + 8 }
+    printf "8"; for (i = 7; i >= 0; i--) printf " %d", i; print ""
+    printf "8"; for (i = 0; i < 8; i++) printf " %d", i + 8; print ""
+}' >"$TMP/prism.off"
+
+run 0 sweep --format csv "$TMP/prism.off"
+eq "$(head -n 1 <<<"$out")" "object,eps,area,dA_pct,volume,dV_pct,vertices,polygons,polygon_space,compression" "csv header"
+eq "$(wc -l <<<"$out" | tr -d ' ')" "5" "header and four rows"
+# eps 1: 8 quads + 2 octagons; 0.905 (25 degrees) still keeps the 45-degree sides apart.
+has "$out" '^prism,1\.000,.*,16,10,48,'
+has "$out" '^prism,0\.905,.*,16,10,48,'
+
+run 0 sweep --eps 0.5,0.2 --format csv "$TMP/prism.off"
+eq "$(wc -l <<<"$out" | tr -d ' ')" "3" "two rows"
+has "$out" '^prism,0\.500,'
+has "$out" '^prism,0\.200,'
+
+run 0 sweep "$TMP/prism.off"
+has "$out" '^object +eps +A +%dA +V +%dV +#v +#P +P_s +C'
+has "$out" '^prism +0\.985 '
+
+run 0 sweep --format json --eps 1 "$TMP/prism.off"
+has "$out" '^\[\{"object": "prism", "eps": 1, "area": '
+has "$out" '"polygons": 10, "polygon_space": 48'
+has "$out" '\}\]$'
+
+run 2 sweep
+run 2 sweep --eps 1,x "$TMP/prism.off"
+run 2 sweep --eps 3 "$TMP/prism.off"
+run 2 sweep --format xml "$TMP/prism.off"
+run 1 sweep "$TMP/missing.off"
+has "$err" '^facetdb: '
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
