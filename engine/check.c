@@ -151,7 +151,7 @@ static int count_duplicates(const fct_mesh *m, uint32_t *out)
     const uint32_t nt = m->n_triangles;
     size_t cap = 16;
     while (cap < 2 * (size_t)nt) cap *= 2;
-    uint32_t *tab = fcti_malloc_array(cap, sizeof *tab);
+    uint32_t *tab = fcti_big_alloc(cap, sizeof *tab, 0);
     if (!tab) return FCT_ERR_NOMEM;
     memset(tab, 0xff, cap * sizeof *tab);
     uint32_t dup = 0;
@@ -212,12 +212,12 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     rep->nonmanifold_edges = c.nonmanifold_edges;
     rep->misoriented_edges = c.misoriented_edges;
 
-    seen = fcti_calloc_array(nh, 1);
-    fans = fcti_calloc_array(nv, 1);
-    comp = fcti_malloc_array(nt, sizeof *comp);
-    oroot = fcti_malloc_array(nt, sizeof *oroot);
-    parity = fcti_malloc_array(nt, 1);
-    bad = fcti_calloc_array(nt, 1);
+    seen = fcti_big_alloc(nh, 1, 1);
+    fans = fcti_big_alloc(nv, 1, 1);
+    comp = fcti_big_alloc(nt, sizeof *comp, 0);
+    oroot = fcti_big_alloc(nt, sizeof *oroot, 0);
+    parity = fcti_big_alloc(nt, 1, 0);
+    bad = fcti_big_alloc(nt, 1, 1);
     if (!seen || !fans || !comp || !oroot || !parity || !bad) {
         rc = FCT_ERR_NOMEM;
         goto done;

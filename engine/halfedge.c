@@ -13,8 +13,35 @@
  * which is what the check and the re-orientation need.
  */
 #include "engine_internal.h"
+#include "halfedge_internal.h"
 
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+void *fcti_big_alloc(size_t n, size_t size, int zero)
+{
+    if (size && n > SIZE_MAX / size) {
+        fct_error_set(FCT_ERR_NOMEM, "allocation of %zu x %zu bytes overflows", n, size);
+        return NULL;
+    }
+    size_t bytes = n * size;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const size_t huge = (size_t)2 << 20;
+    if (bytes >= 2 * huge) {
+        void *p = NULL;
+        if (posix_memalign(&p, huge, bytes) == 0) {
+            (void)madvise(p, bytes, MADV_HUGEPAGE); /* a hint: failure is harmless */
+            if (zero) memset(p, 0, bytes);
+            return p;
+        }
+        fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", bytes);
+        return NULL;
+    }
+#endif
+    return zero ? fcti_calloc_array(n, size) : fcti_malloc_array(n, size);
+}
 
 struct fct_halfedge {
     const fct_mesh *mesh;
@@ -53,8 +80,9 @@ uint32_t fct_halfedge_cut_edges(const fct_halfedge *he, const uint32_t **offsets
     return he->n_cut;
 }
 
-/* Append one cut group (k half-edges from keys' low words).  Amortised O(k). */
-static int push_cut(fct_halfedge *he, const uint64_t *keys, uint32_t k)
+/* Append one cut group (k half-edges from keys' low words shifted right by
+ * sh).  Amortised O(k). */
+static int push_cut(fct_halfedge *he, const uint64_t *keys, uint32_t k, unsigned sh)
 {
     uint32_t used = he->cut_offsets[he->n_cut];
     if (he->n_cut + 2 > he->cap_cut) {
@@ -73,7 +101,7 @@ static int push_cut(fct_halfedge *he, const uint64_t *keys, uint32_t k)
         he->cut_hes = p;
         he->cap_cut_hes = (uint32_t)cap;
     }
-    for (uint32_t i = 0; i < k; i++) he->cut_hes[used + i] = (uint32_t)keys[i];
+    for (uint32_t i = 0; i < k; i++) he->cut_hes[used + i] = (uint32_t)keys[i] >> sh;
     he->n_cut++;
     he->cut_offsets[he->n_cut] = used + k;
     return FCT_OK;
@@ -119,10 +147,10 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
     if (!he) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
     he->mesh = m;
     he->cut_offsets = malloc(64 * sizeof *he->cut_offsets);
-    he->twin = fcti_malloc_array(nh, sizeof *he->twin);
-    he->kind = fcti_malloc_array(nh, 1);
-    start = fcti_calloc_array((size_t)nv + 1, sizeof *start);
-    bucket = fcti_malloc_array(nh, sizeof *bucket);
+    he->twin = fcti_big_alloc(nh, sizeof *he->twin, 0);
+    he->kind = fcti_big_alloc(nh, 1, 0);
+    start = fcti_big_alloc((size_t)nv + 1, sizeof *start, 1);
+    bucket = fcti_big_alloc(nh, sizeof *bucket, 0);
     if (!he->cut_offsets || !he->twin || !he->kind || !start || !bucket) {
         rc = fct_error_set(FCT_ERR_NOMEM, "out of memory building half-edges (%zu)", nh);
         goto done;
@@ -141,17 +169,25 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
         start[(a < b ? a : b) + 1]++;
     }
     for (uint32_t v = 0; v < nv; v++) start[v + 1] += start[v];
-    /* Fill: start[v] then advances to the end of bucket v (= start of v + 1). */
+    /* Fill: start[v] then advances to the end of bucket v (= start of v + 1).
+     * The low word holds h, shifted left by one with "starts at the smaller
+     * vertex" in bit 0 when h fits in 31 bits (always, short of 715 million
+     * triangles), which saves two scattered reads of the triangles per edge. */
+    const int packed = nh <= 0x7fffffffu;
+    const unsigned sh = packed ? 1u : 0u;
     for (size_t t = 0; t < nh; t += 3) {
         uint32_t v0 = tri[t], v1 = tri[t + 1], v2 = tri[t + 2];
-        uint32_t lo, hi;
+        uint32_t lo, hi, h = (uint32_t)t;
         lo = v0 < v1 ? v0 : v1, hi = v0 ^ v1 ^ lo;
-        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)t;
+        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)h << sh | (sh & (v0 < v1));
         lo = v1 < v2 ? v1 : v2, hi = v1 ^ v2 ^ lo;
-        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)(t + 1);
+        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)(h + 1) << sh | (sh & (v1 < v2));
         lo = v2 < v0 ? v2 : v0, hi = v2 ^ v0 ^ lo;
-        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)(t + 2);
+        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)(h + 2) << sh | (sh & (v2 < v0));
     }
+    /* Paired is the common kind: write it in one sequential sweep and only
+     * the exceptions below. */
+    memset(he->kind, FCT_HE_PAIRED, nh);
 
     uint32_t b0 = 0;
     fct_halfedge_counts c = {0, 0, 0, 0};
@@ -165,32 +201,33 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
             uint32_t j = i + 1;
             while (j < n && (k[j] >> 32) == (k[i] >> 32)) j++;
             uint32_t g = j - i;
-            uint32_t h0 = (uint32_t)k[i];
+            uint32_t h0 = (uint32_t)k[i] >> sh;
             c.edges++;
             if (g == 1) {
                 he->twin[h0] = FCT_NONE;
                 he->kind[h0] = FCT_HE_BORDER;
                 c.border_edges++;
             } else if (g == 2) {
-                uint32_t h1 = (uint32_t)k[i + 1];
+                uint32_t h1 = (uint32_t)k[i + 1] >> sh;
                 /* Opposite directions iff exactly one starts at v. */
-                if ((tri[h0] == v) != (tri[h1] == v)) {
+                int d0 = packed ? (int)(k[i] & 1) : tri[h0] == v;
+                int d1 = packed ? (int)(k[i + 1] & 1) : tri[h1] == v;
+                if (d0 != d1) {
                     he->twin[h0] = h1;
                     he->twin[h1] = h0;
-                    he->kind[h0] = he->kind[h1] = FCT_HE_PAIRED;
                 } else {
                     he->twin[h0] = he->twin[h1] = FCT_NONE;
                     he->kind[h0] = he->kind[h1] = FCT_HE_MISORIENTED;
                     c.misoriented_edges++;
-                    if ((rc = push_cut(he, k + i, 2))) goto done;
+                    if ((rc = push_cut(he, k + i, 2, sh))) goto done;
                 }
             } else {
                 for (uint32_t q = i; q < j; q++) {
-                    he->twin[(uint32_t)k[q]] = FCT_NONE;
-                    he->kind[(uint32_t)k[q]] = FCT_HE_NONMANIFOLD;
+                    he->twin[(uint32_t)k[q] >> sh] = FCT_NONE;
+                    he->kind[(uint32_t)k[q] >> sh] = FCT_HE_NONMANIFOLD;
                 }
                 c.nonmanifold_edges++;
-                if ((rc = push_cut(he, k + i, g))) goto done;
+                if ((rc = push_cut(he, k + i, g, sh))) goto done;
             }
             i = j;
         }
