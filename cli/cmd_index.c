@@ -1,11 +1,716 @@
-/* facetdb index: placeholder until the command lands (its owner replaces this file). */
+/* facetdb index: add a collection of model files to a shape database.
+ *
+ * Worker threads read, hash and analyse files; the main thread is the one
+ * writer to SQLite and commits a batch every 16 models or every second, so a
+ * crash loses at most the open batch and never half a model.  Files are
+ * identified by content hash (XXH64): unchanged ones are skipped, changed
+ * ones re-indexed under the same id, moved ones (same hash, the old path
+ * gone) get their new path without being analysed again. */
 #include "cli.h"
+#include "pipeline.h"
 
-const char cmd_index_usage[] = "usage: facetdb index (not built yet)\n";
+#include <dirent.h>
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+const char cmd_index_usage[] =
+    "usage: facetdb index DIR|FILE... --db DB [--labels labels.csv] [--jobs N]\n"
+    "                     [--eps 0.985,0.945,0.905] [--verbose]\n"
+    "\n"
+    "Add every mesh file (.off .ply .obj .stl, any case) under the folders, and the\n"
+    "files named, to the shape database DB (created when missing).  Files are known\n"
+    "by their content hash: unchanged files are skipped, changed ones re-indexed,\n"
+    "moved ones updated.  A file that fails is reported and the rest go on.\n"
+    "\n"
+    "  --db DB          the database file (required)\n"
+    "  --labels CSV     'file,class' rows; file relative to the CSV's folder, or a\n"
+    "                   bare file name\n"
+    "  --jobs N         analysis threads (default: all cores)\n"
+    "  --eps LIST       thresholds of the polygonizations (default 0.985,0.945,0.905);\n"
+    "                   fixed by the first index of a database\n"
+    "  --batch N        models per transaction (default 16; also every second)\n"
+    "  -v, --verbose    print 'added|updated|moved PATH' once each model is committed\n";
+
+/* ---- the file list ------------------------------------------------------ */
+
+typedef struct strvec {
+    char **s;
+    size_t n, cap;
+} strvec;
+
+static int strvec_push(strvec *v, char *s)
+{
+    if (!s) return -1;
+    if (v->n == v->cap) {
+        size_t nc = v->cap ? 2 * v->cap : 256;
+        char **ns = realloc(v->s, nc * sizeof *ns);
+        if (!ns) {
+            free(s);
+            return -1;
+        }
+        v->s = ns;
+        v->cap = nc;
+    }
+    v->s[v->n++] = s;
+    return 0;
+}
+
+static void strvec_free(strvec *v)
+{
+    for (size_t i = 0; i < v->n; i++) free(v->s[i]);
+    free(v->s);
+}
+
+static int cmp_strp(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Recursive walk; symbolic links to folders are not followed (no cycles). */
+static void walk(const char *dir, strvec *out, int *n_errors)
+{
+    DIR *d = opendir(dir);
+    if (!d) {
+        cli_error("cannot read folder '%s': %s", dir, strerror(errno));
+        (*n_errors)++;
+        return;
+    }
+    struct dirent *de;
+    while ((de = readdir(d))) {
+        if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, "..")) continue;
+        size_t len = strlen(dir) + strlen(de->d_name) + 2;
+        char *p = malloc(len);
+        if (!p) break;
+        snprintf(p, len, "%s/%s", dir, de->d_name);
+        struct stat sb;
+        if (lstat(p, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+            walk(p, out, n_errors);
+        } else if (stat(p, &sb) == 0 && S_ISREG(sb.st_mode) &&
+                   fct_format_from_path(de->d_name) != FCT_FMT_AUTO) {
+            char *abs = realpath(p, NULL);
+            if (abs) strvec_push(out, abs);
+        }
+        free(p);
+    }
+    closedir(d);
+}
+
+/* ---- labels.csv --------------------------------------------------------- */
+
+typedef struct label_row {
+    char *abs;   /* resolved path of the file, or NULL */
+    char *base;  /* last component of the file field */
+    char *label;
+} label_row;
+
+typedef struct labels {
+    label_row *r;
+    size_t n;
+} labels;
+
+/* One CSV field (RFC 4180 quotes) starting at *p; advances past its
+ * separator.  Returns a malloc'ed string. */
+static char *csv_field(const char **p, const char *end, int *eol)
+{
+    const char *s = *p;
+    size_t cap = 64, n = 0;
+    char *out = malloc(cap);
+    if (!out) return NULL;
+    int quoted = s < end && *s == '"';
+    if (quoted) s++;
+    while (s < end) {
+        char c = *s;
+        if (quoted) {
+            if (c == '"') {
+                if (s + 1 < end && s[1] == '"') {
+                    s++;
+                } else {
+                    quoted = 0;
+                    s++;
+                    continue;
+                }
+            }
+        } else if (c == ',' || c == '\n' || c == '\r') {
+            break;
+        }
+        if (n + 2 > cap) {
+            char *no = realloc(out, cap *= 2);
+            if (!no) {
+                free(out);
+                return NULL;
+            }
+            out = no;
+        }
+        out[n++] = c;
+        s++;
+    }
+    out[n] = '\0';
+    *eol = s >= end || *s != ',';
+    if (s < end && *s == ',') s++;
+    else {
+        if (s < end && *s == '\r') s++;
+        if (s < end && *s == '\n') s++;
+    }
+    *p = s;
+    return out;
+}
+
+static int labels_load(labels *L, const char *csv)
+{
+    void *data;
+    size_t size;
+    memset(L, 0, sizeof *L);
+    int st = pipeline_read_file(csv, &data, &size);
+    if (st) return st;
+    char *dir = strdup(csv);
+    char *slash = dir ? strrchr(dir, '/') : NULL;
+    if (slash) *slash = '\0';
+    const char *p = data, *end = p + size;
+    size_t cap = 0, line = 0;
+    while (p < end) {
+        int eol = 0;
+        line++;
+        char *file = csv_field(&p, end, &eol);
+        char *label = eol ? NULL : csv_field(&p, end, &eol);
+        while (!eol) { /* extra columns are ignored */
+            free(csv_field(&p, end, &eol));
+        }
+        if (!file || !*file || (line == 1 && label && !strcmp(file, "file"))) {
+            free(file);
+            free(label);
+            continue;
+        }
+        if (!label) {
+            free(file);
+            free(data);
+            free(dir);
+            return fct_error_set(FCT_ERR_PARSE, "cannot read '%s': line %zu: no class column",
+                                 csv, line);
+        }
+        if (L->n == cap) {
+            cap = cap ? 2 * cap : 256;
+            label_row *nr = realloc(L->r, cap * sizeof *nr);
+            if (!nr) {
+                free(file);
+                free(label);
+                st = fct_error_set(FCT_ERR_NOMEM, "out of memory");
+                break;
+            }
+            L->r = nr;
+        }
+        label_row *r = &L->r[L->n++];
+        char *b = strrchr(file, '/');
+        r->base = strdup(b ? b + 1 : file);
+        r->label = label;
+        if (file[0] == '/') {
+            r->abs = realpath(file, NULL);
+        } else {
+            size_t len = strlen(slash ? dir : ".") + strlen(file) + 2;
+            char *full = malloc(len);
+            if (full) {
+                snprintf(full, len, "%s/%s", slash ? dir : ".", file);
+                r->abs = realpath(full, NULL);
+                free(full);
+            }
+        }
+        free(file);
+    }
+    free(data);
+    free(dir);
+    return st;
+}
+
+static const char *labels_find(const labels *L, const char *abs)
+{
+    const char *b = strrchr(abs, '/');
+    b = b ? b + 1 : abs;
+    for (size_t i = 0; i < L->n; i++)
+        if (L->r[i].abs && !strcmp(L->r[i].abs, abs)) return L->r[i].label;
+    for (size_t i = 0; i < L->n; i++)
+        if (!L->r[i].abs && L->r[i].base && !strcmp(L->r[i].base, b)) return L->r[i].label;
+    return NULL;
+}
+
+static void labels_free(labels *L)
+{
+    for (size_t i = 0; i < L->n; i++) {
+        free(L->r[i].abs);
+        free(L->r[i].base);
+        free(L->r[i].label);
+    }
+    free(L->r);
+}
+
+/* ---- the snapshot of what the database held at the start ---------------- */
+
+typedef struct snapshot {
+    fct_db_models *m;
+    size_t *by_path, *by_hash; /* indices into m->items */
+    int *claimed;              /* a moved model may be claimed by one new path */
+} snapshot;
+
+static const fct_db_models *sort_models;
+static int cmp_by_path(const void *a, const void *b)
+{
+    return strcmp(sort_models->items[*(const size_t *)a].path,
+                  sort_models->items[*(const size_t *)b].path);
+}
+static int cmp_by_hash(const void *a, const void *b)
+{
+    uint64_t x = sort_models->items[*(const size_t *)a].hash;
+    uint64_t y = sort_models->items[*(const size_t *)b].hash;
+    return x < y ? -1 : x > y;
+}
+
+static int snapshot_load(snapshot *s, fct_db *db)
+{
+    memset(s, 0, sizeof *s);
+    int st = fct_db_models_get(&s->m, db, NULL);
+    if (st) return st;
+    size_t n = s->m->n ? s->m->n : 1;
+    s->by_path = malloc(n * sizeof(size_t));
+    s->by_hash = malloc(n * sizeof(size_t));
+    s->claimed = calloc(n, sizeof(int));
+    if (!s->by_path || !s->by_hash || !s->claimed)
+        return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < s->m->n; i++) s->by_path[i] = s->by_hash[i] = i;
+    sort_models = s->m;
+    qsort(s->by_path, s->m->n, sizeof(size_t), cmp_by_path);
+    qsort(s->by_hash, s->m->n, sizeof(size_t), cmp_by_hash);
+    return 0;
+}
+
+static const fct_db_model *snapshot_path(const snapshot *s, const char *path)
+{
+    size_t lo = 0, hi = s->m->n;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        int c = strcmp(s->m->items[s->by_path[mid]].path, path);
+        if (c == 0) return &s->m->items[s->by_path[mid]];
+        if (c < 0) lo = mid + 1;
+        else hi = mid;
+    }
+    return NULL;
+}
+
+/* A stored model with this hash whose file is gone, claimed for a move. */
+static const fct_db_model *snapshot_claim_moved(snapshot *s, uint64_t hash)
+{
+    size_t lo = 0, hi = s->m->n;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (s->m->items[s->by_hash[mid]].hash < hash) lo = mid + 1;
+        else hi = mid;
+    }
+    for (; lo < s->m->n && s->m->items[s->by_hash[lo]].hash == hash; lo++) {
+        size_t i = s->by_hash[lo];
+        if (access(s->m->items[i].path, F_OK) == 0) continue;
+        if (__atomic_exchange_n(&s->claimed[i], 1, __ATOMIC_ACQ_REL) == 0) return &s->m->items[i];
+    }
+    return NULL;
+}
+
+static void snapshot_free(snapshot *s)
+{
+    fct_db_models_free(s->m);
+    free(s->by_path);
+    free(s->by_hash);
+    free(s->claimed);
+}
+
+/* ---- jobs ---------------------------------------------------------------- */
+
+typedef enum action { ACT_SKIP, ACT_LABEL, ACT_MOVE, ACT_PUT, ACT_FAIL } action;
+
+typedef struct job {
+    const char *path;
+    action act;
+    int existed;       /* the path was in the database (update, not add) */
+    int64_t id;        /* ACT_MOVE / ACT_LABEL: the stored model */
+    uint64_t hash;
+    int64_t size;
+    const char *label; /* borrowed from the labels or the snapshot */
+    char *error;
+    pipeline_model m;
+} job;
+
+typedef struct shared {
+    job *jobs;
+    size_t n;
+    snapshot *snap;
+    const labels *labels;
+    const fct_desc_params *params;
+    pthread_mutex_t mu;
+    pthread_cond_t ready, space;
+    size_t next;           /* next file to take */
+    size_t *done;          /* completion order */
+    size_t done_n, popped; /* pushed / popped */
+    size_t max_pending;
+    int stop;
+    int inited; /* mutex and conditions exist */
+} shared;
+
+static void run_job(shared *S, job *j)
+{
+    void *data = NULL;
+    size_t size = 0;
+    const char *csv_label = S->labels ? labels_find(S->labels, j->path) : NULL;
+    if (pipeline_read_file(j->path, &data, &size)) goto fail;
+    j->hash = fct_hash64(data, size);
+    j->size = (int64_t)size;
+    const fct_db_model *e = snapshot_path(S->snap, j->path);
+    if (e && e->hash == j->hash) {
+        free(data);
+        j->id = e->id;
+        j->label = csv_label;
+        j->act = csv_label && (!e->label || strcmp(e->label, csv_label)) ? ACT_LABEL : ACT_SKIP;
+        return;
+    }
+    if (!e) {
+        const fct_db_model *moved = snapshot_claim_moved(S->snap, j->hash);
+        if (moved) {
+            free(data);
+            j->id = moved->id;
+            j->label = csv_label;
+            j->act = ACT_MOVE;
+            return;
+        }
+    }
+    j->existed = e != NULL;
+    j->label = csv_label ? csv_label : e ? e->label : NULL;
+    int st = pipeline_analyse(&j->m, j->path, data, size, S->params, 0, 0);
+    free(data);
+    if (st) goto fail;
+    j->act = ACT_PUT;
+    return;
+fail:
+    j->act = ACT_FAIL;
+    j->error = strdup(fct_last_error());
+    pipeline_model_release(&j->m);
+}
+
+static void *worker(void *arg)
+{
+    shared *S = arg;
+    for (;;) {
+        pthread_mutex_lock(&S->mu);
+        while (!S->stop && S->next < S->n && S->done_n - S->popped >= S->max_pending)
+            pthread_cond_wait(&S->space, &S->mu);
+        if (S->stop || S->next >= S->n) {
+            pthread_mutex_unlock(&S->mu);
+            return NULL;
+        }
+        size_t i = S->next++;
+        pthread_mutex_unlock(&S->mu);
+        run_job(S, &S->jobs[i]);
+        pthread_mutex_lock(&S->mu);
+        S->done[S->done_n++] = i;
+        pthread_cond_signal(&S->ready);
+        pthread_mutex_unlock(&S->mu);
+    }
+}
+
+/* Wait up to `timeout` seconds for the next finished job; returns its index
+ * or (size_t)-1 on timeout. */
+static size_t pop_job(shared *S, double timeout)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    double t = (double)ts.tv_sec + ts.tv_nsec * 1e-9 + timeout;
+    ts.tv_sec = (time_t)t;
+    ts.tv_nsec = (long)((t - (double)ts.tv_sec) * 1e9);
+    size_t r = (size_t)-1;
+    pthread_mutex_lock(&S->mu);
+    while (S->popped == S->done_n)
+        if (pthread_cond_timedwait(&S->ready, &S->mu, &ts) != 0) break;
+    if (S->popped < S->done_n) {
+        r = S->done[S->popped++];
+        pthread_cond_signal(&S->space);
+    }
+    pthread_mutex_unlock(&S->mu);
+    return r;
+}
+
+static const char *base_name(const char *path, char *buf, size_t cap)
+{
+    const char *b = strrchr(path, '/');
+    snprintf(buf, cap, "%s", b ? b + 1 : path);
+    char *dot = strrchr(buf, '.');
+    if (dot && dot != buf) *dot = '\0';
+    return buf;
+}
+
+/* Write job j inside the open transaction. */
+static int write_job(fct_db *db, job *j)
+{
+    char name[1024];
+    switch (j->act) {
+    case ACT_LABEL: return fct_db_set_label(db, j->id, j->label);
+    case ACT_MOVE: {
+        int st = fct_db_move(db, j->id, j->path, base_name(j->path, name, sizeof name));
+        if (!st && j->label) st = fct_db_set_label(db, j->id, j->label);
+        return st;
+    }
+    case ACT_PUT: {
+        fct_db_entry e;
+        pipeline_entry(&j->m, &e);
+        e.model.path = j->path;
+        e.model.name = base_name(j->path, name, sizeof name);
+        e.model.label = j->label;
+        e.model.hash = j->hash;
+        e.model.size = j->size;
+        e.model.added = (double)time(NULL);
+        return fct_db_put(db, &e, &j->id);
+    }
+    default: return 0;
+    }
+}
+
+static const char *act_word(const job *j)
+{
+    switch (j->act) {
+    case ACT_PUT: return j->existed ? "updated" : "added";
+    case ACT_MOVE: return "moved";
+    case ACT_LABEL: return "labelled";
+    default: return "skipped";
+    }
+}
 
 int cmd_index(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error("'index' is not built yet");
+    static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
+                                             {"labels", required_argument, NULL, 'l'},
+                                             {"jobs", required_argument, NULL, 'j'},
+                                             {"eps", required_argument, NULL, 'e'},
+                                             {"batch", required_argument, NULL, 'b'},
+                                             {"verbose", no_argument, NULL, 'v'},
+                                             {NULL, 0, NULL, 0}};
+    const char *db_path = NULL, *labels_path = NULL;
+    double eps[FCT_DESC_MAX_EPS];
+    int n_eps = 0, verbose = 0, c;
+    long jobs = cli_cpu_count(), batch = 16;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "d:l:j:e:b:v", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'd': db_path = optarg; break;
+        case 'l': labels_path = optarg; break;
+        case 'j':
+            if (cli_parse_long(optarg, 1, 256, &jobs))
+                return cli_usage_error("index", "--jobs wants a number from 1 to 256");
+            break;
+        case 'b':
+            if (cli_parse_long(optarg, 1, 100000, &batch))
+                return cli_usage_error("index", "--batch wants a positive number");
+            break;
+        case 'e':
+            n_eps = cli_parse_doubles(optarg, eps, FCT_DESC_MAX_EPS);
+            if (n_eps < 1)
+                return cli_usage_error("index", "--eps wants up to %d numbers like 0.985,0.945",
+                                       FCT_DESC_MAX_EPS);
+            for (int i = 0; i < n_eps; i++)
+                if (!(eps[i] > 0 && eps[i] <= 1))
+                    return cli_usage_error("index", "--eps values must lie in (0, 1]");
+            break;
+        case 'v': verbose = 1; break;
+        default: return cli_usage_error("index", "unknown option");
+        }
+    }
+    if (!db_path) return cli_usage_error("index", "--db is required");
+    if (optind >= argc) return cli_usage_error("index", "no folder or file to index");
+
+    int rc = CLI_FAIL, st, walk_errors = 0;
+    double t0 = fct_time_now();
+    fct_db *db = NULL;
+    strvec files = {0};
+    labels L = {0};
+    snapshot snap = {0};
+    shared S;
+    memset(&S, 0, sizeof S);
+    pthread_t *threads = NULL;
+    long n_threads = 0;
+    size_t counts[5] = {0}, updated = 0, written = 0, in_batch = 0, *batch_jobs = NULL;
+    double batch_t0 = 0;
+    int failed_db = 0;
+
+    if (labels_path && labels_load(&L, labels_path)) {
+        cli_error_last();
+        goto done;
+    }
+    for (int i = optind; i < argc; i++) {
+        struct stat sb;
+        if (stat(argv[i], &sb) != 0) {
+            cli_error("cannot open '%s': %s", argv[i], strerror(errno));
+            walk_errors++;
+        } else if (S_ISDIR(sb.st_mode)) {
+            walk(argv[i], &files, &walk_errors);
+        } else {
+            strvec_push(&files, realpath(argv[i], NULL));
+        }
+    }
+    qsort(files.s, files.n, sizeof *files.s, cmp_strp);
+    size_t u = 0;
+    for (size_t i = 0; i < files.n; i++) {
+        if (u && !strcmp(files.s[u - 1], files.s[i])) {
+            free(files.s[i]);
+            continue;
+        }
+        files.s[u++] = files.s[i];
+    }
+    files.n = u;
+
+    if ((st = fct_db_open(&db, db_path, FCT_DB_CREATE))) {
+        cli_error_last();
+        goto done;
+    }
+    fct_desc_params params;
+    st = fct_db_params_get(db, &params);
+    if (st == FCT_ERR_NOTFOUND) {
+        fct_desc_params_default(&params);
+        st = 0;
+    }
+    if (st) {
+        cli_error_last();
+        goto done;
+    }
+    if (n_eps) {
+        params.n_eps = (uint32_t)n_eps;
+        memcpy(params.eps, eps, (size_t)n_eps * sizeof *eps);
+    }
+    if ((st = fct_db_params_check_set(db, &params)) || (st = snapshot_load(&snap, db))) {
+        cli_error_last();
+        goto done;
+    }
+
+    S.n = files.n;
+    S.jobs = calloc(S.n ? S.n : 1, sizeof *S.jobs);
+    S.done = calloc(S.n ? S.n : 1, sizeof *S.done);
+    S.snap = &snap;
+    S.labels = labels_path ? &L : NULL;
+    S.params = &params;
+    S.max_pending = (size_t)(4 * jobs + 4);
+    pthread_mutex_init(&S.mu, NULL);
+    pthread_cond_init(&S.ready, NULL);
+    pthread_cond_init(&S.space, NULL);
+    S.inited = 1;
+    if (!S.jobs || !S.done) {
+        cli_error("out of memory");
+        goto done;
+    }
+    for (size_t i = 0; i < S.n; i++) S.jobs[i].path = files.s[i];
+    if (jobs > (long)S.n) jobs = S.n ? (long)S.n : 1;
+    threads = calloc(jobs > 0 ? (size_t)jobs : 1u, sizeof *threads);
+    for (long i = 0; threads && i < jobs; i++)
+        if (pthread_create(&threads[i], NULL, worker, &S) == 0) n_threads++;
+    if (n_threads == 0 && S.n) {
+        cli_error("cannot start analysis threads");
+        goto stop;
+    }
+
+    /* The single writer: batches of `batch` models or one second. */
+    batch_jobs = calloc((size_t)batch + 1, sizeof *batch_jobs);
+    while (written < S.n && !failed_db) {
+        size_t i = pop_job(&S, in_batch ? 0.2 : 1.0);
+        if (i != (size_t)-1) {
+            job *j = &S.jobs[i];
+            written++;
+            if (j->act == ACT_FAIL) {
+                cli_error("%s", j->error ? j->error : "unknown error");
+                counts[ACT_FAIL]++;
+            } else if (j->act == ACT_SKIP) {
+                counts[ACT_SKIP]++;
+            } else {
+                if (!in_batch) {
+                    if ((st = fct_db_begin(db))) {
+                        cli_error_last();
+                        failed_db = 1;
+                        break;
+                    }
+                    batch_t0 = fct_time_now();
+                }
+                if ((st = write_job(db, j))) {
+                    if (st == FCT_ERR_BUSY || st == FCT_ERR_DB || st == FCT_ERR_IO) {
+                        cli_error_last();
+                        failed_db = 1;
+                        break;
+                    }
+                    /* The model vanished or its path was taken meanwhile
+                     * (another index): report it and go on. */
+                    cli_error("%s: %s", j->path, fct_last_error());
+                    j->act = ACT_FAIL;
+                    counts[ACT_FAIL]++;
+                } else {
+                    batch_jobs[in_batch++] = i;
+                }
+            }
+            pipeline_model_release(&j->m);
+            cli_progress("index", written, S.n);
+        }
+        if (in_batch && (in_batch >= (size_t)batch || written == S.n ||
+                         fct_time_now() - batch_t0 >= 1.0)) {
+            if ((st = fct_db_commit(db))) {
+                cli_error_last();
+                failed_db = 1;
+                break;
+            }
+            for (size_t b = 0; b < in_batch; b++) {
+                job *j = &S.jobs[batch_jobs[b]];
+                counts[j->act]++;
+                if (j->act == ACT_PUT && j->existed) updated++;
+                if (verbose) printf("%s %s\n", act_word(j), j->path);
+            }
+            if (verbose) fflush(stdout);
+            in_batch = 0;
+        }
+    }
+    if (failed_db) fct_db_rollback(db);
+stop:
+    pthread_mutex_lock(&S.mu);
+    S.stop = 1;
+    pthread_cond_broadcast(&S.space);
+    pthread_mutex_unlock(&S.mu);
+    for (long i = 0; i < n_threads; i++) pthread_join(threads[i], NULL);
+    for (size_t i = 0; i < S.n; i++) {
+        pipeline_model_release(&S.jobs[i].m);
+        free(S.jobs[i].error);
+    }
+    if (failed_db || (n_threads == 0 && S.n)) goto done;
+
+    /* Refresh the index files now, so queries find them current. */
+    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
+    uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
+    for (uint32_t k = 0; k < nk; k++) {
+        fct_db_index *ix = NULL;
+        if (fct_db_index_open(&ix, db, kinds[k], NULL, NULL, 0))
+            cli_error("cannot build the '%s' index: %s", fct_desc_kind_name(kinds[k]),
+                      fct_last_error());
+        fct_db_index_free(ix);
+    }
+    size_t added = counts[ACT_PUT] - updated;
+    updated += counts[ACT_MOVE] + counts[ACT_LABEL];
+    printf("%zu added, %zu updated, %zu skipped, %zu failed (%zu files, %.2f s, %ld jobs)\n",
+           added, updated, counts[ACT_SKIP], counts[ACT_FAIL] + (size_t)walk_errors, S.n,
+           fct_time_now() - t0, n_threads);
+    rc = counts[ACT_FAIL] || walk_errors ? CLI_FAIL : CLI_OK;
+done:
+    if (S.inited) {
+        pthread_mutex_destroy(&S.mu);
+        pthread_cond_destroy(&S.ready);
+        pthread_cond_destroy(&S.space);
+    }
+    free(batch_jobs);
+    free(threads);
+    free(S.jobs);
+    free(S.done);
+    snapshot_free(&snap);
+    labels_free(&L);
+    strvec_free(&files);
+    fct_db_close(db);
+    return rc;
 }

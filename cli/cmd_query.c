@@ -1,11 +1,203 @@
-/* facetdb query: placeholder until the command lands (its owner replaces this file). */
+/* facetdb query: the k stored models nearest to a mesh (or to a stored
+ * model), by the descriptor parameters stored in the database. */
 #include "cli.h"
+#include "pipeline.h"
 
-const char cmd_query_usage[] = "usage: facetdb query (not built yet)\n";
+#include <getopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char cmd_query_usage[] =
+    "usage: facetdb query MESH --db DB [-k 10] [--json] [--exact] [--kind poly|d2|...]\n"
+    "       facetdb query --id ID --db DB [...]\n"
+    "       facetdb query --path FILE --db DB [...]\n"
+    "\n"
+    "Polygonize MESH with the thresholds stored in DB, compute its descriptor and\n"
+    "print rank, distance, id, label and path of the k nearest stored models, and\n"
+    "the time taken.  --id and --path query with a stored model's own vector.\n"
+    "\n"
+    "  --db DB       the database (required)\n"
+    "  -k N          number of answers (default 10)\n"
+    "  --kind NAME   descriptor kind (default poly)\n"
+    "  --exact       linear scan instead of the approximate index\n"
+    "  --json        machine-readable output\n";
+
+static int find_row(const fct_db_vectors *v, int64_t id, size_t *row)
+{
+    size_t lo = 0, hi = v->n;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (v->ids[mid] == id) {
+            *row = mid;
+            return 0;
+        }
+        if (v->ids[mid] < id) lo = mid + 1;
+        else hi = mid;
+    }
+    return -1;
+}
 
 int cmd_query(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error("'query' is not built yet");
+    static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
+                                             {"id", required_argument, NULL, 'i'},
+                                             {"path", required_argument, NULL, 'p'},
+                                             {"kind", required_argument, NULL, 'K'},
+                                             {"exact", no_argument, NULL, 'x'},
+                                             {"json", no_argument, NULL, 'J'},
+                                             {NULL, 0, NULL, 0}};
+    const char *db_path = NULL, *stored_path = NULL, *kind_name = "poly";
+    long k = 10, id = 0;
+    int exact = 0, json = 0, c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "d:k:i:p:K:xJ", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'd': db_path = optarg; break;
+        case 'k':
+            if (cli_parse_long(optarg, 1, 100000, &k))
+                return cli_usage_error("query", "-k wants a positive number");
+            break;
+        case 'i':
+            if (cli_parse_long(optarg, 1, 0x7fffffffffffffffL, &id))
+                return cli_usage_error("query", "--id wants a model id");
+            break;
+        case 'p': stored_path = optarg; break;
+        case 'K': kind_name = optarg; break;
+        case 'x': exact = 1; break;
+        case 'J': json = 1; break;
+        default: return cli_usage_error("query", "unknown option");
+        }
+    }
+    const char *mesh_path = optind < argc ? argv[optind] : NULL;
+    if (!db_path) return cli_usage_error("query", "--db is required");
+    if ((mesh_path != NULL) + (id != 0) + (stored_path != NULL) != 1 || optind + 1 < argc)
+        return cli_usage_error("query", "give one MESH, --id or --path");
+    fct_desc_kind kind;
+    if (fct_desc_kind_parse(kind_name, &kind)) return cli_usage_error("query", "%s", fct_last_error());
+
+    int rc = CLI_FAIL;
+    fct_db *db = NULL;
+    fct_db_index *ix = NULL;
+    fct_db_hit *hits = NULL;
+    pipeline_model pm;
+    memset(&pm, 0, sizeof pm);
+    char notice[1024];
+    fct_desc_params params;
+    double t0 = fct_time_now(), t_open = 0, t_an = 0, t_search = 0;
+    if (pipeline_open_db(&db, db_path, FCT_DB_READONLY)) goto done;
+    /* One snapshot for vectors and model rows, whatever index commits. */
+    if (fct_db_begin_read(db) || fct_db_params_get(db, &params) ||
+        fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice)) {
+        cli_error_last();
+        goto done;
+    }
+    if (notice[0]) fprintf(stderr, "facetdb: notice: %s\n", notice);
+    const fct_db_vectors *v = fct_db_index_vectors(ix);
+    t_open = fct_time_now() - t0;
+    if (v->n == 0) {
+        cli_error("database '%s' holds no '%s' vectors", db_path, kind_name);
+        goto done;
+    }
+    const float *q = NULL;
+    if (stored_path) {
+        char *abs = realpath(stored_path, NULL);
+        fct_db_models *m = NULL;
+        fct_db_filter f = {0, abs ? abs : stored_path, 0, 0};
+        if (fct_db_models_get(&m, db, &f)) {
+            free(abs);
+            cli_error_last();
+            goto done;
+        }
+        id = m->n ? (long)m->items[0].id : 0;
+        fct_db_models_free(m);
+        free(abs);
+        if (!id) {
+            cli_error("database '%s' holds no model with path '%s'", db_path, stored_path);
+            goto done;
+        }
+    }
+    if (id) {
+        size_t row;
+        if (find_row(v, id, &row)) {
+            cli_error("database '%s' has no model %ld with a '%s' vector", db_path, id, kind_name);
+            goto done;
+        }
+        q = v->data + row * v->dim;
+    } else {
+        double ta = fct_time_now();
+        if (pipeline_analyse_file(&pm, mesh_path, &params, 1u << kind, 0)) {
+            cli_error_last();
+            goto done;
+        }
+        const fct_db_vector *qv = pipeline_vector(&pm, kind);
+        if (!qv || qv->dim != v->dim) {
+            cli_error("the '%s' vector of '%s' does not match the database's", kind_name,
+                      mesh_path);
+            goto done;
+        }
+        q = qv->data;
+        t_an = fct_time_now() - ta;
+    }
+    hits = malloc((size_t)k * sizeof *hits);
+    if (!hits) {
+        cli_error("out of memory");
+        goto done;
+    }
+    double ts = fct_time_now();
+    int n = fct_db_index_search(ix, q, (uint32_t)k, exact, hits);
+    t_search = fct_time_now() - ts;
+    if (n < 0) {
+        cli_error_last();
+        goto done;
+    }
+    const char *method = exact || fct_db_index_method(ix) == FCT_INDEX_EXACT ? "exact" : "kd-forest";
+    if (json) {
+        printf("{\"query\":");
+        if (mesh_path)
+            cli_json_string(stdout, mesh_path);
+        else
+            printf("{\"id\":%ld}", id);
+        printf(",\"kind\":\"%s\",\"method\":\"%s\",\"models\":%zu,\"open_ms\":", kind_name, method,
+               v->n);
+        cli_json_number(stdout, t_open * 1e3);
+        printf(",\"analyse_ms\":");
+        cli_json_number(stdout, t_an * 1e3);
+        printf(",\"search_ms\":");
+        cli_json_number(stdout, t_search * 1e3);
+        printf(",\"results\":[");
+    } else {
+        printf("%4s  %10s  %6s  %-12s  %s\n", "rank", "distance", "id", "label", "path");
+    }
+    for (int i = 0; i < n; i++) {
+        fct_db_models *m = pipeline_model_get(db, hits[i].id);
+        if (!m) goto done;
+        const fct_db_model *x = m->n ? &m->items[0] : NULL;
+        if (json) {
+            printf("%s{\"rank\":%d,\"distance\":", i ? "," : "", i + 1);
+            cli_json_number(stdout, hits[i].distance);
+            printf(",\"id\":%lld,\"path\":", (long long)hits[i].id);
+            cli_json_string(stdout, x ? x->path : NULL);
+            printf(",\"label\":");
+            cli_json_string(stdout, x ? x->label : NULL);
+            printf("}");
+        } else {
+            printf("%4d  %10.6g  %6lld  %-12s  %s\n", i + 1, hits[i].distance,
+                   (long long)hits[i].id, x && x->label ? x->label : "-", x ? x->path : "?");
+        }
+        fct_db_models_free(m);
+    }
+    if (json)
+        printf("]}\n");
+    else
+        printf("%d nearest of %zu models by '%s' (%s): open %.1f ms, analysis %.1f ms, "
+               "search %.3f ms\n",
+               n, v->n, kind_name, method, t_open * 1e3, t_an * 1e3, t_search * 1e3);
+    rc = CLI_OK;
+done:
+    free(hits);
+    pipeline_model_release(&pm);
+    fct_db_index_free(ix);
+    if (db) fct_db_commit(db);
+    fct_db_close(db);
+    return rc;
 }

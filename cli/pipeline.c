@@ -1,0 +1,184 @@
+/* The per-model analysis shared by the database commands (see pipeline.h). */
+#include "pipeline.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+uint32_t pipeline_kinds(fct_desc_kind *kinds, uint32_t cap)
+{
+    uint32_t n = 0;
+    for (int k = 1; k < 32 && n < cap; k++)
+        if (fct_desc_kind_name((fct_desc_kind)k)) kinds[n++] = (fct_desc_kind)k;
+    return n;
+}
+
+int pipeline_read_file(const char *path, void **data, size_t *size)
+{
+    *data = NULL;
+    *size = 0;
+    int is_stdin = !strcmp(path, "-");
+    FILE *fp = is_stdin ? stdin : fopen(path, "rb");
+    if (!fp) return fct_error_set(FCT_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    int st = 0;
+    if (!buf) {
+        st = fct_error_set(FCT_ERR_NOMEM, "out of memory reading '%s'", path);
+        goto done;
+    }
+    for (;;) {
+        if (n == cap) {
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) {
+                st = fct_error_set(FCT_ERR_NOMEM, "out of memory reading '%s'", path);
+                goto done;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n, fp);
+        n += got;
+        if (got == 0) break;
+    }
+    if (ferror(fp)) st = fct_error_set(FCT_ERR_IO, "cannot read '%s': %s", path, strerror(errno));
+done:
+    if (!is_stdin) fclose(fp);
+    if (st) {
+        free(buf);
+        return st;
+    }
+    *data = buf;
+    *size = n;
+    return 0;
+}
+
+int pipeline_analyse(pipeline_model *m, const char *name, const void *data, size_t size,
+                     const fct_desc_params *params, uint32_t kind_mask, int keep_poly)
+{
+    memset(m, 0, sizeof *m);
+    double t0 = fct_time_now();
+    int st = fct_mesh_read_memory(&m->mesh, data, size, FCT_FMT_AUTO, name);
+    if (st) return st;
+    if ((st = fct_halfedge_new(&m->he, m->mesh))) return fct_error_prefix(st, name);
+    fct_mesh_bbox(m->mesh, m->bbox_lo, m->bbox_hi);
+    fct_mesh_area_volume(m->mesh, &m->area, &m->volume);
+    double t1 = fct_time_now();
+    m->t_read = t1 - t0;
+    m->n_levels = params->n_eps;
+    for (uint32_t l = 0; l < params->n_eps; l++) {
+        fct_poly_opts o;
+        fct_poly_opts_default(&o);
+        o.eps = params->eps[l];
+        if ((st = fct_poly_new(&m->poly[l], m->mesh, m->he, &o))) return fct_error_prefix(st, name);
+        fct_db_level *lv = &m->levels[l];
+        if ((st = fct_poly_report_get(m->poly[l], &lv->report))) return fct_error_prefix(st, name);
+        uint32_t n = fct_desc_signature(NULL, 0, m->poly[l]);
+        m->sig[l] = malloc((n ? n : 1) * sizeof *m->sig[l]);
+        if (!m->sig[l]) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+        lv->n_polygons = fct_desc_signature(m->sig[l], n, m->poly[l]);
+        lv->polygons = m->sig[l];
+    }
+    /* The input volume is meaningful only for a closed mesh: the report
+     * knows (NAN otherwise). */
+    if (m->n_levels) m->volume = m->levels[0].report.volume_in;
+    double t2 = fct_time_now();
+    m->t_poly = t2 - t1;
+
+    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
+    uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS), total = 0;
+    for (uint32_t i = 0; i < nk; i++)
+        if (!kind_mask || (kind_mask >> kinds[i] & 1u)) total += fct_desc_dim(kinds[i], params);
+    m->vector_data = malloc((total ? total : 1) * sizeof(float));
+    if (!m->vector_data) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    fct_desc_input in = {m->mesh, m->he, m->n_levels,
+                         (const fct_polygonization *const *)m->poly};
+    uint32_t off = 0;
+    for (uint32_t i = 0; i < nk; i++) {
+        if (kind_mask && !(kind_mask >> kinds[i] & 1u)) continue;
+        uint32_t dim = fct_desc_dim(kinds[i], params);
+        int r = fct_desc_compute(m->vector_data + off, dim, kinds[i], params, &in);
+        if (r < 0) return fct_error_prefix(r, name);
+        m->vectors[m->n_vectors++] =
+            (fct_db_vector){kinds[i], fct_desc_version(kinds[i]), dim, m->vector_data + off};
+        off += dim;
+    }
+    m->t_desc = fct_time_now() - t2;
+    if (!keep_poly)
+        for (uint32_t l = 0; l < m->n_levels; l++) {
+            fct_poly_free(m->poly[l]);
+            m->poly[l] = NULL;
+        }
+    return 0;
+}
+
+int pipeline_analyse_file(pipeline_model *m, const char *path, const fct_desc_params *params,
+                          uint32_t kind_mask, int keep_poly)
+{
+    void *data;
+    size_t size;
+    memset(m, 0, sizeof *m);
+    int st = pipeline_read_file(path, &data, &size);
+    if (st) return st;
+    st = pipeline_analyse(m, path, data, size, params, kind_mask, keep_poly);
+    free(data);
+    return st;
+}
+
+const fct_db_vector *pipeline_vector(const pipeline_model *m, fct_desc_kind k)
+{
+    for (uint32_t i = 0; i < m->n_vectors; i++)
+        if (m->vectors[i].kind == k) return &m->vectors[i];
+    return NULL;
+}
+
+void pipeline_entry(const pipeline_model *m, fct_db_entry *e)
+{
+    memset(e, 0, sizeof *e);
+    e->model.n_vertices = m->mesh->n_vertices;
+    e->model.n_faces = m->mesh->n_faces;
+    e->model.n_triangles = m->mesh->n_triangles;
+    e->model.area = m->area;
+    e->model.volume = m->volume;
+    memcpy(e->model.bbox_lo, m->bbox_lo, sizeof m->bbox_lo);
+    memcpy(e->model.bbox_hi, m->bbox_hi, sizeof m->bbox_hi);
+    e->n_levels = m->n_levels;
+    e->levels = m->levels;
+    e->n_vectors = m->n_vectors;
+    e->vectors = m->vectors;
+}
+
+void pipeline_model_release(pipeline_model *m)
+{
+    if (!m) return;
+    for (uint32_t l = 0; l < FCT_DESC_MAX_EPS; l++) {
+        fct_poly_free(m->poly[l]);
+        free(m->sig[l]);
+    }
+    fct_halfedge_free(m->he);
+    fct_mesh_free(m->mesh);
+    free(m->vector_data);
+    memset(m, 0, sizeof *m);
+}
+
+int pipeline_open_db(fct_db **db, const char *path, unsigned flags)
+{
+    if (fct_db_open(db, path, flags)) {
+        fprintf(stderr, "facetdb: %s\n", fct_last_error());
+        return 1;
+    }
+    return 0;
+}
+
+fct_db_models *pipeline_model_get(fct_db *db, int64_t id)
+{
+    fct_db_models *m = NULL;
+    fct_db_filter f = {id, NULL, 0, 0};
+    if (fct_db_models_get(&m, db, &f)) {
+        fprintf(stderr, "facetdb: %s\n", fct_last_error());
+        return NULL;
+    }
+    return m;
+}
