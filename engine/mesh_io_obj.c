@@ -80,9 +80,9 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
     fcti_text_init(&t, data, size);
     /* Rough hints so that typical files never reallocate: ~40 bytes per
      * vertex line, ~2 faces per vertex. */
-    cap_v = size / 40 + 16;
+    cap_v = (size / 40 < (1u << 20) ? size / 40 : (1u << 20)) + 16;
     pos = fcti_malloc_array(cap_v, 3 * sizeof(double));
-    if (!pos || (rc = fcti_faces_init(&fb, size / 40 + 16, 0))) {
+    if (!pos || (rc = fcti_faces_init(&fb, 2 * cap_v, 0))) {
         rc = FCT_ERR_NOMEM;
         goto done;
     }
@@ -91,6 +91,10 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
         if (t.p >= t.end) break;
         if ((nstmt & 0xffff) == 0) fcti_io_progress(t.p);
         const char *p = t.p;
+        if ((unsigned char)p[0] < 0x20 || p[0] == 0x7f) {
+            rc = oerr(FCT_ERR_PARSE, &t, "binary data (byte 0x%02x) in a text file", (unsigned char)p[0]);
+            goto done;
+        }
         char c0 = p[0], c1 = p + 1 < t.end ? p[1] : '\n';
         int blank1 = c1 == ' ' || c1 == '\t';
         if (c0 == 'v' && blank1) {

@@ -97,11 +97,13 @@ int fcti_read_off(fct_mesh **out, const char *data, size_t size)
     uint64_t nv, nf;
     if ((rc = read_count(&t, &nv, "vertex count")) || (rc = read_count(&t, &nf, "face count")))
         goto done;
+    uint32_t count_line = t.line;
     fcti_skip_line(&t); /* edge count (ignored) and the rest of the line */
     /* Each vertex takes at least 6 bytes ("0 0 0\n"), each face 2 ("0\n"):
      * refuse what cannot fit before allocating anything. */
     size_t left = (size_t)(t.end - t.p);
     if (nv > (left + 1) / 6 || nf > (left + 1 - 6 * nv) / 2) {
+        t.line = count_line;
         rc = ERR(FCT_ERR_LIMIT, &t,
                  "header declares %llu vertices and %llu faces but only %zu bytes follow",
                  (unsigned long long)nv, (unsigned long long)nf, left);
@@ -111,7 +113,8 @@ int fcti_read_off(fct_mesh **out, const char *data, size_t size)
     double *pos = m->positions;
     for (uint32_t v = 0; v < nv; v++) {
         for (int k = 0; k < 3; k++) {
-            fcti_skip_space(&t, '#');
+            if (k == 0) fcti_skip_space(&t, '#');
+            else fcti_skip_blank(&t); /* a vertex is one line */
             const char *q = fcti_parse_double(t.p, t.end, pos + 3 * (size_t)v + k);
             if (!q || !fcti_is_sep(&t, q)) {
                 rc = ERR(FCT_ERR_PARSE, &t,

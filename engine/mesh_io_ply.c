@@ -528,9 +528,14 @@ int fcti_read_ply(fct_mesh **out, const char *data, size_t size)
         if (!el->np) continue;
         if (el->count > (left + 1) / (per ? per : 1) || (i == iv && el->count > UINT32_MAX - 1) ||
             (i == ifc && el->count > UINT32_MAX - 1)) {
-            rc = herr(FCT_ERR_LIMIT, body_line - 1,
-                      "element '%s' declares %llu items but only %zu bytes follow", el->name,
-                      (unsigned long long)el->count, left);
+            if (h->format)
+                rc = fct_error_set(FCT_ERR_LIMIT,
+                                   "offset %zu: element '%s' declares %llu items but only %zu bytes follow",
+                                   body, el->name, (unsigned long long)el->count, left);
+            else
+                rc = herr(FCT_ERR_LIMIT, body_line - 1,
+                          "element '%s' declares %llu items but only %zu bytes follow", el->name,
+                          (unsigned long long)el->count, left);
             goto done;
         }
         left -= (size_t)(el->count * per) < left ? (size_t)(el->count * per) : left;

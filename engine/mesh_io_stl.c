@@ -201,7 +201,8 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
     memset(&fb, 0, sizeof fb);
     fcti_text_init(&t, data, size);
     /* ~ 250 bytes per facet in typical ASCII STL */
-    if ((rc = weld_init(&w, size / 500 + 16)) || (rc = fcti_faces_init(&fb, size / 250 + 16, 0)))
+    size_t hint = size / 250 < (1u << 20) ? size / 250 : (1u << 20);
+    if ((rc = weld_init(&w, hint / 2 + 16)) || (rc = fcti_faces_init(&fb, hint + 16, 0)))
         goto done;
     int in_solid = 0, in_loop = 0, nloop = 0;
     for (uint64_t k = 0;; k++) {
@@ -301,7 +302,11 @@ int fcti_read_stl(fct_mesh **out, const char *data, size_t size)
     }
     const char *p = data, *e = data + size;
     while (p < e && (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n')) p++;
-    if (e - p >= 5 && !strncasecmp(p, "solid", 5)) return read_ascii(out, data, size);
+    /* "solid" starts ASCII files, and the header of some binary ones: a NUL
+     * byte early on tells them apart when the size does not. */
+    size_t probe = size < 512 ? size : 512;
+    if (e - p >= 5 && !strncasecmp(p, "solid", 5) && !memchr(data, '\0', probe))
+        return read_ascii(out, data, size);
     if (size >= 84) return read_binary(out, data, size);
     return fct_error_set(FCT_ERR_PARSE, "offset 0: not an STL file (too short for binary, no 'solid')");
 }

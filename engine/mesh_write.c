@@ -257,6 +257,12 @@ int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct
         uint32_t n = fct_mesh_face_size(m, f);
         if (n > w.max_face) w.max_face = n;
     }
+    if (fmt == FCT_FMT_STL && opts && opts->binary)
+        for (size_t i = 0; i < 3 * (size_t)m->n_vertices; i++)
+            if (fabs(m->positions[i]) > 3.4028234663852886e38)
+                return fct_error_set(FCT_ERR_INVALID,
+                                     "cannot write '%s': coordinate %g is beyond binary STL's float range",
+                                     nm, m->positions[i]);
     switch (fmt) {
     case FCT_FMT_OFF: write_off(&w); break;
     case FCT_FMT_OBJ: write_obj(&w); break;
