@@ -1,11 +1,82 @@
-/* facetdb info: placeholder until the command lands (its owner replaces this file). */
+/* facetdb info: summary of a shape database and of its index files. */
 #include "cli.h"
+#include "pipeline.h"
 
-const char cmd_info_usage[] = "usage: facetdb info (not built yet)\n";
+#include <getopt.h>
+#include <string.h>
+#include <sys/stat.h>
+
+const char cmd_info_usage[] =
+    "usage: facetdb info --db DB [--json]\n"
+    "\n"
+    "Schema version, generation, counts of models, labels, polygons and vectors,\n"
+    "the stored thresholds and descriptor parameters, and the index files.\n";
 
 int cmd_info(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error("'info' is not built yet");
+    static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
+                                             {"json", no_argument, NULL, 'J'},
+                                             {NULL, 0, NULL, 0}};
+    const char *db_path = NULL;
+    int json = 0, c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "d:J", longopts, NULL)) != -1) {
+        if (c == 'd') db_path = optarg;
+        else if (c == 'J') json = 1;
+        else return cli_usage_error("info", "unknown option");
+    }
+    if (!db_path) return cli_usage_error("info", "--db is required");
+    fct_db *db = NULL;
+    fct_db_info in;
+    if (pipeline_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
+    if (fct_db_begin_read(db) || fct_db_info_get(db, &in)) {
+        fct_db_close(db);
+        return cli_error_last();
+    }
+    if (json) {
+        printf("{\"path\":");
+        cli_json_string(stdout, db_path);
+        printf(",\"schema_version\":%d,\"generation\":%lld,\"models\":%lld,\"labelled\":%lld,"
+               "\"classes\":%lld,\"polygons\":%lld,\"vectors\":%lld,\"bytes\":%lld,\"params\":",
+               in.schema_version, (long long)in.generation, (long long)in.n_models,
+               (long long)in.n_labelled, (long long)in.n_classes, (long long)in.n_polygons,
+               (long long)in.n_vectors, (long long)in.file_bytes);
+        cli_json_string(stdout, in.has_params ? in.params_text : NULL);
+        printf(",\"index_files\":{");
+    } else {
+        printf("database      %s\n", db_path);
+        printf("schema        %d (facetdb %s)\n", in.schema_version, FCT_VERSION_STRING);
+        printf("generation    %lld\n", (long long)in.generation);
+        printf("models        %lld (%lld labelled, %lld classes)\n", (long long)in.n_models,
+               (long long)in.n_labelled, (long long)in.n_classes);
+        printf("polygons      %lld\n", (long long)in.n_polygons);
+        printf("vectors       %lld\n", (long long)in.n_vectors);
+        printf("size          %.1f MB\n", (double)in.file_bytes / 1e6);
+        if (in.has_params) {
+            printf("eps          ");
+            for (uint32_t i = 0; i < in.params.n_eps; i++) printf(" %g", in.params.eps[i]);
+            printf("\nparameters    %s\n", in.params_text);
+        }
+    }
+    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
+    uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
+    for (uint32_t k = 0; k < nk; k++) {
+        char file[4200];
+        struct stat sb;
+        if (fct_db_index_file(file, sizeof file, db_path, kinds[k])) continue;
+        int have = stat(file, &sb) == 0;
+        const char *name = fct_desc_kind_name(kinds[k]);
+        if (json) {
+            printf("%s\"%s\":", k ? "," : "", name);
+            if (have) printf("%lld", (long long)sb.st_size);
+            else printf("null");
+        } else {
+            printf("index %-7s %s\n", name,
+                   have ? "kd-forest file present" : "exact scan (no index file)");
+        }
+    }
+    if (json) printf("}}\n");
+    fct_db_commit(db);
+    fct_db_close(db);
+    return CLI_OK;
 }

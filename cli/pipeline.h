@@ -8,6 +8,8 @@
 #include "facet_db.h"
 
 #define PIPELINE_MAX_KINDS 16
+/* kind_mask that computes no descriptor vector (kinds are < 31). */
+#define PIPELINE_NO_VECTORS (1u << 31)
 
 typedef struct pipeline_model {
     fct_mesh *mesh;
