@@ -1,13 +1,15 @@
 /* fct_mesh_check: the facts and defects of a mesh, in O(n).
  *
- * Works on the half-edge view: twins join triangles across clean edges;
- * border, misoriented and non-manifold half-edges have no twin (the mesh is
- * cut there).  Around a vertex, the triangles joined through twinned edges
- * form fans; every open fan has exactly one untwinned half-edge arriving at
- * the vertex and one leaving it, so "rotate from an arriving untwinned
- * half-edge to the leaving one of the same fan" is a bijection on untwinned
- * half-edges: its cycles are the loops of the cut surface's boundary, and
- * walking them always terminates, even at non-manifold vertices.
+ * Works on the half-edge view.  An edge with two half-edges is manifold,
+ * whichever their directions (a misoriented pair joins its triangles as well
+ * as a twin pair does); a border edge has one and a non-manifold edge three
+ * or more, and the surface is cut there.  Around a vertex, the corners of
+ * the triangles joined through manifold edges form fans: a union-find over
+ * corners (half-edge h is the corner of its triangle at its origin) finds
+ * them, whatever the winding.  An open fan ends at two cut edges; linking
+ * those two gives the boundary loops, counted as the linked sets holding at
+ * least one border edge.  No walk depends on consistent winding, so nothing
+ * can loop forever at non-manifold vertices or inconsistent faces.
  */
 #include "engine_internal.h"
 #include "halfedge_internal.h"
@@ -179,21 +181,79 @@ static int count_duplicates(const fct_mesh *m, uint32_t *out)
     return FCT_OK;
 }
 
-/* From an untwinned half-edge h arriving at vertex b, the untwinned
- * half-edge leaving b that closes the same fan. */
-static uint32_t rotate_out(const uint32_t *tw, uint32_t h)
+/* Corner of half-edge h's triangle at vertex x, an end of h. */
+static uint32_t corner_at(const uint32_t *tri, uint32_t h, uint32_t x)
 {
-    uint32_t g = fct_he_next(h);
-    while (tw[g] != FCT_NONE) g = fct_he_next(tw[g]);
-    return g;
+    return tri[h] == x ? h : fct_he_next(h);
 }
 
-enum { SEEN_CORNER = 1, SEEN_LOOP = 2 };
+/* Boundary loops and fans per vertex.  fans[v] (saturating at 2) receives
+ * the number of fans at v.  Returns the loop count, or a negative status.
+ * Temporary memory: three arrays of 4 bytes per half-edge. */
+static int64_t fans_and_loops(const fct_mesh *m, const fct_halfedge *he, uint8_t *fans)
+{
+    const size_t nh = 3 * (size_t)m->n_triangles;
+    const uint32_t *tri = m->triangles, *tw = fct_halfedge_twins(he);
+    const uint8_t *kind = fct_halfedge_kinds(he);
+    int64_t loops = 0;
+    uint32_t *cuf = fcti_big_alloc(nh, sizeof *cuf, 0);    /* corners -> fan */
+    uint32_t *attach = fcti_big_alloc(nh, sizeof *attach, 0); /* fan -> first cut end */
+    uint32_t *luf = fcti_big_alloc(nh, sizeof *luf, 0);    /* cut half-edges -> loop */
+    if (!cuf || !attach || !luf) {
+        loops = FCT_ERR_NOMEM;
+        goto done;
+    }
+    for (size_t h = 0; h < nh; h++) {
+        cuf[h] = luf[h] = (uint32_t)h;
+        attach[h] = FCT_NONE;
+    }
+    /* Twins a: x->y, b: y->x join the corners at x (a, next b) and at y. */
+    for (size_t i = 0; i < nh; i++) {
+        uint32_t a = (uint32_t)i, b = tw[a];
+        if (b == FCT_NONE || b < a) continue;
+        uf_union(cuf, a, fct_he_next(b));
+        uf_union(cuf, fct_he_next(a), b);
+    }
+    /* Misoriented pairs a, b, both x->y: corners a, b at x and their nexts at y. */
+    const uint32_t *off, *hes;
+    uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
+    for (uint32_t g = 0; g < ng; g++) {
+        if (off[g + 1] - off[g] != 2 || kind[hes[off[g]]] != FCT_HE_MISORIENTED) continue;
+        uint32_t a = hes[off[g]], b = hes[off[g] + 1];
+        uf_union(cuf, a, b);
+        uf_union(cuf, fct_he_next(a), fct_he_next(b));
+    }
+    for (size_t h = 0; h < nh; h++)
+        if (uf_find(cuf, (uint32_t)h) == h && fans[tri[h]] < 2) fans[tri[h]]++;
+    /* Corners form paths and cycles around a vertex (each corner has two
+     * edges there, each manifold edge joins two corners), so an open fan has
+     * exactly two cut ends: link them.  Loops are the linked sets. */
+    for (size_t i = 0; i < nh; i++) {
+        uint32_t h = (uint32_t)i;
+        if (kind[h] != FCT_HE_BORDER && kind[h] != FCT_HE_NONMANIFOLD) continue;
+        uint32_t x = tri[h], y = tri[fct_he_next(h)];
+        for (int e = 0; e < 2; e++) {
+            uint32_t r = uf_find(cuf, corner_at(tri, h, e ? y : x));
+            if (attach[r] == FCT_NONE) attach[r] = h;
+            else uf_union(luf, attach[r], h);
+        }
+    }
+    /* attach is free again: flag the loops holding a border edge. */
+    for (size_t h = 0; h < nh; h++) attach[h] = 0;
+    for (size_t h = 0; h < nh; h++)
+        if (kind[h] == FCT_HE_BORDER) attach[uf_find(luf, (uint32_t)h)] = 1;
+    for (size_t h = 0; h < nh; h++) loops += attach[h];
+done:
+    free(cuf);
+    free(attach);
+    free(luf);
+    return loops;
+}
 
 int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge *he)
 {
     int rc = FCT_OK;
-    uint8_t *seen = NULL, *fans = NULL, *parity = NULL, *bad = NULL;
+    uint8_t *fans = NULL, *parity = NULL, *bad = NULL;
     uint32_t *comp = NULL, *oroot = NULL;
     if (!rep || !m || !he || fct_halfedge_mesh(he) != m)
         return fct_error_set(FCT_ERR_INVALID, "check: NULL argument or half-edges of another mesh");
@@ -201,7 +261,6 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     const uint32_t nt = m->n_triangles, nv = m->n_vertices;
     const size_t nh = 3 * (size_t)nt;
     const uint32_t *tw = fct_halfedge_twins(he);
-    const uint8_t *kind = fct_halfedge_kinds(he);
     fct_halfedge_counts c;
     fct_halfedge_counts_get(he, &c);
     rep->vertices = nv;
@@ -212,62 +271,28 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     rep->nonmanifold_edges = c.nonmanifold_edges;
     rep->misoriented_edges = c.misoriented_edges;
 
-    seen = fcti_big_alloc(nh, 1, 1);
     fans = fcti_big_alloc(nv, 1, 1);
     comp = fcti_big_alloc(nt, sizeof *comp, 0);
     oroot = fcti_big_alloc(nt, sizeof *oroot, 0);
     parity = fcti_big_alloc(nt, 1, 0);
     bad = fcti_big_alloc(nt, 1, 1);
-    if (!seen || !fans || !comp || !oroot || !parity || !bad) {
+    if (!fans || !comp || !oroot || !parity || !bad) {
         rc = FCT_ERR_NOMEM;
         goto done;
     }
 
-    /* Fans around each vertex: open fans from their arriving untwinned
-     * half-edge, then closed fans from corners not yet seen.  fans[v]
-     * saturates at 2 (non-manifold) and stays 0 for unused vertices. */
-    for (size_t i = 0; i < nh; i++) {
-        uint32_t h = (uint32_t)i;
-        if (tw[h] != FCT_NONE) continue;
-        uint32_t g = fct_he_next(h), v = m->triangles[g];
-        if (fans[v] < 2) fans[v]++;
-        for (;;) {
-            seen[g] |= SEEN_CORNER;
-            if (tw[g] == FCT_NONE) break;
-            g = fct_he_next(tw[g]);
-        }
+    int64_t loops = fans_and_loops(m, he, fans);
+    if (loops < 0) {
+        rc = (int)loops;
+        goto done;
     }
-    for (size_t i = 0; i < nh; i++) {
-        if (seen[i] & SEEN_CORNER) continue;
-        uint32_t g = (uint32_t)i, v = m->triangles[g];
-        if (fans[v] < 2) fans[v]++;
-        /* Closed fan: every corner twinned, the rotation returns to i.  The
-         * bound only guards against a corrupt structure. */
-        for (size_t step = 0; step <= nh && !(seen[g] & SEEN_CORNER); step++) {
-            seen[g] |= SEEN_CORNER;
-            g = fct_he_next(tw[g]);
-        }
-    }
+    rep->border_loops = (uint32_t)loops;
     uint32_t used = 0;
     for (uint32_t v = 0; v < nv; v++) {
         used += fans[v] > 0;
         rep->nonmanifold_vertices += fans[v] > 1;
     }
     rep->unused_vertices = nv - used;
-
-    /* Border loops: cycles of the rotation permutation on untwinned
-     * half-edges that hold at least one border half-edge. */
-    for (size_t i = 0; i < nh; i++) {
-        if (tw[i] != FCT_NONE || (seen[i] & SEEN_LOOP)) continue;
-        int has_border = 0;
-        uint32_t h = (uint32_t)i;
-        for (size_t step = 0; step <= nh && !(seen[h] & SEEN_LOOP); step++) {
-            seen[h] |= SEEN_LOOP;
-            has_border |= kind[h] == FCT_HE_BORDER;
-            h = rotate_out(tw, h);
-        }
-        rep->border_loops += (uint32_t)has_border;
-    }
 
     /* Degenerate triangles, plus input faces dropped for repeating a vertex. */
     for (uint32_t t = 0; t < nt; t++) rep->degenerate_faces += (uint32_t)degenerate(m, t);
@@ -306,7 +331,6 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     rep->volume = rep->closed && c.misoriented_edges == 0 ? vol : NAN;
 
 done:
-    free(seen);
     free(fans);
     free(comp);
     free(oroot);

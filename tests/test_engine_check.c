@@ -124,6 +124,32 @@ static void test_plate_with_hole(void)
     fct_mesh_free(m);
 }
 
+/* Flipped triangles next to the holes do not split the loops. */
+static void test_flipped_plate(void)
+{
+    fct_mesh *m = NULL;
+    fct_check_report r;
+    CHECK_EQ_INT(fct_gen_plate_hole(&m, 8, 0.5), 0);
+    for (uint32_t t = 0; t < m->n_triangles; t += 3) {
+        uint32_t *v = m->triangles + 3 * t, x = v[1];
+        v[1] = v[2];
+        v[2] = x;
+    }
+    CHECK_EQ_INT(run_check(m, &r), 0);
+    CHECK(r.misoriented_edges > 0);
+    CHECK_EQ_INT(r.border_loops, 2);
+    CHECK_EQ_INT(r.border_edges, 48);
+    CHECK_EQ_INT(r.nonmanifold_vertices, 0);
+    CHECK_EQ_INT(r.orientable, 1);
+    uint32_t flipped = 0;
+    CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+    CHECK_EQ_INT(flipped, 32);
+    CHECK_EQ_INT(run_check(m, &r), 0);
+    CHECK_EQ_INT(r.misoriented_edges, 0);
+    CHECK_EQ_INT(r.border_loops, 2);
+    fct_mesh_free(m);
+}
+
 static void test_nonmanifold_fan(void)
 {
     static const double pos[] = {0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0, 0.5, 0, 1};
@@ -195,6 +221,8 @@ static void test_flipped_sphere(void)
     CHECK_EQ_INT(r.genus, 0);
     CHECK_EQ_INT(r.components, 1);
     CHECK(isnan(r.volume)); /* not consistently oriented */
+    /* A misoriented pair is still a manifold edge: fans stay whole. */
+    CHECK_EQ_INT(r.nonmanifold_vertices, 0);
     uint32_t flipped = 0;
     CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
     CHECK_EQ_INT(flipped, n_flip);
@@ -495,7 +523,7 @@ static void test_bad_arguments(void)
 }
 
 FCT_TESTS(TEST(test_boxes), TEST(test_cylinder), TEST(test_sphere), TEST(test_torus),
-          TEST(test_plate_with_hole), TEST(test_nonmanifold_fan), TEST(test_bowtie),
+          TEST(test_plate_with_hole), TEST(test_flipped_plate), TEST(test_nonmanifold_fan), TEST(test_bowtie),
           TEST(test_flipped_sphere), TEST(test_inside_out), TEST(test_orient_polygons),
           TEST(test_moebius), TEST(test_duplicates), TEST(test_degenerate),
           TEST(test_unused_vertices), TEST(test_two_components), TEST(test_empty),
