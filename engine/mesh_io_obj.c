@@ -176,7 +176,7 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                 rc = FCT_ERR_NOMEM;
                 goto done;
             }
-            memcpy(ix, fv, n * sizeof *fv);
+            if (n) memcpy(ix, fv, n * sizeof *fv);
             skip_stmt(&t);
             continue;
         }
