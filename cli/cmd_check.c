@@ -6,10 +6,6 @@
 #include <math.h>
 #include <string.h>
 
-/* TEMPORARY until the writers land (engine/mesh_write*.c): a weak reference
- * keeps the binary linking; -o reports the gap instead of failing the link. */
-#pragma weak fct_mesh_write
-
 const char cmd_check_usage[] =
     "usage: facetdb check [--json] [--orient [-o OUT]] MESH\n"
     "\n"
@@ -137,10 +133,6 @@ int cmd_check(int argc, char **argv)
             goto done;
         }
         vol_after = after.volume;
-        if (outpath && !fct_mesh_write) {
-            ret = cli_error("cannot write '%s': mesh writers are not built yet", outpath);
-            goto done;
-        }
         if (outpath && fct_mesh_write(m, outpath, NULL) != 0) {
             ret = cli_error_last();
             goto done;

@@ -118,15 +118,32 @@ has "$out" '^flipped triangles +4$'
 has "$out" '^volume after orient +0.1666666'
 run 0 check --orient --json "$TMP/cube.off"
 has "$out" '"orient": \{"flipped": 0,'
-if "$BIN" check --orient -o "$TMP/tet_out.off" "$TMP/tet_in.off" 2>&1 | grep -q 'not built yet'; then
-    echo "note: writers not built yet, skipping the written-file check" >&2
-else
-    run 0 check --orient -o "$TMP/tet_out.off" "$TMP/tet_in.off"
-    has "$out" "^written +$TMP/tet_out.off"
-    run 0 check --json "$TMP/tet_out.off"
-    has "$out" '"misoriented_edges": 0'
-    hasnt "$out" '"volume": -'
-fi
+run 0 check --orient -o "$TMP/tet_out.off" "$TMP/tet_in.off"
+has "$out" "^written +$TMP/tet_out.off"
+run 0 check --json "$TMP/tet_out.off"
+has "$out" '"misoriented_edges": 0'
+has "$out" '"volume": 0.1666'
+# Polygon faces are written reversed with their triangles.
+run 0 check --orient -o "$TMP/cube_out.ply" "$TMP/cube.off"
+has "$out" '^flipped triangles +0$'
+run 0 check "$TMP/cube_out.ply"
+has "$out" '^faces +6$'
+has "$out" '^volume +8$'
+# One quad wound the wrong way: --orient fixes it in the written polygons.
+sed 's/^4 4 5 6 7$/4 4 7 6 5/' "$TMP/cube.off" >"$TMP/cube_bad.off"
+run 0 check "$TMP/cube_bad.off"
+has "$out" '^misoriented edges +4$'
+has "$out" '^volume +-$'
+run 0 check --orient -o "$TMP/cube_fixed.off" "$TMP/cube_bad.off"
+has "$out" '^flipped triangles +2$'
+has "$out" '^volume after orient +8$'
+run 0 check "$TMP/cube_fixed.off"
+has "$out" '^misoriented edges +0$'
+has "$out" '^faces +6$'
+has "$out" '^volume +8$'
+# Writing where it cannot: exit 1.
+run 1 check --orient -o "$TMP/no/such/dir/x.off" "$TMP/cube.off"
+has "$err" "^facetdb: .*no/such/dir"
 
 # Unreadable input: exit 1 with a "cannot read" message.
 run 1 check "$TMP/missing.off"
