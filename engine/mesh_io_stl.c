@@ -204,7 +204,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
     size_t hint = size / 250 < (1u << 20) ? size / 250 : (1u << 20);
     if ((rc = weld_init(&w, hint / 2 + 16)) || (rc = fcti_faces_init(&fb, hint + 16, 0)))
         goto done;
-    int in_solid = 0, in_loop = 0, nloop = 0;
+    int in_solid = 0, in_facet = 0, in_loop = 0, nloop = 0;
     for (uint64_t k = 0;; k++) {
         fcti_skip_space(&t, 0);
         if (t.p >= t.end) break;
@@ -238,7 +238,14 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
                 goto done;
             }
             loop[nloop++] = v;
-        } else if (kw(&t, "facet") || kw(&t, "solid")) {
+        } else if (kw(&t, "facet")) {
+            if (in_facet) {
+                rc = serr(FCT_ERR_PARSE, &t, "missing 'endfacet'");
+                goto done;
+            }
+            in_solid = in_facet = 1;
+            fcti_skip_line(&t);
+        } else if (kw(&t, "solid")) {
             in_solid = 1;
             fcti_skip_line(&t);
         } else if (kw(&t, "outer")) {
@@ -262,6 +269,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
             memcpy(ix, loop, (size_t)nloop * sizeof *loop);
             in_loop = 0;
         } else if (kw(&t, "endfacet") || kw(&t, "endsolid")) {
+            in_facet = 0;
             if (in_loop) {
                 rc = serr(FCT_ERR_PARSE, &t, "missing 'endloop'");
                 goto done;
@@ -274,7 +282,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
             goto done;
         }
     }
-    if (in_loop) {
+    if (in_loop || in_facet) {
         rc = serr(FCT_ERR_PARSE, &t, "unexpected end of file inside a facet");
         goto done;
     }
