@@ -14,32 +14,25 @@
  * of the outer loop), and two wedges meeting only at a vertex give separate
  * loops.  A region with no boundary half-edge (a closed piece) has no loop.
  *
- * Two passes: count the boundary half-edges (sizes loop_verts exactly), then
- * walk the loops region by region in BFS order, so loops are grouped by
- * region and the output is deterministic. */
+ * Growth marked the boundary half-edges (he_border) and counted them (sizes
+ * loop_verts exactly); here the loops are walked region by region in BFS
+ * order, so loops are grouped by region and the output is deterministic. */
 #include "poly_internal.h"
 
 #include <string.h>
 
-static inline int is_border(const uint32_t *twins, const uint32_t *region, uint32_t h, uint32_t r)
-{
-    uint32_t tw = twins[h];
-    return tw == FCT_NONE || region[fct_he_face(tw)] != r;
-}
+#define BIT(set, h) (((set)[(h) >> 6] >> ((h) & 63)) & 1u)
 
 int fcti_find_boundaries(fct_polygonization *p)
 {
     const uint32_t *twins = fct_halfedge_twins(p->he);
-    const uint32_t *region = p->tri_region;
+    const uint64_t *border = p->he_border;
     const uint32_t *tris = p->mesh->triangles;
     const size_t n_he = 3 * (size_t)p->n_triangles;
     int rc = FCT_OK;
     uint64_t *seen = NULL;
 
-    size_t nb = 0;
-    for (size_t h = 0; h < n_he; h++)
-        nb += is_border(twins, region, (uint32_t)h, region[h / 3]);
-    p->polygon_space = (uint32_t)nb;
+    const size_t nb = p->polygon_space;
     p->loop_verts = fcti_malloc_array(nb, sizeof(uint32_t));
     p->region_loops = fcti_malloc_array((size_t)p->n_regions + 1, sizeof(uint32_t));
     seen = fcti_calloc_array((n_he + 63) / 64, sizeof(uint64_t));
@@ -57,8 +50,7 @@ int fcti_find_boundaries(fct_polygonization *p)
             uint32_t t = p->region_tris[i];
             for (uint32_t k = 0; k < 3; k++) {
                 uint32_t h0 = 3 * t + k;
-                if ((seen[h0 >> 6] >> (h0 & 63)) & 1u) continue;
-                if (!is_border(twins, region, h0, r)) continue;
+                if (!BIT(border, h0) || BIT(seen, h0)) continue;
                 if (nl == cap) {
                     cap *= 2;
                     uint32_t *a = realloc(p->loop_offsets, (cap + 1) * sizeof *a);
@@ -71,7 +63,7 @@ int fcti_find_boundaries(fct_polygonization *p)
                 p->loop_offsets[nl++] = (uint32_t)pos;
                 uint32_t h = h0;
                 do {
-                    if (pos >= nb || ((seen[h >> 6] >> (h & 63)) & 1u)) {
+                    if (pos >= nb || BIT(seen, h)) {
                         rc = fct_error_set(FCT_ERR_INVALID,
                                            "boundary walk of region %u: inconsistent twins", r);
                         goto done;
@@ -81,10 +73,8 @@ int fcti_find_boundaries(fct_polygonization *p)
                     /* Rotate around the end vertex inside the region's wedge. */
                     uint32_t g = fct_he_next(h);
                     size_t steps = 0;
-                    for (;;) {
-                        uint32_t tw = twins[g];
-                        if (tw == FCT_NONE || region[fct_he_face(tw)] != r) break;
-                        g = fct_he_next(tw);
+                    while (!BIT(border, g)) { /* interior: twin exists, same region */
+                        g = fct_he_next(twins[g]);
                         if (++steps > n_he) {
                             rc = fct_error_set(FCT_ERR_INVALID,
                                                "boundary walk of region %u: twins do not close a "

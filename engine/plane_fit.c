@@ -20,6 +20,7 @@
  * loop (largest |area| projected on the plane) first. */
 #include "poly_internal.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -28,13 +29,18 @@ void fcti_sym3_eigen(const double A[9], double w[3], double V[9])
     double a[3][3] = {{A[0], A[1], A[2]}, {A[1], A[4], A[5]}, {A[2], A[5], A[8]}};
     double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     for (int sweep = 0; sweep < 50; sweep++) {
-        double off = fabs(a[0][1]) + fabs(a[0][2]) + fabs(a[1][2]);
-        double diag = fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]);
-        if (off == 0.0 || off <= 1e-300 || off < 1e-18 * diag) break;
+        if (a[0][1] == 0.0 && a[0][2] == 0.0 && a[1][2] == 0.0) break;
         for (int p = 0; p < 2; p++)
             for (int q = p + 1; q < 3; q++) {
                 double apq = a[p][q];
                 if (apq == 0.0) continue;
+                /* Below rounding against the diagonal: drop it (as in
+                 * Numerical Recipes), so sweeps end in a few rounds instead
+                 * of chasing round-off; the eigenvector error is ~1e-16. */
+                if (fabs(apq) <= 2.0 * DBL_EPSILON * (fabs(a[p][p]) + fabs(a[q][q]))) {
+                    a[p][q] = a[q][p] = 0.0;
+                    continue;
+                }
                 double theta = (a[q][q] - a[p][p]) / (2.0 * apq);
                 double t = (theta >= 0 ? 1.0 : -1.0) / (fabs(theta) + sqrt(theta * theta + 1.0));
                 if (!isfinite(theta)) t = 0.5 / theta; /* huge theta: t ~ 1/(2 theta) */
@@ -146,6 +152,51 @@ static void region_points(const fct_polygonization *p, uint32_t r, const double 
     *count = b - a;
 }
 
+/* Fast path for the smallest eigenvector of the covariance C (upper
+ * triangle): inverse iteration with the adjugate (adj C = det C . C^-1, no
+ * division; exact in one step when the points are coplanar, C singular),
+ * started from the region's mean normal n0.  Each step shrinks the error by
+ * lambda0 / lambda1, tiny for nearly planar boundaries.  Fills x and the
+ * eigenvalues w (lambda0 as the Rayleigh quotient, lambda1 <= lambda2 of C
+ * restricted to the plane) and returns 1; returns 0, for the Jacobi path,
+ * when it does not converge in a few steps, lands on a larger eigenvalue, or
+ * the adjugate is too small to be accurate (nearly collinear points). */
+static int fast_normal(const double C[9], const double n0[3], double x[3], double w[3])
+{
+    double tr = C[0] + C[4] + C[8];
+    if (!(tr > 0) || !isfinite(tr) || !(n0[0] != 0 || n0[1] != 0 || n0[2] != 0)) return 0;
+    double s = 1.0 / tr;
+    double a = C[0] * s, b = C[1] * s, c = C[2] * s, d = C[4] * s, e = C[5] * s, f = C[8] * s;
+    double A0 = d * f - e * e, A1 = c * e - b * f, A2 = b * e - c * d;
+    double A4 = a * f - c * c, A5 = b * c - a * e, A8 = a * d - b * b;
+    x[0] = n0[0], x[1] = n0[1], x[2] = n0[2];
+    int conv = 0;
+    for (int it = 0; it < 8 && !conv; it++) {
+        double y[3] = {A0 * x[0] + A1 * x[1] + A2 * x[2], A1 * x[0] + A4 * x[1] + A5 * x[2],
+                       A2 * x[0] + A5 * x[1] + A8 * x[2]};
+        double l = sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+        if (!(l > 1e-200) || !isfinite(l)) return 0;
+        y[0] /= l, y[1] /= l, y[2] /= l;
+        double dx = y[0] - x[0], dy = y[1] - x[1], dz = y[2] - x[2];
+        conv = dx * dx + dy * dy + dz * dz < 1e-28;
+        x[0] = y[0], x[1] = y[1], x[2] = y[2];
+    }
+    if (!conv) return 0;
+    double u[3], v[3];
+    fcti_plane_basis(x, u, v);
+#define QF(p, q)                                                                                \
+    ((p)[0] * (a * (q)[0] + b * (q)[1] + c * (q)[2]) + (p)[1] * (b * (q)[0] + d * (q)[1] + e * (q)[2]) + \
+     (p)[2] * (c * (q)[0] + e * (q)[1] + f * (q)[2]))
+    double l0 = QF(x, x), puu = QF(u, u), puv = QF(u, v), pvv = QF(v, v);
+#undef QF
+    double mid = 0.5 * (puu + pvv), h = 0.5 * (puu - pvv);
+    double rad = sqrt(h * h + puv * puv);
+    double l1 = mid - rad, l2 = mid + rad;
+    if (l0 > l1 || l1 * l2 < 1e-6) return 0;
+    w[0] = l0 * tr, w[1] = l1 * tr, w[2] = l2 * tr;
+    return 1;
+}
+
 static void fit_one(fct_polygonization *p, uint32_t r)
 {
     double s[3] = {0, 0, 0}, C[9] = {0};
@@ -154,9 +205,14 @@ static void fit_one(fct_polygonization *p, uint32_t r)
     double c[3] = {s[0] / n, s[1] / n, s[2] / n};
     region_points(p, r, c, C, &n);
     double w[3], V[9];
-    fcti_sym3_eigen(C, w, V);
     const double *mn = p->normal + 3 * (size_t)r;
-    double nr[3] = {V[0], V[3], V[6]};
+    double nr[3];
+    if (fast_normal(C, mn, nr, w) && w[1] - w[0] > 1e-9 * w[2]) {
+        V[0] = nr[0], V[3] = nr[1], V[6] = nr[2]; /* only column 0 is used below */
+    } else {
+        fcti_sym3_eigen(C, w, V);
+        nr[0] = V[0], nr[1] = V[3], nr[2] = V[6];
+    }
     double scale = fabs(w[2]);
     if (!(scale > 0)) {
         /* All points equal: only the triangles' direction is known. */

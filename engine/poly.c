@@ -47,6 +47,7 @@ void fct_poly_free(fct_polygonization *p)
     if (!p) return;
     free(p->tri_region);
     free(p->region_tris);
+    free(p->he_border);
     free(p->region_tri_offsets);
     free(p->region_base);
     free(p->region_size);
@@ -70,7 +71,6 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
 {
     fct_polygonization *p = NULL;
     double *cmp = NULL, *tmp = NULL;
-    uint8_t *used = NULL;
     int rc = FCT_OK;
     if (!out) return fct_error_set(FCT_ERR_INVALID, "polygonize: no output pointer");
     *out = NULL;
@@ -96,33 +96,21 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
     double t0 = fct_time_now();
     p->tri_region = fcti_malloc_array(nt, sizeof(uint32_t));
     p->region_tris = fcti_malloc_array(nt, sizeof(uint32_t));
-    cmp = fcti_malloc_array(nt, 3 * sizeof(double));
-    used = fcti_calloc_array(m->n_vertices, 1);
-    if (!p->tri_region || !p->region_tris || !cmp || !used) {
+    p->he_border = fcti_calloc_array((3 * (size_t)nt + 63) / 64, sizeof(uint64_t));
+    if (!p->tri_region || !p->region_tris || !p->he_border) {
         rc = FCT_ERR_NOMEM;
         goto done;
     }
-    {
-        const uint32_t *tw = fct_halfedge_twins(he);
-        int closed = 1;
-        for (size_t h = 0; h < 3 * (size_t)nt; h++) {
-            if (tw[h] == FCT_NONE) closed = 0;
-            used[m->triangles[h]] = 1;
-        }
-        p->input_closed = closed;
-        uint32_t vi = 0;
-        for (uint32_t v = 0; v < m->n_vertices; v++) vi += used[v];
-        p->v_in = vi;
-        free(used);
-        used = NULL;
-    }
-    fcti_face_normals(m, cmp);
+    /* Without filtering each triangle's normal is computed where it is
+     * tested (no 24 bytes per triangle to allocate, touch and read back). */
     if (o.smooth_normals > 0) {
+        cmp = fcti_malloc_array(nt, 3 * sizeof(double));
         tmp = fcti_malloc_array(nt, 3 * sizeof(double));
-        if (!tmp) {
+        if (!cmp || !tmp) {
             rc = FCT_ERR_NOMEM;
             goto done;
         }
+        fcti_face_normals(m, cmp);
         fcti_filter_normals(m, fct_halfedge_twins(he), cmp, tmp, o.smooth_normals);
         free(tmp);
         tmp = NULL;
@@ -132,6 +120,8 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
     cmp = NULL;
     double t1 = fct_time_now();
     if ((rc = fcti_find_boundaries(p))) goto done;
+    free(p->he_border);
+    p->he_border = NULL;
     double t2 = fct_time_now();
     if ((rc = fcti_fit_planes(p))) goto done;
     double t3 = fct_time_now();
@@ -144,7 +134,6 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
 done:
     free(cmp);
     free(tmp);
-    free(used);
     if (rc) {
         fct_poly_free(p);
         p = NULL;

@@ -21,7 +21,6 @@ struct fct_polygonization {
     const fct_halfedge *he;
     fct_poly_opts opts;
     uint32_t n_triangles;
-    uint32_t v_in;         /* input vertices used by a triangle */
     int input_closed;      /* every half-edge has a twin */
     double dist_abs;       /* distance bound used by growth (0 = none) */
     uint32_t n_regions;
@@ -32,6 +31,8 @@ struct fct_polygonization {
     /* per triangle */
     uint32_t *tri_region;  /* n_triangles */
     uint32_t *region_tris; /* n_triangles: triangles grouped by region, BFS order */
+    uint64_t *he_border;   /* bit per half-edge: on its region's boundary (growth to boundary) */
+    double area_in, volume_in; /* of the input triangles, summed during growth */
 
     /* per region */
     uint32_t *region_tri_offsets; /* n_regions + 1 into region_tris */
@@ -72,9 +73,12 @@ void fcti_filter_normals(const fct_mesh *m, const uint32_t *twins, double *n, do
                          int iters);
 
 /* Phase 1: fill tri_region, region_tris, region_tri_offsets, region_base,
- * region_size, area, normal, centroid and n_regions.  `cmp` are the normals
- * compared by the angle rule (raw or filtered).  Arrays are sized
- * n_triangles (+1) by the caller; region arrays are shrunk afterwards. */
+ * region_size, area, normal, centroid, n_regions, the he_border bits (zeroed
+ * by the caller), polygon_space, input_closed, area_in and volume_in.  `cmp`
+ * are the filtered normals compared by the angle rule, or NULL to use each
+ * triangle's own normal computed on the fly.  tri_region and region_tris
+ * are sized n_triangles by the caller; region arrays grow by doubling and
+ * are shrunk afterwards. */
 int fcti_grow_regions(fct_polygonization *p, const double *cmp);
 
 /* Phase 2: the boundary loops of every region (loop_offsets, loop_verts as

@@ -51,7 +51,6 @@ int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep)
     if (!p) return fct_error_set(FCT_ERR_INVALID, "report: no polygonization");
     const fct_poly_opts *o = &p->opts;
     rep->eps = o->eps;
-    rep->v_in = p->v_in;
     rep->f_in = p->n_triangles;
     rep->v_out = p->n_vout;
     rep->polygon_space = p->polygon_space;
@@ -69,8 +68,18 @@ int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep)
     rep->lsq_weight = o->lsq_weight;
     rep->dist = p->dist_abs;
 
-    double ain, vin;
-    fct_mesh_area_volume(p->mesh, &ain, &vin);
+    double ain = p->area_in, vin = p->volume_in;
+    {
+        /* Input vertices used by a triangle (eq. 2's v_i). */
+        const fct_mesh *m = p->mesh;
+        uint8_t *used = fcti_calloc_array(m->n_vertices, 1);
+        if (!used) return FCT_ERR_NOMEM;
+        for (size_t h = 0; h < 3 * (size_t)m->n_triangles; h++) used[m->triangles[h]] = 1;
+        uint32_t vi = 0;
+        for (uint32_t v = 0; v < m->n_vertices; v++) vi += used[v];
+        free(used);
+        rep->v_in = vi;
+    }
     double aout = 0.0, vout = 0.0;
     for (uint32_t r = 0; r < p->n_regions; r++) {
         const double *va = p->poly_vecarea + 3 * (size_t)r, *c = p->poly_center + 3 * (size_t)r;
@@ -88,7 +97,7 @@ int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep)
         rep->volume_in = rep->volume_out = rep->dV_pct = NAN;
     }
     double fb = o->float_bytes, ib = o->int_bytes;
-    double den = (double)p->v_in * 3 * fb + (double)p->n_triangles * 3 * ib;
+    double den = (double)rep->v_in * 3 * fb + (double)p->n_triangles * 3 * ib;
     rep->compression = den > 0 ? ((double)p->n_vout * 3 * fb + (double)p->polygon_space * ib) / den
                                : NAN;
 

@@ -22,6 +22,7 @@ typedef struct grow_acc {
     double area;   /* sum of triangle areas */
     double ac[3];  /* area-weighted sum of triangle centroids */
     double uc[3];  /* unweighted sum of triangle centroids (zero-area regions) */
+    double vol;    /* divergence-theorem volume of the region's triangles */
     uint32_t n;
 } grow_acc;
 
@@ -47,36 +48,63 @@ static int reserve_regions(fct_polygonization *p, uint32_t *cap, uint32_t need)
     return FCT_OK;
 }
 
-static void accumulate(grow_acc *g, const fct_mesh *m, uint32_t t, const double *cmp_n)
+/* The geometry of one triangle, computed once per test. */
+typedef struct tri_geo {
+    const double *p, *q, *r;
+    double c[3]; /* (q - p) x (r - p) */
+    double len;  /* |c| = twice the area; 0 when degenerate or not finite */
+    double n[3]; /* compared normal: cmp[t] or c / len; zero when degenerate */
+} tri_geo;
+
+static inline void tri_geo_get(tri_geo *g, const fct_mesh *m, const double *cmp, uint32_t t)
 {
     const uint32_t *v = m->triangles + 3 * (size_t)t;
-    const double *p = m->positions + 3 * (size_t)v[0];
-    const double *q = m->positions + 3 * (size_t)v[1];
-    const double *r = m->positions + 3 * (size_t)v[2];
-    double c[3];
-    double a = 0.5 * fcti_tri_cross(m, t, c);
-    c[0] *= 0.5, c[1] *= 0.5, c[2] *= 0.5;
-    if (!isfinite(a)) a = 0.0;
+    g->p = m->positions + 3 * (size_t)v[0];
+    g->q = m->positions + 3 * (size_t)v[1];
+    g->r = m->positions + 3 * (size_t)v[2];
+    double u[3] = {g->q[0] - g->p[0], g->q[1] - g->p[1], g->q[2] - g->p[2]};
+    double w[3] = {g->r[0] - g->p[0], g->r[1] - g->p[1], g->r[2] - g->p[2]};
+    g->c[0] = u[1] * w[2] - u[2] * w[1];
+    g->c[1] = u[2] * w[0] - u[0] * w[2];
+    g->c[2] = u[0] * w[1] - u[1] * w[0];
+    double len = sqrt(g->c[0] * g->c[0] + g->c[1] * g->c[1] + g->c[2] * g->c[2]);
+    g->len = len > 0 && isfinite(len) ? len : 0.0;
+    if (cmp) {
+        const double *n = cmp + 3 * (size_t)t;
+        g->n[0] = n[0], g->n[1] = n[1], g->n[2] = n[2];
+    } else if (g->len > 0) {
+        g->n[0] = g->c[0] / len, g->n[1] = g->c[1] / len, g->n[2] = g->c[2] / len;
+    } else {
+        g->n[0] = g->n[1] = g->n[2] = 0.0;
+    }
+}
+
+static void accumulate(grow_acc *g, const tri_geo *t)
+{
+    double a = 0.5 * t->len;
     for (int k = 0; k < 3; k++) {
-        double ctr = (p[k] + q[k] + r[k]) / 3.0;
-        if (a > 0) g->va[k] += c[k];
-        g->cn[k] += a * cmp_n[k];
+        double ctr = (t->p[k] + t->q[k] + t->r[k]) / 3.0;
+        if (a > 0) g->va[k] += 0.5 * t->c[k];
+        g->cn[k] += a * t->n[k];
         g->ac[k] += a * ctr;
         g->uc[k] += ctr;
     }
     g->area += a;
+    /* Input volume, p . (q x r) / 6 = p . c / 6 (as fct_mesh_area_volume). */
+    if (a > 0) g->vol += (t->p[0] * t->c[0] + t->p[1] * t->c[1] + t->p[2] * t->c[2]) / 6.0;
     g->n++;
 }
 
 /* Does triangle u pass the distance bound of the region so far? */
-static int within_dist(const grow_acc *g, const fct_mesh *m, uint32_t u, double dmax)
+static int within_dist(const grow_acc *g, const tri_geo *u, double dmax)
 {
     double len = sqrt(g->va[0] * g->va[0] + g->va[1] * g->va[1] + g->va[2] * g->va[2]);
     if (!(g->area > 0) || !(len > 0)) return 1;
     double n[3] = {g->va[0] / len, g->va[1] / len, g->va[2] / len};
     double c[3] = {g->ac[0] / g->area, g->ac[1] / g->area, g->ac[2] / g->area};
+    const double *xs[3] = {u->p, u->q, u->r};
     for (int k = 0; k < 3; k++) {
-        const double *x = m->positions + 3 * (size_t)m->triangles[3 * (size_t)u + k];
+        const double *x = xs[k];
         double d = n[0] * (x[0] - c[0]) + n[1] * (x[1] - c[1]) + n[2] * (x[2] - c[2]);
         if (fabs(d) > dmax) return 0;
     }
@@ -109,14 +137,20 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     int rc = reserve_regions(p, &cap, nt < 1024 ? nt : nt / 64 + 1024);
     if (rc) return rc;
 
+    size_t n_border = 0, n_open = 0;
+    double area_in = 0.0, vol_in = 0.0;
+    uint64_t *border = p->he_border;
+#define MARK(h) (border[(h) >> 6] |= (uint64_t)1 << ((h) & 63), n_border++)
     for (int pass = 0; pass < 2; pass++)
         for (uint32_t seed = 0; seed < nt; seed++) {
             if (!(region[seed] & FCTI_UNASSIGNED)) continue;
-            const double *nb = cmp + 3 * (size_t)seed;
-            int degen = nb[0] == 0 && nb[1] == 0 && nb[2] == 0;
+            tri_geo gs;
+            tri_geo_get(&gs, m, cmp, seed);
+            int degen = gs.n[0] == 0 && gs.n[1] == 0 && gs.n[2] == 0;
             if (pass == 0 && degen) continue;
             if ((rc = reserve_regions(p, &cap, nr + 1))) return rc;
             uint32_t r = nr++;
+            const double nb[3] = {gs.n[0], gs.n[1], gs.n[2]};
             grow_acc g;
             memset(&g, 0, sizeof g);
             uint32_t head = tail;
@@ -124,16 +158,31 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
             p->region_base[r] = seed;
             region[seed] = r;
             queue[tail++] = seed;
-            accumulate(&g, m, seed, nb);
+            accumulate(&g, &gs);
+            /* Every half-edge of a region triangle is classified exactly
+             * once, when the triangle is dequeued: its neighbour is then in
+             * the region, accepted now, or never in it (another region, or
+             * rejected and tagged), so border marks are final. */
             while (head < tail) {
                 uint32_t t = queue[head++];
                 for (uint32_t k = 0; k < 3; k++) {
-                    uint32_t tw = twins[3 * (size_t)t + k];
-                    if (tw == FCT_NONE) continue;
+                    uint32_t h = 3 * t + k;
+                    uint32_t tw = twins[h];
+                    if (tw == FCT_NONE) {
+                        n_open++;
+                        MARK(h);
+                        continue;
+                    }
                     uint32_t u = fct_he_face(tw);
                     uint32_t ru = region[u];
-                    if (!(ru & FCTI_UNASSIGNED) || ru == (r | FCTI_UNASSIGNED)) continue;
-                    const double *nu = cmp + 3 * (size_t)u;
+                    if (ru == r) continue;
+                    if (!(ru & FCTI_UNASSIGNED) || ru == (r | FCTI_UNASSIGNED)) {
+                        MARK(h);
+                        continue;
+                    }
+                    tri_geo gu;
+                    tri_geo_get(&gu, m, cmp, u);
+                    const double *nu = gu.n;
                     int ok = 1;
                     if (nu[0] != 0 || nu[1] != 0 || nu[2] != 0) {
                         double d;
@@ -147,18 +196,21 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
                         }
                         ok = d >= thr;
                     }
-                    if (ok && dmax > 0) ok = within_dist(&g, m, u, dmax);
+                    if (ok && dmax > 0) ok = within_dist(&g, &gu, dmax);
                     if (!ok) {
                         region[u] = r | FCTI_UNASSIGNED;
+                        MARK(h);
                         continue;
                     }
                     region[u] = r;
                     queue[tail++] = u;
-                    accumulate(&g, m, u, nu);
+                    accumulate(&g, &gu);
                 }
             }
             p->region_size[r] = tail - p->region_tri_offsets[r];
             p->area[r] = g.area;
+            area_in += g.area;
+            vol_in += g.vol;
             double l = sqrt(g.va[0] * g.va[0] + g.va[1] * g.va[1] + g.va[2] * g.va[2]);
             for (int k = 0; k < 3; k++) {
                 p->normal[3 * (size_t)r + k] = l > 0 ? g.va[k] / l : 0.0;
@@ -166,6 +218,11 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
                     g.area > 0 ? g.ac[k] / g.area : g.uc[k] / (double)g.n;
             }
         }
+#undef MARK
+    p->polygon_space = (uint32_t)n_border;
+    p->input_closed = n_open == 0;
+    p->area_in = area_in;
+    p->volume_in = vol_in;
     p->region_tri_offsets[nr] = tail;
     p->n_regions = nr;
     /* Shrink to the final count (never fails in practice; keep the old

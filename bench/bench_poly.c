@@ -1,0 +1,258 @@
+/* bench_poly: speed and memory of the polygonization (issue 3 targets).
+ *
+ *   bench_poly [--sizes 100000,1000000,4000000] [--eps 0.985] [--data DIR]
+ *              [--reps N] [--tmp DIR]
+ *
+ * For each size: a bumpy sphere (curved, with low-amplitude waves so regions
+ * are realistic) and a plain UV sphere of about that many triangles; then
+ * the real meshes under DIR (default $FCT_SHARED_DATA or ../shared/data);
+ * then, for the sizes >= 1M, the file-to-file pipeline on a binary PLY
+ * (read, half-edges, polygonize, bridge, write).  Each case runs in a forked
+ * child so its peak RSS is its own.  Reported: half-edge build, the four
+ * phases (ms), grow+boundary+fit+place in ns per triangle, triangles per
+ * second, peak RSS in bytes per triangle.  Targets, single thread: phases
+ * <= 50 ns/triangle; 1M-triangle binary PLY file to file <= 0.3 s; peak
+ * memory <= 150 B per input triangle. */
+#include "facet_engine.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+typedef struct result {
+    double t_he, t_grow, t_boundary, t_fit, t_place, t_total;
+    uint32_t tris, polys;
+    int ok;
+} result;
+
+static double eps_opt = 0.985;
+static int reps = 1;
+
+/* Sphere of ~n triangles (2 * slices * (stacks - 1), slices = 2 stacks). */
+static int make_sphere(fct_mesh **m, size_t n, int bumpy)
+{
+    uint32_t st = (uint32_t)sqrt((double)n / 4.0);
+    if (st < 4) st = 4;
+    int rc = fct_gen_sphere(m, 1.0, st, 2 * st);
+    if (rc || !bumpy) return rc;
+    for (uint32_t v = 0; v < (*m)->n_vertices; v++) {
+        double *p = (*m)->positions + 3 * (size_t)v;
+        double th = atan2(p[1], p[0]), ph = acos(fmax(-1.0, fmin(1.0, p[2])));
+        double f = 1.0 + 0.04 * sin(7 * th) * sin(5 * ph) + 0.02 * cos(13 * th + 3 * ph);
+        p[0] *= f, p[1] *= f, p[2] *= f;
+    }
+    return 0;
+}
+
+static int polygonize(const fct_mesh *m, result *r)
+{
+    fct_halfedge *he = NULL;
+    fct_polygonization *p = NULL;
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    o.eps = eps_opt;
+    memset(r, 0, sizeof *r);
+    r->t_grow = r->t_boundary = r->t_fit = r->t_place = r->t_he = INFINITY;
+    for (int k = 0; k < reps; k++) {
+        double t0 = fct_time_now();
+        if (fct_halfedge_new(&he, m)) return -1;
+        double t1 = fct_time_now();
+        if (fct_poly_new(&p, m, he, &o)) return -1;
+        fct_poly_report rep;
+        fct_poly_report_get(p, &rep);
+        r->t_he = fmin(r->t_he, t1 - t0);
+        r->t_grow = fmin(r->t_grow, rep.t_grow);
+        r->t_boundary = fmin(r->t_boundary, rep.t_boundary);
+        r->t_fit = fmin(r->t_fit, rep.t_fit);
+        r->t_place = fmin(r->t_place, rep.t_place);
+        r->polys = rep.n_polygons;
+        fct_poly_free(p);
+        fct_halfedge_free(he);
+    }
+    r->tris = m->n_triangles;
+    r->ok = 1;
+    return 0;
+}
+
+static void print_row(const char *name, const result *r, long rss_kb)
+{
+    double ph = r->t_grow + r->t_boundary + r->t_fit + r->t_place;
+    printf("%-30s %9u %7u %7.1f %7.1f %6.1f %6.1f %6.1f %7.1f %9.2f %7.1f\n", name, r->tris,
+           r->polys, 1e3 * r->t_he, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
+           1e3 * r->t_place, 1e9 * ph / r->tris, r->tris / ph / 1e6,
+           rss_kb * 1024.0 / r->tris);
+    if (r->t_total > 0) printf("%-30s total %.3f s file to file\n", "", r->t_total);
+    fflush(stdout);
+}
+
+/* Run fn(arg) in a child; it writes a result through a pipe. */
+typedef int (*case_fn)(const void *arg, result *r);
+
+static void run_case(const char *name, case_fn fn, const void *arg)
+{
+    int fd[2];
+    if (pipe(fd)) return;
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid == 0) {
+        close(fd[0]);
+        result r;
+        memset(&r, 0, sizeof r);
+        if (fn(arg, &r)) r.ok = 0;
+        ssize_t w = write(fd[1], &r, sizeof r);
+        _exit(w == (ssize_t)sizeof r ? 0 : 1);
+    }
+    close(fd[1]);
+    result r;
+    memset(&r, 0, sizeof r);
+    ssize_t n = read(fd[0], &r, sizeof r);
+    close(fd[0]);
+    int status;
+    struct rusage ru;
+    memset(&ru, 0, sizeof ru);
+    if (wait4(pid, &status, 0, &ru) < 0 || n != (ssize_t)sizeof r || !r.ok) {
+        printf("%-30s failed\n", name);
+        return;
+    }
+    print_row(name, &r, ru.ru_maxrss);
+}
+
+typedef struct gen_arg {
+    size_t n;
+    int bumpy;
+} gen_arg;
+
+static int case_gen(const void *a, result *r)
+{
+    const gen_arg *g = a;
+    fct_mesh *m = NULL;
+    if (make_sphere(&m, g->n, g->bumpy)) return -1;
+    int rc = polygonize(m, r);
+    fct_mesh_free(m);
+    return rc;
+}
+
+static int case_file(const void *a, result *r)
+{
+    fct_mesh *m = NULL;
+    if (fct_mesh_read(&m, (const char *)a, FCT_FMT_AUTO)) return -1;
+    int rc = polygonize(m, r);
+    fct_mesh_free(m);
+    return rc;
+}
+
+typedef struct f2f_arg {
+    const char *in, *out;
+} f2f_arg;
+
+/* File to file: read binary PLY, half-edges, polygonize, bridge, write. */
+static int case_f2f(const void *a, result *r)
+{
+    const f2f_arg *f = a;
+    fct_mesh *m = NULL, *out = NULL;
+    fct_halfedge *he = NULL;
+    fct_polygonization *p = NULL;
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    o.eps = eps_opt;
+    memset(r, 0, sizeof *r);
+    double t0 = fct_time_now();
+    if (fct_mesh_read(&m, f->in, FCT_FMT_AUTO)) return -1;
+    double t1 = fct_time_now();
+    if (fct_halfedge_new(&he, m) || fct_poly_new(&p, m, he, &o)) return -1;
+    fct_poly_report rep;
+    fct_poly_report_get(p, &rep);
+    fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
+    if (fct_poly_to_mesh(&out, p, FCT_POLYMESH_BRIDGE, 0) || fct_mesh_write(out, f->out, &wo))
+        return -1;
+    double t2 = fct_time_now();
+    r->tris = m->n_triangles;
+    r->polys = rep.n_polygons;
+    r->t_he = t1 - t0; /* reported as "read" here */
+    r->t_grow = rep.t_grow;
+    r->t_boundary = rep.t_boundary;
+    r->t_fit = rep.t_fit;
+    r->t_place = rep.t_place;
+    r->t_total = t2 - t0;
+    r->ok = 1;
+    fct_mesh_free(out);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    size_t sizes[8] = {100000, 1000000, 4000000};
+    int n_sizes = 3;
+    const char *data = getenv("FCT_SHARED_DATA");
+    const char *tmp = "/tmp";
+    if (!data || !*data) data = "../shared/data";
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--sizes") && i + 1 < argc) {
+            n_sizes = 0;
+            for (char *s = strtok(argv[++i], ","); s && n_sizes < 8; s = strtok(NULL, ","))
+                sizes[n_sizes++] = (size_t)strtod(s, NULL);
+        } else if (!strcmp(argv[i], "--eps") && i + 1 < argc) {
+            eps_opt = strtod(argv[++i], NULL);
+        } else if (!strcmp(argv[i], "--data") && i + 1 < argc) {
+            data = argv[++i];
+        } else if (!strcmp(argv[i], "--reps") && i + 1 < argc) {
+            reps = atoi(argv[++i]);
+            if (reps < 1) reps = 1;
+        } else if (!strcmp(argv[i], "--tmp") && i + 1 < argc) {
+            tmp = argv[++i];
+        } else {
+            fprintf(stderr, "usage: bench_poly [--sizes N,N] [--eps E] [--data DIR] [--reps N] "
+                            "[--tmp DIR]\n");
+            return 2;
+        }
+    }
+    printf("eps %.3f, best of %d; times in ms; ns/tri and Mtri/s for grow+boundary+fit+place\n",
+           eps_opt, reps);
+    printf("%-30s %9s %7s %7s %7s %6s %6s %6s %7s %9s %7s\n", "mesh", "tris", "#P", "hedge",
+           "grow", "bound", "fit", "place", "ns/tri", "Mtri/s", "RSS B/t");
+    for (int i = 0; i < n_sizes; i++)
+        for (int b = 1; b >= 0; b--) {
+            gen_arg g = {sizes[i], b};
+            char name[64];
+            snprintf(name, sizeof name, "%s sphere %zuk", b ? "bumpy" : "plain", sizes[i] / 1000);
+            run_case(name, case_gen, &g);
+        }
+    static const char *real[] = {"paper/bunny-34834v-69664f.off", "cgal/bunny00.off",
+                                 "cgal/ChineseDragon-10kv.off",   "cgal/camel.off",
+                                 "cgal/fandisk.off",              "cgal/elephant.off",
+                                 "cgal/mech-holes-shark.off",     "cgal/pig.stl"};
+    for (size_t i = 0; i < sizeof real / sizeof real[0]; i++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s", data, real[i]);
+        if (access(path, R_OK)) continue;
+        run_case(real[i], case_file, path);
+    }
+    printf("file to file (binary PLY in and out; 'hedge' column = read time):\n");
+    for (int i = 0; i < n_sizes; i++) {
+        if (sizes[i] < 1000000) continue;
+        char in[4096], out[4096], name[64];
+        snprintf(in, sizeof in, "%s/bench_poly_%zu.ply", tmp, sizes[i]);
+        snprintf(out, sizeof out, "%s/bench_poly_%zu_out.ply", tmp, sizes[i]);
+        fct_mesh *m = NULL;
+        fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
+        if (make_sphere(&m, sizes[i], 1) || fct_mesh_write(m, in, &wo)) {
+            fprintf(stderr, "cannot write %s: %s\n", in, fct_last_error());
+            fct_mesh_free(m);
+            continue;
+        }
+        fct_mesh_free(m);
+        f2f_arg f = {in, out};
+        snprintf(name, sizeof name, "bumpy sphere %zuk ply->ply", sizes[i] / 1000);
+        run_case(name, case_f2f, &f);
+        remove(in);
+        remove(out);
+    }
+    return 0;
+}
