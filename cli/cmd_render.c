@@ -1,11 +1,397 @@
-/* facetdb render: placeholder until the command lands (its owner replaces this file). */
+/* facetdb render: draw a polygonized model (or the input) to PNG or SVG, the
+ * paper's table layout of four thresholds, or an HTML page of both with the
+ * sweep plot. */
 #include "cli.h"
+#include "facet_engine.h"
+#include "facet_render.h"
 
-const char cmd_render_usage[] = "usage: facetdb render (not built yet)\n";
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+const char cmd_render_usage[] =
+    "usage: facetdb render [options] MESH -o OUT.png|OUT.svg\n"
+    "       facetdb render [options] MESH --sweep -o GRID.png\n"
+    "       facetdb render [options] MESH --html PAGE.html\n"
+    "\n"
+    "Polygonize MESH and draw it with a software rasterizer: every polygon in its\n"
+    "own colour, flat-shaded, its boundary as dark lines.  PNG or SVG by the\n"
+    "output's extension.  The same input and options give the same bytes.\n"
+    "\n"
+    "    -o, --output OUT     the picture (.png or .svg)\n"
+    "    -e, --eps E          merge threshold on the cosine (default 0.985)\n"
+    "        --view V         iso (default), front (from +z), side (from +x),\n"
+    "                         top (from +y)\n"
+    "        --size WxH       picture size in pixels (default 800x600; a --sweep\n"
+    "                         tile defaults to 400x320)\n"
+    "        --original       draw the input mesh alone, in grey\n"
+    "        --side-by-side   the input and its polygonization side by side (the\n"
+    "                         picture is twice as wide)\n"
+    "        --edges          outline every input face (with --original)\n"
+    "        --sweep          one row: the model at eps 1.000, 0.985, 0.945 and\n"
+    "                         0.905 with #P and C under each picture (Tables II-V)\n"
+    "        --eps-list LIST  thresholds for --sweep and --html (comma-separated)\n"
+    "        --html PAGE      a self-contained page: a card per threshold with its\n"
+    "                         measures and the compression / area / volume plot\n"
+    "        --supersample N  anti-aliasing, N x N samples per pixel (1..4, default 2)\n"
+    "        --line-width W   boundary line width in pixels (default 1.5; 0 = none)\n"
+    "\n"
+    "Exit status: 0 ok, 1 when the mesh cannot be read, polygonized or the\n"
+    "picture written, 2 on a usage error.\n";
+
+enum { OPT_VIEW = 256, OPT_SIZE, OPT_ORIG, OPT_SBS, OPT_EDGES, OPT_SWEEP, OPT_LIST, OPT_HTML,
+       OPT_SS, OPT_LW };
+
+#define MAX_EPS 64
+
+typedef struct render_args {
+    const char *mesh, *out, *html;
+    double eps;
+    double eps_list[MAX_EPS];
+    int n_eps;
+    uint32_t w, h;
+    int size_given, original, side_by_side, sweep;
+    fct_render_opts ro;
+} render_args;
+
+static int parse_size(const char *s, uint32_t *w, uint32_t *h)
+{
+    char *end;
+    errno = 0;
+    unsigned long a = strtoul(s, &end, 10);
+    if (end == s || (*end != 'x' && *end != 'X') || errno) return -1;
+    const char *p = end + 1;
+    unsigned long b = strtoul(p, &end, 10);
+    if (end == p || *end || errno) return -1;
+    if (a < 16 || b < 16 || a > 8192 || b > 8192) return -1;
+    *w = (uint32_t)a;
+    *h = (uint32_t)b;
+    return 0;
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), k = strlen(suffix);
+    return n >= k && !strcasecmp(s + n - k, suffix);
+}
+
+/* A polygonization of m at eps with everything else at the paper's defaults. */
+typedef struct poly_run {
+    fct_polygonization *p;
+    fct_poly_view v;
+    fct_poly_report rep;
+} poly_run;
+
+static int poly_run_make(poly_run *r, const fct_mesh *m, const fct_halfedge *he, double eps)
+{
+    fct_poly_opts po;
+    fct_poly_opts_default(&po);
+    po.eps = eps;
+    memset(r, 0, sizeof *r);
+    if (fct_poly_new(&r->p, m, he, &po) != 0 || fct_poly_report_get(r->p, &r->rep) != 0)
+        return cli_error_last();
+    fct_poly_view_get(r->p, &r->v);
+    return CLI_OK;
+}
+
+static const char *base_name(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+/* One picture (PNG or SVG) of the model at a.eps, the input, or both. */
+static int render_single(const render_args *a, const fct_mesh *m, const fct_halfedge *he)
+{
+    int svg = ends_with(a->out, ".svg");
+    poly_run run = {0};
+    int ret = CLI_FAIL;
+    if (!a->original && poly_run_make(&run, m, he, a->eps) != CLI_OK) return CLI_FAIL;
+    if (svg) {
+        FILE *fp = strcmp(a->out, "-") ? fopen(a->out, "wb") : stdout;
+        if (!fp) {
+            cli_error("cannot write '%s': %s", a->out, strerror(errno));
+            goto done;
+        }
+        int rc = fct_render_svg(fp, m, a->original ? NULL : &run.v, a->w, a->h, &a->ro);
+        if (fp != stdout && fclose(fp) != 0 && rc == 0)
+            rc = fct_error_set(FCT_ERR_IO, "write failed: %s", strerror(errno));
+        if (rc) {
+            char pre[1100];
+            snprintf(pre, sizeof pre, "cannot write '%s'", a->out);
+            fct_error_prefix(rc, pre);
+            cli_error_last();
+            goto done;
+        }
+        ret = CLI_OK;
+        goto done;
+    }
+    fct_image *img = NULL;
+    fct_render_opts ro = a->ro;
+    uint32_t w = a->w;
+    if (a->side_by_side) {
+        ro.show = FCT_SHOW_BOTH;
+        w *= 2;
+    }
+    if (fct_image_new(&img, w, a->h, ro.background) != 0) {
+        cli_error_last();
+        goto done;
+    }
+    int rc = a->original ? fct_render_mesh(img, m, &ro) : fct_render_poly(img, m, &run.v, &ro);
+    if (!rc) rc = fct_image_write_png(img, a->out);
+    fct_image_free(img);
+    if (rc) {
+        cli_error_last();
+        goto done;
+    }
+    ret = CLI_OK;
+done:
+    fct_poly_free(run.p);
+    return ret;
+}
+
+static void caption_for(char *buf, size_t cap, double eps, const fct_poly_report *r)
+{
+    snprintf(buf, cap, "eps=%.3f\n#P=%u C=%.2f", eps, r->n_polygons, r->compression);
+}
+
+/* The paper's table layout: one row of the model at each threshold. */
+static int render_sweep(const render_args *a, const fct_mesh *m, const fct_halfedge *he)
+{
+    fct_image *tiles[MAX_EPS] = {NULL};
+    char captions[MAX_EPS][64];
+    const char *caps[MAX_EPS];
+    int ret = CLI_FAIL;
+    fct_image *grid = NULL;
+    for (int i = 0; i < a->n_eps; i++) {
+        poly_run run;
+        if (poly_run_make(&run, m, he, a->eps_list[i]) != CLI_OK) goto done;
+        int rc = fct_image_new(&tiles[i], a->w, a->h, a->ro.background);
+        if (!rc) rc = fct_render_poly(tiles[i], m, &run.v, &a->ro);
+        caption_for(captions[i], sizeof captions[i], a->eps_list[i], &run.rep);
+        caps[i] = captions[i];
+        fct_poly_free(run.p);
+        if (rc) {
+            cli_error_last();
+            goto done;
+        }
+        cli_progress("render", (size_t)i + 1, (size_t)a->n_eps);
+    }
+    int scale = a->w >= 300 ? 2 : 1;
+    if (fct_image_grid(&grid, (const fct_image *const *)tiles, caps, (uint32_t)a->n_eps, 0,
+                       8 * scale, scale, base_name(a->mesh), a->ro.background) != 0 ||
+        fct_image_write_png(grid, a->out) != 0) {
+        cli_error_last();
+        goto done;
+    }
+    ret = CLI_OK;
+done:
+    fct_image_free(grid);
+    for (int i = 0; i < a->n_eps; i++) fct_image_free(tiles[i]);
+    return ret;
+}
+
+/* The page: a card per threshold, then the sweep plot inline. */
+static int render_html(const render_args *a, const fct_mesh *m, const fct_halfedge *he)
+{
+    int ret = CLI_FAIL, n = a->n_eps;
+    uint8_t *png[MAX_EPS + 1] = {NULL};
+    char notes[MAX_EPS + 1][96], labels[MAX_EPS + 1][32];
+    fct_html_card cards[MAX_EPS + 1];
+    double eps[MAX_EPS], C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
+    char *svg = NULL;
+    size_t svg_len = 0;
+    FILE *fp = NULL;
+    memset(cards, 0, sizeof cards);
+    /* The input first, then each threshold. */
+    fct_render_opts ro = a->ro;
+    size_t len0 = 0;
+    if (fct_render_png_memory(m, NULL, a->w, a->h, &ro, &png[0], &len0) != 0) {
+        cli_error_last();
+        goto done;
+    }
+    cards[0] = (fct_html_card){png[0], len0, 0, NAN, "input", a->mesh, NULL};
+    snprintf(notes[0], sizeof notes[0], "%u vertices, %u triangles", m->n_vertices,
+             m->n_triangles);
+    cards[0].note = notes[0];
+    for (int i = 0; i < n; i++) {
+        poly_run run;
+        if (poly_run_make(&run, m, he, a->eps_list[i]) != CLI_OK) goto done;
+        size_t len = 0;
+        int rc = fct_render_png_memory(m, &run.v, a->w, a->h, &ro, &png[i + 1], &len);
+        eps[i] = a->eps_list[i];
+        C[i] = run.rep.compression;
+        dA[i] = run.rep.dA_pct;
+        dV[i] = run.rep.dV_pct;
+        snprintf(labels[i + 1], sizeof labels[i + 1], "eps %.3f", eps[i]);
+        if (isfinite(dV[i]))
+            snprintf(notes[i + 1], sizeof notes[i + 1], "#P=%u C=%.3f dA=%.2f%% dV=%.2f%%",
+                     run.rep.n_polygons, C[i], dA[i], dV[i]);
+        else
+            snprintf(notes[i + 1], sizeof notes[i + 1], "#P=%u C=%.3f dA=%.2f%%",
+                     run.rep.n_polygons, C[i], dA[i]);
+        cards[i + 1] = (fct_html_card){png[i + 1], len, 0, NAN, labels[i + 1], NULL, notes[i + 1]};
+        fct_poly_free(run.p);
+        if (rc) {
+            cli_error_last();
+            goto done;
+        }
+        cli_progress("render", (size_t)i + 1, (size_t)n);
+    }
+    FILE *mem = open_memstream(&svg, &svg_len);
+    if (!mem) {
+        cli_error("out of memory");
+        goto done;
+    }
+    int prc = fct_plot_sweep_svg(mem, NULL, (uint32_t)n, eps, C, dA, dV);
+    fclose(mem);
+    if (prc) {
+        cli_error_last();
+        goto done;
+    }
+    fp = strcmp(a->html, "-") ? fopen(a->html, "wb") : stdout;
+    if (!fp) {
+        cli_error("cannot write '%s': %s", a->html, strerror(errno));
+        goto done;
+    }
+    char title[512], sub[512];
+    snprintf(title, sizeof title, "facetdb render: %s", base_name(a->mesh));
+    snprintf(sub, sizeof sub, "Polygonization (Saha & Biswas) at %d thresholds, %s view", n,
+             fct_view_name(a->ro.view));
+    fct_html_begin(fp, title, sub);
+    fct_html_heading(fp, "Pictures");
+    fct_html_cards(fp, cards, (uint32_t)n + 1, NULL);
+    fct_html_heading(fp, "Compression, area and volume change against the threshold");
+    fct_html_raw(fp, "<div class=\"figure\">\n");
+    /* Inline the plot without its XML declaration. */
+    const char *body = strstr(svg, "<svg");
+    fct_html_raw(fp, body ? body : svg);
+    fct_html_raw(fp, "</div>\n");
+    int rc = fct_html_end(fp);
+    if (fp != stdout && fclose(fp) != 0 && rc == 0) rc = FCT_ERR_IO;
+    fp = NULL;
+    if (rc) {
+        cli_error("cannot write '%s': write failed", a->html);
+        goto done;
+    }
+    ret = CLI_OK;
+done:
+    if (fp && fp != stdout) fclose(fp);
+    free(svg);
+    for (int i = 0; i <= n; i++) free(png[i]);
+    return ret;
+}
 
 int cmd_render(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error("'render' is not built yet");
+    static const struct option lo[] = {{"output", required_argument, NULL, 'o'},
+                                       {"eps", required_argument, NULL, 'e'},
+                                       {"view", required_argument, NULL, OPT_VIEW},
+                                       {"size", required_argument, NULL, OPT_SIZE},
+                                       {"original", no_argument, NULL, OPT_ORIG},
+                                       {"side-by-side", no_argument, NULL, OPT_SBS},
+                                       {"edges", no_argument, NULL, OPT_EDGES},
+                                       {"sweep", no_argument, NULL, OPT_SWEEP},
+                                       {"eps-list", required_argument, NULL, OPT_LIST},
+                                       {"html", required_argument, NULL, OPT_HTML},
+                                       {"supersample", required_argument, NULL, OPT_SS},
+                                       {"line-width", required_argument, NULL, OPT_LW},
+                                       {NULL, 0, NULL, 0}};
+    render_args a;
+    memset(&a, 0, sizeof a);
+    a.eps = 0.985;
+    static const double paper_eps[4] = {1.0, 0.985, 0.945, 0.905};
+    memcpy(a.eps_list, paper_eps, sizeof paper_eps);
+    a.n_eps = 4;
+    a.w = 800;
+    a.h = 600;
+    fct_render_opts_default(&a.ro);
+    int c;
+    long n;
+    double d;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":o:e:", lo, NULL)) != -1) {
+        switch (c) {
+        case 'o': a.out = optarg; break;
+        case 'e':
+            if (cli_parse_doubles(optarg, &d, 1) != 1 || d < -1 || d > 1)
+                return cli_usage_error("render", "eps '%s' is not a number in [-1, 1]", optarg);
+            a.eps = d;
+            break;
+        case OPT_VIEW:
+            if (fct_view_parse(optarg, &a.ro.view) != 0)
+                return cli_usage_error("render", "%s", fct_last_error());
+            break;
+        case OPT_SIZE:
+            if (parse_size(optarg, &a.w, &a.h))
+                return cli_usage_error("render", "size '%s' is not WxH with sides 16..8192",
+                                       optarg);
+            a.size_given = 1;
+            break;
+        case OPT_ORIG: a.original = 1; break;
+        case OPT_SBS: a.side_by_side = 1; break;
+        case OPT_EDGES: a.ro.face_edges = 1; break;
+        case OPT_SWEEP: a.sweep = 1; break;
+        case OPT_LIST:
+            a.n_eps = cli_parse_doubles(optarg, a.eps_list, MAX_EPS);
+            if (a.n_eps < 1)
+                return cli_usage_error("render", "'%s' is not a list of up to %d thresholds",
+                                       optarg, MAX_EPS);
+            for (int i = 0; i < a.n_eps; i++)
+                if (a.eps_list[i] < -1 || a.eps_list[i] > 1)
+                    return cli_usage_error("render", "threshold %g is not in [-1, 1]",
+                                           a.eps_list[i]);
+            break;
+        case OPT_HTML: a.html = optarg; break;
+        case OPT_SS:
+            if (cli_parse_long(optarg, 1, 4, &n))
+                return cli_usage_error("render", "supersampling '%s' is not in 1..4", optarg);
+            a.ro.supersample = (int)n;
+            break;
+        case OPT_LW:
+            if (cli_parse_doubles(optarg, &d, 1) != 1 || d < 0 || d > 50)
+                return cli_usage_error("render", "line width '%s' is not in 0..50", optarg);
+            a.ro.line_width = d;
+            break;
+        case ':': return cli_usage_error("render", "option '%s' needs a value", argv[optind - 1]);
+        default: return cli_usage_error("render", "unknown option '%s'", argv[optind - 1]);
+        }
+    }
+    if (optind != argc - 1)
+        return cli_usage_error("render", optind >= argc ? "missing MESH" : "too many arguments");
+    a.mesh = argv[optind];
+    if (!a.out && !a.html) return cli_usage_error("render", "missing -o OUT or --html PAGE");
+    if (a.out && !ends_with(a.out, ".png") && !ends_with(a.out, ".svg"))
+        return cli_usage_error("render", "output '%s' is neither .png nor .svg", a.out);
+    if (a.original + a.side_by_side + a.sweep > 1)
+        return cli_usage_error("render", "--original, --side-by-side and --sweep exclude each other");
+    if (a.out && ends_with(a.out, ".svg") && (a.side_by_side || a.sweep))
+        return cli_usage_error("render", "--side-by-side and --sweep write PNG only");
+    if ((a.sweep || a.html) && !a.size_given) {
+        a.w = 400;
+        a.h = 320;
+    }
+
+    int ret = CLI_FAIL;
+    fct_mesh *m = NULL;
+    fct_halfedge *he = NULL;
+    if (fct_mesh_read(&m, a.mesh, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {
+        ret = cli_error_last();
+        goto done;
+    }
+    if (m->n_triangles == 0) {
+        ret = cli_error("cannot render '%s': no faces", a.mesh);
+        goto done;
+    }
+    ret = CLI_OK;
+    if (a.out) ret = a.sweep ? render_sweep(&a, m, he) : render_single(&a, m, he);
+    if (ret == CLI_OK && a.html) ret = render_html(&a, m, he);
+done:
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+    return ret;
 }

@@ -188,10 +188,21 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
         int x = pad + c * (int)(cw + (uint32_t)pad), y = top + r * (cell_h + pad);
         fct_image_blit(g, imgs[i], x + (int)(cw - imgs[i]->width) / 2, y);
         if (captions && captions[i]) {
-            int tw;
-            fct_text_size(captions[i], text_scale, &tw, NULL);
-            fct_text_draw(g, x + ((int)cw - tw) / 2, y + (int)ch + gap, captions[i], text_scale,
-                          ink);
+            /* Each line centred under the picture. */
+            char line[256];
+            int ly = y + (int)ch + gap;
+            for (const char *p = captions[i]; *p;) {
+                size_t k = strcspn(p, "\n");
+                size_t nk = k < sizeof line - 1 ? k : sizeof line - 1;
+                memcpy(line, p, nk);
+                line[nk] = 0;
+                int tw;
+                fct_text_size(line, text_scale, &tw, NULL);
+                fct_text_draw(g, x + ((int)cw - tw) / 2, ly, line, text_scale, ink);
+                ly += 8 * text_scale;
+                p += k;
+                if (*p == '\n') p++;
+            }
         }
     }
     *out = g;

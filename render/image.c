@@ -132,9 +132,10 @@ static int encode_png(const fct_image *img, png_sink *sink)
         return fct_error_set(FCT_ERR_IO, "png encoder: %s", msg);
     }
     png_set_write_fn(png, sink, sink_write, sink_flush);
-    /* Level 6 with the default filters: small files at a fraction of the
-     * render time; no time chunk, so the bytes are deterministic. */
-    png_set_compression_level(png, 6);
+    /* Level 3: for rendered pictures about half the time of zlib's default
+     * level 6 for files 5-25% larger.  No time chunk, so the bytes are
+     * deterministic. */
+    png_set_compression_level(png, 3);
     png_set_IHDR(png, info, img->width, img->height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);

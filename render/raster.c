@@ -168,6 +168,17 @@ typedef struct tri_paint {
     const uint32_t *index;   /* per triangle, NULL = mesh input face */
 } tri_paint;
 
+static inline float min3f(float a, float b, float c)
+{
+    float m = a < b ? a : b;
+    return m < c ? m : c;
+}
+static inline float max3f(float a, float b, float c)
+{
+    float m = a > b ? a : b;
+    return m > c ? m : c;
+}
+
 static void fill_triangle(canvas *cv, const float *a, const float *b, const float *c,
                           const uint8_t col[3])
 {
@@ -179,11 +190,14 @@ static void fill_triangle(canvas *cv, const float *a, const float *b, const floa
         c = t;
         area = -area;
     }
-    float fx0 = fminf(a[0], fminf(b[0], c[0])), fx1 = fmaxf(a[0], fmaxf(b[0], c[0]));
-    float fy0 = fminf(a[1], fminf(b[1], c[1])), fy1 = fmaxf(a[1], fmaxf(b[1], c[1]));
+    /* Pixels whose centre (x + 0.5, y + 0.5) lies in the bounding box. */
+    float fx0 = min3f(a[0], b[0], c[0]) - 0.5f, fx1 = max3f(a[0], b[0], c[0]) - 0.5f;
+    float fy0 = min3f(a[1], b[1], c[1]) - 0.5f, fy1 = max3f(a[1], b[1], c[1]) - 0.5f;
     if (!(fx1 >= 0 && fy1 >= 0 && fx0 < (float)cv->w && fy0 < (float)cv->h)) return;
-    int x0 = (int)fmaxf(0.0f, floorf(fx0)), x1 = (int)fminf((float)cv->w - 1, ceilf(fx1));
-    int y0 = (int)fmaxf(0.0f, floorf(fy0)), y1 = (int)fminf((float)cv->h - 1, ceilf(fy1));
+    int x0 = fx0 > 0 ? (int)ceilf(fx0) : 0, y0 = fy0 > 0 ? (int)ceilf(fy0) : 0;
+    int x1 = fx1 < (float)(cv->w - 1) ? (int)floorf(fx1) : cv->w - 1;
+    int y1 = fy1 < (float)(cv->h - 1) ? (int)floorf(fy1) : cv->h - 1;
+    if (x0 > x1 || y0 > y1) return;
     /* Edge functions E_ab(p) = (b - a) x (p - a), positive inside.  The
      * top-left rule (a bias on edges that are not top or left) keeps pixels
      * on a shared edge from being drawn twice. */
@@ -203,14 +217,35 @@ static void fill_triangle(canvas *cv, const float *a, const float *b, const floa
     float zC = (C[0] * a[2] + C[1] * b[2] + C[2] * c[2]) * inv;
     for (int y = y0; y <= y1; y++) {
         float py = (float)y + 0.5f;
-        float px0 = (float)x0 + 0.5f;
+        /* The row's span from the three edges, widened by a pixel on each
+         * side so rounding never loses a pixel; the exact test below
+         * decides. */
+        float lo = (float)x0, hi = (float)x1;
+        int empty = 0;
+        for (int k = 0; k < 3; k++) {
+            float r = B[k] * py + C[k];
+            if (A[k] > 0) {
+                float xl = -r / A[k] - 1.5f;
+                if (xl > lo) lo = xl;
+            } else if (A[k] < 0) {
+                float xh = -r / A[k] + 0.5f;
+                if (xh < hi) hi = xh;
+            } else if (r < 0) {
+                empty = 1;
+            }
+        }
+        if (empty || lo > hi) continue;
+        int xs = (int)ceilf(lo), xe = (int)floorf(hi);
+        if (xs < x0) xs = x0;
+        if (xe > x1) xe = x1;
+        float px0 = (float)xs + 0.5f;
         float e0 = A[0] * px0 + B[0] * py + C[0];
         float e1 = A[1] * px0 + B[1] * py + C[1];
         float e2 = A[2] * px0 + B[2] * py + C[2];
         float z = zA * px0 + zB * py + zC;
         float *zr = cv->z + (size_t)y * cv->w;
         uint8_t *cr = cv->rgb + 3 * (size_t)y * cv->w;
-        for (int x = x0; x <= x1; x++) {
+        for (int x = xs; x <= xe; x++) {
             if (e0 >= 0 && e1 >= 0 && e2 >= 0 && z > zr[x]) {
                 zr[x] = z;
                 cr[3 * x] = col[0];
@@ -227,45 +262,35 @@ static void fill_triangle(canvas *cv, const float *a, const float *b, const floa
 
 /* A line of half-width hw from p to q (canvas pixels), drawn where its depth
  * is within `bias` of the surface; the z-buffer is not written, so lines do
- * not hide one another. */
+ * not hide one another.  Walks the major axis one pixel at a time and fills
+ * the band of the minor axis the line covers there (square caps, which the
+ * loops' shared corners hide). */
 static void draw_segment(canvas *cv, const float *p, const float *q, float hw, float bias,
                          const uint8_t col[3])
 {
     float dx = q[0] - p[0], dy = q[1] - p[1];
-    float len2 = dx * dx + dy * dy;
-    float x0 = fminf(p[0], q[0]) - hw - 1, x1 = fmaxf(p[0], q[0]) + hw + 1;
-    float y0 = fminf(p[1], q[1]) - hw - 1, y1 = fmaxf(p[1], q[1]) + hw + 1;
-    if (x1 < 0 || y1 < 0 || x0 >= (float)cv->w || y0 >= (float)cv->h) return;
-    if (!(x1 - x0 < 4.0f * (float)(cv->w + cv->h))) return; /* not finite or absurd */
     int xmajor = fabsf(dx) >= fabsf(dy);
-    /* Walk the major axis; on each step visit only the band of the minor
-     * axis that the line can reach there. */
-    float slope = xmajor ? (fabsf(dx) > 0 ? dy / dx : 0) : (fabsf(dy) > 0 ? dx / dy : 0);
-    float band = hw * sqrtf(1 + slope * slope) + 1;
-    int lo = (int)floorf(xmajor ? x0 : y0), hi = (int)ceilf(xmajor ? x1 : y1);
+    float pa = xmajor ? p[0] : p[1], pb = xmajor ? p[1] : p[0];
+    float qa = xmajor ? q[0] : q[1], qb = xmajor ? q[1] : q[0];
+    float da = qa - pa, db = qb - pb;
+    if (!(fabsf(da) < 4.0f * (float)(cv->w + cv->h))) return; /* not finite or absurd */
+    float slope = da != 0 ? db / da : 0, dz = da != 0 ? (q[2] - p[2]) / da : 0;
+    float band = hw * sqrtf(1 + slope * slope);
+    float amin = pa < qa ? pa : qa, amax = pa < qa ? qa : pa;
     int lim_major = xmajor ? cv->w - 1 : cv->h - 1, lim_minor = xmajor ? cv->h - 1 : cv->w - 1;
+    int lo = (int)floorf(amin - hw), hi = (int)ceilf(amax + hw);
     if (lo < 0) lo = 0;
     if (hi > lim_major) hi = lim_major;
-    float pa = xmajor ? p[0] : p[1], pb = xmajor ? p[1] : p[0];
-    float qa = xmajor ? q[0] : q[1];
-    float amin = fminf(pa, qa), amax = fmaxf(pa, qa);
     for (int i = lo; i <= hi; i++) {
         float ca = (float)i + 0.5f;
-        float cl = fminf(fmaxf(ca, amin), amax);
-        float cb = pb + (cl - pa) * slope;
-        int j0 = (int)floorf(cb - band), j1 = (int)ceilf(cb + band);
+        float cl = ca < amin ? amin : ca > amax ? amax : ca;
+        float cb = pb + (cl - pa) * slope, z = p[2] + (cl - pa) * dz + bias;
+        int j0 = (int)ceilf(cb - band - 0.5f), j1 = (int)floorf(cb + band - 0.5f);
         if (j0 < 0) j0 = 0;
         if (j1 > lim_minor) j1 = lim_minor;
         for (int j = j0; j <= j1; j++) {
-            float X = xmajor ? ca : (float)j + 0.5f, Y = xmajor ? (float)j + 0.5f : ca;
-            float t = len2 > 0 ? ((X - p[0]) * dx + (Y - p[1]) * dy) / len2 : 0;
-            t = fminf(fmaxf(t, 0.0f), 1.0f);
-            float ex = p[0] + t * dx - X, ey = p[1] + t * dy - Y;
-            if (ex * ex + ey * ey > hw * hw) continue;
-            int xx = xmajor ? i : j, yy = xmajor ? j : i;
-            size_t k = (size_t)yy * cv->w + xx;
-            float z = p[2] + t * (q[2] - p[2]);
-            if (z + bias >= cv->z[k]) {
+            size_t k = xmajor ? (size_t)j * cv->w + i : (size_t)i * cv->w + j;
+            if (z >= cv->z[k]) {
                 cv->rgb[3 * k] = col[0];
                 cv->rgb[3 * k + 1] = col[1];
                 cv->rgb[3 * k + 2] = col[2];
@@ -325,6 +350,19 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
                       cv.px + 3 * (size_t)tv[2], col);
     }
     float hw = (float)(0.5 * o->line_width * ss);
+    if (lines && hw > 0) {
+        /* Thin the lines where polygons are small, so a dense polygonization
+         * is not drawn black: at most a sixth of a typical polygon's width
+         * (its share of the covered pixels; about half the polygons face
+         * the viewer), but no thinner than 0.35 pixels. */
+        size_t covered = 0;
+        for (size_t i = 0; i < npx; i++) covered += cv.z[i] > -FLT_MAX;
+        uint32_t items = lines->v ? lines->v->n_regions : m->n_faces;
+        double per = (double)covered / ((double)ss * ss) / (items > 2 ? items / 2.0 : 1.0);
+        double lw = sqrt(per) / 6;
+        if (lw < 0.35) lw = 0.35;
+        if (lw < o->line_width) hw = (float)(0.5 * lw * ss);
+    }
     if (lines && hw > 0) {
         float bias = 2.0f * hw + 2.0f * (float)ss;
         if (lines->v) {
