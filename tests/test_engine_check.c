@@ -487,7 +487,8 @@ static void test_empty(void)
 {
     static const double pos[] = {0, 0, 0, 1, 1, 1};
     fct_mesh *m = NULL;
-    CHECK_EQ_INT(fct_mesh_new_copy(&m, 2, pos, 0, NULL, NULL, NULL), 0);
+    static const uint32_t none[1] = {0}; /* not NULL: mesh.c memcpy()s it even when empty */
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 2, pos, 0, NULL, none, NULL), 0);
     fct_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.vertices, 2);
