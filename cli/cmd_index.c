@@ -36,6 +36,8 @@ const char cmd_index_usage[] =
     "  --eps LIST       thresholds of the polygonizations (default 0.985,0.945,0.905);\n"
     "                   fixed by the first index of a database\n"
     "  --batch N        models per transaction (default 16; also every second)\n"
+    "  --max-polygons N polygons stored per model and eps, largest first (default\n"
+    "                   128, 0 = all); fixed by the first index like --eps\n"
     "  -v, --verbose    print 'added|updated|moved PATH' once each model is committed\n";
 
 /* ---- the file list ------------------------------------------------------ */
@@ -447,8 +449,9 @@ static const char *base_name(const char *path, char *buf, size_t cap)
     return buf;
 }
 
-/* Write job j inside the open transaction. */
-static int write_job(fct_db *db, job *j)
+/* Write job j inside the open transaction; at most max_poly polygons per
+ * level (0: all) go to the polygons table. */
+static int write_job(fct_db *db, job *j, uint32_t max_poly)
 {
     char name[1024];
     switch (j->act) {
@@ -461,6 +464,12 @@ static int write_job(fct_db *db, job *j)
     case ACT_PUT: {
         fct_db_entry e;
         pipeline_entry(&j->m, &e);
+        fct_db_level lv[FCT_DESC_MAX_EPS];
+        for (uint32_t l = 0; l < e.n_levels; l++) {
+            lv[l] = e.levels[l];
+            if (max_poly && lv[l].n_polygons > max_poly) lv[l].n_polygons = max_poly;
+        }
+        e.levels = lv;
         e.model.path = j->path;
         e.model.name = base_name(j->path, name, sizeof name);
         e.model.label = j->label;
@@ -491,11 +500,12 @@ int cmd_index(int argc, char **argv)
                                              {"eps", required_argument, NULL, 'e'},
                                              {"batch", required_argument, NULL, 'b'},
                                              {"verbose", no_argument, NULL, 'v'},
+                                             {"max-polygons", required_argument, NULL, 'P'},
                                              {NULL, 0, NULL, 0}};
     const char *db_path = NULL, *labels_path = NULL;
     double eps[FCT_DESC_MAX_EPS];
     int n_eps = 0, verbose = 0, c;
-    long jobs = cli_cpu_count(), batch = 16;
+    long jobs = cli_cpu_count(), batch = 16, max_poly = -1;
     optind = 1;
     while ((c = getopt_long(argc, argv, "d:l:j:e:b:v", longopts, NULL)) != -1) {
         switch (c) {
@@ -519,6 +529,10 @@ int cmd_index(int argc, char **argv)
                     return cli_usage_error("index", "--eps values must lie in (0, 1]");
             break;
         case 'v': verbose = 1; break;
+        case 'P':
+            if (cli_parse_long(optarg, 0, 1000000000, &max_poly))
+                return cli_usage_error("index", "--max-polygons wants a number (0 = all)");
+            break;
         default: return cli_usage_error("index", "unknown option");
         }
     }
@@ -587,6 +601,29 @@ int cmd_index(int argc, char **argv)
         cli_error_last();
         goto done;
     }
+    {
+        char buf[32];
+        int found = 0;
+        if ((st = fct_db_setting_get(db, "max_polygons", buf, sizeof buf, &found))) {
+            cli_error_last();
+            goto done;
+        }
+        if (!found) {
+            if (max_poly < 0) max_poly = 128;
+            snprintf(buf, sizeof buf, "%ld", max_poly);
+            if ((st = fct_db_setting_set(db, "max_polygons", buf))) {
+                cli_error_last();
+                goto done;
+            }
+        } else if (max_poly >= 0 && max_poly != strtol(buf, NULL, 10)) {
+            cli_error("database '%s' stores %s polygons per model and eps; use the same "
+                      "--max-polygons, or a new database",
+                      db_path, buf);
+            goto done;
+        } else {
+            max_poly = strtol(buf, NULL, 10);
+        }
+    }
 
     S.n = files.n;
     S.jobs = calloc(S.n ? S.n : 1, sizeof *S.jobs);
@@ -634,7 +671,7 @@ int cmd_index(int argc, char **argv)
                     }
                     batch_t0 = fct_time_now();
                 }
-                if ((st = write_job(db, j))) {
+                if ((st = write_job(db, j, (uint32_t)max_poly))) {
                     if (st == FCT_ERR_BUSY || st == FCT_ERR_DB || st == FCT_ERR_IO) {
                         cli_error_last();
                         failed_db = 1;

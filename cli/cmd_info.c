@@ -7,22 +7,26 @@
 #include <sys/stat.h>
 
 const char cmd_info_usage[] =
-    "usage: facetdb info --db DB [--json]\n"
+    "usage: facetdb info --db DB [--json] [--check]\n"
     "\n"
     "Schema version, generation, counts of models, labels, polygons and vectors,\n"
-    "the stored thresholds and descriptor parameters, and the index files.\n";
+    "the stored thresholds and descriptor parameters, and the index files.\n"
+    "  --check   also run SQLite's integrity check (reads the whole file); exit 1\n"
+    "            when it fails\n";
 
 int cmd_info(int argc, char **argv)
 {
     static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
                                              {"json", no_argument, NULL, 'J'},
+                                             {"check", no_argument, NULL, 'C'},
                                              {NULL, 0, NULL, 0}};
     const char *db_path = NULL;
-    int json = 0, c;
+    int json = 0, check = 0, c;
     optind = 1;
     while ((c = getopt_long(argc, argv, "d:J", longopts, NULL)) != -1) {
         if (c == 'd') db_path = optarg;
         else if (c == 'J') json = 1;
+        else if (c == 'C') check = 1;
         else return cli_usage_error("info", "unknown option");
     }
     if (!db_path) return cli_usage_error("info", "--db is required");
@@ -33,6 +37,8 @@ int cmd_info(int argc, char **argv)
         fct_db_close(db);
         return cli_error_last();
     }
+    int ok = !check || fct_db_check(db) == 0;
+    if (!ok) cli_error_last();
     if (json) {
         printf("{\"path\":");
         cli_json_string(stdout, db_path);
@@ -42,11 +48,13 @@ int cmd_info(int argc, char **argv)
                (long long)in.n_labelled, (long long)in.n_classes, (long long)in.n_polygons,
                (long long)in.n_vectors, (long long)in.file_bytes);
         cli_json_string(stdout, in.has_params ? in.params_text : NULL);
+        if (check) printf(",\"integrity\":%s", ok ? "true" : "false");
         printf(",\"index_files\":{");
     } else {
         printf("database      %s\n", db_path);
         printf("schema        %d (facetdb %s)\n", in.schema_version, FCT_VERSION_STRING);
         printf("generation    %lld\n", (long long)in.generation);
+        if (check) printf("integrity     %s\n", ok ? "ok" : "FAILED");
         printf("models        %lld (%lld labelled, %lld classes)\n", (long long)in.n_models,
                (long long)in.n_labelled, (long long)in.n_classes);
         printf("polygons      %lld\n", (long long)in.n_polygons);
@@ -78,5 +86,5 @@ int cmd_info(int argc, char **argv)
     if (json) printf("}}\n");
     fct_db_commit(db);
     fct_db_close(db);
-    return CLI_OK;
+    return ok ? CLI_OK : CLI_FAIL;
 }

@@ -20,6 +20,7 @@ const char cmd_query_usage[] =
     "  -k N          number of answers (default 10)\n"
     "  --kind NAME   descriptor kind (default poly)\n"
     "  --exact       linear scan instead of the approximate index\n"
+    "  --method M    auto (default: exact below 2000 vectors), exact or kdtree\n"
     "  --json        machine-readable output\n";
 
 static int find_row(const fct_db_vectors *v, int64_t id, size_t *row)
@@ -45,10 +46,13 @@ int cmd_query(int argc, char **argv)
                                              {"kind", required_argument, NULL, 'K'},
                                              {"exact", no_argument, NULL, 'x'},
                                              {"json", no_argument, NULL, 'J'},
+                                             {"method", required_argument, NULL, 'M'},
                                              {NULL, 0, NULL, 0}};
     const char *db_path = NULL, *stored_path = NULL, *kind_name = "poly";
     long k = 10, id = 0;
     int exact = 0, json = 0, c;
+    fct_index_opts iopts;
+    fct_index_opts_default(&iopts);
     optind = 1;
     while ((c = getopt_long(argc, argv, "d:k:i:p:K:xJ", longopts, NULL)) != -1) {
         switch (c) {
@@ -65,6 +69,12 @@ int cmd_query(int argc, char **argv)
         case 'K': kind_name = optarg; break;
         case 'x': exact = 1; break;
         case 'J': json = 1; break;
+        case 'M':
+            if (!strcmp(optarg, "auto")) iopts.method = FCT_INDEX_AUTO;
+            else if (!strcmp(optarg, "exact")) iopts.method = FCT_INDEX_EXACT;
+            else if (!strcmp(optarg, "kdtree")) iopts.method = FCT_INDEX_KDTREE;
+            else return cli_usage_error("query", "--method is auto, exact or kdtree");
+            break;
         default: return cli_usage_error("query", "unknown option");
         }
     }
@@ -87,7 +97,7 @@ int cmd_query(int argc, char **argv)
     if (pipeline_open_db(&db, db_path, FCT_DB_READONLY)) goto done;
     /* One snapshot for vectors and model rows, whatever index commits. */
     if (fct_db_begin_read(db) || fct_db_params_get(db, &params) ||
-        fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice)) {
+        fct_db_index_open(&ix, db, kind, &iopts, notice, sizeof notice)) {
         cli_error_last();
         goto done;
     }

@@ -425,6 +425,20 @@ int fcti_setting_set(fct_db *db, const char *key, const char *value)
     return st;
 }
 
+int fct_db_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found)
+{
+    if (cap) buf[0] = '\0';
+    return fcti_setting_get(db, key, buf, cap, found);
+}
+
+int fct_db_setting_set(fct_db *db, const char *key, const char *value)
+{
+    int own, st;
+    if ((st = fcti_autotx_begin(db, &own))) return st;
+    st = fcti_setting_set(db, key, value);
+    return fcti_autotx_end(db, own, st);
+}
+
 int fct_db_generation(fct_db *db, int64_t *gen)
 {
     int found = 0;

@@ -415,3 +415,20 @@ int fct_db_info_get(fct_db *db, fct_db_info *o)
     if (stat(wal, &sb) == 0) o->file_bytes += sb.st_size;
     return 0;
 }
+
+int fct_db_check(fct_db *db)
+{
+    sqlite3_stmt *s = NULL;
+    int rc = sqlite3_prepare_v2(db->h, "PRAGMA integrity_check", -1, &s, NULL), st = 0;
+    if (rc == SQLITE_OK) rc = sqlite3_step(s);
+    if (rc == SQLITE_ROW) {
+        const char *t = (const char *)sqlite3_column_text(s, 0);
+        if (!t || strcmp(t, "ok"))
+            st = fct_error_set(FCT_ERR_DB, "database '%s' failed its integrity check: %s",
+                               db->path, t ? t : "?");
+    } else {
+        st = fcti_sql_fail(db, rc, "checking integrity");
+    }
+    sqlite3_finalize(s);
+    return st;
+}

@@ -102,6 +102,11 @@ int fct_db_params_get(fct_db *db, fct_desc_params *p);
  */
 int fct_db_params_check_set(fct_db *db, const fct_desc_params *p);
 
+/* Free-form settings (key/value text), e.g. "max_polygons".  get sets
+ * *found (0 when the key is absent, buf then ""). */
+int fct_db_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found);
+int fct_db_setting_set(fct_db *db, const char *key, const char *value);
+
 /* The generation: bumped by every commit that changes the descriptor set. */
 int fct_db_generation(fct_db *db, int64_t *gen);
 
@@ -194,6 +199,10 @@ int fct_db_polygons_foreach(fct_db *db, int64_t model_id, fct_db_polygon_fn fn, 
  * keeps are set (eps, v_in, f_in, v_out, n_polygons, polygon_space, n_loops,
  * n_holes, area/volume in and out, dA_pct, dV_pct, compression). */
 int fct_db_reports_get(fct_db *db, int64_t model_id, fct_poly_report *out, uint32_t cap);
+
+/* Run SQLite's PRAGMA integrity_check (cost: reads the whole file).  0
+ * when it reports "ok", else FCT_ERR_DB with its first complaint. */
+int fct_db_check(fct_db *db);
 
 /* Summary of the database for `info`. */
 typedef struct fct_db_info {
