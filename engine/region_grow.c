@@ -22,7 +22,7 @@ typedef struct grow_acc {
     double area;   /* sum of triangle areas */
     double ac[3];  /* area-weighted sum of triangle centroids */
     double uc[3];  /* unweighted sum of triangle centroids (zero-area regions) */
-    double vol;    /* divergence-theorem volume of the region's triangles */
+    double vol;    /* 6 x the divergence-theorem volume of the region's triangles */
     uint32_t n;
 } grow_acc;
 
@@ -68,30 +68,40 @@ static inline void tri_geo_get(tri_geo *g, const fct_mesh *m, const double *cmp,
     g->c[1] = u[2] * w[0] - u[0] * w[2];
     g->c[2] = u[0] * w[1] - u[1] * w[0];
     double len = sqrt(g->c[0] * g->c[0] + g->c[1] * g->c[1] + g->c[2] * g->c[2]);
-    g->len = len > 0 && isfinite(len) ? len : 0.0;
-    if (cmp) {
-        const double *n = cmp + 3 * (size_t)t;
-        g->n[0] = n[0], g->n[1] = n[1], g->n[2] = n[2];
-    } else if (g->len > 0) {
-        g->n[0] = g->c[0] / len, g->n[1] = g->c[1] / len, g->n[2] = g->c[2] / len;
-    } else {
+    if (len > 0 && isfinite(len)) {
+        g->len = len;
+        if (cmp) {
+            const double *n = cmp + 3 * (size_t)t;
+            g->n[0] = n[0], g->n[1] = n[1], g->n[2] = n[2];
+        } else {
+            /* 1/len then products: one more rounding than division, far
+             * inside the 4-ulp tolerance of eps = 1. */
+            double inv = 1.0 / len;
+            g->n[0] = g->c[0] * inv, g->n[1] = g->c[1] * inv, g->n[2] = g->c[2] * inv;
+        }
+    } else { /* degenerate: no area, no direction */
+        g->len = 0.0;
+        g->c[0] = g->c[1] = g->c[2] = 0.0;
         g->n[0] = g->n[1] = g->n[2] = 0.0;
     }
 }
 
-static void accumulate(grow_acc *g, const tri_geo *t)
+/* Sums for the region (centroid sums are of p + q + r: divided by 3 at the
+ * end); cn only for the mean rule. */
+static inline void accumulate(grow_acc *g, const tri_geo *t, int mean_rule)
 {
     double a = 0.5 * t->len;
     for (int k = 0; k < 3; k++) {
-        double ctr = (t->p[k] + t->q[k] + t->r[k]) / 3.0;
-        if (a > 0) g->va[k] += 0.5 * t->c[k];
-        g->cn[k] += a * t->n[k];
-        g->ac[k] += a * ctr;
-        g->uc[k] += ctr;
+        double ctr3 = t->p[k] + t->q[k] + t->r[k];
+        g->va[k] += 0.5 * t->c[k];
+        g->ac[k] += a * ctr3;
+        g->uc[k] += ctr3;
     }
+    if (mean_rule)
+        for (int k = 0; k < 3; k++) g->cn[k] += a * t->n[k];
     g->area += a;
     /* Input volume, p . (q x r) / 6 = p . c / 6 (as fct_mesh_area_volume). */
-    if (a > 0) g->vol += (t->p[0] * t->c[0] + t->p[1] * t->c[1] + t->p[2] * t->c[2]) / 6.0;
+    g->vol += t->p[0] * t->c[0] + t->p[1] * t->c[1] + t->p[2] * t->c[2];
     g->n++;
 }
 
@@ -101,7 +111,7 @@ static int within_dist(const grow_acc *g, const tri_geo *u, double dmax)
     double len = sqrt(g->va[0] * g->va[0] + g->va[1] * g->va[1] + g->va[2] * g->va[2]);
     if (!(g->area > 0) || !(len > 0)) return 1;
     double n[3] = {g->va[0] / len, g->va[1] / len, g->va[2] / len};
-    double c[3] = {g->ac[0] / g->area, g->ac[1] / g->area, g->ac[2] / g->area};
+    double c[3] = {g->ac[0] / (3 * g->area), g->ac[1] / (3 * g->area), g->ac[2] / (3 * g->area)};
     const double *xs[3] = {u->p, u->q, u->r};
     for (int k = 0; k < 3; k++) {
         const double *x = xs[k];
@@ -131,6 +141,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
         }
     }
     p->dist_abs = dmax;
+    const int mean_rule = o->rule == FCT_GROW_MEAN;
     uint32_t *region = p->tri_region, *queue = p->region_tris;
     for (uint32_t t = 0; t < nt; t++) region[t] = FCT_NONE; /* FCTI_UNASSIGNED | all ones */
     uint32_t cap = 0, nr = 0, tail = 0;
@@ -158,7 +169,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
             p->region_base[r] = seed;
             region[seed] = r;
             queue[tail++] = seed;
-            accumulate(&g, &gs);
+            accumulate(&g, &gs, mean_rule);
             /* Every half-edge of a region triangle is classified exactly
              * once, when the triangle is dequeued: its neighbour is then in
              * the region, accepted now, or never in it (another region, or
@@ -186,7 +197,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
                     int ok = 1;
                     if (nu[0] != 0 || nu[1] != 0 || nu[2] != 0) {
                         double d;
-                        if (o->rule == FCT_GROW_MEAN) {
+                        if (mean_rule) {
                             double l = sqrt(g.cn[0] * g.cn[0] + g.cn[1] * g.cn[1] +
                                             g.cn[2] * g.cn[2]);
                             d = l > 0 ? (nu[0] * g.cn[0] + nu[1] * g.cn[1] + nu[2] * g.cn[2]) / l
@@ -204,18 +215,18 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
                     }
                     region[u] = r;
                     queue[tail++] = u;
-                    accumulate(&g, &gu);
+                    accumulate(&g, &gu, mean_rule);
                 }
             }
             p->region_size[r] = tail - p->region_tri_offsets[r];
             p->area[r] = g.area;
             area_in += g.area;
-            vol_in += g.vol;
+            vol_in += g.vol / 6.0;
             double l = sqrt(g.va[0] * g.va[0] + g.va[1] * g.va[1] + g.va[2] * g.va[2]);
             for (int k = 0; k < 3; k++) {
                 p->normal[3 * (size_t)r + k] = l > 0 ? g.va[k] / l : 0.0;
                 p->centroid[3 * (size_t)r + k] =
-                    g.area > 0 ? g.ac[k] / g.area : g.uc[k] / (double)g.n;
+                    g.area > 0 ? g.ac[k] / (3 * g.area) : g.uc[k] / (3.0 * g.n);
             }
         }
 #undef MARK
