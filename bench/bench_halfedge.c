@@ -4,11 +4,13 @@
  *
  * For a torus (valence 6 everywhere), a UV sphere (two poles of valence =
  * slices, the sorting path) and a shuffled torus (vertices and faces in
- * random order, so memory access is scattered as in scanned meshes), prints
- * the best of 3 build times in ns per triangle and the peak resident memory
- * per triangle while the mesh and its half-edges live (Linux: VmHWM reset
- * through /proc/self/clear_refs once the mesh exists, so the generator's
- * own temporaries are not counted).  With --read DIR it also writes the 1M
+ * random order: the worst case for caches), prints the first ("cold": fresh
+ * pages) and best of the next two ("warm") build times in ns per triangle,
+ * wall and CPU, the CPU time of the check and of orient, and the peak
+ * resident memory per triangle while the mesh and its half-edges are built
+ * and while the mesh is checked (Linux: VmHWM reset through
+ * /proc/self/clear_refs once the mesh exists, so the generator's own
+ * temporaries are not counted).  With --read DIR it also writes the 1M
  * torus as OFF into DIR and measures the peak of read + half-edge build in
  * that same way.  --quick runs the 1M meshes only.
  */
@@ -17,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 /* Peak resident set (VmHWM) in bytes, 0 when unknown. */
 static double peak_rss(void)
@@ -40,41 +43,60 @@ static int reset_peak(void)
     return fclose(fp) == 0 && ok ? 0 : -1;
 }
 
+/* CPU time of this process in seconds: the machine is shared, and wall
+ * time then measures the neighbours as much as the code. */
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int bench_mesh(const char *name, fct_mesh *m)
 {
     const double nt = m->n_triangles;
-    double best = 1e30, t_check = 0, t_orient = 0;
+    double cold = 0, cold_cpu = 0, warm = 1e30, warm_cpu = 1e30;
     int have_peak = reset_peak() == 0;
+    double peak_build = 0, peak_check = 0;
     for (int rep = 0; rep < 3; rep++) {
         fct_halfedge *he = NULL;
-        double t0 = fct_time_now();
+        double c0 = cpu_now(), t0 = fct_time_now();
         if (fct_halfedge_new(&he, m)) {
             fprintf(stderr, "bench_halfedge: %s\n", fct_last_error());
             return 1;
         }
-        double t = fct_time_now() - t0;
-        if (t < best) best = t;
+        double t = fct_time_now() - t0, c = cpu_now() - c0;
         if (rep == 0) {
-            fct_check_report r;
-            t0 = fct_time_now();
-            if (fct_mesh_check(&r, m, he)) return 1;
-            t_check = fct_time_now() - t0;
-            if (!r.closed || r.border_edges) {
-                fprintf(stderr, "bench_halfedge: %s: unexpected report\n", name);
-                return 1;
-            }
+            cold = t, cold_cpu = c;
+            peak_build = have_peak ? peak_rss() : 0;
+        } else {
+            if (t < warm) warm = t;
+            if (c < warm_cpu) warm_cpu = c;
         }
         fct_halfedge_free(he);
     }
-    double peak = have_peak ? peak_rss() : 0;
+    fct_halfedge *he = NULL;
+    fct_check_report r;
+    if (fct_halfedge_new(&he, m)) return 1;
+    have_peak = have_peak && reset_peak() == 0;
+    double c0 = cpu_now();
+    if (fct_mesh_check(&r, m, he)) return 1;
+    double t_check = cpu_now() - c0;
+    peak_check = have_peak ? peak_rss() : 0;
+    fct_halfedge_free(he);
+    if (!r.closed || r.border_edges) {
+        fprintf(stderr, "bench_halfedge: %s: unexpected report\n", name);
+        return 1;
+    }
     uint32_t flipped = 0;
-    double t0 = fct_time_now();
+    c0 = cpu_now();
     if (fct_mesh_orient(m, &flipped)) return 1;
-    t_orient = fct_time_now() - t0;
-    printf("%-16s %9.0f tris  build %6.1f ns/tri  check %6.1f ns/tri  orient %6.1f ns/tri  "
-           "peak %6.1f B/tri\n",
-           name, nt, 1e9 * best / nt, 1e9 * t_check / nt, 1e9 * t_orient / nt,
-           have_peak ? peak / nt : -1.0);
+    double t_orient = cpu_now() - c0;
+    printf("%-12s %8.0f tris  build cold %6.1f (cpu %6.1f)  warm %6.1f (cpu %6.1f) ns/tri  "
+           "check cpu %6.1f  orient cpu %6.1f ns/tri  peak build %5.1f  check %5.1f B/tri\n",
+           name, nt, 1e9 * cold / nt, 1e9 * cold_cpu / nt, 1e9 * warm / nt, 1e9 * warm_cpu / nt,
+           1e9 * t_check / nt, 1e9 * t_orient / nt, have_peak ? peak_build / nt : -1.0,
+           have_peak ? peak_check / nt : -1.0);
     return 0;
 }
 
