@@ -114,6 +114,8 @@ static void print_human(const char *path, const fct_poly_report *r, const fct_ch
     printf("%-24s %14s %14.4f\n", "compression C", "1", r->compression);
     printf("%-24s %u loops, %u holes, %u closed regions\n", "boundaries", r->n_loops, r->n_holes,
            r->n_closed_regions);
+    printf("%-24s #v %u, P_s %u (the paper walks one loop per polygon)\n", "outer loops only",
+           r->v_out_outer, r->polygon_space_outer);
     printf("%-24s max %.3g, mean %.3g\n", "plane distance", r->plane_dist_max,
            r->plane_dist_mean);
     printf("%-24s min %u, median %u, mean %.2f, max %u (triangles)\n", "region size",
@@ -156,6 +158,8 @@ static void print_json(const char *path, const fct_poly_report *r, const fct_che
     jnum("polygons", r->n_polygons);
     jnum("polygon_space", r->polygon_space);
     jnum("compression", r->compression);
+    jnum("polygon_space_outer", r->polygon_space_outer);
+    jnum("vertices_outer", r->v_out_outer);
     jnum("regions", r->n_regions);
     jnum("closed_regions", r->n_closed_regions);
     jnum("loops", r->n_loops);

@@ -403,6 +403,10 @@ typedef struct fct_poly_report {
     double lsq_weight;         /* opts used */
     int rule, place, smooth_normals;
     double dist;               /* absolute distance bound used (0 = none) */
+    /* The paper walks one loop per polygon from its anchor edge; counting
+     * only each polygon's outer loop gives its P_s and #v more closely: */
+    uint32_t polygon_space_outer; /* sum of outer-loop sizes */
+    uint32_t v_out_outer;         /* distinct vertices on outer loops */
 } fct_poly_report;
 
 /* The paper's measures and ours for `p`.  Area of the result is the sum of

@@ -115,6 +115,24 @@ int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep)
     }
     rep->plane_dist_max = dmax;
     rep->plane_dist_mean = p->polygon_space ? dsum / p->polygon_space : 0.0;
+    {
+        uint8_t *on = fcti_calloc_array(p->n_vout, 1);
+        if (!on) return FCT_ERR_NOMEM;
+        uint32_t ps = 0, nv = 0;
+        for (uint32_t r = 0; r < p->n_regions; r++) {
+            uint32_t l0 = p->region_loops[r];
+            if (p->region_loops[r + 1] == l0) continue;
+            for (uint32_t i = p->loop_offsets[l0]; i < p->loop_offsets[l0 + 1]; i++) {
+                uint32_t v = p->loop_verts[i];
+                nv += !on[v];
+                on[v] = 1;
+                ps++;
+            }
+        }
+        free(on);
+        rep->polygon_space_outer = ps;
+        rep->v_out_outer = nv;
+    }
     rep->t_grow = p->t_grow;
     rep->t_boundary = p->t_boundary;
     rep->t_fit = p->t_fit;

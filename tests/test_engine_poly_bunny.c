@@ -38,10 +38,11 @@ static void test_bunny_table1(void)
         CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), 0);
         CHECK_EQ_INT(fct_poly_report_get(p, &r), 0);
         fprintf(stderr, "bunny eps %.3f: #P %u (%u)  #v %u (%u)  P_s %u (%u)  C %.3f (%.2f)  "
-                        "dA %.2f%% (%.2f)  dV %.2f%% (%.2f)\n",
+                        "dA %.2f%% (%.2f)  dV %.2f%% (%.2f)  outer loops only: #v %u P_s %u\n",
                 o.eps, r.n_polygons, paper[i].P, r.v_out, paper[i].v, r.polygon_space,
                 paper[i].Ps, r.compression, paper[i].C, r.dA_pct, paper[i].dA, r.dV_pct,
-                paper[i].dV);
+                paper[i].dV, r.v_out_outer, r.polygon_space_outer);
+        CHECK(r.polygon_space_outer <= r.polygon_space && r.v_out_outer <= r.v_out);
         CHECK_MSG(within(r.n_polygons, paper[i].P, 0.15), "#P %u vs %u", r.n_polygons,
                   paper[i].P);
         CHECK_MSG(within(r.v_out, paper[i].v, 0.15), "#v %u vs %u", r.v_out, paper[i].v);
