@@ -227,12 +227,14 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
         dA[i] = run.rep.dA_pct;
         dV[i] = run.rep.dV_pct;
         snprintf(labels[i + 1], sizeof labels[i + 1], "eps %.3f", eps[i]);
+        /* No "-0.00%" for changes that round to zero. */
+        double pa = fabs(dA[i]) < 0.005 ? 0.0 : dA[i], pv = fabs(dV[i]) < 0.005 ? 0.0 : dV[i];
         if (isfinite(dV[i]))
             snprintf(notes[i + 1], sizeof notes[i + 1], "#P=%u C=%.3f dA=%.2f%% dV=%.2f%%",
-                     run.rep.n_polygons, C[i], dA[i], dV[i]);
+                     run.rep.n_polygons, C[i], pa, pv);
         else
             snprintf(notes[i + 1], sizeof notes[i + 1], "#P=%u C=%.3f dA=%.2f%%",
-                     run.rep.n_polygons, C[i], dA[i]);
+                     run.rep.n_polygons, C[i], pa);
         cards[i + 1] = (fct_html_card){png[i + 1], len, 0, NAN, labels[i + 1], NULL, notes[i + 1]};
         fct_poly_free(run.p);
         if (rc) {

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# End-to-end test of `facetdb render`: PNG size and bytes (deterministic),
+# SVG well-formed with one path per polygon, the four-threshold row, side by
+# side, the HTML page, exit codes 0 / 1 (unreadable) / 2 (usage).
+set -u
+BIN=${1:?usage: cli_render.sh FACETDB}
+TMP=${FCT_TEST_TMP:-/tmp}/cli_render.$$
+mkdir -p "$TMP"
+trap 'rm -rf "$TMP"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+
+run() {
+    local want=$1
+    shift
+    "$BIN" "$@" >"$TMP/out" 2>"$TMP/err"
+    rc=$?
+    err=$(cat "$TMP/err")
+    if [ "$rc" -eq "$want" ]; then ok; else bad "facetdb $* -> exit $rc, want $want ($err)"; fi
+}
+has() { if grep -Eq -- "$2" <<<"$1"; then ok; else bad "output lacks /$2/: ${1:0:300}"; fi; }
+eq() { if [ "$1" = "$2" ]; then ok; else bad "$3: '$1' != '$2'"; fi; }
+
+# Width and height of a PNG from its IHDR chunk ("W H"), or "" when the file
+# does not start with the PNG signature.
+png_size() {
+    local sig
+    sig=$(od -An -tx1 -N8 "$1" | tr -d ' \n')
+    [ "$sig" = "89504e470d0a1a0a" ] || { echo ""; return; }
+    local w h
+    w=$(od -An -tu1 -j16 -N4 "$1" | awk '{print $1*16777216 + $2*65536 + $3*256 + $4}')
+    h=$(od -An -tu1 -j20 -N4 "$1" | awk '{print $1*16777216 + $2*65536 + $3*256 + $4}')
+    echo "$w $h"
+}
+
+# A cube of quads (six polygons at any threshold) and an L-shaped prism.
+cat >"$TMP/cube.off" <<'EOF'
+OFF
+8 6 0
+-1 -1 -1
+1 -1 -1
+1 1 -1
+-1 1 -1
+-1 -1 1
+1 -1 1
+1 1 1
+-1 1 1
+4 0 3 2 1
+4 4 5 6 7
+4 0 1 5 4
+4 2 3 7 6
+4 1 2 6 5
+4 0 4 7 3
+EOF
+
+run 0 render "$TMP/cube.off" -o "$TMP/a.png" --size 200x150
+eq "$(png_size "$TMP/a.png")" "200 150" "png size"
+run 0 render "$TMP/cube.off" -o "$TMP/b.png" --size 200x150
+if cmp -s "$TMP/a.png" "$TMP/b.png"; then ok; else bad "two renders differ"; fi
+run 0 render "$TMP/cube.off" -o "$TMP/c.png" --size 200x150 --view front
+if cmp -s "$TMP/a.png" "$TMP/c.png"; then bad "iso and front views are the same picture"; else ok; fi
+run 0 render "$TMP/cube.off" -o "$TMP/o.png" --size 120x100 --original --edges --supersample 1
+eq "$(png_size "$TMP/o.png")" "120 100" "original size"
+run 0 render "$TMP/cube.off" -o "$TMP/s.png" --size 160x120 --side-by-side
+eq "$(png_size "$TMP/s.png")" "320 120" "side-by-side size"
+
+# The row of four thresholds: 4 tiles of 400 plus 5 gaps of 16 pixels.
+run 0 render "$TMP/cube.off" --sweep -o "$TMP/g.png"
+eq "$(png_size "$TMP/g.png" | cut -d' ' -f1)" "1680" "sweep width"
+run 0 render "$TMP/cube.off" --sweep --eps-list 1,0.9 --size 100x80 -o "$TMP/g2.png"
+eq "$(png_size "$TMP/g2.png" | cut -d' ' -f1)" "224" "two-tile sweep width (2 x 100 + 3 x 8)"
+
+# SVG: one path per polygon, well-formed.
+run 0 render "$TMP/cube.off" -o "$TMP/p.svg" --size 300x200
+svg=$(cat "$TMP/p.svg")
+has "$svg" '^<\?xml'
+eq "$(grep -c '^<path ' "$TMP/p.svg")" "6" "svg polygons"
+if command -v xmllint >/dev/null 2>&1; then
+    if xmllint --noout "$TMP/p.svg" 2>"$TMP/xerr"; then ok; else bad "xmllint: $(cat "$TMP/xerr")"; fi
+fi
+run 0 render "$TMP/cube.off" -o "$TMP/q.svg" --original
+eq "$(grep -c '^<path ' "$TMP/q.svg")" "12" "svg triangles"
+
+# The HTML page: the input and four thresholds, inline, no network.
+run 0 render "$TMP/cube.off" --html "$TMP/page.html" --size 160x120
+page=$(cat "$TMP/page.html")
+has "$page" '^<!DOCTYPE html>'
+eq "$(grep -o '<img ' "$TMP/page.html" | wc -l | tr -d ' ')" "5" "html pictures"
+eq "$(grep -o 'src="data:image/png;base64,' "$TMP/page.html" | wc -l | tr -d ' ')" "5" "data uris"
+has "$page" '#P=6 '
+has "$page" '<svg xmlns'
+if grep -Eq 'src="https?:|href="https?:' "$TMP/page.html"; then bad "page loads from the network"; else ok; fi
+
+# Failures and usage errors.
+run 1 render "$TMP/missing.off" -o "$TMP/x.png"
+has "$err" "^facetdb: cannot read '.*missing.off'"
+run 1 render "$TMP/cube.off" -o "$TMP/no-such-dir/x.png"
+has "$err" "cannot write"
+run 2 render "$TMP/cube.off"
+has "$err" "missing -o"
+run 2 render "$TMP/cube.off" -o "$TMP/x.jpg"
+run 2 render "$TMP/cube.off" -o "$TMP/x.png" --view diagonal
+has "$err" "diagonal"
+run 2 render "$TMP/cube.off" -o "$TMP/x.png" --size 800by600
+run 2 render "$TMP/cube.off" -o "$TMP/x.png" --size 4x4
+run 2 render "$TMP/cube.off" -o "$TMP/x.svg" --sweep
+run 2 render "$TMP/cube.off" -o "$TMP/x.png" --original --sweep
+run 2 render "$TMP/cube.off" -o "$TMP/x.png" --eps 2
+run 2 render "$TMP/cube.off" -o "$TMP/x.png" --supersample 9
+run 0 render --help
+has "$(cat "$TMP/out")" "usage: facetdb render"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
