@@ -152,6 +152,18 @@ int fcti_faces_init(fcti_faces *b, size_t faces, size_t indices);
 /* Append a face of `size` vertices; returns where to write its indices, or
  * NULL (error set) when out of memory or beyond 32-bit counts. */
 uint32_t *fcti_faces_add(fcti_faces *b, uint32_t size);
+/* fcti_faces_add with the common case (a triangle while all are triangles,
+ * room left) inlined for the readers' hot loops. */
+static inline uint32_t *fcti_faces_add_fast(fcti_faces *b, uint32_t size)
+{
+    if (size == 3 && !b->sizes && !b->colors && b->n < b->cap && b->n_idx + 3 <= b->cap_idx) {
+        uint32_t *r = b->idx + b->n_idx;
+        b->n_idx += 3;
+        b->n++;
+        return r;
+    }
+    return fcti_faces_add(b, size);
+}
 /* Set the colour of the last face added (earlier faces get opaque grey). */
 int fcti_faces_color(fcti_faces *b, const uint8_t rgba[4]);
 /* Hand the faces to m (fcti_mesh_take_faces) and empty b. */

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <string.h>
+#include <sys/mman.h>
 
 void *fcti_malloc_array(size_t n, size_t size)
 {
@@ -11,8 +12,18 @@ void *fcti_malloc_array(size_t n, size_t size)
         fct_error_set(FCT_ERR_NOMEM, "allocation of %zu x %zu bytes overflows", n, size);
         return NULL;
     }
-    void *p = malloc(n && size ? n * size : 1);
+    size_t bytes = n && size ? n * size : 1;
+    void *p = malloc(bytes);
     if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", n * size);
+#ifdef MADV_HUGEPAGE
+    /* Big arrays are filled once, front to back: transparent huge pages cut
+     * the page faults that otherwise dominate reading a large mesh. */
+    else if (bytes >= ((size_t)8 << 20)) {
+        uintptr_t lo = ((uintptr_t)p + (2u << 20) - 1) & ~(uintptr_t)((2u << 20) - 1);
+        uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)((2u << 20) - 1);
+        if (hi > lo) madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+    }
+#endif
     return p;
 }
 

@@ -150,7 +150,7 @@ int fcti_read_off(fct_mesh **out, const char *data, size_t size)
                      f, (unsigned long long)n);
             goto done;
         }
-        uint32_t *ix = fcti_faces_add(&fb, (uint32_t)n);
+        uint32_t *ix = fcti_faces_add_fast(&fb, (uint32_t)n);
         if (!ix) {
             rc = FCT_ERR_NOMEM;
             goto done;

@@ -415,9 +415,51 @@ static int read_vertices(ply_reader *r, const ply_elem *el, double *pos)
     return FCT_OK;
 }
 
+/* Binary faces holding only the index list: the common layout, read in a
+ * tight loop. */
+static int read_faces_binary_fast(ply_reader *r, const ply_elem *el, fcti_faces *fb)
+{
+    const ply_prop *pr = &el->props[0];
+    const uint8_t *b = (const uint8_t *)r->data + r->off, *e = (const uint8_t *)r->data + r->size;
+    unsigned cs = tsize[pr->ctype], is = tsize[pr->type];
+    int be = r->be, ct = pr->ctype, it = pr->type;
+    for (uint64_t f = 0; f < el->count; f++) {
+        int64_t n = 0, iv = 0;
+        if ((size_t)(e - b) < cs) goto eof;
+        as_int(load(b, cs, be), ct, &n);
+        if (n < 0) {
+            r->off = (size_t)((const char *)b - r->data);
+            return berr(r, FCT_ERR_PARSE, "face %llu: negative list length", (unsigned long long)f);
+        }
+        b += cs;
+        if ((uint64_t)n > (size_t)(e - b) / is) goto eof;
+        uint32_t *ix = fcti_faces_add_fast(fb, (uint32_t)n);
+        if (!ix) return FCT_ERR_NOMEM;
+        for (int64_t i = 0; i < n; i++, b += is) {
+            as_int(load(b, is, be), it, &iv);
+            if (iv < 0 || iv > UINT32_MAX - 1) {
+                r->off = (size_t)((const char *)b - r->data);
+                return berr(r, FCT_ERR_INVALID, "face %llu: vertex index %lld out of range",
+                            (unsigned long long)f, (long long)iv);
+            }
+            ix[i] = (uint32_t)iv;
+        }
+        if ((f & 0xffff) == 0) fcti_io_progress((const char *)b);
+        continue;
+    eof:
+        r->off = (size_t)((const char *)b - r->data);
+        return berr(r, FCT_ERR_PARSE, "unexpected end of file in face %llu of %llu",
+                    (unsigned long long)f, (unsigned long long)el->count);
+    }
+    r->off = (size_t)((const char *)b - r->data);
+    return FCT_OK;
+}
+
 static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
 {
     int rc, has_color = 0;
+    if (r->h->format && el->np == 1 && el->props[0].role == R_IDX && !is_float_type(el->props[0].type))
+        return read_faces_binary_fast(r, el, fb);
     for (int j = 0; j < el->np; j++)
         if (el->props[j].role >= R_RED) has_color = 1;
     for (uint64_t f = 0; f < el->count; f++) {
@@ -449,7 +491,7 @@ static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
                 continue;
             }
             got_idx = 1;
-            uint32_t *ix = fcti_faces_add(fb, (uint32_t)n);
+            uint32_t *ix = fcti_faces_add_fast(fb, (uint32_t)n);
             if (!ix) return FCT_ERR_NOMEM;
             if (r->h->format && !is_float_type(pr->type)) {
                 /* binary integer indices: the hot loop */
