@@ -21,9 +21,18 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
+static double cpu_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 typedef struct result {
+    double t_cpu; /* thread CPU time of fct_poly_new (robust on a loaded machine) */
     double t_he, t_grow, t_boundary, t_fit, t_place, t_total;
     uint32_t tris, polys;
     int ok;
@@ -56,12 +65,13 @@ static int polygonize(const fct_mesh *m, result *r)
     fct_poly_opts_default(&o);
     o.eps = eps_opt;
     memset(r, 0, sizeof *r);
-    r->t_grow = r->t_boundary = r->t_fit = r->t_place = r->t_he = INFINITY;
+    r->t_grow = r->t_boundary = r->t_fit = r->t_place = r->t_he = r->t_cpu = INFINITY;
     for (int k = 0; k < reps; k++) {
         double t0 = fct_time_now();
         if (fct_halfedge_new(&he, m)) return -1;
-        double t1 = fct_time_now();
+        double t1 = fct_time_now(), c1 = cpu_now();
         if (fct_poly_new(&p, m, he, &o)) return -1;
+        r->t_cpu = fmin(r->t_cpu, cpu_now() - c1);
         fct_poly_report rep;
         fct_poly_report_get(p, &rep);
         r->t_he = fmin(r->t_he, t1 - t0);
@@ -81,9 +91,9 @@ static int polygonize(const fct_mesh *m, result *r)
 static void print_row(const char *name, const result *r, long rss_kb)
 {
     double ph = r->t_grow + r->t_boundary + r->t_fit + r->t_place;
-    printf("%-30s %9u %7u %7.1f %7.1f %6.1f %6.1f %6.1f %7.1f %9.2f %7.1f\n", name, r->tris,
-           r->polys, 1e3 * r->t_he, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
-           1e3 * r->t_place, 1e9 * ph / r->tris, r->tris / ph / 1e6,
+    printf("%-30s %9u %7u %7.1f %7.1f %6.1f %6.1f %6.1f %7.1f %7.1f %7.2f %7.1f\n", name,
+           r->tris, r->polys, 1e3 * r->t_he, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
+           1e3 * r->t_place, 1e9 * ph / r->tris, 1e9 * r->t_cpu / r->tris, r->tris / ph / 1e6,
            rss_kb * 1024.0 / r->tris);
     if (r->t_total > 0) printf("%-30s total %.3f s file to file\n", "", r->t_total);
     fflush(stdout);
@@ -163,7 +173,10 @@ static int case_f2f(const void *a, result *r)
     double t0 = fct_time_now();
     if (fct_mesh_read(&m, f->in, FCT_FMT_AUTO)) return -1;
     double t1 = fct_time_now();
-    if (fct_halfedge_new(&he, m) || fct_poly_new(&p, m, he, &o)) return -1;
+    if (fct_halfedge_new(&he, m)) return -1;
+    double c1 = cpu_now();
+    if (fct_poly_new(&p, m, he, &o)) return -1;
+    r->t_cpu = cpu_now() - c1;
     fct_poly_report rep;
     fct_poly_report_get(p, &rep);
     fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
@@ -213,10 +226,11 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    printf("eps %.3f, best of %d; times in ms; ns/tri and Mtri/s for grow+boundary+fit+place\n",
+    printf("eps %.3f, best of %d; times in ms (wall); ns/tri and Mtri/s for grow+boundary+fit+place;\n"
+           "cpu ns: thread CPU time of the whole fct_poly_new per triangle\n",
            eps_opt, reps);
-    printf("%-30s %9s %7s %7s %7s %6s %6s %6s %7s %9s %7s\n", "mesh", "tris", "#P", "hedge",
-           "grow", "bound", "fit", "place", "ns/tri", "Mtri/s", "RSS B/t");
+    printf("%-30s %9s %7s %7s %7s %6s %6s %6s %7s %7s %7s %7s\n", "mesh", "tris", "#P", "hedge",
+           "grow", "bound", "fit", "place", "ns/tri", "cpu ns", "Mtri/s", "RSS B/t");
     for (int i = 0; i < n_sizes; i++)
         for (int b = 1; b >= 0; b--) {
             gen_arg g = {sizes[i], b};
