@@ -126,8 +126,9 @@ static void test_bridge_on_cube(void)
         for (uint32_t g = f + 1; g < 6; g++)
             distinct &= memcmp(out->face_colors + 4 * f, out->face_colors + 4 * g, 3) != 0;
     CHECK(distinct);
-    CHECK_EQ_INT(fct_poly_to_mesh(&out, p, 7, 0), FCT_ERR_INVALID);
     fct_mesh_free(out);
+    CHECK_EQ_INT(fct_poly_to_mesh(&out, p, 7, 0), FCT_ERR_INVALID);
+    CHECK(out == NULL);
     fct_poly_free(p);
     fct_halfedge_free(he);
     fct_mesh_free(m);
