@@ -4,12 +4,14 @@
  * whichever their directions (a misoriented pair joins its triangles as well
  * as a twin pair does); a border edge has one and a non-manifold edge three
  * or more, and the surface is cut there.  Around a vertex, the corners of
- * the triangles joined through manifold edges form fans: a union-find over
- * corners (half-edge h is the corner of its triangle at its origin) finds
- * them, whatever the winding.  An open fan ends at two cut edges; linking
- * those two gives the boundary loops, counted as the linked sets holding at
- * least one border edge.  No walk depends on consistent winding, so nothing
- * can loop forever at non-manifold vertices or inconsistent faces.
+ * the triangles joined through manifold edges (half-edge h is the corner of
+ * its triangle at its origin) form fans, paths or cycles, walked without
+ * assuming a winding: the walk enters a triangle through one of its two
+ * edges at the vertex and leaves through the other.  An open fan ends at two
+ * cut edges; linking those two gives the boundary loops, counted as the
+ * linked sets holding at least one border edge.  Every corner is visited
+ * once, so nothing can loop forever at non-manifold vertices or
+ * inconsistent faces.
  */
 #include "engine_internal.h"
 #include "halfedge_internal.h"
@@ -130,123 +132,131 @@ static int degenerate(const fct_mesh *m, uint32_t t)
     return c2 <= 1e-24 * l * l;
 }
 
-static uint64_t mix64(uint64_t z)
+static int cmp_u64(const void *a, const void *b)
 {
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
 }
 
-static void sorted3(const uint32_t *v, uint32_t s[3])
+/* Among `k` half-edges on one edge, the ones that are edge 0 of their
+ * triangle and whose triangle has the same third vertex as an earlier
+ * triangle: those triangles repeat a vertex set.  Small groups pairwise,
+ * large ones (a fan of many triangles on one edge) sorted. */
+static int group_duplicates(const uint32_t *tri, const uint32_t *h, uint32_t k, uint32_t *dup)
 {
-    uint32_t a = v[0], b = v[1], c = v[2], t;
-    if (a > b) t = a, a = b, b = t;
-    if (b > c) t = b, b = c, c = t;
-    if (a > b) t = a, a = b, b = t;
-    s[0] = a, s[1] = b, s[2] = c;
+    if (k <= 16) {
+        for (uint32_t i = 0; i < k; i++) {
+            if (h[i] % 3 != 0) continue;
+            for (uint32_t j = 0; j < k; j++)
+                if (h[j] / 3 < h[i] / 3 && tri[fct_he_prev(h[j])] == tri[fct_he_prev(h[i])]) {
+                    (*dup)++;
+                    break;
+                }
+        }
+        return FCT_OK;
+    }
+    uint64_t *key = fcti_malloc_array(k, sizeof *key);
+    if (!key) return FCT_ERR_NOMEM;
+    for (uint32_t i = 0; i < k; i++) key[i] = (uint64_t)tri[fct_he_prev(h[i])] << 32 | h[i];
+    qsort(key, k, sizeof *key, cmp_u64);
+    /* In each run of equal third vertex every triangle but the first
+     * (smallest half-edge, so smallest triangle) is a repeat. */
+    for (uint32_t i = 0; i < k; i++)
+        if (i > 0 && key[i] >> 32 == key[i - 1] >> 32 && (uint32_t)key[i] % 3 == 0) (*dup)++;
+    free(key);
+    return FCT_OK;
 }
 
-/* Triangles whose vertex set repeats an earlier triangle's: open addressing
- * on the sorted triple, O(n) expected. */
-static int count_duplicates(const fct_mesh *m, uint32_t *out)
+/* Triangles with the same vertex set as an earlier one.  Such triangles
+ * share all three edges, so looking across edge 0 of each triangle (its
+ * twin, or the other members of its cut group) finds them: O(n), no hash. */
+static int count_duplicates(const fct_mesh *m, const fct_halfedge *he, uint32_t *out)
 {
-    const uint32_t nt = m->n_triangles;
-    size_t cap = 16;
-    while (cap < 2 * (size_t)nt) cap *= 2;
-    uint32_t *tab = fcti_big_alloc(cap, sizeof *tab, 0);
-    if (!tab) return FCT_ERR_NOMEM;
-    memset(tab, 0xff, cap * sizeof *tab);
+    const uint32_t nt = m->n_triangles, *tri = m->triangles, *tw = fct_halfedge_twins(he);
     uint32_t dup = 0;
     for (uint32_t t = 0; t < nt; t++) {
-        uint32_t s[3];
-        sorted3(m->triangles + 3 * (size_t)t, s);
-        uint64_t key = mix64(((uint64_t)s[0] << 32 | s[1]) ^ mix64(s[2] + 0x9E3779B97F4A7C15ull));
-        size_t i = (size_t)key & (cap - 1);
-        for (;;) {
-            if (tab[i] == FCT_NONE) {
-                tab[i] = t;
-                break;
-            }
-            uint32_t o[3];
-            sorted3(m->triangles + 3 * (size_t)tab[i], o);
-            if (o[0] == s[0] && o[1] == s[1] && o[2] == s[2]) {
-                dup++;
-                break;
-            }
-            i = (i + 1) & (cap - 1);
-        }
+        uint32_t h = 3 * t, u = tw[h];
+        if (u != FCT_NONE && u / 3 < t && tri[fct_he_prev(u)] == tri[fct_he_prev(h)]) dup++;
     }
-    free(tab);
+    const uint32_t *off, *hes;
+    uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
+    for (uint32_t g = 0; g < ng; g++) {
+        int rc = group_duplicates(tri, hes + off[g], off[g + 1] - off[g], &dup);
+        if (rc) return rc;
+    }
     *out = dup;
     return FCT_OK;
 }
 
-/* Corner of half-edge h's triangle at vertex x, an end of h. */
-static uint32_t corner_at(const uint32_t *tri, uint32_t h, uint32_t x)
+/* Walk around vertex v from the triangle left through half-edge e (an edge
+ * of that triangle at v), crossing manifold edges (mate), marking corners.
+ * Returns the cut half-edge that ends the fan, or FCT_NONE when the walk
+ * came back to corner `start` (a closed fan). */
+static uint32_t fan_walk(const uint32_t *mate, const uint32_t *tri, uint8_t *seen, uint32_t v,
+                         uint32_t e, uint32_t start, size_t bound)
 {
-    return tri[h] == x ? h : fct_he_next(h);
+    for (size_t step = 0; step <= bound; step++) {
+        uint32_t m = mate[e];
+        if (m == FCT_NONE) return e;
+        /* A twin ends at v, a misoriented partner starts at v. */
+        int starts = tri[m] == v;
+        uint32_t corner = starts ? m : fct_he_next(m);
+        if (corner == start || seen[corner] & 1) return FCT_NONE;
+        seen[corner] |= 1;
+        e = starts ? fct_he_prev(m) : corner;
+    }
+    return FCT_NONE; /* only on a corrupt structure */
 }
 
-/* Boundary loops and fans per vertex.  fans[v] (saturating at 2) receives
+/* Fans per vertex and boundary loops.  fans[v] (saturating at 2) receives
  * the number of fans at v.  Returns the loop count, or a negative status.
- * Temporary memory: three arrays of 4 bytes per half-edge. */
+ * Temporary memory per half-edge: the mate (4 bytes), a mark (1 byte) and
+ * a union-find slot touched only at cut half-edges. */
 static int64_t fans_and_loops(const fct_mesh *m, const fct_halfedge *he, uint8_t *fans)
 {
     const size_t nh = 3 * (size_t)m->n_triangles;
     const uint32_t *tri = m->triangles, *tw = fct_halfedge_twins(he);
     const uint8_t *kind = fct_halfedge_kinds(he);
     int64_t loops = 0;
-    uint32_t *cuf = fcti_big_alloc(nh, sizeof *cuf, 0);    /* corners -> fan */
-    uint32_t *attach = fcti_big_alloc(nh, sizeof *attach, 0); /* fan -> first cut end */
-    uint32_t *luf = fcti_big_alloc(nh, sizeof *luf, 0);    /* cut half-edges -> loop */
-    if (!cuf || !attach || !luf) {
+    uint32_t *mate = fcti_big_alloc(nh, sizeof *mate, 0);
+    uint32_t *luf = fcti_big_alloc(nh, sizeof *luf, 0); /* cut half-edges -> loop */
+    uint8_t *seen = fcti_big_alloc(nh, 1, 1);           /* bit 0 corner seen, bit 1 border loop */
+    if (!mate || !luf || !seen) {
         loops = FCT_ERR_NOMEM;
         goto done;
     }
-    for (size_t h = 0; h < nh; h++) {
-        cuf[h] = luf[h] = (uint32_t)h;
-        attach[h] = FCT_NONE;
-    }
-    /* Twins a: x->y, b: y->x join the corners at x (a, next b) and at y. */
-    for (size_t i = 0; i < nh; i++) {
-        uint32_t a = (uint32_t)i, b = tw[a];
-        if (b == FCT_NONE || b < a) continue;
-        uf_union(cuf, a, fct_he_next(b));
-        uf_union(cuf, fct_he_next(a), b);
-    }
-    /* Misoriented pairs a, b, both x->y: corners a, b at x and their nexts at y. */
+    memcpy(mate, tw, nh * sizeof *mate);
     const uint32_t *off, *hes;
     uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
     for (uint32_t g = 0; g < ng; g++) {
         if (off[g + 1] - off[g] != 2 || kind[hes[off[g]]] != FCT_HE_MISORIENTED) continue;
-        uint32_t a = hes[off[g]], b = hes[off[g] + 1];
-        uf_union(cuf, a, b);
-        uf_union(cuf, fct_he_next(a), fct_he_next(b));
+        mate[hes[off[g]]] = hes[off[g] + 1];
+        mate[hes[off[g] + 1]] = hes[off[g]];
     }
     for (size_t h = 0; h < nh; h++)
-        if (uf_find(cuf, (uint32_t)h) == h && fans[tri[h]] < 2) fans[tri[h]]++;
+        if (mate[h] == FCT_NONE) luf[h] = (uint32_t)h;
     /* Corners form paths and cycles around a vertex (each corner has two
-     * edges there, each manifold edge joins two corners), so an open fan has
-     * exactly two cut ends: link them.  Loops are the linked sets. */
+     * edges there, each manifold edge joins two corners): walk each fan
+     * both ways from its first corner; an open fan's two cut ends are
+     * linked, and loops are the linked sets of cut half-edges. */
     for (size_t i = 0; i < nh; i++) {
-        uint32_t h = (uint32_t)i;
-        if (kind[h] != FCT_HE_BORDER && kind[h] != FCT_HE_NONMANIFOLD) continue;
-        uint32_t x = tri[h], y = tri[fct_he_next(h)];
-        for (int e = 0; e < 2; e++) {
-            uint32_t r = uf_find(cuf, corner_at(tri, h, e ? y : x));
-            if (attach[r] == FCT_NONE) attach[r] = h;
-            else uf_union(luf, attach[r], h);
-        }
+        if (seen[i] & 1) continue;
+        uint32_t c = (uint32_t)i, v = tri[c];
+        seen[c] |= 1;
+        if (fans[v] < 2) fans[v]++;
+        uint32_t end1 = fan_walk(mate, tri, seen, v, c, c, nh);
+        if (end1 == FCT_NONE) continue;
+        uint32_t end2 = fan_walk(mate, tri, seen, v, fct_he_prev(c), c, nh);
+        if (end2 != FCT_NONE) uf_union(luf, end1, end2);
     }
-    /* attach is free again: flag the loops holding a border edge. */
-    for (size_t h = 0; h < nh; h++) attach[h] = 0;
     for (size_t h = 0; h < nh; h++)
-        if (kind[h] == FCT_HE_BORDER) attach[uf_find(luf, (uint32_t)h)] = 1;
-    for (size_t h = 0; h < nh; h++) loops += attach[h];
+        if (kind[h] == FCT_HE_BORDER) seen[uf_find(luf, (uint32_t)h)] |= 2;
+    for (size_t h = 0; h < nh; h++)
+        loops += mate[h] == FCT_NONE && luf[h] == h && (seen[h] & 2);
 done:
-    free(cuf);
-    free(attach);
+    free(mate);
     free(luf);
+    free(seen);
     return loops;
 }
 
@@ -259,8 +269,6 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
         return fct_error_set(FCT_ERR_INVALID, "check: NULL argument or half-edges of another mesh");
     memset(rep, 0, sizeof *rep);
     const uint32_t nt = m->n_triangles, nv = m->n_vertices;
-    const size_t nh = 3 * (size_t)nt;
-    const uint32_t *tw = fct_halfedge_twins(he);
     fct_halfedge_counts c;
     fct_halfedge_counts_get(he, &c);
     rep->vertices = nv;
@@ -297,12 +305,18 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     /* Degenerate triangles, plus input faces dropped for repeating a vertex. */
     for (uint32_t t = 0; t < nt; t++) rep->degenerate_faces += (uint32_t)degenerate(m, t);
     rep->degenerate_faces += m->n_dropped_faces;
-    if ((rc = count_duplicates(m, &rep->duplicate_faces))) goto done;
+    if ((rc = count_duplicates(m, he, &rep->duplicate_faces))) goto done;
 
-    /* Components: triangles sharing any edge, cut or not. */
-    for (uint32_t t = 0; t < nt; t++) comp[t] = t;
-    for (size_t h = 0; h < nh; h++)
-        if (tw[h] != FCT_NONE && tw[h] > h) uf_union(comp, (uint32_t)(h / 3), tw[h] / 3);
+    /* Orientability: 2-colouring through twins and misoriented pairs. */
+    fcti_orientation_classes(m, he, oroot, parity, bad);
+    rep->orientable = 1;
+    for (uint32_t t = 0; t < nt; t++)
+        if (oroot[t] == t && bad[t]) rep->orientable = 0;
+
+    /* Components: the orientation classes (already joined across every
+     * two-half-edge edge; oroot is a forest of depth one) joined across
+     * non-manifold edges too. */
+    memcpy(comp, oroot, nt * sizeof *comp);
     {
         const uint32_t *off, *hes;
         uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
@@ -311,12 +325,6 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
                 uf_union(comp, hes[off[g]] / 3, hes[k] / 3);
     }
     for (uint32_t t = 0; t < nt; t++) rep->components += uf_find(comp, t) == t;
-
-    /* Orientability: 2-colouring through twins and misoriented pairs. */
-    fcti_orientation_classes(m, he, oroot, parity, bad);
-    rep->orientable = 1;
-    for (uint32_t t = 0; t < nt; t++)
-        if (oroot[t] == t && bad[t]) rep->orientable = 0;
 
     rep->closed = nt > 0 && c.border_edges == 0 && c.nonmanifold_edges == 0;
     rep->euler = (int64_t)used - (int64_t)c.edges + (int64_t)nt;
