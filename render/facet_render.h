@@ -170,6 +170,18 @@ int fct_render_png_memory(const fct_mesh *m, const fct_poly_view *v, uint32_t wi
                           size_t *len);
 
 /*
+ * Read the mesh file at `path`, polygonize it at `eps` (the paper's rules
+ * otherwise; eps NAN draws the input in grey instead) and render it as a
+ * width x height PNG in memory (*png malloc'ed; free()).  `rep` (may be
+ * NULL) receives the polygonization's measures, for a caption.  For cards
+ * of stored models in HTML pages.  Cost: reading, an O(n) polygonization
+ * and a render.
+ */
+int fct_render_file_png(const char *path, double eps, uint32_t width, uint32_t height,
+                        const fct_render_opts *opts, uint8_t **png, size_t *len,
+                        fct_poly_report *rep);
+
+/*
  * Compose pictures into a grid with a caption (may contain '\n') under each
  * and an optional title line above: `cols` per row (0 = all in one row),
  * cells as large as the largest picture, `pad` pixels between cells,

@@ -182,5 +182,33 @@ static void test_grid(void)
     for (int i = 0; i < 3; i++) fct_image_free(p[i]);
 }
 
+static void test_file_png(void)
+{
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_gen_box(&m, 1, 2, 3, 2), 0);
+    char path[4096];
+    fct_t_tmp_path(path, sizeof path, "render_box.off");
+    CHECK_EQ_INT(fct_mesh_write(m, path, NULL), 0);
+    fct_mesh_free(m);
+    uint8_t *png = NULL, *grey = NULL;
+    size_t len = 0, glen = 0;
+    fct_poly_report rep;
+    memset(&rep, 0, sizeof rep);
+    CHECK_EQ_INT(fct_render_file_png(path, 0.985, 90, 70, NULL, &png, &len, &rep), 0);
+    CHECK_EQ_INT(rep.n_polygons, 6); /* one per side of the box */
+    uint32_t w = 0, h = 0;
+    uint8_t *px = png ? decode_rgb(NULL, png, len, &w, &h) : NULL;
+    CHECK(px && w == 90 && h == 70);
+    free(px);
+    CHECK_EQ_INT(fct_render_file_png(path, NAN, 90, 70, NULL, &grey, &glen, NULL), 0);
+    CHECK(grey && (glen != len || memcmp(grey, png, len) != 0));
+    free(png);
+    free(grey);
+    fct_t_tmp_path(path, sizeof path, "render_no_such_file.off");
+    CHECK(fct_render_file_png(path, 0.985, 90, 70, NULL, &png, &len, NULL) < 0);
+    CHECK(png == NULL);
+    CHECK_STR_CONTAINS(fct_last_error(), "render_no_such_file.off");
+}
+
 FCT_TESTS(TEST(test_png_file_roundtrip), TEST(test_png_memory), TEST(test_png_errors),
-          TEST(test_text), TEST(test_grid))
+          TEST(test_text), TEST(test_grid), TEST(test_file_png))
