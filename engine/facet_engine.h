@@ -271,32 +271,37 @@ typedef struct fct_check_report {
     uint32_t vertices, faces, triangles;
     uint32_t edges;              /* undirected edges */
     uint32_t border_edges;       /* edges with one incident triangle */
-    uint32_t border_loops;
+    uint32_t border_loops;       /* boundary cycles holding a border edge (per fan where
+                                    loops touch at a vertex; docs/halfedge.md) */
     uint32_t nonmanifold_edges;  /* edges with more than two incident triangles */
-    uint32_t nonmanifold_vertices; /* vertices whose incident triangles form > 1 fan */
-    uint32_t degenerate_faces;   /* triangles of zero area */
+    uint32_t nonmanifold_vertices; /* vertices whose incident triangles form > 1 fan
+                                      through edges with two triangles */
+    uint32_t degenerate_faces;   /* triangles of (relatively) zero area, plus input faces
+                                    dropped for repeating a vertex (n_dropped_faces) */
     uint32_t duplicate_faces;    /* triangles with the same vertex set as an earlier one */
     uint32_t unused_vertices;
     uint32_t misoriented_edges;  /* manifold edges whose two triangles traverse it the same way */
-    uint32_t components;         /* edge-connected components of triangles */
+    uint32_t components;         /* triangles connected through shared edges (any) */
     int closed;                  /* no border, no non-manifold edge */
     int orientable;              /* consistent orientation exists for every component */
     int64_t euler;               /* V - E + F over used vertices */
     int genus;                   /* (2C - euler) / 2 when closed and orientable, else -1 */
     double bbox_lo[3], bbox_hi[3];
     double area;
-    double volume; /* when closed; NAN otherwise */
+    double volume; /* signed, when closed with no misoriented edge; NAN otherwise */
 } fct_check_report;
 
 /* Fill `rep` with the facts about `m` (see the fields).  `he` must be built
- * from `m`.  O(n). */
+ * from `m` (else FCT_ERR_INVALID).  O(n) time; temporary memory up to
+ * about 40 bytes per triangle. */
 int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge *he);
 
 /* Flip triangles so that every orientable component is consistently
- * oriented (and, when closed, outward: positive volume).  Writes the number of
- * triangles flipped to *n_flipped (may be NULL).  Any fct_halfedge built from
- * m must be rebuilt afterwards.  Input polygon faces are flipped with their
- * triangles. */
+ * oriented (the smaller side of each flips) and, when closed, outward
+ * (positive volume).  Non-orientable components are left as they are.
+ * Writes the number of triangles flipped to *n_flipped (may be NULL).  Any
+ * fct_halfedge built from m must be rebuilt afterwards.  Input polygon faces
+ * are reversed with their triangles (first vertex kept).  O(n). */
 int fct_mesh_orient(fct_mesh *m, uint32_t *n_flipped);
 
 /* ------------------------------------------------------------------------ */
