@@ -331,7 +331,8 @@ typedef struct fct_poly_opts {
 } fct_poly_opts;
 
 /* Paper defaults: eps 0.985, base-face rule, no distance bound, averaging,
- * no smoothing, 4-byte floats and 2-byte integers. */
+ * no smoothing, 4-byte floats and 2-byte integers (lsq_weight 0.1 for
+ * FCT_PLACE_LSQ).  See docs/polygonization.md for every option. */
 void fct_poly_opts_default(fct_poly_opts *o);
 
 typedef struct fct_polygonization fct_polygonization;
@@ -425,7 +426,10 @@ enum {
 };
 
 /* Turn the polygonization into a mesh of output vertices for the writers.
- * `colors` non-zero gives every polygon its own deterministic colour. */
+ * `colors` non-zero gives every polygon its own deterministic colour.
+ * Regions without loops give no face.  Cost: O(P_s) plus ear clipping
+ * (the n-gons of BRIDGE are triangulated by fct_mesh_new_copy), which grows
+ * quadratically with a polygon's size.  *out is NULL on failure. */
 int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int colors);
 
 /* ------------------------------------------------------------------------ */
