@@ -15,8 +15,12 @@
 typedef struct welder {
     double *pos;
     uint32_t nv, cap_v;
-    uint32_t *slot; /* open addressing: vertex id + 1, 0 = empty */
+    uint64_t *slot; /* open addressing: (hash >> 32) << 32 | (vertex id + 1); 0 = empty */
     uint32_t mask;
+    /* recently seen vertices, direct-mapped by hash: neighbouring triangles
+     * share vertices, so most lookups end here without touching the table */
+    uint64_t recent_hash[1024];
+    uint32_t recent_id[1024];
 } welder;
 
 static uint64_t hash3(const double *p)
@@ -47,7 +51,7 @@ static int weld_rehash(welder *w)
 {
     if (w->mask >= (1u << 31) - 1) return fct_error_set(FCT_ERR_LIMIT, "too many vertices");
     uint32_t cap = (w->mask + 1) * 2;
-    uint32_t *s = calloc(cap, sizeof *s);
+    uint64_t *s = calloc(cap, sizeof *s);
     double *p = realloc(w->pos, (size_t)(cap / 2) * 3 * sizeof(double));
     if (!s || !p) {
         free(s);
@@ -60,30 +64,47 @@ static int weld_rehash(welder *w)
     w->slot = s;
     w->mask = cap - 1;
     for (uint32_t v = 0; v < w->nv; v++) {
-        uint32_t h = (uint32_t)hash3(w->pos + 3 * (size_t)v) & w->mask;
+        uint64_t hv = hash3(w->pos + 3 * (size_t)v);
+        uint32_t h = (uint32_t)hv & w->mask;
         while (w->slot[h]) h = (h + 1) & w->mask;
-        w->slot[h] = v + 1;
+        w->slot[h] = (hv & 0xffffffff00000000ull) | (v + 1);
     }
     return FCT_OK;
 }
 
-/* Index of the vertex at p (added when new), or FCT_NONE when out of memory. */
+/* Index of the vertex at p (added when new), or FCT_NONE when out of memory.
+ * The slot keeps the hash's high half, so a probe touches the positions only
+ * on a likely match. */
 static uint32_t weld(welder *w, double x, double y, double z)
 {
     double p[3] = {x + 0.0, y + 0.0, z + 0.0}; /* -0.0 + 0.0 == +0.0 */
     if (w->nv >= w->cap_v && weld_rehash(w)) return FCT_NONE;
-    uint32_t h = (uint32_t)hash3(p) & w->mask;
+    uint64_t hv = hash3(p), tag = hv & 0xffffffff00000000ull;
+    uint32_t rc = (uint32_t)(hv >> 40) & 1023u;
+    if (w->recent_hash[rc] == hv && w->recent_id[rc] < w->nv) {
+        const double *q = w->pos + 3 * (size_t)w->recent_id[rc];
+        if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return w->recent_id[rc];
+    }
+    w->recent_hash[rc] = hv;
+    uint32_t h = (uint32_t)hv & w->mask;
     for (;;) {
-        uint32_t s = w->slot[h];
+        uint64_t s = w->slot[h];
         if (!s) break;
-        const double *q = w->pos + 3 * (size_t)(s - 1);
-        if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return s - 1;
+        if ((s & 0xffffffff00000000ull) == tag) {
+            const double *q = w->pos + 3 * (size_t)((uint32_t)s - 1);
+            if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) {
+                w->recent_id[rc] = (uint32_t)s - 1;
+                return (uint32_t)s - 1;
+            }
+        }
         h = (h + 1) & w->mask;
     }
     memcpy(w->pos + 3 * (size_t)w->nv, p, sizeof p);
-    w->slot[h] = w->nv + 1;
+    w->slot[h] = tag | (w->nv + 1);
+    w->recent_id[rc] = w->nv;
     return w->nv++;
 }
+
 
 /* Move the welded positions into a new mesh (trimmed to size). */
 static int weld_finish(welder *w, fct_mesh **m)
