@@ -174,8 +174,13 @@ const char *fct_format_name(fct_format f);
  * picks the format by extension and falls back to sniffing the content when
  * the extension is missing or disagrees with it.  STL vertices are welded by
  * exact position.  On error *out is NULL and the message names the file, the
- * line (text) or byte offset (binary) and the problem.  Counts are checked
- * against the bytes left before anything is allocated.
+ * line (text) or byte offset (binary) and the problem: "cannot read 'PATH':
+ * line N: ...".  Counts are checked against the bytes left before anything
+ * is allocated (FCT_ERR_LIMIT).  A file with no faces fails with
+ * FCT_ERR_EMPTY ("N vertices but no faces"); a missing file or a directory
+ * with FCT_ERR_IO.  Regular files are memory-mapped and pages already parsed
+ * are released as reading goes.  O(file size); what each reader accepts is
+ * in docs/formats.md.
  */
 int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt);
 
@@ -187,7 +192,7 @@ int fct_mesh_read_memory(fct_mesh **out, const void *data, size_t size, fct_form
 
 typedef struct fct_write_opts {
     fct_format format; /* FCT_FMT_AUTO: by the path's extension (OFF if none) */
-    int binary;        /* PLY only: binary */
+    int binary;        /* PLY: binary (float64 coordinates); STL: binary (float32) */
     int big_endian;    /* PLY binary only */
     int colors;        /* write face_colors when present */
 } fct_write_opts;
@@ -196,8 +201,11 @@ typedef struct fct_write_opts {
  * Write the mesh's input faces (n-gons, not the triangulation) to `path`
  * ("-" = standard output).  `opts` may be NULL (format by extension, ASCII,
  * colours if present).  Coordinates are written so that reading them back
- * gives the same doubles (ASCII uses 17 significant digits; binary PLY
- * stores float64).
+ * gives the same doubles (ASCII uses the shortest of 15, 16 or 17
+ * significant digits that reads back exactly; binary PLY stores float64).
+ * STL gets the triangulation; binary STL refuses coordinates beyond float
+ * range (FCT_ERR_INVALID) and rounds the rest to float.  OBJ has no face
+ * colours.  On failure the partly written file is removed.
  */
 int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *opts);
 
