@@ -15,7 +15,7 @@ void fct_render_opts_default(fct_render_opts *o)
     o->supersample = 2;
     o->margin = 0.05;
     o->line_width = 1.5;
-    o->ambient = 0.3;
+    o->ambient = 0.35;
     o->light[0] = -0.4;
     o->light[1] = 0.6;
     o->light[2] = 0.7;
@@ -49,7 +49,7 @@ void fct_render_region_color(uint32_t r, uint8_t rgb[3])
     /* Hue by the golden ratio; saturation and value alternate over three
      * steps so that hues that come round close again still differ. */
     double h = fmod(0.13 + (double)r * 0.6180339887498949, 1.0) * 6.0;
-    static const double sat[3] = {0.55, 0.70, 0.45}, val[3] = {0.95, 0.85, 0.90};
+    static const double sat[3] = {0.50, 0.65, 0.40}, val[3] = {0.98, 0.90, 0.94};
     double s = sat[r % 3], v = val[(r / 3) % 3];
     int i = (int)h;
     double f = h - i, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
