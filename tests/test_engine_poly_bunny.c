@@ -1,6 +1,12 @@
-/* The Table I bunny (../shared/data/paper/bunny-34834v-69664f.off): our
- * #P, #v, P_s and C within 15 % of the paper's at eps 0.985, 0.945, 0.905,
- * |%dA| and |%dV| of the same order (< 10 %).  Skipped without the data. */
+/* Real meshes from ../shared/data (skipped without it).  The Table I bunny
+ * (paper/bunny-34834v-69664f.off): our #P, #v, P_s and C within 15 % of the
+ * paper's at eps 0.985, 0.945, 0.905, |%dA| and |%dV| of the same order
+ * (< 10 %).  CGAL's meshes: every one polygonizes; closed ones give a
+ * watertight re-triangulated output (no border edge; polygons re-triangulated
+ * independently can both clip the ear at a vertex they share, giving a few
+ * duplicate triangles on non-manifold edges: camel has 5 in 17014, see
+ * docs/polygonization.md); solids without coplanar neighbours are kept
+ * whole at eps 1. */
 #include "facet_engine.h"
 #include "fct_test.h"
 
@@ -58,4 +64,65 @@ static void test_bunny_table1(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_bunny_table1))
+static void test_cgal_meshes(void)
+{
+    const char *d = fct_t_shared_data();
+    if (!d) FCT_SKIP("FCT_SHARED_DATA not set");
+    static const struct {
+        const char *file;
+        int closed;
+        uint32_t p1; /* polygons at eps 1 when known (no coplanar neighbours), else 0 */
+    } meshes[] = {{"cube.off", 1, 6},          {"cube_quad.off", 1, 6},
+                  {"tetrahedron.off", 1, 4},   {"icosahedron.off", 1, 20},
+                  {"camel.off", 1, 0},         {"elephant.off", 1, 0},
+                  {"fandisk.off", 1, 0},       {"elephant-with-holes.off", 0, 0},
+                  {"mech-holes-shark.off", 0, 0}, {"pig.stl", 0, 0},
+                  {"torus_quad.off", 1, 0}};
+    int ran = 0;
+    for (size_t i = 0; i < sizeof meshes / sizeof meshes[0]; i++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/cgal/%s", d, meshes[i].file);
+        fct_mesh *m = NULL, *out = NULL;
+        fct_halfedge *he = NULL, *he2 = NULL;
+        if (fct_mesh_read(&m, path, FCT_FMT_AUTO)) continue;
+        ran++;
+        CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
+        for (int e = 0; e < 2; e++) {
+            fct_poly_opts o;
+            fct_poly_opts_default(&o);
+            o.eps = e ? 0.985 : 1.0;
+            fct_polygonization *p = NULL;
+            fct_poly_report r;
+            CHECK_MSG(fct_poly_new(&p, m, he, &o) == 0, "%s: %s", meshes[i].file, fct_last_error());
+            if (!p) continue;
+            CHECK_EQ_INT(fct_poly_report_get(p, &r), 0);
+            if (!e && meshes[i].p1) CHECK_EQ_INT(r.n_polygons, meshes[i].p1);
+            if (!e && meshes[i].p1 && m->n_faces == m->n_triangles)
+                CHECK_EQ_INT(r.v_out, r.v_in);
+            CHECK(r.n_polygons >= 1 && r.polygon_space >= 3 * r.n_polygons);
+            CHECK_MSG(fabs(r.dA_pct) < 5, "%s: dA %g", meshes[i].file, r.dA_pct);
+            CHECK_EQ_INT(r.input_closed, meshes[i].closed);
+            CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
+            if (out && meshes[i].closed) {
+                fct_check_report c;
+                CHECK_EQ_INT(fct_halfedge_new(&he2, out), 0);
+                CHECK_EQ_INT(fct_mesh_check(&c, out, he2), 0);
+                CHECK_MSG(c.border_edges == 0, "%s at eps %g: %u border edges", meshes[i].file,
+                          o.eps, c.border_edges);
+                CHECK_MSG(c.nonmanifold_edges * 1000 <= c.edges, "%s at eps %g: %u non-manifold",
+                          meshes[i].file, o.eps, c.nonmanifold_edges);
+                CHECK(fabs(r.dV_pct) < 10);
+                fct_halfedge_free(he2);
+                he2 = NULL;
+            }
+            fct_mesh_free(out);
+            out = NULL;
+            fct_poly_free(p);
+        }
+        fct_halfedge_free(he);
+        fct_mesh_free(m);
+    }
+    if (!ran) FCT_SKIP("no CGAL meshes readable");
+}
+
+FCT_TESTS(TEST(test_bunny_table1), TEST(test_cgal_meshes))
