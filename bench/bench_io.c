@@ -5,8 +5,11 @@
  * Generates UV spheres of about 1M and 4M triangles (quick: 100k), writes
  * each in every format to DIR (default $TMPDIR or /tmp), then reads every
  * file in a fresh child process (so peak RSS is that read's alone) and
- * reports MB/s, the half-edge build time and the peak RSS per triangle of
- * read + half-edge.  Not a test: numbers go to stdout. */
+ * reports MB/s (wall clock and CPU time: on a shared machine the CPU figure
+ * is the steadier one), the half-edge build time and the peak RSS per
+ * triangle of the read, then of the half-edge build on top ("r+he").  ASCII
+ * STL is skipped at 4M triangles (1.2 GB).  Not a test: numbers go to
+ * stdout. */
 #include "facet_engine.h"
 
 #include <stdio.h>
@@ -15,7 +18,15 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static long peak_kb(void)
 {
@@ -28,28 +39,28 @@ static long peak_kb(void)
 static int child_read(const char *path)
 {
     long base = peak_kb();
-    double t0 = fct_time_now();
+    double t0 = fct_time_now(), c0 = cpu_now();
     fct_mesh *m = NULL;
     if (fct_mesh_read(&m, path, FCT_FMT_AUTO)) {
         fprintf(stderr, "bench_io: %s\n", fct_last_error());
         return 1;
     }
-    double t1 = fct_time_now();
+    double t1 = fct_time_now(), c1 = cpu_now();
     long after_read = peak_kb();
     fct_halfedge *he = NULL;
     double t2 = fct_time_now();
     int rc = fct_halfedge_new(&he, m);
     double t3 = fct_time_now();
     long after_he = peak_kb();
-    printf("%.6f %.6f %ld %ld %ld %u %u\n", t1 - t0, rc ? -1.0 : t3 - t2, base, after_read,
-           after_he, m->n_triangles, m->n_vertices);
+    printf("%.6f %.6f %ld %ld %ld %u %u %.6f\n", t1 - t0, rc ? -1.0 : t3 - t2, base, after_read,
+           after_he, m->n_triangles, m->n_vertices, c1 - c0);
     fct_halfedge_free(he);
     fct_mesh_free(m);
     return 0;
 }
 
 static int run_child(const char *self, const char *path, double *t_read, double *t_he,
-                     double *b_read, double *b_total, uint32_t *n_tri)
+                     double *b_read, double *b_total, uint32_t *n_tri, double *c_read)
 {
     int fds[2];
     if (pipe(fds)) return -1;
@@ -64,11 +75,13 @@ static int run_child(const char *self, const char *path, double *t_read, double 
     FILE *fp = fdopen(fds[0], "r");
     long base = 0, ar = 0, ah = 0;
     unsigned nt = 0, nv = 0;
-    int got = fp ? fscanf(fp, "%lf %lf %ld %ld %ld %u %u", t_read, t_he, &base, &ar, &ah, &nt, &nv) : 0;
+    int got = fp ? fscanf(fp, "%lf %lf %ld %ld %ld %u %u %lf", t_read, t_he, &base, &ar, &ah, &nt,
+                          &nv, c_read)
+                 : 0;
     if (fp) fclose(fp);
     int st = 0;
     waitpid(pid, &st, 0);
-    if (got != 7 || !WIFEXITED(st) || WEXITSTATUS(st)) return -1;
+    if (got != 8 || !WIFEXITED(st) || WEXITSTATUS(st)) return -1;
     *b_read = (double)(ar - base) * 1024.0 / nt;
     *b_total = (double)(ah - base) * 1024.0 / nt;
     *n_tri = nt;
@@ -99,8 +112,8 @@ int main(int argc, char **argv)
     uint32_t sizes[2][2] = {{500, 1000}, {1000, 2000}};
     int n_sizes = quick ? 1 : 2;
     if (quick) sizes[0][0] = 160, sizes[0][1] = 320;
-    printf("%-14s %10s %9s %9s %9s %10s %10s\n", "format", "triangles", "MB", "read s", "MB/s",
-           "he ns/tri", "B/tri r+he");
+    printf("%-14s %10s %8s %8s %7s %8s %7s %9s %11s\n", "format", "triangles", "MB", "read s",
+           "MB/s", "cpu s", "MB/cpu", "he ns/tri", "B/tri r+he");
     for (int s = 0; s < n_sizes; s++) {
         fct_mesh *m = NULL;
         if (fct_gen_sphere(&m, 1.0, sizes[s][0], sizes[s][1])) {
@@ -108,6 +121,7 @@ int main(int argc, char **argv)
             return 1;
         }
         for (size_t f = 0; f < sizeof fmts / sizeof fmts[0]; f++) {
+            if (s == 1 && fmts[f].o.format == FCT_FMT_STL && !fmts[f].o.binary) continue; /* 1.2 GB */
             char path[4200];
             snprintf(path, sizeof path, "%s/bench_io_%u.%s", dir, m->n_triangles, fmts[f].ext);
             if (fct_mesh_write(m, path, &fmts[f].o)) {
@@ -116,19 +130,22 @@ int main(int argc, char **argv)
             }
             struct stat st;
             stat(path, &st);
-            double mb = (double)st.st_size / 1e6, tr = 0, th = 0, br = 0, bt = 0;
+            double mb = (double)st.st_size / 1e6, tr = 0, th = 0, br = 0, bt = 0, cr = 0;
             uint32_t nt = 0;
             /* best of two reads: the first also warms the page cache */
-            double best = 1e30;
+            double best = 1e30, best_cpu = 1e30, best_he = 1e30;
             for (int rep = 0; rep < 2; rep++) {
-                if (run_child(self, path, &tr, &th, &br, &bt, &nt)) {
+                if (run_child(self, path, &tr, &th, &br, &bt, &nt, &cr)) {
                     fprintf(stderr, "bench_io: reading %s failed\n", path);
                     break;
                 }
                 if (tr < best) best = tr;
+                if (cr < best_cpu) best_cpu = cr;
+                if (th < best_he) best_he = th;
             }
-            printf("%-14s %10u %9.1f %9.3f %9.0f %10.1f %5.0f+%-4.0f\n", fmts[f].label, nt, mb, best,
-                   mb / best, th * 1e9 / (nt ? nt : 1), br, bt - br);
+            printf("%-14s %10u %8.1f %8.3f %7.0f %8.3f %7.0f %9.1f %6.0f+%-4.0f\n", fmts[f].label, nt,
+                   mb, best, mb / best, best_cpu, mb / best_cpu, best_he * 1e9 / (nt ? nt : 1), br,
+                   bt - br);
             fflush(stdout);
             unlink(path);
         }
