@@ -222,7 +222,7 @@ static void fill_triangle(canvas *cv, const float *a, const float *b, const floa
          * decides. */
         float lo = (float)x0, hi = (float)x1;
         int empty = 0;
-        for (int k = 0; k < 3; k++) {
+        for (int k = 0; k < 3 && x1 - x0 > 8; k++) { /* not worth it for small boxes */
             float r = B[k] * py + C[k];
             if (A[k] > 0) {
                 float xl = -r / A[k] - 1.5f;
@@ -235,7 +235,9 @@ static void fill_triangle(canvas *cv, const float *a, const float *b, const floa
             }
         }
         if (empty || lo > hi) continue;
-        int xs = (int)ceilf(lo), xe = (int)floorf(hi);
+        /* lo >= x0 >= 0 and hi >= lo here: truncation is floor. */
+        int xs = (int)lo, xe = (int)hi;
+        if ((float)xs < lo) xs++;
         if (xs < x0) xs = x0;
         if (xe > x1) xe = x1;
         float px0 = (float)xs + 0.5f;
@@ -246,7 +248,8 @@ static void fill_triangle(canvas *cv, const float *a, const float *b, const floa
         float *zr = cv->z + (size_t)y * cv->w;
         uint8_t *cr = cv->rgb + 3 * (size_t)y * cv->w;
         for (int x = xs; x <= xe; x++) {
-            if (e0 >= 0 && e1 >= 0 && e2 >= 0 && z > zr[x]) {
+            /* Non-short-circuit tests: fewer mispredicted branches. */
+            if ((e0 >= 0) & (e1 >= 0) & (e2 >= 0) & (z > zr[x])) {
                 zr[x] = z;
                 cr[3 * x] = col[0];
                 cr[3 * x + 1] = col[1];
@@ -323,7 +326,8 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
         return fct_error_set(FCT_ERR_NOMEM, "out of memory for a %dx%d canvas", cv.w, cv.h);
     }
     for (size_t i = 0; i < npx; i++) cv.z[i] = -FLT_MAX;
-    for (size_t i = 0; i < npx; i++) memcpy(cv.rgb + 3 * i, o->background, 3);
+    for (int x = 0; x < cv.w; x++) memcpy(cv.rgb + 3 * (size_t)x, o->background, 3);
+    for (int y = 1; y < cv.h; y++) memcpy(cv.rgb + 3 * (size_t)y * cv.w, cv.rgb, 3 * (size_t)cv.w);
 
     fcti_camera cam;
     fcti_camera_fit(&cam, o->view, m, cv.w, cv.h, o->margin);
@@ -387,8 +391,10 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
             }
         }
     }
-    /* Box filter down to the viewport. */
+    /* Box filter down to the viewport; sums divided through a table. */
     uint32_t area = (uint32_t)(ss * ss);
+    uint8_t div[255 * 16 + 1];
+    for (uint32_t i = 0; i <= 255 * area; i++) div[i] = (uint8_t)((i + area / 2) / area);
     for (uint32_t y = 0; y < img->height; y++) {
         uint8_t *dst = fct_image_px(img, vx, y);
         for (uint32_t x = 0; x < vw; x++, dst += 3) {
@@ -401,7 +407,7 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
                     acc[2] += s[2];
                 }
             }
-            for (int k = 0; k < 3; k++) dst[k] = (uint8_t)((acc[k] + area / 2) / area);
+            for (int k = 0; k < 3; k++) dst[k] = div[acc[k]];
         }
     }
     free(cv.z);
