@@ -37,6 +37,71 @@ static void polygon_color(uint32_t k, uint8_t rgba[4])
     rgba[3] = 255;
 }
 
+/* Polygons are ear-clipped independently, so two polygons sharing a nearly
+ * straight boundary run a-b-c can both clip the ear at b: triangles (a,b,c)
+ * and (c,b,a) of different polygons, which would make a-c non-manifold.  The
+ * pair covers no area together (opposite orientations: their vector areas
+ * and volumes cancel), so both are removed; the rest of the two polygons
+ * then meet along a-c and the surface stays closed.  Hash on the sorted
+ * vertex triple, O(triangles).  Compacts idx/col in place; returns the new
+ * triangle count (or a negative status). */
+static int64_t drop_folded_pairs(uint32_t *idx, uint8_t *col, const uint32_t *poly_of, size_t nt)
+{
+    size_t cap = 16;
+    while (cap < 2 * nt) cap *= 2;
+    uint32_t *slot = fcti_malloc_array(cap, sizeof(uint32_t));
+    uint8_t *drop = fcti_calloc_array(nt ? nt : 1, 1);
+    if (!slot || !drop) {
+        free(slot);
+        free(drop);
+        return FCT_ERR_NOMEM;
+    }
+    for (size_t i = 0; i < cap; i++) slot[i] = FCT_NONE;
+    for (size_t t = 0; t < nt; t++) {
+        uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
+        uint32_t lo = a < b ? a : b, hi = a < b ? b : a;
+        uint32_t mid = c < lo ? lo : c > hi ? hi : c;
+        lo = c < lo ? c : lo;
+        hi = c > hi ? c : hi;
+        uint64_t h = ((uint64_t)lo * 0x9E3779B97F4A7C15ull) ^ ((uint64_t)mid * 0xC2B2AE3D27D4EB4Full) ^
+                     ((uint64_t)hi * 0x165667B19E3779F9ull);
+        h ^= h >> 29;
+        for (size_t k = (size_t)h & (cap - 1);; k = (k + 1) & (cap - 1)) {
+            uint32_t u = slot[k];
+            if (u == FCT_NONE) {
+                slot[k] = (uint32_t)t;
+                break;
+            }
+            if (u == FCT_NONE - 1) continue; /* tombstone */
+            const uint32_t *q = idx + 3 * (size_t)u;
+            int same_set = (q[0] == lo || q[1] == lo || q[2] == lo) &&
+                           (q[0] == mid || q[1] == mid || q[2] == mid) &&
+                           (q[0] == hi || q[1] == hi || q[2] == hi);
+            if (!same_set) continue;
+            /* Opposite orientation: (a,b,c) is (q1,q0,..) rotated. */
+            int opposite = (q[0] == b && q[1] == a) || (q[1] == b && q[2] == a) ||
+                           (q[2] == b && q[0] == a);
+            if (opposite && !drop[u] && poly_of[u] != poly_of[t]) {
+                drop[u] = drop[t] = 1;
+                slot[k] = FCT_NONE - 1; /* tombstone: keeps later probes going */
+            }
+            if (drop[t]) break;
+        }
+    }
+    size_t k = 0;
+    for (size_t t = 0; t < nt; t++) {
+        if (drop[t]) continue;
+        if (k != t) {
+            memmove(idx + 3 * k, idx + 3 * t, 3 * sizeof(uint32_t));
+            if (col) memcpy(col + 4 * k, col + 4 * t, 4);
+        }
+        k++;
+    }
+    free(slot);
+    free(drop);
+    return (int64_t)k;
+}
+
 int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int colors)
 {
     if (!out) return fct_error_set(FCT_ERR_INVALID, "poly to mesh: no output pointer");
@@ -71,7 +136,9 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
     uint32_t *idx = fcti_malloc_array(n_idx + 1, sizeof(uint32_t));
     uint32_t *sizes = tri_mode ? NULL : fcti_malloc_array(n_faces + 1, sizeof(uint32_t));
     uint8_t *col = colors ? fcti_malloc_array(n_faces + 1, 4) : NULL;
-    if (!pts || !buf || !loff || !idx || (!tri_mode && !sizes) || (colors && !col)) {
+    uint32_t *poly_of = tri_mode ? fcti_malloc_array(n_faces + 1, sizeof(uint32_t)) : NULL;
+    if (!pts || !buf || !loff || !idx || (!tri_mode && !sizes) || (colors && !col) ||
+        (tri_mode && !poly_of)) {
         rc = FCT_ERR_NOMEM;
         goto done;
     }
@@ -103,6 +170,7 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
             for (int t = 0; t < nt; t++) {
                 for (int j = 0; j < 3; j++) idx[k++] = p->loop_verts[a + buf[3 * t + j]];
                 if (colors) memcpy(col + 4 * f, rgba, 4);
+                poly_of[f] = poly;
                 f++;
             }
         } else {
@@ -117,8 +185,17 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
             f++;
         }
     }
+    if (tri_mode) {
+        int64_t kept = drop_folded_pairs(idx, col, poly_of, f);
+        if (kept < 0) {
+            rc = (int)kept;
+            goto done;
+        }
+        f = (size_t)kept;
+    }
     rc = fct_mesh_new_copy(out, p->n_vout, p->vertices, (uint32_t)f, sizes, idx, col);
 done:
+    free(poly_of);
     free(pts);
     free(buf);
     free(loff);

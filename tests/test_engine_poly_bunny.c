@@ -2,11 +2,9 @@
  * (paper/bunny-34834v-69664f.off): our #P, #v, P_s and C within 15 % of the
  * paper's at eps 0.985, 0.945, 0.905, |%dA| and |%dV| of the same order
  * (< 10 %).  CGAL's meshes: every one polygonizes; closed ones give a
- * watertight re-triangulated output (no border edge; polygons re-triangulated
- * independently can both clip the ear at a vertex they share, giving a few
- * duplicate triangles on non-manifold edges: camel has 5 in 17014, see
- * docs/polygonization.md); solids without coplanar neighbours are kept
- * whole at eps 1. */
+ * closed re-triangulated output (a few misoriented edges are tolerated where
+ * the input self-intersects: camel); solids without coplanar neighbours are
+ * kept whole at eps 1. */
 #include "facet_engine.h"
 #include "fct_test.h"
 
@@ -109,8 +107,10 @@ static void test_cgal_meshes(void)
                 CHECK_EQ_INT(fct_mesh_check(&c, out, he2), 0);
                 CHECK_MSG(c.border_edges == 0, "%s at eps %g: %u border edges", meshes[i].file,
                           o.eps, c.border_edges);
-                CHECK_MSG(c.nonmanifold_edges * 1000 <= c.edges, "%s at eps %g: %u non-manifold",
+                CHECK_MSG(c.closed && c.nonmanifold_edges == 0, "%s at eps %g: %u non-manifold",
                           meshes[i].file, o.eps, c.nonmanifold_edges);
+                CHECK_MSG(c.misoriented_edges * 1000 <= c.edges, "%s at eps %g: %u misoriented",
+                          meshes[i].file, o.eps, c.misoriented_edges);
                 CHECK(fabs(r.dV_pct) < 10);
                 fct_halfedge_free(he2);
                 he2 = NULL;

@@ -134,5 +134,36 @@ static void test_bridge_on_cube(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_triangulated_sphere_is_closed),
+static void test_triangulated_box_is_closed(void)
+{
+    /* A box with every side split 2 x 2: each side is an octagon whose edge
+     * midpoints are collinear with their neighbours.  The re-triangulation
+     * must stay closed, with no duplicate (folded) ear pairs.  (Such pairs
+     * occur on camel.off at 0.985 and are removed: test_engine_poly_bunny.) */
+    fct_mesh *m = NULL, *out = NULL;
+    fct_halfedge *he = NULL, *he2 = NULL;
+    CHECK_EQ_INT(fct_gen_box(&m, 1, 1, 1, 2), 0);
+    fct_polygonization *p = poly_of(m, &he, 0.985);
+    CHECK(p != NULL);
+    CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 1), 0);
+    CHECK(out->n_triangles >= 12 && out->n_triangles <= 36);
+    CHECK_EQ_INT(fct_halfedge_new(&he2, out), 0);
+    fct_check_report cr;
+    CHECK_EQ_INT(fct_mesh_check(&cr, out, he2), 0);
+    CHECK(cr.closed);
+    CHECK_EQ_INT(cr.nonmanifold_edges, 0);
+    CHECK_EQ_INT(cr.duplicate_faces, 0);
+    CHECK_EQ_INT(cr.misoriented_edges, 0);
+    double a, v;
+    fct_mesh_area_volume(out, &a, &v);
+    CHECK_NEAR(a, 6, 1e-12);
+    CHECK_NEAR(v, 1, 1e-12);
+    fct_halfedge_free(he2);
+    fct_mesh_free(out);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
+FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_triangulated_box_is_closed), TEST(test_triangulated_sphere_is_closed),
           TEST(test_bridge_on_cube))
