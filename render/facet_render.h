@@ -114,7 +114,8 @@ typedef enum fct_render_show {
 typedef struct fct_render_opts {
     fct_view view;
     fct_render_show show;   /* fct_render_poly only */
-    int supersample;        /* 1 .. 4: render at s x s and box-filter (anti-aliasing) */
+    int supersample;        /* 1 .. 4: render at s x s and box-filter (anti-aliasing);
+                               lowered for pictures over 64 M samples */
     double margin;          /* blank border, fraction of the smaller side (0.05) */
     double line_width;      /* boundary lines, output pixels (1.5); 0 = none.  Thinned
                                (to 0.35 at least) where polygons are small */
@@ -240,6 +241,14 @@ int fct_plot_svg(FILE *fp, const char *title, const fct_plot_panel *panels, uint
  * one SVG.  `dV` may be NULL or hold NaN (open meshes). */
 int fct_plot_sweep_svg(FILE *fp, const char *title, uint32_t n, const double *eps,
                        const double *compression, const double *dA, const double *dV);
+
+/* The same for several models in one figure, as the paper draws it: one
+ * series per model named names[k] (names may be NULL), all at the same n
+ * thresholds; compression, dA and dV hold n_models * n values, model k's
+ * at [k * n, (k + 1) * n).  dV may be NULL. */
+int fct_plot_sweep_models_svg(FILE *fp, const char *title, uint32_t n_models,
+                              const char *const *names, uint32_t n, const double *eps,
+                              const double *compression, const double *dA, const double *dV);
 
 /* The paper's Fig. 5: run time (seconds, plotted in ms) against faces. */
 int fct_plot_time_svg(FILE *fp, const char *title, uint32_t n, const double *faces,

@@ -229,38 +229,54 @@ int fct_plot_svg(FILE *fp, const char *title, const fct_plot_panel *panels, uint
     return fcti_stream_status(fp, "the plot");
 }
 
+int fct_plot_sweep_models_svg(FILE *fp, const char *title, uint32_t n_models,
+                              const char *const *names, uint32_t n, const double *eps,
+                              const double *compression, const double *dA, const double *dV)
+{
+    if (n == 0 || n_models == 0 || n_models > 64 || !eps || !compression || !dA)
+        return fct_error_set(FCT_ERR_INVALID, "plot: empty sweep");
+    size_t total = (size_t)n_models * n;
+    double *abs_a = malloc(sizeof(double) * total), *abs_v = malloc(sizeof(double) * total);
+    fct_plot_series *se = malloc(sizeof *se * 3 * n_models);
+    if (!abs_a || !abs_v || !se) {
+        free(abs_a);
+        free(abs_v);
+        free(se);
+        return fct_error_set(FCT_ERR_NOMEM, "out of memory for the plot");
+    }
+    int have_v = 0;
+    for (size_t i = 0; i < total; i++) {
+        abs_a[i] = fabs(dA[i]);
+        abs_v[i] = dV ? fabs(dV[i]) : NAN;
+        if (isfinite(abs_v[i])) have_v = 1;
+    }
+    /* One series per model in each panel; with one unnamed model the series
+     * are named after the measure. */
+    fct_plot_series *sc = se, *sa = se + n_models, *sv = se + 2 * n_models;
+    for (uint32_t k = 0; k < n_models; k++) {
+        const char *name = names ? names[k] : NULL;
+        size_t o = (size_t)k * n;
+        sc[k] = (fct_plot_series){name ? name : "compression C", n, eps, compression + o};
+        sa[k] = (fct_plot_series){name ? name : "|%dA|", n, eps, abs_a + o};
+        sv[k] = (fct_plot_series){name ? name : "|%dV|", n, eps, abs_v + o};
+    }
+    fct_plot_panel panels[3] = {
+        {"Compression (eq. 2)", "threshold eps", "C", sc, n_models, 1, 1},
+        {"Change in surface area", "threshold eps", "|%dA|", sa, n_models, 1, 1},
+        {"Change in volume", "threshold eps", "|%dV|", sv, n_models, 1, 1},
+    };
+    /* No volume panel when no model is closed. */
+    int rc = fct_plot_svg(fp, title, panels, have_v ? 3 : 2, 0, 0);
+    free(abs_a);
+    free(abs_v);
+    free(se);
+    return rc;
+}
+
 int fct_plot_sweep_svg(FILE *fp, const char *title, uint32_t n, const double *eps,
                        const double *compression, const double *dA, const double *dV)
 {
-    if (n == 0 || !eps || !compression || !dA)
-        return fct_error_set(FCT_ERR_INVALID, "plot: empty sweep");
-    double *abs_a = malloc(sizeof(double) * n), *abs_v = malloc(sizeof(double) * n);
-    if (!abs_a || !abs_v) {
-        free(abs_a);
-        free(abs_v);
-        return fct_error_set(FCT_ERR_NOMEM, "out of memory for the plot");
-    }
-    for (uint32_t i = 0; i < n; i++) {
-        abs_a[i] = fabs(dA[i]);
-        abs_v[i] = dV ? fabs(dV[i]) : NAN;
-    }
-    fct_plot_series sc = {"compression C", n, eps, compression};
-    fct_plot_series sa = {"|%dA|", n, eps, abs_a};
-    fct_plot_series sv = {"|%dV|", n, eps, abs_v};
-    fct_plot_panel panels[3] = {
-        {"Compression (eq. 2)", "threshold eps", "C", &sc, 1, 1, 1},
-        {"Change in surface area", "threshold eps", "|%dA|", &sa, 1, 1, 1},
-        {"Change in volume", "threshold eps", "|%dV|", &sv, 1, 1, 1},
-    };
-    uint32_t np = 3;
-    int have_v = 0;
-    for (uint32_t i = 0; i < n; i++)
-        if (isfinite(abs_v[i])) have_v = 1;
-    if (!have_v) np = 2; /* an open mesh has no volume */
-    int rc = fct_plot_svg(fp, title, panels, np, 0, 0);
-    free(abs_a);
-    free(abs_v);
-    return rc;
+    return fct_plot_sweep_models_svg(fp, title, 1, NULL, n, eps, compression, dA, dV);
 }
 
 int fct_plot_time_svg(FILE *fp, const char *title, uint32_t n, const double *faces,

@@ -314,6 +314,9 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
                        const tri_paint *paint, const line_set *lines, const fct_render_opts *o)
 {
     int ss = o->supersample < 1 ? 1 : o->supersample > 4 ? 4 : o->supersample;
+    /* Keep the canvas under 64 M samples (about 450 MB): large pictures get
+     * less supersampling rather than an allocation failure. */
+    while (ss > 1 && (uint64_t)vw * img->height * (uint64_t)(ss * ss) > (1u << 26)) ss--;
     canvas cv = {(int)vw * ss, (int)img->height * ss, NULL, NULL, NULL};
     size_t npx = (size_t)cv.w * cv.h;
     cv.z = malloc(npx * sizeof *cv.z);

@@ -324,6 +324,35 @@ static void test_plot_svg(void)
     }
 }
 
+static void test_sweep_several_models(void)
+{
+    /* Camel and Tiger of Table I; the second given as open (no volume). */
+    double eps[4] = {1.0, 0.985, 0.945, 0.905};
+    double C[8] = {1, 0.61, 0.45, 0.37, 1, 0.59, 0.40, 0.34};
+    double dA[8] = {0, 0.54, 0.89, 1.69, 0, 0.28, 0.71, 2.41};
+    double dV[8] = {0, 1.99, 5.76, 5.47, NAN, NAN, NAN, NAN};
+    const char *names[2] = {"Camel", "Tiger"};
+    char path[4096];
+    FILE *fp = open_tmp(path, sizeof path, "render_sweep_models.svg");
+    if (!fp) return;
+    CHECK_EQ_INT(fct_plot_sweep_models_svg(fp, "Figs. 2-4", 2, names, 4, eps, C, dA, dV), 0);
+    fclose(fp);
+    char *s = check_svg_file(path);
+    if (s) {
+        CHECK_EQ_INT(count(s, "<polyline"), 2 + 2 + 1);
+        CHECK_EQ_INT(count(s, ">Camel</text>"), 3);
+        CHECK_EQ_INT(count(s, ">Tiger</text>"), 3);
+        CHECK(strstr(s, "Change in volume") != NULL);
+        free(s);
+    }
+    fp = open_tmp(path, sizeof path, "render_sweep_models_bad.svg");
+    if (fp) {
+        CHECK_EQ_INT(fct_plot_sweep_models_svg(fp, NULL, 0, names, 4, eps, C, dA, dV),
+                     FCT_ERR_INVALID);
+        fclose(fp);
+    }
+}
+
 static void test_time_plot_and_general(void)
 {
     double faces[5] = {25000, 26000, 53000, 70000, 140000};
@@ -511,5 +540,5 @@ static void test_write_error(void)
 
 FCT_TESTS(TEST(test_checker_catches_errors), TEST(test_mesh_svg),
           TEST(test_poly_svg_order_and_holes), TEST(test_plot_svg),
-          TEST(test_time_plot_and_general), TEST(test_base64_vectors), TEST(test_results_page),
+          TEST(test_sweep_several_models), TEST(test_time_plot_and_general), TEST(test_base64_vectors), TEST(test_results_page),
           TEST(test_eval_page), TEST(test_write_error))
