@@ -4,6 +4,8 @@
 #include "facet_engine.h"
 #include "fct_test.h"
 
+#include <pthread.h>
+
 typedef struct run {
     fct_mesh *m;
     fct_halfedge *he;
@@ -696,7 +698,62 @@ static void test_report_measures(void)
     run_free(&r);
 }
 
-FCT_TESTS(TEST(test_cube_interior_split), TEST(test_cube_subdivided), TEST(test_eps1_keeps_every_triangle),
+typedef struct thread_job {
+    const fct_mesh *m;
+    const fct_halfedge *he;
+    double eps;
+    fct_polygonization *p;
+    int rc;
+} thread_job;
+
+static void *thread_run(void *arg)
+{
+    thread_job *j = arg;
+    fct_poly_opts o = opts_eps(j->eps);
+    j->rc = fct_poly_new(&j->p, j->m, j->he, &o);
+    return NULL;
+}
+
+static void test_reentrant_and_deterministic(void)
+{
+    /* Four threads polygonize one shared mesh at once (two thresholds);
+     * each result equals the serial one bit for bit. */
+    fct_mesh *m = noisy_sphere(40, 60, 0.02, 21);
+    fct_halfedge *he = NULL;
+    CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
+    thread_job jobs[4];
+    pthread_t th[4];
+    for (int i = 0; i < 4; i++) {
+        jobs[i] = (thread_job){m, he, i % 2 ? 0.945 : 0.985, NULL, -1};
+        CHECK_EQ_INT(pthread_create(&th[i], NULL, thread_run, &jobs[i]), 0);
+    }
+    for (int i = 0; i < 4; i++) pthread_join(th[i], NULL);
+    for (int i = 0; i < 4; i++) {
+        CHECK_EQ_INT(jobs[i].rc, 0);
+        fct_polygonization *q = NULL;
+        fct_poly_opts o = opts_eps(jobs[i].eps);
+        CHECK_EQ_INT(fct_poly_new(&q, m, he, &o), 0);
+        fct_poly_view a, b;
+        fct_poly_view_get(jobs[i].p, &a);
+        fct_poly_view_get(q, &b);
+        CHECK_EQ_INT(a.n_regions, b.n_regions);
+        CHECK_EQ_INT(a.polygon_space, b.polygon_space);
+        CHECK_EQ_INT(a.n_vertices, b.n_vertices);
+        if (a.n_regions == b.n_regions && a.polygon_space == b.polygon_space &&
+            a.n_vertices == b.n_vertices) {
+            CHECK(!memcmp(a.tri_region, b.tri_region, a.n_triangles * sizeof *a.tri_region));
+            CHECK(!memcmp(a.loop_verts, b.loop_verts, a.polygon_space * sizeof *a.loop_verts));
+            CHECK(!memcmp(a.vertices, b.vertices, 3 * a.n_vertices * sizeof *a.vertices));
+            CHECK(!memcmp(a.plane, b.plane, 4 * a.n_regions * sizeof *a.plane));
+        }
+        fct_poly_free(q);
+        fct_poly_free(jobs[i].p);
+    }
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
+FCT_TESTS(TEST(test_reentrant_and_deterministic), TEST(test_cube_interior_split), TEST(test_cube_subdivided), TEST(test_eps1_keeps_every_triangle),
           TEST(test_closed_output_and_invariance), TEST(test_every_loop_edge_is_a_region_border),
           TEST(test_plate_hole), TEST(test_plate_bump), TEST(test_pinched_boundary),
           TEST(test_open_and_nonmanifold), TEST(test_degenerate_triangles),
