@@ -176,6 +176,15 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
              * rejected and tagged), so border marks are final. */
             while (head < tail) {
                 uint32_t t = queue[head++];
+#if defined(__GNUC__)
+                /* The queue says which triangles come next: start loading
+                 * their twins and corners (BFS is memory bound). */
+                if (head + 6 < tail) {
+                    uint32_t f = queue[head + 6];
+                    __builtin_prefetch(twins + 3 * (size_t)f);
+                    __builtin_prefetch(m->triangles + 3 * (size_t)f);
+                }
+#endif
                 for (uint32_t k = 0; k < 3; k++) {
                     uint32_t h = 3 * t + k;
                     uint32_t tw = twins[h];
