@@ -44,24 +44,32 @@ void fct_index_opts_default(fct_index_opts *o)
 
 #if defined(__GNUC__)
 /* Four-lane float vectors (SSE2 on x86-64, NEON on arm64), two accumulators:
- * ~4x faster than the scalar loop, the scan is then memory-bound.  The
- * absolute value clears the sign bit. */
+ * ~4x faster than the scalar loop.  The absolute value clears the sign bit.
+ * Every 64 components the partial sum is compared with `bound` and the scan
+ * of this row stops once it exceeds it: rows far from the query (other
+ * classes) cost a fraction of a full distance.  The exact distance is
+ * returned whenever it is <= bound. */
 typedef float v4f __attribute__((vector_size(16)));
 typedef uint32_t v4u __attribute__((vector_size(16)));
 
-float fcti_l1(const float *a, const float *b, uint32_t dim)
+static float l1_bounded(const float *a, const float *b, uint32_t dim, float bound)
 {
     const v4u mask = {0x7fffffffu, 0x7fffffffu, 0x7fffffffu, 0x7fffffffu};
     v4f s0 = {0, 0, 0, 0}, s1 = {0, 0, 0, 0};
     uint32_t i = 0;
-    for (; i + 8 <= dim; i += 8) {
-        v4f x0, y0, x1, y1;
-        memcpy(&x0, a + i, sizeof x0);
-        memcpy(&y0, b + i, sizeof y0);
-        memcpy(&x1, a + i + 4, sizeof x1);
-        memcpy(&y1, b + i + 4, sizeof y1);
-        s0 += (v4f)((v4u)(x0 - y0) & mask);
-        s1 += (v4f)((v4u)(x1 - y1) & mask);
+    while (i + 8 <= dim) {
+        uint32_t stop = i + 64 <= dim ? i + 64 : dim - (dim - i) % 8;
+        for (; i < stop; i += 8) {
+            v4f x0, y0, x1, y1;
+            memcpy(&x0, a + i, sizeof x0);
+            memcpy(&y0, b + i, sizeof y0);
+            memcpy(&x1, a + i + 4, sizeof x1);
+            memcpy(&y1, b + i + 4, sizeof y1);
+            s0 += (v4f)((v4u)(x0 - y0) & mask);
+            s1 += (v4f)((v4u)(x1 - y1) & mask);
+        }
+        v4f s = s0 + s1;
+        if ((s[0] + s[1]) + (s[2] + s[3]) > bound) return (s[0] + s[1]) + (s[2] + s[3]);
     }
     v4f s = s0 + s1;
     float t = (s[0] + s[1]) + (s[2] + s[3]);
@@ -69,13 +77,21 @@ float fcti_l1(const float *a, const float *b, uint32_t dim)
     return t;
 }
 #else
-float fcti_l1(const float *a, const float *b, uint32_t dim)
+static float l1_bounded(const float *a, const float *b, uint32_t dim, float bound)
 {
     float t = 0;
-    for (uint32_t i = 0; i < dim; i++) t += fabsf(a[i] - b[i]);
+    for (uint32_t i = 0; i < dim; i++) {
+        t += fabsf(a[i] - b[i]);
+        if ((i & 63) == 63 && t > bound) return t;
+    }
     return t;
 }
 #endif
+
+float fcti_l1(const float *a, const float *b, uint32_t dim)
+{
+    return l1_bounded(a, b, dim, INFINITY);
+}
 
 static pthread_once_t flann_once = PTHREAD_ONCE_INIT;
 static void flann_init(void)
@@ -398,7 +414,14 @@ int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int 
     uint32_t n = 0;
     if (exact || ix->method != FCT_INDEX_KDTREE || !ix->fl || k > FLANN_MAX_K) {
         for (size_t r = 0; r < v->n; r++) {
-            fct_db_hit h = {v->ids[r], r, fcti_l1(q, v->data + r * v->dim, v->dim)};
+            /* The partial sum only grows, so a row whose partial sum passes
+             * the k-th best so far cannot enter the list (ties included:
+             * an equal distance with a larger id would not either, as
+             * rows come in id order). */
+            float bound = n == k ? hits[k - 1].distance : INFINITY;
+            float d = l1_bounded(q, v->data + r * v->dim, v->dim, bound);
+            if (d > bound) continue;
+            fct_db_hit h = {v->ids[r], r, d};
             insert_hit(hits, &n, k, h);
         }
         return (int)n;

@@ -345,6 +345,30 @@ static void test_index_recall(void)
         top_ok += a[0].id == b[0].id;
         for (int i = 1; i < na; i++) CHECK(a[i - 1].distance <= a[i].distance);
     }
+    /* The bounded exact scan equals a plain brute force (same order). */
+    for (int t = 0; t < 20; t++) {
+        size_t r = (size_t)(fct_rand_next(&s) % v->n);
+        for (uint32_t j = 0; j < v->dim; j++)
+            q[j] = v->data[r * v->dim + j] + (float)(0.3 * (fct_rand_unit(&s) - 0.5));
+        CHECK_EQ_INT(fct_db_index_search(ix, q, 10, 1, a), 10);
+        float best[10];
+        int64_t bid[10];
+        int nb = 0;
+        for (size_t i = 0; i < v->n; i++) {
+            float d = 0;
+            for (uint32_t j = 0; j < v->dim; j++) d += fabsf(q[j] - v->data[i * v->dim + j]);
+            int at = nb < 10 ? nb++ : 10;
+            while (at > 0 && d < best[at - 1]) {
+                if (at < 10) best[at] = best[at - 1], bid[at] = bid[at - 1];
+                at--;
+            }
+            if (at < 10) best[at] = d, bid[at] = v->ids[i];
+        }
+        for (int i = 0; i < 10; i++) {
+            CHECK_EQ_INT(a[i].id, bid[i]);
+            CHECK_NEAR(a[i].distance, best[i], 1e-3 * best[i]);
+        }
+    }
     double recall = (double)hits / total;
     printf("recall@10 (kd-forest vs exact, %u vectors of dim %u): %.3f, top-1 agreement %d/%d\n",
            n, v->dim, recall, top_ok, nq);
