@@ -20,7 +20,8 @@ const char cmd_check_usage[] =
     "                  closed) and report how many triangles were flipped\n"
     "    -o, --output OUT\n"
     "                  with --orient: write the re-oriented mesh to OUT\n"
-    "                  (format by extension)\n"
+    "                  (format by extension; '-': OFF on standard output,\n"
+    "                  and the report on standard error)\n"
     "\n"
     "Exit status: 0 when the mesh was read (whatever its defects), 1 when it\n"
     "could not be read or written, 2 on a usage error.\n";
@@ -32,57 +33,57 @@ typedef struct row {
     int kind; /* 0 count, 1 bool, 2 real, 3 integer or "-" when < 0 */
 } row;
 
-static void print_human(const char *path, const fct_check_report *r, const row *rows, size_t n)
+static void print_human(FILE *fp, const char *path, const fct_check_report *r, const row *rows, size_t n)
 {
-    printf("%-22s %s\n", "mesh", path);
+    fprintf(fp, "%-22s %s\n", "mesh", path);
     for (size_t i = 0; i < n; i++) {
-        printf("%-22s ", rows[i].name);
+        fprintf(fp, "%-22s ", rows[i].name);
         double v = rows[i].value;
         switch (rows[i].kind) {
-        case 1: printf("%s\n", v != 0 ? "yes" : "no"); break;
+        case 1: fprintf(fp, "%s\n", v != 0 ? "yes" : "no"); break;
         case 2:
-            if (isnan(v)) printf("-\n");
-            else printf("%.9g\n", v);
+            if (isnan(v)) fprintf(fp, "-\n");
+            else fprintf(fp, "%.9g\n", v);
             break;
         case 3:
-            if (v < 0) printf("-\n");
-            else printf("%.0f\n", v);
+            if (v < 0) fprintf(fp, "-\n");
+            else fprintf(fp, "%.0f\n", v);
             break;
-        default: printf("%.0f\n", v);
+        default: fprintf(fp, "%.0f\n", v);
         }
     }
-    printf("%-22s %.9g %.9g %.9g\n", "bbox min", r->bbox_lo[0], r->bbox_lo[1], r->bbox_lo[2]);
-    printf("%-22s %.9g %.9g %.9g\n", "bbox max", r->bbox_hi[0], r->bbox_hi[1], r->bbox_hi[2]);
+    fprintf(fp, "%-22s %.9g %.9g %.9g\n", "bbox min", r->bbox_lo[0], r->bbox_lo[1], r->bbox_lo[2]);
+    fprintf(fp, "%-22s %.9g %.9g %.9g\n", "bbox max", r->bbox_hi[0], r->bbox_hi[1], r->bbox_hi[2]);
 }
 
-static void print_json(const char *path, const fct_check_report *r, const row *rows, size_t n)
+static void print_json(FILE *fp, const char *path, const fct_check_report *r, const row *rows, size_t n)
 {
-    printf("{\"mesh\": ");
-    cli_json_string(stdout, path);
+    fprintf(fp, "{\"mesh\": ");
+    cli_json_string(fp, path);
     for (size_t i = 0; i < n; i++) {
-        printf(", \"%s\": ", rows[i].key);
+        fprintf(fp, ", \"%s\": ", rows[i].key);
         double v = rows[i].value;
         switch (rows[i].kind) {
-        case 1: fputs(v != 0 ? "true" : "false", stdout); break;
+        case 1: fputs(v != 0 ? "true" : "false", fp); break;
         case 3:
-            if (v < 0) fputs("null", stdout);
-            else printf("%.0f", v);
+            if (v < 0) fputs("null", fp);
+            else fprintf(fp, "%.0f", v);
             break;
-        case 2: cli_json_number(stdout, v); break;
-        default: printf("%.0f", v);
+        case 2: cli_json_number(fp, v); break;
+        default: fprintf(fp, "%.0f", v);
         }
     }
-    printf(", \"bbox_min\": [");
+    fprintf(fp, ", \"bbox_min\": [");
     for (int k = 0; k < 3; k++) {
-        if (k) fputs(", ", stdout);
-        cli_json_number(stdout, r->bbox_lo[k]);
+        if (k) fputs(", ", fp);
+        cli_json_number(fp, r->bbox_lo[k]);
     }
-    printf("], \"bbox_max\": [");
+    fprintf(fp, "], \"bbox_max\": [");
     for (int k = 0; k < 3; k++) {
-        if (k) fputs(", ", stdout);
-        cli_json_number(stdout, r->bbox_hi[k]);
+        if (k) fputs(", ", fp);
+        cli_json_number(fp, r->bbox_hi[k]);
     }
-    printf("]");
+    fprintf(fp, "]");
 }
 
 int cmd_check(int argc, char **argv)
@@ -161,26 +162,29 @@ int cmd_check(int argc, char **argv)
         {"volume", "volume", r.volume, 2},
     };
     const size_t nrows = sizeof rows / sizeof rows[0];
+    /* With "-o -" the mesh went to standard output: the report goes to
+     * standard error so the two do not mix. */
+    FILE *fp = outpath && !strcmp(outpath, "-") ? stderr : stdout;
     if (json) {
-        print_json(path, &r, rows, nrows);
+        print_json(fp, path, &r, rows, nrows);
         if (orient) {
-            printf(", \"orient\": {\"flipped\": %u, \"volume\": ", flipped);
-            cli_json_number(stdout, vol_after);
-            printf(", \"output\": ");
-            cli_json_string(stdout, outpath);
-            printf("}");
+            fprintf(fp, ", \"orient\": {\"flipped\": %u, \"volume\": ", flipped);
+            cli_json_number(fp, vol_after);
+            fprintf(fp, ", \"output\": ");
+            cli_json_string(fp, outpath);
+            fprintf(fp, "}");
         }
-        printf("}\n");
+        fprintf(fp, "}\n");
     } else {
-        print_human(path, &r, rows, nrows);
+        print_human(fp, path, &r, rows, nrows);
         if (orient) {
-            printf("%-22s %u\n", "flipped triangles", flipped);
-            if (isnan(vol_after)) printf("%-22s -\n", "volume after orient");
-            else printf("%-22s %.9g\n", "volume after orient", vol_after);
-            if (outpath) printf("%-22s %s\n", "written", outpath);
+            fprintf(fp, "%-22s %u\n", "flipped triangles", flipped);
+            if (isnan(vol_after)) fprintf(fp, "%-22s -\n", "volume after orient");
+            else fprintf(fp, "%-22s %.9g\n", "volume after orient", vol_after);
+            if (outpath) fprintf(fp, "%-22s %s\n", "written", outpath);
         }
     }
-    ret = fflush(stdout) == 0 ? CLI_OK : cli_error("cannot write the report");
+    ret = fflush(fp) == 0 ? CLI_OK : cli_error("cannot write the report");
 
 done:
     fct_halfedge_free(he);

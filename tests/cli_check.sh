@@ -141,6 +141,13 @@ run 0 check "$TMP/cube_fixed.off"
 has "$out" '^misoriented edges +0$'
 has "$out" '^faces +6$'
 has "$out" '^volume +8$'
+# "-o -": the mesh on standard output, the report on standard error.
+run 0 check --orient -o - "$TMP/tet_in.off"
+has "$(head -1 "$TMP/out")" '^OFF'
+has "$err" '^flipped triangles +4$'
+cp "$TMP/out" "$TMP/tet_stdout.off"
+run 0 check "$TMP/tet_stdout.off"
+has "$out" '^volume +0.1666'
 # Writing where it cannot: exit 1.
 run 1 check --orient -o "$TMP/no/such/dir/x.off" "$TMP/cube.off"
 has "$err" "^facetdb: .*no/such/dir"
