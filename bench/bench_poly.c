@@ -1,7 +1,7 @@
 /* bench_poly: speed and memory of the polygonization (issue 3 targets).
  *
  *   bench_poly [--sizes 100000,1000000,4000000] [--eps 0.985] [--data DIR]
- *              [--reps N] [--tmp DIR]
+ *              [--reps N] [--tmp DIR] [--fresh-memory]
  *
  * For each size: a bumpy sphere (curved, with low-amplitude waves so regions
  * are realistic) and a plain UV sphere of about that many triangles; then
@@ -15,6 +15,7 @@
  * memory <= 150 B per input triangle. */
 #include "facet_engine.h"
 
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -206,6 +207,14 @@ int main(int argc, char **argv)
     const char *data = getenv("FCT_SHARED_DATA");
     const char *tmp = "/tmp";
     if (!data || !*data) data = "../shared/data";
+    /* As facetdb polygonize and sweep do: reuse freed memory (fewer page
+     * faults from one repetition to the next); --fresh-memory turns it off. */
+    int fresh = 0;
+    for (int i = 1; i < argc; i++) fresh |= !strcmp(argv[i], "--fresh-memory");
+    if (!fresh) {
+        mallopt(M_MMAP_THRESHOLD, 1 << 30);
+        mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    }
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--sizes") && i + 1 < argc) {
             n_sizes = 0;
@@ -220,9 +229,10 @@ int main(int argc, char **argv)
             if (reps < 1) reps = 1;
         } else if (!strcmp(argv[i], "--tmp") && i + 1 < argc) {
             tmp = argv[++i];
+        } else if (!strcmp(argv[i], "--fresh-memory")) { /* read above */
         } else {
             fprintf(stderr, "usage: bench_poly [--sizes N,N] [--eps E] [--data DIR] [--reps N] "
-                            "[--tmp DIR]\n");
+                            "[--tmp DIR] [--fresh-memory]\n");
             return 2;
         }
     }
