@@ -293,7 +293,8 @@ typedef struct fct_check_report {
     int closed;                  /* no border, no non-manifold edge */
     int orientable;              /* consistent orientation exists for every component */
     int64_t euler;               /* V - E + F over used vertices */
-    int genus;                   /* (2C - euler) / 2 when closed and orientable, else -1 */
+    int genus;                   /* (2C - euler) / 2 when closed and orientable, else -1
+                                    (summed over the components) */
     double bbox_lo[3], bbox_hi[3];
     double area;
     double volume; /* signed, when closed with no misoriented edge; NAN otherwise */
