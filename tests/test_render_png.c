@@ -77,6 +77,51 @@ static void test_png_memory(void)
     fct_image_free(img);
 }
 
+static void test_png_read_other_formats(void)
+{
+    /* Grey + alpha and a palette image written by libpng's own writer:
+     * read as RGB, alpha composited over white. */
+    uint8_t ga[2 * 4 * 3];
+    for (int i = 0; i < 12; i++) {
+        ga[2 * i] = 100;
+        ga[2 * i + 1] = i < 6 ? 255 : 0;
+    }
+    png_image pi;
+    memset(&pi, 0, sizeof pi);
+    pi.version = PNG_IMAGE_VERSION;
+    pi.width = 4;
+    pi.height = 3;
+    pi.format = PNG_FORMAT_GA;
+    char path[4096];
+    fct_t_tmp_path(path, sizeof path, "render_ga.png");
+    CHECK(png_image_write_to_file(&pi, path, 0, ga, 0, NULL));
+    fct_image *img = NULL;
+    CHECK_EQ_INT(fct_image_read_png(&img, path), 0);
+    if (img) {
+        CHECK(img->width == 4 && img->height == 3);
+        const uint8_t *a = fct_image_px(img, 1, 0), *b = fct_image_px(img, 2, 2);
+        CHECK(a[0] == 100 && a[1] == 100 && a[2] == 100);
+        CHECK(b[0] == 255 && b[1] == 255 && b[2] == 255);
+        fct_image_free(img);
+    }
+    uint8_t idx[6] = {0, 1, 1, 0, 2, 2}, cmap[9] = {255, 0, 0, 0, 255, 0, 0, 0, 255};
+    memset(&pi, 0, sizeof pi);
+    pi.version = PNG_IMAGE_VERSION;
+    pi.width = 3;
+    pi.height = 2;
+    pi.format = PNG_FORMAT_RGB_COLORMAP;
+    pi.colormap_entries = 3;
+    fct_t_tmp_path(path, sizeof path, "render_palette.png");
+    CHECK(png_image_write_to_file(&pi, path, 0, idx, 0, cmap));
+    CHECK_EQ_INT(fct_image_read_png(&img, path), 0);
+    if (img) {
+        const uint8_t *p = fct_image_px(img, 1, 0), *q = fct_image_px(img, 2, 1);
+        CHECK(p[0] == 0 && p[1] == 255 && p[2] == 0);
+        CHECK(q[0] == 0 && q[1] == 0 && q[2] == 255);
+        fct_image_free(img);
+    }
+}
+
 static void test_png_errors(void)
 {
     fct_image *img = NULL;
@@ -210,5 +255,6 @@ static void test_file_png(void)
     CHECK_STR_CONTAINS(fct_last_error(), "render_no_such_file.off");
 }
 
-FCT_TESTS(TEST(test_png_file_roundtrip), TEST(test_png_memory), TEST(test_png_errors),
+FCT_TESTS(TEST(test_png_file_roundtrip), TEST(test_png_memory), TEST(test_png_read_other_formats),
+          TEST(test_png_errors),
           TEST(test_text), TEST(test_grid), TEST(test_file_png))
