@@ -171,6 +171,41 @@ static void test_nonmanifold_fan(void)
     fct_mesh_free(m);
 }
 
+/* A "book": 40 pages on the spine 0-1, the first 20 repeated with the
+ * opposite winding.  Exercises the large-group paths (sorting) of the
+ * duplicate count and a non-manifold edge of 60 half-edges. */
+static void test_book(void)
+{
+    enum { PAGES = 40, REPEAT = 20 };
+    double pos[3 * (PAGES + 2)];
+    uint32_t idx[3 * (PAGES + REPEAT)];
+    pos[0] = pos[1] = pos[2] = 0;
+    pos[3] = 0, pos[4] = 0, pos[5] = 1;
+    for (int i = 0; i < PAGES; i++) {
+        double a = 2 * PI * i / PAGES;
+        pos[3 * (i + 2)] = cos(a), pos[3 * (i + 2) + 1] = sin(a), pos[3 * (i + 2) + 2] = 0.5;
+        idx[3 * i] = 0, idx[3 * i + 1] = 1, idx[3 * i + 2] = (uint32_t)(i + 2);
+    }
+    for (int i = 0; i < REPEAT; i++) {
+        uint32_t *q = idx + 3 * (PAGES + i);
+        q[0] = 1, q[1] = 0, q[2] = (uint32_t)(i + 2);
+    }
+    fct_mesh *m = NULL;
+    fct_check_report r;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, PAGES + 2, pos, PAGES + REPEAT, NULL, idx, NULL), 0);
+    CHECK_EQ_INT(run_check(m, &r), 0);
+    CHECK_EQ_INT(r.duplicate_faces, REPEAT);
+    CHECK_EQ_INT(r.nonmanifold_edges, 1);
+    CHECK_EQ_INT(r.edges, 1 + 2 * PAGES);
+    CHECK_EQ_INT(r.border_edges, 2 * (PAGES - REPEAT));
+    CHECK_EQ_INT(r.misoriented_edges, 0);
+    CHECK_EQ_INT(r.nonmanifold_vertices, 2);
+    CHECK_EQ_INT(r.border_loops, PAGES - REPEAT); /* the pillows have no border */
+    CHECK_EQ_INT(r.components, 1);
+    CHECK_EQ_INT(r.closed, 0);
+    fct_mesh_free(m);
+}
+
 static void test_bowtie(void)
 {
     static const double pos[] = {0, 0, 0,  1, 0, 0,  1, 1, 0,  0, 1, 0,
@@ -524,7 +559,7 @@ static void test_bad_arguments(void)
 }
 
 FCT_TESTS(TEST(test_boxes), TEST(test_cylinder), TEST(test_sphere), TEST(test_torus),
-          TEST(test_plate_with_hole), TEST(test_flipped_plate), TEST(test_nonmanifold_fan), TEST(test_bowtie),
+          TEST(test_plate_with_hole), TEST(test_flipped_plate), TEST(test_nonmanifold_fan), TEST(test_book), TEST(test_bowtie),
           TEST(test_flipped_sphere), TEST(test_inside_out), TEST(test_orient_polygons),
           TEST(test_moebius), TEST(test_duplicates), TEST(test_degenerate),
           TEST(test_unused_vertices), TEST(test_two_components), TEST(test_empty),
