@@ -194,7 +194,42 @@ done:
     return ret;
 }
 
-/* The page: a card per threshold, then the sweep plot inline. */
+/* Table I's columns, one row per threshold. */
+static void write_table(FILE *fp, const fct_poly_report *r, int n)
+{
+    static const char *const cols[9] = {"eps", "A", "%dA", "V", "%dV", "#v", "#P", "P_s", "C"};
+    char (*buf)[32] = malloc(sizeof *buf * 9 * (size_t)n);
+    const char **cells = malloc(sizeof *cells * 9 * (size_t)n);
+    if (!buf || !cells) {
+        free(buf);
+        free(cells);
+        return;
+    }
+    for (int i = 0; i < n; i++) {
+        char(*b)[32] = buf + 9 * (size_t)i;
+        int closed = isfinite(r[i].volume_out);
+        snprintf(b[0], 32, "%.3f", r[i].eps);
+        snprintf(b[1], 32, "%.6g", r[i].area_out);
+        snprintf(b[2], 32, "%.2f", fabs(r[i].dA_pct) < 0.005 ? 0.0 : r[i].dA_pct);
+        if (closed) {
+            snprintf(b[3], 32, "%.6g", r[i].volume_out);
+            snprintf(b[4], 32, "%.2f", fabs(r[i].dV_pct) < 0.005 ? 0.0 : r[i].dV_pct);
+        } else {
+            snprintf(b[3], 32, "-");
+            snprintf(b[4], 32, "-");
+        }
+        snprintf(b[5], 32, "%u", r[i].v_out);
+        snprintf(b[6], 32, "%u", r[i].n_polygons);
+        snprintf(b[7], 32, "%u", r[i].polygon_space);
+        snprintf(b[8], 32, "%.3f", r[i].compression);
+        for (int k = 0; k < 9; k++) cells[9 * (size_t)i + k] = b[k];
+    }
+    fct_html_table(fp, 9, cols, (uint32_t)n, cells);
+    free(buf);
+    free(cells);
+}
+
+/* The page: a card per threshold, the measures, then the sweep plot inline. */
 static int render_html(const render_args *a, const fct_mesh *m, const fct_halfedge *he)
 {
     int ret = CLI_FAIL, n = a->n_eps;
@@ -202,6 +237,7 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
     char notes[MAX_EPS + 1][96], labels[MAX_EPS + 1][32];
     fct_html_card cards[MAX_EPS + 1];
     double eps[MAX_EPS], C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
+    fct_poly_report reps[MAX_EPS];
     char *svg = NULL;
     size_t svg_len = 0;
     FILE *fp = NULL;
@@ -223,6 +259,7 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
         size_t len = 0;
         int rc = fct_render_png_memory(m, &run.v, a->w, a->h, &ro, &png[i + 1], &len);
         eps[i] = a->eps_list[i];
+        reps[i] = run.rep;
         C[i] = run.rep.compression;
         dA[i] = run.rep.dA_pct;
         dV[i] = run.rep.dV_pct;
@@ -266,6 +303,8 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
     fct_html_begin(fp, title, sub);
     fct_html_heading(fp, "Pictures");
     fct_html_cards(fp, cards, (uint32_t)n + 1, NULL);
+    fct_html_heading(fp, "Measures (Table I of the paper)");
+    write_table(fp, reps, n);
     fct_html_heading(fp, "Compression, area and volume change against the threshold");
     fct_html_raw(fp, "<div class=\"figure\">\n");
     /* Inline the plot without its XML declaration. */

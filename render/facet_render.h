@@ -118,7 +118,8 @@ typedef struct fct_render_opts {
                                lowered for pictures over 64 M samples */
     double margin;          /* blank border, fraction of the smaller side (0.05) */
     double line_width;      /* boundary lines, output pixels (1.5); 0 = none.  Thinned
-                               (to 0.35 at least) where polygons are small */
+                               (to 0.35 at least) where polygons are small, left out
+                               where they are under ~2.5 pixels across */
     double ambient;         /* ambient share of the shading, 0 .. 1 (0.35) */
     double light[3];        /* direction toward the light in camera terms: x right,
                                y up, z toward the viewer (-0.4, 0.6, 0.7); need not

@@ -369,6 +369,9 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
         double lw = sqrt(per) / 6;
         if (lw < 0.35) lw = 0.35;
         if (lw < o->line_width) hw = (float)(0.5 * lw * ss);
+        /* Polygons under ~2.5 pixels across: lines would only darken the
+         * picture; their colours show them. */
+        if (per < 6.25) hw = 0;
     }
     if (lines && hw > 0) {
         float bias = 2.0f * hw + 2.0f * (float)ss;
