@@ -90,6 +90,8 @@ has "$page" '^<!DOCTYPE html>'
 eq "$(grep -o '<img ' "$TMP/page.html" | wc -l | tr -d ' ')" "5" "html pictures"
 eq "$(grep -o 'src="data:image/png;base64,' "$TMP/page.html" | wc -l | tr -d ' ')" "5" "data uris"
 has "$page" '#P=6 '
+has "$page" '<th>P_s</th>'
+eq "$(grep -o '<tr>' "$TMP/page.html" | wc -l | tr -d ' ')" "5" "measure rows (header + 4)"
 has "$page" '<svg xmlns'
 if grep -Eq 'src="https?:|href="https?:' "$TMP/page.html"; then bad "page loads from the network"; else ok; fi
 
