@@ -82,6 +82,13 @@ static inline void fcti_text_init(fcti_text *t, const char *data, size_t size)
     t->line = 1;
 }
 
+/* Set the message "line N: <fmt...>" (N = t->line) and return st. */
+int fcti_text_error(int st, const fcti_text *t, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
 /* Skip blanks within the line (space, tab, CR, FF, VT). */
 static inline void fcti_skip_blank(fcti_text *t)
 {

@@ -4,6 +4,7 @@
 #include "engine_internal.h"
 
 #include <errno.h>
+#include <stdarg.h>
 #include <fcntl.h>
 #include <string.h>
 #include <strings.h>
@@ -351,4 +352,14 @@ void fcti_faces_free(fcti_faces *b)
     free(b->idx);
     free(b->colors);
     memset(b, 0, sizeof *b);
+}
+
+int fcti_text_error(int st, const fcti_text *t, const char *fmt, ...)
+{
+    char msg[600];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return fct_error_set(st, "line %u: %s", t->line, msg);
 }

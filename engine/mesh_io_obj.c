@@ -8,16 +8,6 @@
 #include <stdarg.h>
 #include <string.h>
 
-static int oerr(int st, const fcti_text *t, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static int oerr(int st, const fcti_text *t, const char *fmt, ...)
-{
-    char msg[600];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    return fct_error_set(st, "line %u: %s", t->line, msg);
-}
 
 /* Blanks within a statement, including "\\\n" continuations. */
 static void skip_blank_cont(fcti_text *t)
@@ -92,7 +82,7 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
         if ((nstmt & 0xffff) == 0) fcti_io_progress(t.p);
         const char *p = t.p;
         if ((unsigned char)p[0] < 0x20 || p[0] == 0x7f) {
-            rc = oerr(FCT_ERR_PARSE, &t, "binary data (byte 0x%02x) in a text file", (unsigned char)p[0]);
+            rc = fcti_text_error(FCT_ERR_PARSE, &t, "binary data (byte 0x%02x) in a text file", (unsigned char)p[0]);
             goto done;
         }
         char c0 = p[0], c1 = p + 1 < t.end ? p[1] : '\n';
@@ -102,7 +92,7 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                 size_t nc = cap_v + cap_v / 2 + 16;
                 double *np = nv >= UINT32_MAX - 1 ? NULL : realloc(pos, nc * 3 * sizeof(double));
                 if (!np) {
-                    rc = nv >= UINT32_MAX - 1 ? oerr(FCT_ERR_LIMIT, &t, "more than 2^32 vertices")
+                    rc = nv >= UINT32_MAX - 1 ? fcti_text_error(FCT_ERR_LIMIT, &t, "more than 2^32 vertices")
                                               : fct_error_set(FCT_ERR_NOMEM, "out of memory");
                     goto done;
                 }
@@ -115,11 +105,11 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                 double *d = pos + 3 * nv + k;
                 const char *q = fcti_parse_double(t.p, t.end, d);
                 if (!q || !fcti_is_sep(&t, q)) {
-                    rc = oerr(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'v'");
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'v'");
                     goto done;
                 }
                 if (!isfinite(*d)) {
-                    rc = oerr(FCT_ERR_PARSE, &t, "coordinate is not finite");
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "coordinate is not finite");
                     goto done;
                 }
                 t.p = q;
@@ -135,23 +125,23 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                 int64_t v;
                 const char *q = fcti_parse_i64(t.p, t.end, &v);
                 if (!q) {
-                    rc = oerr(FCT_ERR_PARSE, &t, "expected a vertex index in 'f'");
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "expected a vertex index in 'f'");
                     goto done;
                 }
                 /* a/b, a//c, a/b/c: only a matters */
                 while (q < t.end && (*q == '/' || (unsigned)(*q - '0') < 10 || *q == '-')) q++;
                 if (!fcti_is_sep(&t, q)) {
-                    rc = oerr(FCT_ERR_PARSE, &t, "bad vertex reference in 'f'");
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "bad vertex reference in 'f'");
                     goto done;
                 }
                 t.p = q;
                 if (v == 0) {
-                    rc = oerr(FCT_ERR_PARSE, &t, "vertex index 0 (OBJ indices start at 1)");
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "vertex index 0 (OBJ indices start at 1)");
                     goto done;
                 }
                 int64_t idx = v < 0 ? (int64_t)nv + v : v - 1;
                 if (idx < 0 || idx > (int64_t)UINT32_MAX - 1) {
-                    rc = oerr(FCT_ERR_INVALID, &t, "vertex index %lld out of range (%zu vertices so far)",
+                    rc = fcti_text_error(FCT_ERR_INVALID, &t, "vertex index %lld out of range (%zu vertices so far)",
                               (long long)v, nv);
                     goto done;
                 }

@@ -8,21 +8,8 @@
 #include <math.h>
 #include <string.h>
 
-#define ERR(st, t, ...) off_err((st), (t), __VA_ARGS__)
+#define ERR(st, t, ...) fcti_text_error((st), (t), __VA_ARGS__)
 
-static int off_err(int st, const fcti_text *t, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-#include <stdarg.h>
-static int off_err(int st, const fcti_text *t, const char *fmt, ...)
-{
-    char msg[600];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    return fct_error_set(st, "line %u: %s", t->line, msg);
-}
 
 /* Parse a count token: a non-negative integer below 2^32. */
 static int read_count(fcti_text *t, uint64_t *out, const char *what)

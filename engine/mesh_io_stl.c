@@ -198,16 +198,6 @@ done:
 
 /* ---- ASCII -------------------------------------------------------------------- */
 
-static int serr(int st, const fcti_text *t, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static int serr(int st, const fcti_text *t, const char *fmt, ...)
-{
-    char msg[600];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    return fct_error_set(st, "line %u: %s", t->line, msg);
-}
 
 static int kw(fcti_text *t, const char *w)
 {
@@ -239,7 +229,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
         if ((k & 0xffff) == 0) fcti_io_progress(t.p);
         if (kw(&t, "vertex")) {
             if (!in_loop) {
-                rc = serr(FCT_ERR_PARSE, &t, "'vertex' outside 'outer loop'");
+                rc = fcti_text_error(FCT_ERR_PARSE, &t, "'vertex' outside 'outer loop'");
                 goto done;
             }
             double c[3];
@@ -247,17 +237,17 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
                 fcti_skip_blank(&t);
                 const char *q = fcti_parse_double(t.p, t.end, c + j);
                 if (!q || !fcti_is_sep(&t, q)) {
-                    rc = serr(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'vertex'");
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'vertex'");
                     goto done;
                 }
                 if (!isfinite(c[j])) {
-                    rc = serr(FCT_ERR_PARSE, &t, "coordinate is not finite");
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "coordinate is not finite");
                     goto done;
                 }
                 t.p = q;
             }
             if (nloop == (int)(sizeof loop / sizeof loop[0])) {
-                rc = serr(FCT_ERR_LIMIT, &t, "more than %d vertices in one facet", nloop);
+                rc = fcti_text_error(FCT_ERR_LIMIT, &t, "more than %d vertices in one facet", nloop);
                 goto done;
             }
             uint32_t v = weld(&w, c[0], c[1], c[2]);
@@ -268,7 +258,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
             loop[nloop++] = v;
         } else if (kw(&t, "facet")) {
             if (in_facet) {
-                rc = serr(FCT_ERR_PARSE, &t, "missing 'endfacet'");
+                rc = fcti_text_error(FCT_ERR_PARSE, &t, "missing 'endfacet'");
                 goto done;
             }
             in_solid = in_facet = 1;
@@ -278,7 +268,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
             fcti_skip_line(&t);
         } else if (kw(&t, "outer")) {
             if (!in_solid) {
-                rc = serr(FCT_ERR_PARSE, &t, "'outer loop' outside a solid");
+                rc = fcti_text_error(FCT_ERR_PARSE, &t, "'outer loop' outside a solid");
                 goto done;
             }
             in_loop = 1;
@@ -286,7 +276,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
             fcti_skip_line(&t);
         } else if (kw(&t, "endloop")) {
             if (!in_loop || nloop < 3) {
-                rc = serr(FCT_ERR_PARSE, &t, "facet with %d vertices", nloop);
+                rc = fcti_text_error(FCT_ERR_PARSE, &t, "facet with %d vertices", nloop);
                 goto done;
             }
             uint32_t *ix = fcti_faces_add(&fb, (uint32_t)nloop);
@@ -299,19 +289,19 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
         } else if (kw(&t, "endfacet") || kw(&t, "endsolid")) {
             in_facet = 0;
             if (in_loop) {
-                rc = serr(FCT_ERR_PARSE, &t, "missing 'endloop'");
+                rc = fcti_text_error(FCT_ERR_PARSE, &t, "missing 'endloop'");
                 goto done;
             }
             fcti_skip_line(&t);
         } else {
             const char *s = t.p;
             while (!fcti_is_sep(&t, s) && s - t.p < 20) s++;
-            rc = serr(FCT_ERR_PARSE, &t, "unexpected '%.*s' in ASCII STL", (int)(s - t.p), t.p);
+            rc = fcti_text_error(FCT_ERR_PARSE, &t, "unexpected '%.*s' in ASCII STL", (int)(s - t.p), t.p);
             goto done;
         }
     }
     if (in_loop || in_facet) {
-        rc = serr(FCT_ERR_PARSE, &t, "unexpected end of file inside a facet");
+        rc = fcti_text_error(FCT_ERR_PARSE, &t, "unexpected end of file inside a facet");
         goto done;
     }
     if ((rc = weld_finish(&w, &m))) goto done;
