@@ -214,6 +214,43 @@ static void test_self_intersecting_terminates(void)
     check_clip(&P, 0, "pentagram");
 }
 
+/* Random non-overlapping holes (squares and diamonds, both orientations) in
+ * a random star: bridges must never cross each other or other holes. */
+static void test_random_holes(void)
+{
+    uint64_t s = 2024;
+    for (int round = 0; round < 40; round++) {
+        memset(&P, 0, sizeof P);
+        begin_loop(&P);
+        int n = 8 + (int)(fct_rand_next(&s) % 60);
+        for (int i = 0; i < n; i++) {
+            double r = 8 + 2 * fct_rand_unit(&s), a = 2 * M_PI * i / n;
+            add_pt(&P, r * cos(a), r * sin(a));
+        }
+        /* holes on a jittered grid inside radius 8 */
+        int nh = 0;
+        for (int gx = -3; gx <= 3 && P.n_loops < 60; gx++)
+            for (int gy = -3; gy <= 3 && P.n_loops < 60; gy++) {
+                if (gx * gx + gy * gy > 8 || fct_rand_unit(&s) < 0.3) continue;
+                double cx = 1.9 * gx + 0.3 * (fct_rand_unit(&s) - 0.5), cy = 1.9 * gy + 0.3 * (fct_rand_unit(&s) - 0.5);
+                double h = 0.3 + 0.4 * fct_rand_unit(&s);
+                int cw = (int)(fct_rand_next(&s) & 1), diamond = (int)(fct_rand_next(&s) & 1);
+                begin_loop(&P);
+                for (int k = 0; k < 4; k++) {
+                    int kk = cw ? 3 - k : k;
+                    double a = M_PI / 2 * kk + (diamond ? 0 : M_PI / 4);
+                    /* axis-aligned squares share x coordinates: the hard case */
+                    add_pt(&P, cx + h * (diamond ? cos(a) : (cos(a) > 0 ? 1 : -1)),
+                           cy + h * (diamond ? sin(a) : (sin(a) > 0 ? 1 : -1)));
+                }
+                nh++;
+            }
+        char what[64];
+        snprintf(what, sizeof what, "random holes round %d (%d holes)", round, nh);
+        check_clip(&P, 1, what);
+    }
+}
+
 static void test_large_star(void)
 {
     memset(&P, 0, sizeof P);
@@ -268,4 +305,4 @@ static void test_mesh_polygon_faces(void)
 
 FCT_TESTS(TEST(test_square_and_hole), TEST(test_many_holes), TEST(test_l_and_comb),
           TEST(test_collinear_repeated), TEST(test_pinched), TEST(test_self_intersecting_terminates),
-          TEST(test_large_star), TEST(test_mesh_polygon_faces))
+          TEST(test_random_holes), TEST(test_large_star), TEST(test_mesh_polygon_faces))
