@@ -4,12 +4,20 @@
  * for the end-to-end number; optionally a parallel load test.
  *
  *   bench_db [--sizes 1000,10000,100000] [--dir /tmp] [--load SECONDS]
- *            [--threads 20] [--checks 32,64,128,256,512]
+ *            [--threads 20] [--checks 32,64,128,256,512] [--seed-db DB]
+ *
+ * Without --seed-db the vectors are 50 cluster centres plus independent
+ * uniform noise in every dimension: a worst case for any approximate index
+ * (no low-dimensional structure).  With --seed-db (a database indexed from
+ * real models, e.g. SHREC 2007) every vector lies between two real
+ * descriptors of one class plus 1 % noise: descriptors as a large real
+ * collection would give them.
  *
  * Index throughput on real models is measured with the facetdb command
  * itself (see docs/database.md). */
 #include "facet_db.h"
 
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,12 +37,28 @@ static void rm_db(const char *path)
     unlink(buf);
 }
 
-/* Clustered vectors: 50 class centres, each vector a centre plus noise. */
+static const fct_db_vectors *seeds; /* real descriptors, or NULL */
+
 static void make_vector(float *x, uint32_t dim, uint64_t i, uint64_t *s)
 {
-    uint64_t cs = (i % 50) * 7919 + 1;
-    for (uint32_t j = 0; j < dim; j++)
-        x[j] = (float)(fct_rand_unit(&cs) + 0.2 * fct_rand_unit(s));
+    if (!seeds) {
+        /* 50 class centres, each vector a centre plus independent noise. */
+        uint64_t cs = (i % 50) * 7919 + 1;
+        for (uint32_t j = 0; j < dim; j++)
+            x[j] = (float)(fct_rand_unit(&cs) + 0.2 * fct_rand_unit(s));
+        return;
+    }
+    size_t a = (size_t)(fct_rand_next(s) % seeds->n), b = a;
+    for (int tries = 0; tries < 64; tries++) {
+        b = (size_t)(fct_rand_next(s) % seeds->n);
+        if (seeds->labels[a] == seeds->labels[b]) break;
+    }
+    double t = fct_rand_unit(s);
+    const float *va = seeds->data + a * dim, *vb = seeds->data + b * dim;
+    for (uint32_t j = 0; j < dim; j++) {
+        double v = va[j] + t * (vb[j] - va[j]);
+        x[j] = (float)(v + 0.01 * (fabs(va[j]) + fabs(vb[j]) + 1e-3) * (fct_rand_unit(s) - 0.5));
+    }
 }
 
 static int fill(const char *path, uint32_t n, const float *real, uint32_t dim)
@@ -109,6 +133,7 @@ static void *load_worker(void *arg)
 int main(int argc, char **argv)
 {
     const char *dir = "/tmp", *sizes_s = "1000,10000,100000", *checks_s = "32,64,128,256,512";
+    const char *seed_db = NULL;
     double load_s = 0;
     int threads = 20;
     for (int i = 1; i + 1 < argc; i += 2) {
@@ -117,6 +142,18 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--load")) load_s = atof(argv[i + 1]);
         else if (!strcmp(argv[i], "--threads")) threads = atoi(argv[i + 1]);
         else if (!strcmp(argv[i], "--checks")) checks_s = argv[i + 1];
+        else if (!strcmp(argv[i], "--seed-db")) seed_db = argv[i + 1];
+    }
+    fct_db *sdb = NULL;
+    fct_db_vectors *sv = NULL;
+    if (seed_db) {
+        if (fct_db_open(&sdb, seed_db, FCT_DB_READONLY) ||
+            fct_db_vectors_load(&sv, sdb, FCT_DESC_POLY) || sv->n < 2)
+            return fprintf(stderr, "bench_db: %s\n", fct_last_error()), 1;
+        seeds = sv;
+        printf("vectors derived from %zu real descriptors in %s\n", sv->n, seed_db);
+    } else {
+        printf("vectors: 50 clusters + independent uniform noise (worst case)\n");
     }
     fct_desc_params p;
     fct_desc_params_default(&p);
@@ -273,5 +310,7 @@ int main(int argc, char **argv)
     fct_halfedge_free(he);
     fct_mesh_free(m);
     free(real);
+    fct_db_vectors_free(sv);
+    fct_db_close(sdb);
     return 0;
 }

@@ -163,8 +163,9 @@ int cmd_synth(int argc, char **argv)
                 size_t i = 0;
                 while (i < N_CLASSES && strcmp(class_names[i], tok)) i++;
                 if (i == N_CLASSES) {
+                    int r = cli_usage_error("synth", "unknown class '%s'", tok);
                     free(list);
-                    return cli_usage_error("synth", "unknown class '%s'", tok);
+                    return r;
                 }
                 use[i] = 1;
             }
