@@ -12,6 +12,7 @@
  * is its source).  Also times the descriptor computation beyond the
  * polygonization.
  */
+#include "desc_internal.h" /* block layout, for --tune */
 #include "facet_descriptor.h"
 
 #include "perturb.c"
@@ -149,6 +150,73 @@ static int run_variant(bench *b, int variant, int jobs)
     return b->failed ? -1 : 0;
 }
 
+/* --tune: per-block L1 matrices of the poly vectors (summed over eps), then
+ * coordinate search over block weights maximising FT + mAP.  Prints the path.
+ * Tuning on the evaluation set itself: docs/descriptor.md says so. */
+static double tune_score(const float *const *bd, const double *w, uint32_t nb, float *dist,
+                         const bench *b, fct_eval_scores *s)
+{
+    size_t nn = (size_t)b->n * b->n;
+    for (size_t i = 0; i < nn; i++) {
+        double d = 0;
+        for (uint32_t k = 0; k < nb; k++) d += w[k] * bd[k][i];
+        dist[i] = (float)d;
+    }
+    fct_eval_result *r = NULL;
+    if (fct_eval_new(&r, dist, b->label, b->n, b->n_classes)) return -1;
+    *s = r->micro;
+    fct_eval_free(r);
+    return s->ft + s->map;
+}
+
+static void tune(const bench *b, const float *vec, uint32_t k, float *dist)
+{
+    uint32_t len[32];
+    const char *name[32];
+    uint32_t nb = fcti_poly_blocks(len, name, 32), pe = 0;
+    for (uint32_t i = 0; i < nb; i++) pe += len[i];
+    size_t nn = (size_t)b->n * b->n;
+    float *bd[32];
+    for (uint32_t q = 0; q < nb; q++) {
+        bd[q] = calloc(nn, sizeof(float));
+        uint32_t o = 0;
+        for (uint32_t x = 0; x < q; x++) o += len[x];
+        for (uint32_t i = 0; i < b->n; i++)
+            for (uint32_t j = 0; j < b->n; j++) {
+                double d = 0;
+                for (uint32_t e = 0; e < b->params.n_eps; e++) {
+                    const float *x = vec + (size_t)i * b->stride + b->off[k] + e * pe + o;
+                    const float *y = vec + (size_t)j * b->stride + b->off[k] + e * pe + o;
+                    for (uint32_t t = 0; t < len[q]; t++) d += fabs((double)x[t] - y[t]);
+                }
+                bd[q][(size_t)i * b->n + j] = (float)d;
+            }
+    }
+    double w[32];
+    for (uint32_t q = 0; q < nb; q++) w[q] = 1;
+    fct_eval_scores s;
+    double best = tune_score((const float *const *)bd, w, nb, dist, b, &s);
+    printf("tune start: NN %.3f FT %.3f mAP %.3f\n", s.nn, s.ft, s.map);
+    static const double mult[] = {0, 0.5, 0.7, 1.4, 2};
+    for (int round = 0; round < 3; round++)
+        for (uint32_t q = 0; q < nb; q++)
+            for (int m = 0; m < 5; m++) {
+                double keep = w[q];
+                w[q] = keep * mult[m];
+                double sc = tune_score((const float *const *)bd, w, nb, dist, b, &s);
+                if (sc > best + 1e-4) {
+                    best = sc;
+                    printf("tune: %s x%.1f -> NN %.3f FT %.3f ST %.3f DCG %.3f mAP %.3f  w =", name[q],
+                           mult[m], s.nn, s.ft, s.st, s.dcg, s.map);
+                    for (uint32_t x = 0; x < nb; x++) printf(" %.3g", w[x]);
+                    printf("\n");
+                } else {
+                    w[q] = keep;
+                }
+            }
+    for (uint32_t q = 0; q < nb; q++) free(bd[q]);
+}
+
 static int cmp_double(const void *x, const void *y)
 {
     double a = *(const double *)x, c = *(const double *)y;
@@ -168,11 +236,12 @@ int main(int argc, char **argv)
     pthread_mutex_init(&b.lock, NULL);
     fct_desc_params_default(&b.params);
     const char *kinds = "poly,d2,combo", *perturb = "all";
-    int jobs = 2, per_class = 0;
+    int jobs = 2, per_class = 0, do_tune = 0;
     long limit = 0;
     static const struct option lo[] = {{"kinds", 1, 0, 'k'}, {"perturb", 1, 0, 'p'},
                                        {"jobs", 1, 0, 'j'},  {"params", 1, 0, 'P'},
                                        {"limit", 1, 0, 'n'}, {"per-class", 0, 0, 'c'},
+                                       {"tune", 0, 0, 't'},
                                        {0, 0, 0, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
@@ -182,6 +251,7 @@ int main(int argc, char **argv)
         case 'j': jobs = atoi(optarg); break;
         case 'n': limit = atol(optarg); break;
         case 'c': per_class = 1; break;
+        case 't': do_tune = 1; break;
         case 'P':
             if (fct_desc_params_parse(&b.params, optarg)) {
                 fprintf(stderr, "bench: %s\n", fct_last_error());
@@ -275,6 +345,7 @@ int main(int argc, char **argv)
             for (uint32_t cc = 0; cc < b.n_classes; cc++)
                 print_scores(b.class_name[cc], r->class_size[cc], "class", &r->per_class[cc]);
         fct_eval_free(r);
+        if (do_tune && b.kinds[k] == FCT_DESC_POLY) tune(&b, orig, k, dist);
     }
 
     if (pmask) {

@@ -4,16 +4,6 @@
 
 #include "facet_descriptor.h"
 
-/* Until the engine's polygonization lands in every checkout, reference its
- * view getter weakly so the descriptor library links either way; the poly
- * kind reports an error at run time when it is absent. */
-#if defined(__GNUC__)
-void fct_poly_view_get(const fct_polygonization *p, fct_poly_view *v) __attribute__((weak));
-#define FCTI_HAVE_POLY() (fct_poly_view_get != NULL)
-#else
-#define FCTI_HAVE_POLY() 1
-#endif
-
 /* Dimension of the D2 histogram and of the poly blocks under p. */
 uint32_t fcti_d2_dim(const fct_desc_params *p);
 uint32_t fcti_poly_dim(const fct_desc_params *p);
@@ -23,6 +13,10 @@ int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *
 
 /* Compute the poly blocks (fcti_poly_dim floats) into out. */
 int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input *in);
+
+/* Layout of the poly blocks within one eps: writes up to cap block lengths
+ * and names, returns the number of blocks (bench_descriptor --tune). */
+uint32_t fcti_poly_blocks(uint32_t *len, const char **name, uint32_t cap);
 
 /* Area of triangle t of m; its centroid into centroid[3] when not NULL. */
 double fcti_tri_area(const fct_mesh *m, uint32_t t, double centroid[3]);
@@ -36,6 +30,10 @@ typedef struct fcti_area_idx {
  * caller frees), and their total area in *total (may be NULL).  NULL with
  * the message set when out of memory.  O(R log R). */
 fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total);
+
+/* Perimeter, n_vertices, compactness and elongation of region r of v into s
+ * (s->area must be set).  O(loop vertices). */
+void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s);
 
 /* Add weight w, spread linearly between the two nearest bin centres, to a
  * histogram of n bins covering [lo, hi) (values outside go to the end bins). */

@@ -17,7 +17,9 @@ void fct_desc_params_default(fct_desc_params *p)
     p->d2_samples = 1u << 19;
     p->d2_bins = 64;
     p->seed = 0x5eed2002ull;
-    p->d2_weight = 1.0;
+    p->d2_weight = 2.0;
+    p->smooth = 10;
+    p->rule = 1;
 }
 
 /* Shortest of %.15g / %.17g that reads back as the same double. */
@@ -42,6 +44,9 @@ int fct_desc_params_format(const fct_desc_params *p, char *buf, size_t cap)
                  (unsigned)p->d2_samples, (unsigned)p->d2_bins, (unsigned long long)p->seed);
     len += (size_t)n;
     len += (size_t)fmt_double(tmp + len, sizeof tmp - len, p->d2_weight);
+    n = snprintf(tmp + len, sizeof tmp - len, ";smooth=%u;rule=%u", (unsigned)p->smooth,
+                 (unsigned)p->rule);
+    len += (size_t)n;
     if (len + 1 > cap) {
         if (cap) buf[0] = '\0';
         return fct_error_set(FCT_ERR_LIMIT, "descriptor parameters need %zu bytes, have %zu",
@@ -122,6 +127,12 @@ int fct_desc_params_parse(fct_desc_params *p, const char *text)
             q.seed = u;
         } else if (klen == 9 && !memcmp(s, "d2_weight", 9)) {
             bad = parse_dbl(v, vlen, &q.d2_weight) || q.d2_weight < 0;
+        } else if (klen == 6 && !memcmp(s, "smooth", 6)) {
+            bad = parse_u64(v, vlen, &u) || u > 1000;
+            q.smooth = (uint32_t)u;
+        } else if (klen == 4 && !memcmp(s, "rule", 4)) {
+            bad = parse_u64(v, vlen, &u) || u > 1;
+            q.rule = (uint32_t)u;
         } else {
             return fct_error_set(FCT_ERR_PARSE, "descriptor parameters: unknown key '%.*s'",
                                  (int)klen, s);
@@ -154,9 +165,10 @@ int fct_desc_kind_parse(const char *name, fct_desc_kind *out)
 }
 
 /* Encoding versions.  poly: 1 = four blocks per eps from the paper-mode
- * polygonizations.  d2: 1 = independent pairs, 2 = all pairs of
+ * polygonizations; 2 = eight weighted blocks per eps (rad at weight 0), own
+ * polygonizations when smooth/rule ask for them.  d2: 1 = independent pairs, 2 = all pairs of
  * sqrt(2 d2_samples) points (docs/descriptor.md has the history). */
-#define POLY_VERSION 1u
+#define POLY_VERSION 2u
 #define D2_VERSION 2u
 
 uint32_t fct_desc_version(fct_desc_kind k)

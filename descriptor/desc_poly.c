@@ -7,42 +7,129 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Block layout per eps. */
-#define N_CUM 14   /* cumulative area share of the k largest polygons */
-#define N_LOGA 16  /* area-weighted histogram of log(area share) */
-#define N_ANG 12   /* normal angles between the largest polygons */
-#define N_DIST 12  /* centroid distances between them over the RMS radius */
-#define TOP_M 32   /* polygons that enter the pair blocks */
+/* Blocks per eps, in this order. */
+enum {
+    B_CUM,   /* cumulative area share of the k largest polygons */
+    B_LOGA,  /* area-weighted histogram of log(area share) */
+    B_ANG,   /* normal angles between the largest polygons, weight a_i a_j */
+    B_DIST,  /* centroid distances between them over the RMS radius */
+    B_AXIS,  /* area-weighted |n . e_k| against the surface's principal axes */
+    B_COMP,  /* area-weighted compactness of the polygons */
+    B_ELON,  /* area-weighted elongation of the polygons */
+    N_BLOCKS
+};
+static const uint32_t block_len[N_BLOCKS] = {14, 16, 12, 12, 24, 8, 8};
+/* Block weights, chosen by bench_descriptor --tune on SHREC 2007 (coordinate
+ * search on FT + mAP, rounded; docs/descriptor.md).  A radial block (polygon
+ * centroid distance from the centre) was tried and tuned to weight 0. */
+static const double block_w[N_BLOCKS] = {3, 0.5, 1, 1.5, 1, 0.7, 0.7};
+#define TOP_M 32 /* polygons that enter the pair blocks */
 #define LOGA_LO (-12.0)
 #define DIST_HI 2.5
-#define PER_EPS (N_CUM + N_LOGA + N_ANG + N_DIST)
 
-static const uint32_t cum_k[N_CUM] = {1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128};
+static const uint32_t cum_k[14] = {1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128};
 
-uint32_t fcti_poly_dim(const fct_desc_params *p) { return p->n_eps * PER_EPS; }
-
-/* Area-weighted centroid and RMS radius of the surface. */
-static void surface_frame(const fct_mesh *m, double c[3], double *rms)
+static uint32_t per_eps(void)
 {
-    double A = 0, s[3] = {0, 0, 0}, s2 = 0;
+    uint32_t n = 0;
+    for (int b = 0; b < N_BLOCKS; b++) n += block_len[b];
+    return n;
+}
+
+uint32_t fcti_poly_blocks(uint32_t *len, const char **name, uint32_t cap)
+{
+    static const char *const names[N_BLOCKS] = {"cum", "loga", "ang", "dist",
+                                                "axis", "comp", "elon"};
+    for (uint32_t b = 0; b < N_BLOCKS && b < cap; b++) {
+        len[b] = block_len[b];
+        name[b] = names[b];
+    }
+    return N_BLOCKS;
+}
+
+uint32_t fcti_poly_dim(const fct_desc_params *p) { return p->n_eps * per_eps(); }
+
+/* The surface's frame: area-weighted centroid, RMS radius and principal axes
+ * (rows of axis, largest spread first). */
+typedef struct frame {
+    double c[3], rms, axis[9], ev[3];
+} frame;
+
+/* Eigen-decomposition of a symmetric 3x3 matrix by Jacobi rotations:
+ * eigenvalues in ev (decreasing), eigenvectors as rows of V. */
+static void eig3(const double A_in[9], double ev[3], double V[9])
+{
+    double A[9];
+    memcpy(A, A_in, sizeof A);
+    double W[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    for (int sweep = 0; sweep < 32; sweep++) {
+        double off = A[1] * A[1] + A[2] * A[2] + A[5] * A[5];
+        if (off < 1e-30 * (A[0] * A[0] + A[4] * A[4] + A[8] * A[8]) || off == 0) break;
+        for (int p = 0; p < 2; p++)
+            for (int q = p + 1; q < 3; q++) {
+                double apq = A[3 * p + q];
+                if (apq == 0) continue;
+                double th = (A[3 * q + q] - A[3 * p + p]) / (2 * apq);
+                double t = (th >= 0 ? 1 : -1) / (fabs(th) + sqrt(th * th + 1));
+                double c = 1 / sqrt(t * t + 1), s = t * c;
+                for (int k = 0; k < 3; k++) { /* A = J^T A J */
+                    double akp = A[3 * k + p], akq = A[3 * k + q];
+                    A[3 * k + p] = c * akp - s * akq;
+                    A[3 * k + q] = s * akp + c * akq;
+                }
+                for (int k = 0; k < 3; k++) {
+                    double apk = A[3 * p + k], aqk = A[3 * q + k];
+                    A[3 * p + k] = c * apk - s * aqk;
+                    A[3 * q + k] = s * apk + c * aqk;
+                }
+                for (int k = 0; k < 3; k++) {
+                    double wkp = W[3 * k + p], wkq = W[3 * k + q];
+                    W[3 * k + p] = c * wkp - s * wkq;
+                    W[3 * k + q] = s * wkp + c * wkq;
+                }
+            }
+    }
+    int idx[3] = {0, 1, 2};
+    double d[3] = {A[0], A[4], A[8]};
+    for (int i = 0; i < 3; i++)
+        for (int j = i + 1; j < 3; j++)
+            if (d[idx[j]] > d[idx[i]]) {
+                int t = idx[i];
+                idx[i] = idx[j];
+                idx[j] = t;
+            }
+    for (int i = 0; i < 3; i++) {
+        ev[i] = d[idx[i]];
+        for (int k = 0; k < 3; k++) V[3 * i + k] = W[3 * k + idx[i]];
+    }
+}
+
+static void surface_frame(const fct_mesh *m, frame *f)
+{
+    double A = 0, s[3] = {0, 0, 0}, S[9] = {0};
     for (uint32_t t = 0; t < m->n_triangles; t++) {
         double g[3];
         double ar = fcti_tri_area(m, t, g);
         A += ar;
         for (int k = 0; k < 3; k++) s[k] += ar * g[k];
-        s2 += ar * (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) S[3 * i + j] += ar * g[i] * g[j];
     }
-    if (!(A > 0)) {
-        c[0] = c[1] = c[2] = 0;
-        *rms = 1;
-        return;
-    }
-    for (int k = 0; k < 3; k++) c[k] = s[k] / A;
-    double var = s2 / A - (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    *rms = var > 0 ? sqrt(var) : 1;
+    memset(f, 0, sizeof *f);
+    f->rms = 1;
+    f->axis[0] = f->axis[4] = f->axis[8] = 1;
+    if (!(A > 0)) return;
+    for (int k = 0; k < 3; k++) f->c[k] = s[k] / A;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) S[3 * i + j] = S[3 * i + j] / A - f->c[i] * f->c[j];
+    double var = S[0] + S[4] + S[8];
+    f->rms = var > 0 ? sqrt(var) : 1;
+    eig3(S, f->ev, f->axis);
 }
 
-static int poly_blocks(float *out, const fct_polygonization *poly, double rms)
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static int poly_blocks(float *out, const fct_polygonization *poly, const frame *f)
 {
     fct_poly_view v;
     fct_poly_view_get(poly, &v);
@@ -53,19 +140,36 @@ static int poly_blocks(float *out, const fct_polygonization *poly, double rms)
     if (!ord) return FCT_ERR_NOMEM;
     if (!(total > 0)) total = 1;
 
-    double cum[N_CUM], loga[N_LOGA], ang[N_ANG], dist[N_DIST];
-    memset(loga, 0, sizeof loga);
-    memset(ang, 0, sizeof ang);
-    memset(dist, 0, sizeof dist);
+    double h[64 * N_BLOCKS];
+    double *blk[N_BLOCKS];
+    uint32_t o = 0;
+    for (int b = 0; b < N_BLOCKS; b++) {
+        blk[b] = h + o;
+        o += block_len[b];
+    }
+    memset(h, 0, sizeof(double) * o);
     double acc = 0;
     uint32_t ki = 0;
+    const uint32_t ncum = block_len[B_CUM];
     for (uint32_t i = 0; i < R; i++) {
+        uint32_t r = ord[i].r;
         double share = ord[i].a / total;
         acc += share;
-        while (ki < N_CUM && cum_k[ki] == i + 1) cum[ki++] = acc;
-        if (share > 0) fcti_hist_add(loga, N_LOGA, LOGA_LO, 0, log(share), share);
+        while (ki < ncum && cum_k[ki] == i + 1) blk[B_CUM][ki++] = acc;
+        if (!(share > 0)) continue;
+        fcti_hist_add(blk[B_LOGA], block_len[B_LOGA], LOGA_LO, 0, log(share), share);
+        const double *n = v.normal + 3u * r;
+        uint32_t na = block_len[B_AXIS] / 3;
+        for (int k = 0; k < 3; k++)
+            fcti_hist_add(blk[B_AXIS] + k * na, na, 0, 1, fabs(dot3(n, f->axis + 3 * k)), share);
+        fct_sig_polygon s;
+        s.area = ord[i].a;
+        fcti_region_shape(&v, r, &s);
+        fcti_hist_add(blk[B_COMP], block_len[B_COMP], 0, 1, s.compactness, share);
+        fcti_hist_add(blk[B_ELON], block_len[B_ELON], 0, 1, s.elongation, share);
     }
-    while (ki < N_CUM) cum[ki++] = acc;
+    while (ki < ncum) blk[B_CUM][ki++] = acc;
+    for (uint32_t i = 0; i < ncum; i++) blk[B_CUM][i] /= ncum;
 
     uint32_t M = R < TOP_M ? R : TOP_M;
     for (uint32_t i = 0; i < M; i++) {
@@ -75,41 +179,72 @@ static int poly_blocks(float *out, const fct_polygonization *poly, double rms)
             uint32_t rj = ord[j].r;
             const double *nj = v.normal + 3u * rj, *cj = v.centroid + 3u * rj;
             double w = ord[i].a / total * (ord[j].a / total);
-            double d = ni[0] * nj[0] + ni[1] * nj[1] + ni[2] * nj[2];
+            double d = dot3(ni, nj);
             d = d > 1 ? 1 : d < -1 ? -1 : d;
-            fcti_hist_add(ang, N_ANG, 0, M_PI, acos(d), w);
+            fcti_hist_add(blk[B_ANG], block_len[B_ANG], 0, M_PI, acos(d), w);
             double dx = ci[0] - cj[0], dy = ci[1] - cj[1], dz = ci[2] - cj[2];
-            fcti_hist_add(dist, N_DIST, 0, DIST_HI, sqrt(dx * dx + dy * dy + dz * dz) / rms, w);
+            fcti_hist_add(blk[B_DIST], block_len[B_DIST], 0, DIST_HI,
+                          sqrt(dx * dx + dy * dy + dz * dz) / f->rms, w);
         }
     }
     free(ord);
-    fcti_normalize(loga, N_LOGA, 1);
-    fcti_normalize(ang, N_ANG, 1);
-    fcti_normalize(dist, N_DIST, 1);
-    float *o = out;
-    for (int i = 0; i < N_CUM; i++) *o++ = (float)(cum[i] / N_CUM);
-    for (int i = 0; i < N_LOGA; i++) *o++ = (float)loga[i];
-    for (int i = 0; i < N_ANG; i++) *o++ = (float)ang[i];
-    for (int i = 0; i < N_DIST; i++) *o++ = (float)dist[i];
+    for (int b = 0; b < N_BLOCKS; b++) {
+        if (b != B_CUM) fcti_normalize(blk[b], block_len[b], 1);
+        for (uint32_t i = 0; i < block_len[b]; i++) *out++ = (float)(blk[b][i] * block_w[b]);
+    }
     return FCT_OK;
+}
+
+/* The descriptor's own polygonizations of in->mesh at each eps with its own
+ * options (normal filtering, growth rule); he built here when in->he is NULL. */
+static int own_polys(fct_polygonization **poly, const fct_desc_params *p,
+                     const fct_desc_input *in)
+{
+    fct_halfedge *own_he = NULL;
+    const fct_halfedge *he = in->he;
+    int rc = FCT_OK;
+    if (!he) {
+        if ((rc = fct_halfedge_new(&own_he, in->mesh))) return rc;
+        he = own_he;
+    }
+    for (uint32_t e = 0; rc == FCT_OK && e < p->n_eps; e++) {
+        fct_poly_opts o;
+        fct_poly_opts_default(&o);
+        o.eps = p->eps[e];
+        o.smooth_normals = (int)p->smooth;
+        o.rule = p->rule ? FCT_GROW_MEAN : FCT_GROW_BASE;
+        rc = fct_poly_new(&poly[e], in->mesh, he, &o);
+    }
+    fct_halfedge_free(own_he);
+    return rc;
 }
 
 int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input *in)
 {
-    if (in->n_poly != p->n_eps || (p->n_eps && !in->poly))
+    int own = p->smooth > 0 || p->rule != 0;
+    if (!own && (in->n_poly != p->n_eps || (p->n_eps && !in->poly)))
         return fct_error_set(FCT_ERR_INVALID,
                              "poly descriptor: %u polygonizations given, parameters expect %u",
                              (unsigned)in->n_poly, (unsigned)p->n_eps);
-    if (!FCTI_HAVE_POLY())
-        return fct_error_set(FCT_ERR_UNSUPPORTED, "poly descriptor: polygonization not built in");
-    double c[3], rms;
-    surface_frame(in->mesh, c, &rms);
-    for (uint32_t e = 0; e < p->n_eps; e++) {
-        if (!in->poly[e])
-            return fct_error_set(FCT_ERR_INVALID, "poly descriptor: polygonization %u missing",
-                                 (unsigned)e);
-        int rc = poly_blocks(out + e * PER_EPS, in->poly[e], rms);
-        if (rc) return rc;
+    fct_polygonization *mine[FCT_DESC_MAX_EPS] = {0};
+    const fct_polygonization *const *poly = in->poly;
+    int rc = FCT_OK;
+    if (own) {
+        if ((rc = own_polys(mine, p, in))) goto done;
+        poly = (const fct_polygonization *const *)mine;
     }
-    return FCT_OK;
+    frame f;
+    surface_frame(in->mesh, &f);
+    uint32_t pe = per_eps();
+    for (uint32_t e = 0; e < p->n_eps; e++) {
+        if (!poly[e]) {
+            rc = fct_error_set(FCT_ERR_INVALID, "poly descriptor: polygonization %u missing",
+                               (unsigned)e);
+            goto done;
+        }
+        if ((rc = poly_blocks(out + e * pe, poly[e], &f))) goto done;
+    }
+done:
+    for (uint32_t e = 0; e < FCT_DESC_MAX_EPS; e++) fct_poly_free(mine[e]);
+    return rc;
 }

@@ -71,9 +71,17 @@ typedef struct fct_desc_params {
     uint32_t d2_bins;              /* D2: histogram bins */
     uint64_t seed;                 /* D2: sampler seed (fixed: deterministic vectors) */
     double d2_weight;              /* combo: weight of the D2 block against the poly blocks */
+    uint32_t smooth;               /* poly: normal-filter rounds before growth; with rule 0
+                                      and smooth 0 the vectors use in->poly, otherwise the
+                                      descriptor polygonizes in->mesh itself at each eps */
+    uint32_t rule;                 /* poly: growth rule of its own polygonizations
+                                      (fct_grow_rule: 0 base face, 1 mean normal) */
 } fct_desc_params;
 
-/* Defaults: eps 0.985, 0.945, 0.905; D2 with a fixed seed. */
+/* Defaults: eps 0.985, 0.945, 0.905; D2 with 2^19 pairs, 64 bins and a fixed
+ * seed; combo D2 weight 2; poly from its own polygonizations with 10 rounds of
+ * normal filtering and the mean-normal rule (robust to noise and face order;
+ * docs/descriptor.md has the measurements). */
 void fct_desc_params_default(fct_desc_params *p);
 
 /* Canonical text form ("eps=0.985,0.945,0.905;d2_samples=...;...") written

@@ -8,7 +8,7 @@
 /* Perimeter, boundary vertex count and elongation of region r from its loops:
  * the loops are projected on the region's plane and their area moments
  * summed (Green's theorem; holes run the other way and subtract). */
-static void region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
+void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
 {
     const double *n = v->normal + 3u * r;
     /* In-plane basis u, w with u _|_ n. */
@@ -66,10 +66,6 @@ static void region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
 
 uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygonization *p)
 {
-    if (!FCTI_HAVE_POLY()) {
-        fct_error_set(FCT_ERR_UNSUPPORTED, "signature: polygonization not built in");
-        return 0;
-    }
     fct_poly_view v;
     fct_poly_view_get(p, &v);
     uint32_t R = v.n_regions;
@@ -92,7 +88,7 @@ uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygo
             s->normal[k] = v.normal[3u * r + k];
             s->centroid[k] = v.centroid[3u * r + k];
         }
-        region_shape(&v, r, s);
+        fcti_region_shape(&v, r, s);
     }
     free(key);
     return R;

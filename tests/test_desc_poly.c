@@ -1,0 +1,151 @@
+/* The polygon-size signature and the poly / combo descriptors on generated
+ * solids whose polygons are known. */
+#include "facet_descriptor.h"
+#include "fct_test.h"
+
+static fct_polygonization *polygonize(const fct_mesh *m, fct_halfedge **he, double eps)
+{
+    fct_polygonization *p = NULL;
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    o.eps = eps;
+    if (fct_halfedge_new(he, m) || fct_poly_new(&p, m, *he, &o)) return NULL;
+    return p;
+}
+
+/* A 1 x 2 x 3 box: six rectangles.  Largest: the two 2 x 3 sides (share
+ * 6/22 each), compactness 4 pi 6 / 10^2, elongation 1 - 2/3 (a rectangle's
+ * variances along its sides are L^2/12, so sqrt(l2/l1) = short/long). */
+static void test_signature_box(void)
+{
+    fct_mesh *m = NULL;
+    fct_halfedge *he = NULL;
+    CHECK_EQ_INT(fct_gen_box(&m, 1, 2, 3, 3), 0);
+    fct_polygonization *p = polygonize(m, &he, 0.985);
+    CHECK(p != NULL);
+    if (!p) goto done;
+    fct_sig_polygon s[8];
+    CHECK_EQ_INT(fct_desc_signature(NULL, 0, p), 6);
+    CHECK_EQ_INT(fct_desc_signature(s, 8, p), 6);
+    double sum = 0;
+    for (int i = 0; i < 6; i++) {
+        sum += s[i].area_share;
+        CHECK_EQ_INT(s[i].rank, i);
+        if (i) CHECK(s[i].area <= s[i - 1].area);
+        CHECK_EQ_INT(s[i].n_holes, 0);
+        CHECK_EQ_INT(s[i].n_triangles, 18);
+        CHECK(s[i].n_vertices >= 4);
+    }
+    CHECK_NEAR(sum, 1, 1e-12);
+    CHECK_NEAR(s[0].area, 6, 1e-9);
+    CHECK_NEAR(s[0].area_share, 6.0 / 22, 1e-12);
+    CHECK_NEAR(s[0].perimeter, 10, 1e-9);
+    CHECK_NEAR(s[0].compactness, 4 * M_PI * 6 / 100, 1e-9);
+    CHECK_NEAR(s[0].elongation, 1 - 2.0 / 3, 1e-9);
+    CHECK_NEAR(fabs(s[0].normal[0]), 1, 1e-12); /* the 2 x 3 sides face x */
+    CHECK_NEAR(fabs(s[0].centroid[0]), 0.5, 1e-12);
+    CHECK_NEAR(s[5].area, 2, 1e-9); /* 1 x 2 */
+    CHECK_NEAR(s[5].elongation, 0.5, 1e-9);
+    /* a short buffer gets the largest ones */
+    fct_sig_polygon two[2];
+    CHECK_EQ_INT(fct_desc_signature(two, 2, p), 6);
+    CHECK(two[0].region == s[0].region && two[1].region == s[1].region);
+done:
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
+static int describe(float *out, fct_desc_kind k, const fct_desc_params *prm, const fct_mesh *m)
+{
+    fct_halfedge *he = NULL;
+    fct_polygonization *poly[FCT_DESC_MAX_EPS] = {0};
+    int rc = fct_halfedge_new(&he, m);
+    for (uint32_t e = 0; rc == 0 && e < prm->n_eps; e++) {
+        fct_poly_opts o;
+        fct_poly_opts_default(&o);
+        o.eps = prm->eps[e];
+        rc = fct_poly_new(&poly[e], m, he, &o);
+    }
+    fct_desc_input in = {m, he, prm->n_eps, (const fct_polygonization *const *)poly};
+    if (rc == 0) rc = fct_desc_compute(out, 2048, k, prm, &in);
+    for (uint32_t e = 0; e < prm->n_eps; e++) fct_poly_free(poly[e]);
+    fct_halfedge_free(he);
+    return rc;
+}
+
+/* Rotating, scaling, moving (and with `shuffle` re-ordering) a solid moves
+ * its vector much less than changing the solid; the same input gives the
+ * same vector. */
+static void check_invariance(const fct_desc_params *prm, fct_desc_kind k, int shuffle)
+{
+    static float a[2048], b[2048], c[2048], d[2048];
+    fct_mesh *cyl = NULL, *cone = NULL;
+    uint32_t sl = getenv("FCT_SANITIZED") ? 24 : 48;
+    CHECK_EQ_INT(fct_gen_cylinder(&cyl, 1, 3, sl, 6), 0);
+    CHECK_EQ_INT(fct_gen_cone(&cone, 1, 3, sl, 6), 0);
+    int dim = describe(a, k, prm, cyl);
+    CHECK_EQ_INT(dim, (int)fct_desc_dim(k, prm));
+    if (dim <= 0) goto done;
+    CHECK_EQ_INT(describe(b, k, prm, cyl), dim);
+    CHECK(!memcmp(a, b, sizeof(float) * (size_t)dim));
+    double R[9], t[3] = {1, 2, 3}, ax[3] = {0.3, -1, 0.5};
+    fct_rotation_axis_angle(R, ax, 1.1);
+    fct_mesh_transform(cyl, R, 0.25, t);
+    if (shuffle) CHECK_EQ_INT(fct_mesh_shuffle(cyl, 7), 0);
+    CHECK_EQ_INT(describe(c, k, prm, cyl), dim);
+    CHECK_EQ_INT(describe(d, k, prm, cone), dim);
+    double same = fct_desc_distance(k, a, c, (uint32_t)dim);
+    double other = fct_desc_distance(k, a, d, (uint32_t)dim);
+    CHECK_MSG(same < 0.25 * other, "%s smooth %u rule %u: moved copy %g, other solid %g",
+              fct_desc_kind_name(k), (unsigned)prm->smooth, (unsigned)prm->rule, same, other);
+done:
+    fct_mesh_free(cyl);
+    fct_mesh_free(cone);
+}
+
+static void test_poly_invariance(void)
+{
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    if (getenv("FCT_SANITIZED")) p.d2_samples = 1u << 14;
+    check_invariance(&p, FCT_DESC_POLY, 1);
+    check_invariance(&p, FCT_DESC_COMBO, 1);
+    /* Paper-mode polygonizations from the input: the base-face rule makes the
+     * regions depend on face order (a 48-sided cylinder's side splits into
+     * other strips), so only the rigid motion is checked here; that the
+     * defaults resist re-ordering is the point of the mean-normal rule. */
+    p.smooth = 0;
+    p.rule = 0;
+    check_invariance(&p, FCT_DESC_POLY, 0);
+}
+
+static void test_poly_input_checks(void)
+{
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    p.smooth = 0;
+    p.rule = 0;
+    fct_mesh *m = NULL;
+    fct_halfedge *he = NULL;
+    CHECK_EQ_INT(fct_gen_box(&m, 1, 1, 1, 2), 0);
+    fct_polygonization *one = polygonize(m, &he, 0.985);
+    const fct_polygonization *arr[1] = {one};
+    fct_desc_input in = {m, he, 1, arr};
+    static float out[2048];
+    CHECK(fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &in) == FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "expect 3");
+    p.n_eps = 1;
+    int dim = fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &in);
+    CHECK_EQ_INT(dim, (int)fct_desc_dim(FCT_DESC_POLY, &p));
+    CHECK(fct_desc_compute(out, 5, FCT_DESC_POLY, &p, &in) == FCT_ERR_LIMIT);
+    fct_desc_params_default(&p); /* own polygonizations: poly[] not needed, he optional */
+    fct_desc_input bare = {m, NULL, 0, NULL};
+    CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &bare),
+                 (int)fct_desc_dim(FCT_DESC_POLY, &p));
+    fct_poly_free(one);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
+FCT_TESTS(TEST(test_signature_box), TEST(test_poly_invariance), TEST(test_poly_input_checks))
