@@ -41,6 +41,31 @@ static void test_listed_counts(void)
     }
 }
 
+/* Written as OFF and as big-endian binary PLY, the mesh reads back the same. */
+static void round_trip(const fct_mesh *m, const char *name)
+{
+    const fct_write_opts opts[2] = {{FCT_FMT_OFF, 0, 0, 1}, {FCT_FMT_PLY, 1, 1, 1}};
+    for (int k = 0; k < 2; k++) {
+        char *buf = NULL;
+        size_t len = 0;
+        FILE *fp = open_memstream(&buf, &len);
+        CHECK(fp != NULL);
+        if (!fp) return;
+        CHECK_EQ_INT(fct_mesh_write_file(m, fp, "mem", &opts[k]), 0);
+        fclose(fp);
+        fct_mesh *r = NULL;
+        CHECK_MSG(fct_mesh_read_memory(&r, buf, len, opts[k].format, "mem") == 0, "%s: %s", name,
+                  fct_last_error());
+        int same = r && r->n_vertices == m->n_vertices && r->n_faces == m->n_faces &&
+                   r->n_triangles == m->n_triangles &&
+                   !memcmp(r->positions, m->positions, 24 * (size_t)m->n_vertices) &&
+                   !memcmp(r->triangles, m->triangles, 12 * (size_t)m->n_triangles);
+        CHECK_MSG(same, "%s: round trip %d differs", name, k);
+        fct_mesh_free(r);
+        free(buf);
+    }
+}
+
 /* Every file in cgal/ and paper/ reads, except b9.ply which has no faces. */
 static void test_every_file(void)
 {
@@ -66,6 +91,7 @@ static void test_every_file(void)
                 CHECK_STR_CONTAINS(fct_last_error(), "22300 vertices but no faces");
             } else {
                 CHECK_MSG(rc == 0 && m && m->n_triangles > 0, "%s: %s", e->d_name, fct_last_error());
+                if (m) round_trip(m, e->d_name);
             }
             fct_mesh_free(m);
             n++;
