@@ -1,7 +1,7 @@
 /* bench_poly: speed and memory of the polygonization (issue 3 targets).
  *
  *   bench_poly [--sizes 100000,1000000,4000000] [--eps 0.985] [--data DIR]
- *              [--reps N] [--tmp DIR] [--fresh-memory]
+ *              [--reps N] [--tmp DIR] [--fresh-memory] [--plot OUT.svg]
  *
  * For each size: a bumpy sphere (curved, with low-amplitude waves so regions
  * are realistic) and a plain UV sphere of about that many triangles; then
@@ -14,6 +14,7 @@
  * <= 50 ns/triangle; 1M-triangle binary PLY file to file <= 0.3 s; peak
  * memory <= 150 B per input triangle. */
 #include "facet_engine.h"
+#include "facet_render.h"
 
 #include <malloc.h>
 #include <math.h>
@@ -103,6 +104,10 @@ static void print_row(const char *name, const result *r, long rss_kb)
 /* Run fn(arg) in a child; it writes a result through a pipe. */
 typedef int (*case_fn)(const void *arg, result *r);
 
+/* Points of the time plot (--plot): triangles and CPU seconds per case. */
+static double plot_faces[64], plot_secs[64];
+static uint32_t plot_n;
+
 static void run_case(const char *name, case_fn fn, const void *arg)
 {
     int fd[2];
@@ -130,6 +135,10 @@ static void run_case(const char *name, case_fn fn, const void *arg)
         return;
     }
     print_row(name, &r, ru.ru_maxrss);
+    if (plot_n < 64) {
+        plot_faces[plot_n] = r.tris;
+        plot_secs[plot_n++] = r.t_cpu;
+    }
 }
 
 typedef struct gen_arg {
@@ -205,7 +214,7 @@ int main(int argc, char **argv)
     size_t sizes[8] = {100000, 1000000, 4000000};
     int n_sizes = 3;
     const char *data = getenv("FCT_SHARED_DATA");
-    const char *tmp = "/tmp";
+    const char *tmp = "/tmp", *plot = NULL;
     if (!data || !*data) data = "../shared/data";
     /* As facetdb polygonize and sweep do: reuse freed memory (fewer page
      * faults from one repetition to the next); --fresh-memory turns it off. */
@@ -229,10 +238,12 @@ int main(int argc, char **argv)
             if (reps < 1) reps = 1;
         } else if (!strcmp(argv[i], "--tmp") && i + 1 < argc) {
             tmp = argv[++i];
+        } else if (!strcmp(argv[i], "--plot") && i + 1 < argc) {
+            plot = argv[++i];
         } else if (!strcmp(argv[i], "--fresh-memory")) { /* read above */
         } else {
             fprintf(stderr, "usage: bench_poly [--sizes N,N] [--eps E] [--data DIR] [--reps N] "
-                            "[--tmp DIR] [--fresh-memory]\n");
+                            "[--tmp DIR] [--fresh-memory] [--plot OUT.svg]\n");
             return 2;
         }
     }
@@ -257,6 +268,22 @@ int main(int argc, char **argv)
         snprintf(path, sizeof path, "%s/%s", data, real[i]);
         if (access(path, R_OK)) continue;
         run_case(real[i], case_file, path);
+    }
+    if (plot) {
+        /* Fig. 5 of the paper: time against size for the cases above
+         * (points sorted by size so the line runs left to right). */
+        for (uint32_t a = 1; a < plot_n; a++)
+            for (uint32_t b = a; b > 0 && plot_faces[b - 1] > plot_faces[b]; b--) {
+                double tf = plot_faces[b], ts = plot_secs[b];
+                plot_faces[b] = plot_faces[b - 1], plot_secs[b] = plot_secs[b - 1];
+                plot_faces[b - 1] = tf, plot_secs[b - 1] = ts;
+            }
+        char title[64];
+        snprintf(title, sizeof title, "Polygonization time, eps %.3f", eps_opt);
+        FILE *fp = fopen(plot, "w");
+        if (!fp || fct_plot_time_svg(fp, title, plot_n, plot_faces, plot_secs) != 0)
+            fprintf(stderr, "bench_poly: cannot write %s: %s\n", plot, fp ? fct_last_error() : "open failed");
+        if (fp) fclose(fp);
     }
     printf("file to file (binary PLY in and out; 'hedge' column = read time):\n");
     for (int i = 0; i < n_sizes; i++) {

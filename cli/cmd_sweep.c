@@ -1,7 +1,9 @@
 /* facetdb sweep: one Table I row (Saha & Biswas) per threshold for a mesh. */
 #include "cli.h"
 #include "facet_engine.h"
+#include "facet_render.h"
 
+#include <errno.h>
 #include <getopt.h>
 #include <malloc.h>
 #include <math.h>
@@ -9,7 +11,7 @@
 
 const char cmd_sweep_usage[] =
     "usage: facetdb sweep [--eps LIST] [--format table|csv|json] [--rule base|mean]\n"
-    "                     [--place average|lsq] [--smooth N] MESH\n"
+    "                     [--place average|lsq] [--smooth N] [--plot OUT.svg] MESH\n"
     "\n"
     "Polygonize MESH once per threshold and print one Table I row each: object,\n"
     "eps, area A, %dA, volume V, %dV, #v, #P, P_s and compression C (eq. 2 with\n"
@@ -19,6 +21,8 @@ const char cmd_sweep_usage[] =
     "    --eps LIST     comma-separated thresholds (default 1,0.985,0.945,0.905)\n"
     "    --format F     table (default), csv (the columns of the paper's\n"
     "                   table1.csv) or json (an array of objects)\n"
+    "    --plot OUT.svg compression, |%dA| and |%dV| against eps as an SVG\n"
+    "                   (the paper's Figs. 2-4; no volume panel for open meshes)\n"
     "    --rule, --place, --smooth\n"
     "                   as for 'facetdb polygonize'\n"
     "\n"
@@ -93,9 +97,12 @@ int cmd_sweep(int argc, char **argv)
                                        {"rule", required_argument, NULL, 'r'},
                                        {"place", required_argument, NULL, 'p'},
                                        {"smooth", required_argument, NULL, 's'},
+                                       {"plot", required_argument, NULL, 'P'},
                                        {NULL, 0, NULL, 0}};
     double eps[MAX_EPS] = {1.0, 0.985, 0.945, 0.905};
     int n_eps = 4, fmt = 0, c;
+    const char *plot = NULL;
+    double C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
     long n;
     fct_poly_opts o;
     fct_poly_opts_default(&o);
@@ -133,6 +140,7 @@ int cmd_sweep(int argc, char **argv)
                 return cli_usage_error("sweep", "smoothing '%s' is not in 0..1000", optarg);
             o.smooth_normals = (int)n;
             break;
+        case 'P': plot = optarg; break;
         case ':': return cli_usage_error("sweep", "option '%s' needs a value", argv[optind - 1]);
         default: return cli_usage_error("sweep", "unknown option '%s'", argv[optind - 1]);
         }
@@ -169,10 +177,26 @@ int cmd_sweep(int argc, char **argv)
             goto done;
         }
         row_out(fmt, obj, &r, i == 0);
+        C[i] = r.compression;
+        dA[i] = r.dA_pct;
+        dV[i] = r.dV_pct;
         fct_poly_free(p);
         cli_progress("sweep", (size_t)i + 1, (size_t)n_eps);
     }
     if (fmt == 2) printf("]\n");
+    if (plot) {
+        FILE *fp = fopen(plot, "w");
+        if (!fp) {
+            ret = cli_error("cannot write '%s': %s", plot, strerror(errno));
+            goto done;
+        }
+        int prc = fct_plot_sweep_svg(fp, obj, (uint32_t)n_eps, eps, C, dA, dV);
+        if (fclose(fp) != 0 && prc == 0) prc = FCT_ERR_IO;
+        if (prc) {
+            ret = cli_error("cannot write '%s': %s", plot, fct_last_error());
+            goto done;
+        }
+    }
     ret = CLI_OK;
 done:
     fct_halfedge_free(he);
