@@ -87,7 +87,9 @@ static int describe(bench *b, const fct_mesh *m, float *row, double *t_poly, dou
     fct_polygonization *poly[FCT_DESC_MAX_EPS] = {0};
     int rc = fct_halfedge_new(&he, m);
     double t0 = fct_time_now();
-    for (uint32_t e = 0; rc == 0 && e < b->params.n_eps; e++) {
+    /* the paper-mode polygonizations only feed poly without smooth/rule */
+    int need_poly = b->params.smooth == 0 && b->params.rule == 0;
+    for (uint32_t e = 0; rc == 0 && need_poly && e < b->params.n_eps; e++) {
         fct_poly_opts o;
         fct_poly_opts_default(&o);
         o.eps = b->params.eps[e];
@@ -95,8 +97,23 @@ static int describe(bench *b, const fct_mesh *m, float *row, double *t_poly, dou
     }
     *t_poly = fct_time_now() - t0;
     fct_desc_input in = {m, he, b->params.n_eps, (const fct_polygonization *const *)poly};
+    int kp = -1, kd = -1;
+    for (uint32_t k = 0; k < b->n_kinds; k++) {
+        if (b->kinds[k] == FCT_DESC_POLY) kp = (int)k;
+        if (b->kinds[k] == FCT_DESC_D2) kd = (int)k;
+    }
     for (uint32_t k = 0; rc == 0 && k < b->n_kinds; k++) {
         t0 = fct_time_now();
+        if (b->kinds[k] == FCT_DESC_COMBO && kp >= 0 && kd >= 0 && kp < (int)k && kd < (int)k) {
+            /* combo is poly followed by d2 * d2_weight (as fct_desc_compute
+             * builds it): assemble it instead of computing both again */
+            float *o = row + b->off[k];
+            memcpy(o, row + b->off[kp], sizeof(float) * b->dim[kp]);
+            for (uint32_t i = 0; i < b->dim[kd]; i++)
+                o[b->dim[kp] + i] = (float)(row[b->off[kd] + i] * b->params.d2_weight);
+            t_desc[k] = t_desc[kp] + t_desc[kd];
+            continue;
+        }
         int d = fct_desc_compute(row + b->off[k], b->dim[k], b->kinds[k], &b->params, &in);
         t_desc[k] = fct_time_now() - t0;
         if (d < 0) rc = d;
@@ -311,7 +328,8 @@ int main(int argc, char **argv)
     double med_faces = tmp[n / 2];
     for (uint32_t i = 0; i < n; i++) tmp[i] = b.t_poly[i] * 1e3;
     qsort(tmp, n, sizeof(double), cmp_double);
-    printf("median faces %.0f; polygonization (%u eps) median %.2f ms\n", med_faces,
+    printf("median faces %.0f; paper polygonizations (%u eps, unused by the kinds when smooth or "
+           "rule are set) median %.2f ms\n", med_faces,
            (unsigned)b.params.n_eps, tmp[n / 2]);
     for (uint32_t k = 0; k < b.n_kinds; k++) {
         double per20k = 0;
