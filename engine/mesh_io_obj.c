@@ -38,19 +38,22 @@ static int at_stmt_end(fcti_text *t)
 static void skip_stmt(fcti_text *t)
 {
     const char *p = t->p, *e = t->end;
-    while (p < e) {
-        if (*p == '\n') {
-            t->line++;
-            if (p > t->p && (p[-1] == '\\' || (p[-1] == '\r' && p - 1 > t->p && p[-2] == '\\'))) {
-                p++;
-                continue;
-            }
-            p++;
-            break;
+    for (;;) {
+        const char *nl = memchr(p, '\n', (size_t)(e - p));
+        if (!nl) {
+            t->p = e;
+            return;
         }
-        p++;
+        t->line++;
+        const char *q = nl;
+        while (q > t->p && q[-1] == '\r') q--;
+        if (q > t->p && q[-1] == '\\') {
+            p = nl + 1;
+            continue;
+        }
+        t->p = nl + 1;
+        return;
     }
-    t->p = p;
 }
 
 int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
@@ -161,7 +164,7 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                 }
                 fv[n++] = (uint32_t)idx;
             }
-            uint32_t *ix = fcti_faces_add(&fb, (uint32_t)n);
+            uint32_t *ix = fcti_faces_add_fast(&fb, (uint32_t)n);
             if (!ix) {
                 rc = FCT_ERR_NOMEM;
                 goto done;

@@ -17,6 +17,66 @@ static const double pow10_exact[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6, 
                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                        1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
+#if defined(__SIZEOF_INT128__) && defined(__LDBL_MANT_DIG__) && __LDBL_MANT_DIG__ >= 64
+/* 17- to 19-digit mantissas (what %.17g prints) exceed 2^53, so Clinger's
+ * path does not apply; strtod is slow.  Instead: divide in 64-bit-mantissa
+ * long double (w and 10^k exact, so the candidate is within one ulp), then
+ * decide the correct rounding with exact 128-bit integer comparisons against
+ * the two midpoints around the candidate.  Anything outside the cases this
+ * can decide returns 0 and goes to strtod. */
+#define FCTI_EXACT_DIV 1
+__extension__ typedef unsigned __int128 u128;
+static const long double pow10_ld[23] = {1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,  1e7L,
+                                         1e8L,  1e9L,  1e10L, 1e11L, 1e12L, 1e13L, 1e14L, 1e15L,
+                                         1e16L, 1e17L, 1e18L, 1e19L, 1e20L, 1e21L, 1e22L};
+
+static u128 pow10_u128(int k)
+{
+    u128 p = 1;
+    for (int i = 0; i < k; i++) p *= 10;
+    return p;
+}
+
+/* Sign of w / 10^k - mid * 2^(q-1) for q < 0; 2 when it does not fit. */
+static int cmp_mid(uint64_t w, u128 p10, uint64_t mid, int q)
+{
+    int s = -q;
+    if (s + 1 > 63) return 2;
+    u128 a = (u128)w << (s + 1);
+    u128 b = (u128)mid * p10; /* < 2^54 * 2^74 */
+    return a < b ? -1 : a > b;
+}
+
+static int exact_div(uint64_t w, int k, double *out)
+{
+    double d = (double)((long double)w / pow10_ld[k]);
+    u128 p10 = pow10_u128(k);
+    for (int iter = 0; iter < 3; iter++) {
+        uint64_t bits;
+        memcpy(&bits, &d, 8);
+        int be = (int)((bits >> 52) & 0x7ff);
+        uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
+        int q = be - 1075; /* d = m * 2^q */
+        if (be == 0 || m == (1ull << 52) || q >= 0) return 0; /* uneven gaps or too big */
+        int up = cmp_mid(w, p10, 2 * m + 1, q);
+        if (up == 2) return 0;
+        if (up > 0 || (up == 0 && (m & 1))) {
+            d = nextafter(d, INFINITY);
+            continue;
+        }
+        int lo = cmp_mid(w, p10, 2 * m - 1, q);
+        if (lo == 2) return 0;
+        if (lo < 0 || (lo == 0 && (m & 1))) {
+            d = nextafter(d, 0.0);
+            continue;
+        }
+        *out = d;
+        return 1;
+    }
+    return 0;
+}
+#endif
+
 static int lower_eq(const char *p, const char *end, const char *word)
 {
     size_t n = strlen(word);
@@ -132,6 +192,15 @@ const char *fcti_parse_double(const char *p, const char *end, double *out)
         *out = neg ? -d : d;
         return p;
     }
+#ifdef FCTI_EXACT_DIV
+    if (!dropped && exp10 < 0 && exp10 >= -22) {
+        double d;
+        if (exact_div(w, -exp10, &d)) {
+            *out = neg ? -d : d;
+            return p;
+        }
+    }
+#endif
     if (w == 0 && !dropped) {
         *out = neg ? -0.0 : 0.0;
         return p;

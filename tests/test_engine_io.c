@@ -37,7 +37,10 @@ static void test_parse_double_exact(void)
         "0.30000000000000004", "2.2250738585072014e-308", "4.9406564584124654e-324",
         "1.7976931348623157e308", "9007199254740993", "0.000001234", "-.5", "5.", "1e+22",
         "1e23", "8.98846567431158e307", "123.456e-7", "0.1000000000000000055511151231257827",
-        "7.2057594037927933e16", "1e-400", "00001.2500", "1.0000000000000002"};
+        "7.2057594037927933e16", "1e-400", "00001.2500", "1.0000000000000002",
+        /* exact ties between two doubles: round half to even */
+        "4503599627370496.5", "4503599627370497.5", "2251799813685248.25", "2251799813685248.75",
+        "9007199254740991.5", "1125899906842624.125", "1125899906842624.375"};
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         double a = 0, b = strtod(cases[i], NULL);
         const char *s = cases[i], *e = s + strlen(s);
@@ -47,7 +50,8 @@ static void test_parse_double_exact(void)
     /* random doubles printed at 17, 16 and 15 digits read back as strtod does */
     uint64_t st = 42;
     int bad = 0;
-    for (int i = 0; i < 20000; i++) {
+    int rounds = getenv("FCT_SANITIZED") ? 100000 : 400000;
+    for (int i = 0; i < rounds; i++) {
         uint64_t bits = fct_rand_next(&st);
         double d;
         if (i % 2) {
@@ -57,7 +61,15 @@ static void test_parse_double_exact(void)
             d = (fct_rand_unit(&st) - 0.5) * pow(10, (int)(fct_rand_next(&st) % 40) - 20);
         }
         char buf[64];
-        snprintf(buf, sizeof buf, "%.*g", 15 + i % 3, d);
+        if (i % 5 == 4) { /* a random decimal of 16-19 digits, exponent -22..0 */
+            int nd = 16 + (int)(fct_rand_next(&st) % 4), n = 0;
+            buf[n++] = (char)('1' + fct_rand_next(&st) % 9);
+            for (int j = 1; j < nd; j++) buf[n++] = (char)('0' + fct_rand_next(&st) % 10);
+            if (i % 10 == 9) buf[n - 1] = '5'; /* near ties */
+            n += snprintf(buf + n, sizeof buf - (size_t)n, "e-%d", (int)(fct_rand_next(&st) % 23));
+        } else {
+            snprintf(buf, sizeof buf, "%.*g", 15 + i % 3, d);
+        }
         double a, b = strtod(buf, NULL);
         const char *e = buf + strlen(buf);
         if (fcti_parse_double(buf, e, &a) != e || memcmp(&a, &b, 8)) bad++;
