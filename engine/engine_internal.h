@@ -31,8 +31,10 @@ int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
  * exactly at p (no leading blanks) and stops at `end` at the latest; returns
  * the first byte after the token, or NULL when there is no number there.
  * fcti_parse_double is exact (correctly rounded, like strtod in the C
- * locale): a fast path for <= 2^53 mantissas with |exp10| <= 22, strtod on a
- * bounded copy otherwise.  It accepts "nan", "inf" and "infinity" (any case,
+ * locale): a fast path for <= 2^53 mantissas with |exp10| <= 22, a long
+ * double candidate checked exactly with 128-bit integers for up to 19-digit
+ * mantissas with negative exponents down to -22, strtod on a bounded copy
+ * otherwise.  It accepts "nan", "inf" and "infinity" (any case,
  * signed) so callers can reject them with a precise message.
  */
 const char *fcti_parse_double(const char *p, const char *end, double *out);
