@@ -53,9 +53,6 @@ int fcti_read_ply(fct_mesh **out, const char *data, size_t size);
 int fcti_read_obj(fct_mesh **out, const char *data, size_t size);
 int fcti_read_stl(fct_mesh **out, const char *data, size_t size);
 
-/* Line number (1-based) of byte offset `off` in data (counts '\n'). O(off). */
-uint32_t fcti_line_of(const char *data, size_t off);
-
 /* Triangulate one polygon face (vertex ids v[0..n), positions pos) into
  * tri (room for 3 (n - 2) ids), skipping triangles that repeat a vertex id;
  * returns the number written.  Uses a fan for convex faces and ear clipping

@@ -241,14 +241,6 @@ int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt)
     return rc;
 }
 
-uint32_t fcti_line_of(const char *data, size_t off)
-{
-    uint32_t line = 1;
-    const char *p = data, *e = data + off;
-    while ((p = memchr(p, '\n', (size_t)(e - p))) != NULL) {
-        line++;
-        p++;
-    }
     return line;
 }
 
