@@ -241,9 +241,6 @@ int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt)
     return rc;
 }
 
-    return line;
-}
-
 /* ---- face lists ------------------------------------------------------------ */
 
 int fcti_faces_init(fcti_faces *b, size_t faces, size_t indices)
