@@ -54,5 +54,10 @@ ok "one argument is a usage error" '[ $rc = 2 ]'
 "$B" convert --format xyz "$T/cube.off" "$T/x" 2>/dev/null; rc=$?
 ok "unknown format is a usage error" '[ $rc = 2 ]'
 ok "help" '"$B" convert --help | grep -q "usage: facetdb convert"'
+printf 'OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n' | "$B" convert - "$T/x.off" 2> "$T/err"; rc=$?
+ok "stdin error exits 1" '[ $rc = 1 ]'
+ok "stdin error names stdin and line" 'grep -q "cannot read .<stdin>.: line 4: .*not finite" "$T/err"'
+"$B" convert "$T" "$T/x.off" 2> "$T/err"; rc=$?
+ok "directory refused" '[ $rc = 1 ] && grep -q "is a directory" "$T/err"'
 echo "$pass passed, $fail failed"
 [ $fail = 0 ]
