@@ -99,8 +99,21 @@ int pipeline_analyse(pipeline_model *m, const char *name, const void *data, size
     for (uint32_t i = 0; i < nk; i++) {
         if (kind_mask && !(kind_mask >> kinds[i] & 1u)) continue;
         uint32_t dim = fct_desc_dim(kinds[i], params);
-        int r = fct_desc_compute(m->vector_data + off, dim, kinds[i], params, &in);
-        if (r < 0) return fct_error_prefix(r, name);
+        const fct_db_vector *vp = pipeline_vector(m, FCT_DESC_POLY);
+        const fct_db_vector *vd = pipeline_vector(m, FCT_DESC_D2);
+        if (kinds[i] == FCT_DESC_COMBO && vp && vd && vp->dim + vd->dim == dim) {
+            /* combo is the poly vector followed by the D2 vector times
+             * d2_weight (facet_descriptor.h): assemble it rather than
+             * polygonize and sample again (a third of index time).
+             * tests/test_db_pipeline.c checks it equals fct_desc_compute. */
+            float *o = m->vector_data + off;
+            memcpy(o, vp->data, vp->dim * sizeof *o);
+            for (uint32_t j = 0; j < vd->dim; j++)
+                o[vp->dim + j] = (float)(vd->data[j] * params->d2_weight);
+        } else {
+            int r = fct_desc_compute(m->vector_data + off, dim, kinds[i], params, &in);
+            if (r < 0) return fct_error_prefix(r, name);
+        }
         m->vectors[m->n_vectors++] =
             (fct_db_vector){kinds[i], fct_desc_version(kinds[i]), dim, m->vector_data + off};
         off += dim;

@@ -1,0 +1,84 @@
+/* The per-model pipeline of the database commands (cli/pipeline.c, compiled
+ * into this test): levels, signatures and vectors of every kind, the
+ * assembled combo vector equal to fct_desc_compute's, determinism, and
+ * invariance of the poly vector's nearest match under a pose change. */
+#include "../cli/pipeline.c"
+#include "fct_test.h"
+
+static int write_mesh(fct_mesh *m, char *path, size_t cap, const char *name)
+{
+    fct_t_tmp_path(path, cap, name);
+    return fct_mesh_write(m, path, NULL);
+}
+
+static void test_pipeline_kinds(void)
+{
+    fct_mesh *m = NULL;
+    char path[4200];
+    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 2, 24, 3), 0);
+    if (!m) return;
+    CHECK_EQ_INT(write_mesh(m, path, sizeof path, "pipeline_cyl.off"), 0);
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    pipeline_model a, b;
+    CHECK_EQ_INT(pipeline_analyse_file(&a, path, &p, 0, 1), 0);
+    CHECK_EQ_INT(pipeline_analyse_file(&b, path, &p, 0, 0), 0);
+    CHECK_EQ_INT(a.n_levels, p.n_eps);
+    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
+    uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
+    CHECK_EQ_INT(a.n_vectors, nk);
+    for (uint32_t l = 0; l < a.n_levels; l++) {
+        CHECK_NEAR(a.levels[l].report.eps, p.eps[l], 0);
+        CHECK(a.levels[l].n_polygons >= 3); /* two caps and at least one side */
+        for (uint32_t i = 1; i < a.levels[l].n_polygons; i++)
+            CHECK(a.levels[l].polygons[i - 1].area >= a.levels[l].polygons[i].area);
+    }
+    /* Every vector equals fct_desc_compute's (combo is assembled). */
+    fct_desc_input in = {a.mesh, a.he, a.n_levels, (const fct_polygonization *const *)a.poly};
+    for (uint32_t i = 0; i < a.n_vectors; i++) {
+        const fct_db_vector *v = &a.vectors[i];
+        float *x = malloc(v->dim * sizeof *x);
+        CHECK_EQ_INT(fct_desc_compute(x, v->dim, v->kind, &p, &in), v->dim);
+        int same = 1;
+        for (uint32_t j = 0; j < v->dim; j++) same &= x[j] == v->data[j];
+        CHECK_MSG(same, "kind %s differs from fct_desc_compute", fct_desc_kind_name(v->kind));
+        CHECK(!memcmp(v->data, b.vectors[i].data, v->dim * sizeof(float))); /* deterministic */
+        CHECK_EQ_INT(v->version, fct_desc_version(v->kind));
+        free(x);
+    }
+    fct_db_entry e;
+    pipeline_entry(&a, &e);
+    CHECK_EQ_INT(e.model.n_triangles, m->n_triangles);
+    CHECK(e.model.volume > 0);
+    /* Only the asked kind. */
+    pipeline_model c;
+    CHECK_EQ_INT(pipeline_analyse_file(&c, path, &p, 1u << FCT_DESC_D2, 0), 0);
+    CHECK_EQ_INT(c.n_vectors, 1);
+    CHECK(pipeline_vector(&c, FCT_DESC_D2) != NULL && pipeline_vector(&c, FCT_DESC_POLY) == NULL);
+    pipeline_model_release(&c);
+    CHECK_EQ_INT(pipeline_analyse_file(&c, path, &p, PIPELINE_NO_VECTORS, 0), 0);
+    CHECK_EQ_INT(c.n_vectors, 0);
+    pipeline_model_release(&c);
+    pipeline_model_release(&a);
+    pipeline_model_release(&b);
+    fct_mesh_free(m);
+}
+
+static void test_pipeline_errors(void)
+{
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    pipeline_model a;
+    char path[4200];
+    fct_t_tmp_path(path, sizeof path, "pipeline_missing.off");
+    remove(path);
+    CHECK(pipeline_analyse_file(&a, path, &p, 0, 0) != 0);
+    CHECK_STR_CONTAINS(fct_last_error(), "pipeline_missing.off");
+    pipeline_model_release(&a);
+    const char bad[] = "OFF\n3 1 0\n0 0 0\n1 0 0\n";
+    CHECK(pipeline_analyse(&a, "bad.off", bad, sizeof bad - 1, &p, 0, 0) != 0);
+    CHECK_STR_CONTAINS(fct_last_error(), "bad.off");
+    pipeline_model_release(&a);
+}
+
+FCT_TESTS(TEST(test_pipeline_kinds), TEST(test_pipeline_errors))
