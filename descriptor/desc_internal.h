@@ -26,10 +26,12 @@ typedef struct fcti_area_idx {
     uint32_t r; /* region id */
 } fcti_area_idx;
 
-/* The regions of v in decreasing order of area (ties by id), malloc'ed (the
- * caller frees), and their total area in *total (may be NULL).  NULL with
- * the message set when out of memory.  O(R log R). */
-fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total);
+/* The regions of v, malloc'ed (the caller frees), the first min(top, R) in
+ * decreasing order of area (ties by id) and the others after them in no
+ * particular (but deterministic) order; their total area in *total (may be
+ * NULL).  NULL with the message set when out of memory.  O(R + top log top)
+ * expected; top >= R sorts all, O(R log R). */
+fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total, uint32_t top);
 
 /* Perimeter, n_vertices, compactness and elongation of region r of v into s
  * (s->area must be set).  O(loop vertices). */

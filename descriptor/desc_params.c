@@ -166,9 +166,10 @@ int fct_desc_kind_parse(const char *name, fct_desc_kind *out)
 
 /* Encoding versions.  poly: 1 = four blocks per eps from the paper-mode
  * polygonizations; 2 = seven weighted blocks per eps, own polygonizations
- * when smooth/rule ask for them; 3 = square roots of the histogram bins.  d2: 1 = independent pairs, 2 = all pairs of
+ * when smooth/rule ask for them; 3 = square roots of the histogram bins;
+ * 4 = shape blocks from the 128 largest polygons only.  d2: 1 = independent pairs, 2 = all pairs of
  * sqrt(2 d2_samples) points (docs/descriptor.md has the history). */
-#define POLY_VERSION 3u
+#define POLY_VERSION 4u
 #define D2_VERSION 2u
 
 uint32_t fct_desc_version(fct_desc_kind k)

@@ -23,7 +23,9 @@ static const uint32_t block_len[N_BLOCKS] = {14, 16, 12, 12, 24, 8, 8};
  * search on FT + mAP, rounded; docs/descriptor.md).  A radial block (polygon
  * centroid distance from the centre) was tried and tuned to weight 0. */
 static const double block_w[N_BLOCKS] = {3, 0.5, 1, 1.5, 1, 0.7, 0.7};
-#define TOP_M 32 /* polygons that enter the pair blocks */
+#define TOP_M 32      /* polygons that enter the pair blocks */
+#define TOP_SHAPE 128 /* polygons that enter the shape blocks */
+#define TOP_SORTED 128 /* the cumulative grid's last k; no block needs more in order */
 #define LOGA_LO (-12.0)
 #define DIST_HI 2.5
 
@@ -136,7 +138,7 @@ static int poly_blocks(float *out, const fct_polygonization *poly, const frame *
     uint32_t R = v.n_regions;
     if (R == 0) return fct_error_set(FCT_ERR_EMPTY, "poly descriptor: no polygons");
     double total;
-    fcti_area_idx *ord = fcti_regions_by_area(&v, &total);
+    fcti_area_idx *ord = fcti_regions_by_area(&v, &total, TOP_SORTED);
     if (!ord) return FCT_ERR_NOMEM;
     if (!(total > 0)) total = 1;
 
@@ -162,11 +164,13 @@ static int poly_blocks(float *out, const fct_polygonization *poly, const frame *
         uint32_t na = block_len[B_AXIS] / 3;
         for (int k = 0; k < 3; k++)
             fcti_hist_add(blk[B_AXIS] + k * na, na, 0, 1, fabs(dot3(n, f->axis + 3 * k)), share);
-        fct_sig_polygon s;
-        s.area = ord[i].a;
-        fcti_region_shape(&v, r, &s);
-        fcti_hist_add(blk[B_COMP], block_len[B_COMP], 0, 1, s.compactness, share);
-        fcti_hist_add(blk[B_ELON], block_len[B_ELON], 0, 1, s.elongation, share);
+        if (i < TOP_SHAPE) { /* the rest weigh little and cost a loop walk each */
+            fct_sig_polygon s;
+            s.area = ord[i].a;
+            fcti_region_shape(&v, r, &s);
+            fcti_hist_add(blk[B_COMP], block_len[B_COMP], 0, 1, s.compactness, share);
+            fcti_hist_add(blk[B_ELON], block_len[B_ELON], 0, 1, s.elongation, share);
+        }
     }
     while (ki < ncum) blk[B_CUM][ki++] = acc;
     for (uint32_t i = 0; i < ncum; i++) blk[B_CUM][i] /= ncum;

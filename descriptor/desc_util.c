@@ -18,6 +18,13 @@ double fcti_tri_area(const fct_mesh *m, uint32_t t, double centroid[3])
     return 0.5 * sqrt(nx * nx + ny * ny + nz * nz);
 }
 
+static void swap_idx(fcti_area_idx *a, fcti_area_idx *b)
+{
+    fcti_area_idx t = *a;
+    *a = *b;
+    *b = t;
+}
+
 static int cmp_area_desc(const void *x, const void *y)
 {
     const fcti_area_idx *a = x, *b = y;
@@ -25,7 +32,36 @@ static int cmp_area_desc(const void *x, const void *y)
     return a->r < b->r ? -1 : a->r > b->r;
 }
 
-fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total)
+/* Reorder a[0..n) so that its k first entries (k < n) are the k first in
+ * cmp_area_desc order (unsorted): quickselect with a median-of-three pivot,
+ * deterministic.  O(n) expected. */
+static void select_top(fcti_area_idx *a, size_t n, size_t k)
+{
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (cmp_area_desc(&a[mid], &a[lo]) < 0) swap_idx(&a[mid], &a[lo]);
+        if (cmp_area_desc(&a[hi], &a[lo]) < 0) swap_idx(&a[hi], &a[lo]);
+        if (cmp_area_desc(&a[hi], &a[mid]) < 0) swap_idx(&a[hi], &a[mid]);
+        fcti_area_idx pivot = a[mid];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (cmp_area_desc(&a[i], &pivot) < 0) i++;
+            while (cmp_area_desc(&a[j], &pivot) > 0) j--;
+            if (i <= j) {
+                swap_idx(&a[i], &a[j]);
+                i++;
+                if (j == 0) break;
+                j--;
+            }
+        }
+        if (k <= j) hi = j;
+        else if (k >= i) lo = i;
+        else return;
+    }
+}
+
+fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total, uint32_t top)
 {
     uint32_t R = v->n_regions;
     fcti_area_idx *ord = malloc(sizeof *ord * (R ? R : 1));
@@ -39,7 +75,12 @@ fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total)
         ord[r].r = r;
         s += v->area[r];
     }
-    qsort(ord, R, sizeof *ord, cmp_area_desc);
+    if (top < R) {
+        select_top(ord, R, top);
+        qsort(ord, top, sizeof *ord, cmp_area_desc);
+    } else {
+        qsort(ord, R, sizeof *ord, cmp_area_desc);
+    }
     if (total) *total = s;
     return ord;
 }

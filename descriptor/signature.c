@@ -71,7 +71,7 @@ uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygo
     uint32_t R = v.n_regions;
     if (cap == 0 || R == 0) return R;
     double total;
-    fcti_area_idx *key = fcti_regions_by_area(&v, &total);
+    fcti_area_idx *key = fcti_regions_by_area(&v, &total, cap);
     if (!key) return 0;
     uint32_t n = R < cap ? R : cap;
     for (uint32_t i = 0; i < n; i++) {

@@ -56,6 +56,35 @@ done:
     fct_mesh_free(m);
 }
 
+/* The first k of a short buffer are the first k of the full order (the
+ * partial selection path), on a sphere with hundreds of polygons. */
+static void test_signature_partial(void)
+{
+    fct_mesh *m = NULL;
+    fct_halfedge *he = NULL;
+    CHECK_EQ_INT(fct_gen_sphere(&m, 1, 24, 48), 0);
+    CHECK_EQ_INT(fct_mesh_shuffle(m, 3), 0);
+    fct_polygonization *p = polygonize(m, &he, 0.985);
+    uint32_t R = p ? fct_desc_signature(NULL, 0, p) : 0;
+    CHECK(R > 100);
+    fct_sig_polygon *all = calloc(R + 1, sizeof *all);
+    fct_sig_polygon some[37];
+    if (R > 100 && all) {
+        CHECK_EQ_INT(fct_desc_signature(all, R, p), R);
+        for (uint32_t i = 1; i < R; i++)
+            CHECK(all[i].area < all[i - 1].area ||
+                  (all[i].area == all[i - 1].area && all[i].region > all[i - 1].region));
+        for (uint32_t k = 1; k <= 37; k += 12) {
+            CHECK_EQ_INT(fct_desc_signature(some, k, p), R);
+            for (uint32_t i = 0; i < k; i++) CHECK_EQ_INT(some[i].region, all[i].region);
+        }
+    }
+    free(all);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
 static int describe(float *out, fct_desc_kind k, const fct_desc_params *prm, const fct_mesh *m)
 {
     fct_halfedge *he = NULL;
@@ -151,4 +180,4 @@ static void test_poly_input_checks(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_signature_box), TEST(test_poly_invariance), TEST(test_poly_input_checks))
+FCT_TESTS(TEST(test_signature_box), TEST(test_signature_partial), TEST(test_poly_invariance), TEST(test_poly_input_checks))
