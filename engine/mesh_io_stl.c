@@ -19,11 +19,14 @@ typedef struct welder {
     uint32_t mask;
     /* recently seen vertices, direct-mapped by hash: neighbouring triangles
      * share vertices, so most lookups end here without touching the table */
-    uint64_t *recent_hash; /* RECENT entries each */
+    uint64_t *recent_hash; /* recent_mask + 1 entries each */
     uint32_t *recent_id;
+    uint32_t recent_mask;
 } welder;
 
-#define RECENT 16384u /* 192 kB: stays in L2, spans a few thousand triangles */
+/* At most 16k entries (192 kB: stays in L2, spans a few thousand
+ * triangles); small files get a small one. */
+#define RECENT_MAX 16384u
 
 static uint64_t hash3(const double *p)
 {
@@ -39,13 +42,16 @@ static uint64_t hash3(const double *p)
 static int weld_init(welder *w, uint64_t expect)
 {
     memset(w, 0, sizeof *w);
-    uint32_t cap = 1u << 12;
+    uint32_t cap = 1u << 8;
     while (cap < expect * 2 && cap < (1u << 31)) cap <<= 1;
     w->slot = calloc(cap, sizeof *w->slot);
     w->cap_v = cap / 2;
     w->pos = fcti_malloc_array(w->cap_v, 3 * sizeof(double));
-    w->recent_hash = calloc(RECENT, sizeof *w->recent_hash);
-    w->recent_id = calloc(RECENT, sizeof *w->recent_id);
+    uint32_t nr = 64;
+    while (nr < RECENT_MAX && nr < expect) nr <<= 1;
+    w->recent_mask = nr - 1;
+    w->recent_hash = calloc(nr, sizeof *w->recent_hash);
+    w->recent_id = calloc(nr, sizeof *w->recent_id);
     if (!w->slot || !w->pos || !w->recent_hash || !w->recent_id)
         return fct_error_set(FCT_ERR_NOMEM, "out of memory");
     w->mask = cap - 1;
@@ -85,7 +91,7 @@ static uint32_t weld(welder *w, double x, double y, double z)
     double p[3] = {x + 0.0, y + 0.0, z + 0.0}; /* -0.0 + 0.0 == +0.0 */
     if (w->nv >= w->cap_v && weld_rehash(w)) return FCT_NONE;
     uint64_t hv = hash3(p), tag = hv & 0xffffffff00000000ull;
-    uint32_t rc = (uint32_t)(hv >> 40) & (RECENT - 1);
+    uint32_t rc = (uint32_t)(hv >> 40) & w->recent_mask;
     if (w->recent_hash[rc] == hv && w->recent_id[rc] < w->nv) {
         const double *q = w->pos + 3 * (size_t)w->recent_id[rc];
         if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return w->recent_id[rc];
