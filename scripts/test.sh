@@ -3,6 +3,7 @@
 # build (warnings as errors), run every test with CTest; then the same suite
 # again under AddressSanitizer + UndefinedBehaviorSanitizer.
 #   FCT_NO_SANITIZE=1 scripts/test.sh   skips the sanitizer pass
+# and finally runs each reader fuzz target for 30 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh test
@@ -15,4 +16,9 @@ if [ -z "${FCT_NO_SANITIZE:-}" ]; then
         -DFCT_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   (cd build-asan && FCT_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs")
+fi
+# The readers' libFuzzer targets, briefly (a regression net; long runs are
+# `scripts/fuzz.sh 600`).  FCT_NO_FUZZ=1 skips this.
+if [ -z "${FCT_NO_FUZZ:-}" ]; then
+  scripts/fuzz.sh "${FCT_FUZZ_SECONDS:-30}"
 fi
