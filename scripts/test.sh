@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh Debian machine: install what is missing,
-# build (warnings as errors), run every test with CTest; then the same suite
-# again under AddressSanitizer + UndefinedBehaviorSanitizer.
-#   FCT_NO_SANITIZE=1 scripts/test.sh   skips the sanitizer pass
-# and finally runs each reader fuzz target for 30 s.
+# build (warnings as errors) and run every test with CTest; run each reader's
+# libFuzzer target for 30 s; then run the whole suite again under
+# AddressSanitizer + UndefinedBehaviorSanitizer (its CTest summary closes
+# the output).
+#   FCT_NO_SANITIZE=1  skip the sanitizer pass
+#   FCT_NO_FUZZ=1      skip the fuzz pass (FCT_FUZZ_SECONDS sets its length)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh test
@@ -11,14 +13,12 @@ jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFCT_WERROR=ON >/dev/null
 cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
+if [ -z "${FCT_NO_FUZZ:-}" ]; then
+  scripts/fuzz.sh "${FCT_FUZZ_SECONDS:-30}"
+fi
 if [ -z "${FCT_NO_SANITIZE:-}" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFCT_WERROR=ON -DFCT_SANITIZE=ON \
         -DFCT_BUILD_BENCH=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   (cd build-asan && FCT_SANITIZED=1 ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs")
-fi
-# The readers' libFuzzer targets, briefly (a regression net; long runs are
-# `scripts/fuzz.sh 600`).  FCT_NO_FUZZ=1 skips this.
-if [ -z "${FCT_NO_FUZZ:-}" ]; then
-  scripts/fuzz.sh "${FCT_FUZZ_SECONDS:-30}"
 fi
