@@ -238,8 +238,16 @@ int fct_db_open(fct_db **out, const char *path, unsigned flags)
     sqlite3_extended_result_codes(db->h, 0);
     sqlite3_busy_timeout(db->h, db->busy_ms);
     int v = 0;
-    int64_t n_tables = 0;
-    if ((st = read_user_version(db, &v))) goto done;
+    int64_t n_tables = 0, vv = 0;
+    /* Version and table count from one snapshot: read apart, a schema
+     * another process commits in between would look foreign. */
+    if ((st = fcti_scalar(db,
+                          "SELECT (SELECT user_version FROM pragma_user_version) * 4294967296 + "
+                          "(SELECT count(*) FROM sqlite_master)",
+                          &vv, "reading the schema version")))
+        goto done;
+    v = (int)(vv >> 32);
+    n_tables = vv & 0xffffffff;
     if (v > FCT_DB_SCHEMA_VERSION) {
         st = fct_error_set(FCT_ERR_VERSION,
                            "database '%s' has schema version %d, newer than this facetdb "
@@ -247,9 +255,6 @@ int fct_db_open(fct_db **out, const char *path, unsigned flags)
                            path, v, FCT_VERSION_STRING, FCT_DB_SCHEMA_VERSION);
         goto done;
     }
-    if ((st = fcti_scalar(db, "SELECT count(*) FROM sqlite_master", &n_tables,
-                          "reading the schema")))
-        goto done;
     if (v == 0 && n_tables > 0) {
         st = fct_error_set(FCT_ERR_DB,
                            "database '%s' is an SQLite file of another application, not a "
