@@ -88,7 +88,7 @@ static int describe(bench *b, const fct_mesh *m, float *row, double *t_poly, dou
     int rc = fct_halfedge_new(&he, m);
     double t0 = fct_time_now();
     /* the paper-mode polygonizations only feed poly without smooth/rule */
-    int need_poly = b->params.smooth == 0 && b->params.rule == 0;
+    int need_poly = b->params.smooth == 0 && b->params.rule == 0 && b->params.taubin == 0;
     for (uint32_t e = 0; rc == 0 && need_poly && e < b->params.n_eps; e++) {
         fct_poly_opts o;
         fct_poly_opts_default(&o);

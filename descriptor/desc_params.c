@@ -44,8 +44,8 @@ int fct_desc_params_format(const fct_desc_params *p, char *buf, size_t cap)
                  (unsigned)p->d2_samples, (unsigned)p->d2_bins, (unsigned long long)p->seed);
     len += (size_t)n;
     len += (size_t)fmt_double(tmp + len, sizeof tmp - len, p->d2_weight);
-    n = snprintf(tmp + len, sizeof tmp - len, ";smooth=%u;rule=%u", (unsigned)p->smooth,
-                 (unsigned)p->rule);
+    n = snprintf(tmp + len, sizeof tmp - len, ";smooth=%u;rule=%u;taubin=%u",
+                 (unsigned)p->smooth, (unsigned)p->rule, (unsigned)p->taubin);
     len += (size_t)n;
     if (len + 1 > cap) {
         if (cap) buf[0] = '\0';
@@ -130,6 +130,9 @@ int fct_desc_params_parse(fct_desc_params *p, const char *text)
         } else if (klen == 6 && !memcmp(s, "smooth", 6)) {
             bad = parse_u64(v, vlen, &u) || u > 1000;
             q.smooth = (uint32_t)u;
+        } else if (klen == 6 && !memcmp(s, "taubin", 6)) {
+            bad = parse_u64(v, vlen, &u) || u > 1000;
+            q.taubin = (uint32_t)u;
         } else if (klen == 4 && !memcmp(s, "rule", 4)) {
             bad = parse_u64(v, vlen, &u) || u > 1;
             q.rule = (uint32_t)u;

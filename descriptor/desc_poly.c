@@ -206,17 +206,65 @@ static int poly_blocks(float *out, const fct_polygonization *poly, const frame *
     return FCT_OK;
 }
 
-/* The descriptor's own polygonizations of in->mesh at each eps with its own
- * options (normal filtering, growth rule); he built here when in->he is NULL. */
-static int own_polys(fct_polygonization **poly, const fct_desc_params *p,
-                     const fct_desc_input *in)
+/* Taubin lambda|mu smoothing of the vertex positions (uniform weights over
+ * the triangles' edges; each interior edge counted from both sides), `rounds`
+ * pairs of steps, into a new mesh with the same triangles. */
+static int taubin_copy(fct_mesh **out, const fct_mesh *m, uint32_t rounds)
 {
-    fct_halfedge *own_he = NULL;
+    uint32_t nv = m->n_vertices, nt = m->n_triangles;
+    double *pos = malloc(sizeof(double) * 3 * (nv ? nv : 1));
+    double *acc = malloc(sizeof(double) * 4 * (nv ? nv : 1));
+    int rc = FCT_ERR_NOMEM;
+    if (!pos || !acc) goto done;
+    memcpy(pos, m->positions, sizeof(double) * 3 * nv);
+    for (uint32_t it = 0; it < 2 * rounds; it++) {
+        double f = it % 2 ? -0.53 : 0.5;
+        memset(acc, 0, sizeof(double) * 4 * nv);
+        for (uint32_t t = 0; t < nt; t++) {
+            const uint32_t *v = m->triangles + 3u * t;
+            for (int k = 0; k < 3; k++) {
+                uint32_t a = v[k], b = v[(k + 1) % 3];
+                for (int d = 0; d < 3; d++) {
+                    acc[4u * a + d] += pos[3u * b + d];
+                    acc[4u * b + d] += pos[3u * a + d];
+                }
+                acc[4u * a + 3] += 1;
+                acc[4u * b + 3] += 1;
+            }
+        }
+        for (uint32_t a = 0; a < nv; a++) {
+            double w = acc[4u * a + 3];
+            if (!(w > 0)) continue;
+            for (int d = 0; d < 3; d++)
+                pos[3u * a + d] += f * (acc[4u * a + d] / w - pos[3u * a + d]);
+        }
+    }
+    rc = fct_mesh_new_copy(out, nv, pos, nt, NULL, m->triangles, NULL);
+done:
+    if (rc == FCT_ERR_NOMEM && !pos) fct_error_set(rc, "descriptor: out of memory");
+    free(pos);
+    free(acc);
+    return rc;
+}
+
+/* The descriptor's own polygonizations at each eps with its own options: of
+ * a Taubin-smoothed copy of in->mesh (kept in *own_mesh) when p->taubin > 0,
+ * else of in->mesh; normal filtering and growth rule from p; half-edges built
+ * here (kept in *own_he) when in->he is NULL or the mesh is the copy. */
+static int own_polys(fct_polygonization **poly, fct_mesh **own_mesh, fct_halfedge **own_he,
+                     const fct_desc_params *p, const fct_desc_input *in)
+{
+    const fct_mesh *m = in->mesh;
     const fct_halfedge *he = in->he;
     int rc = FCT_OK;
+    if (p->taubin > 0) {
+        if ((rc = taubin_copy(own_mesh, m, p->taubin))) return rc;
+        m = *own_mesh;
+        he = NULL;
+    }
     if (!he) {
-        if ((rc = fct_halfedge_new(&own_he, in->mesh))) return rc;
-        he = own_he;
+        if ((rc = fct_halfedge_new(own_he, m))) return rc;
+        he = *own_he;
     }
     for (uint32_t e = 0; rc == FCT_OK && e < p->n_eps; e++) {
         fct_poly_opts o;
@@ -224,24 +272,25 @@ static int own_polys(fct_polygonization **poly, const fct_desc_params *p,
         o.eps = p->eps[e];
         o.smooth_normals = (int)p->smooth;
         o.rule = p->rule ? FCT_GROW_MEAN : FCT_GROW_BASE;
-        rc = fct_poly_new(&poly[e], in->mesh, he, &o);
+        rc = fct_poly_new(&poly[e], m, he, &o);
     }
-    fct_halfedge_free(own_he);
     return rc;
 }
 
 int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input *in)
 {
-    int own = p->smooth > 0 || p->rule != 0;
+    int own = p->smooth > 0 || p->rule != 0 || p->taubin > 0;
     if (!own && (in->n_poly != p->n_eps || (p->n_eps && !in->poly)))
         return fct_error_set(FCT_ERR_INVALID,
                              "poly descriptor: %u polygonizations given, parameters expect %u",
                              (unsigned)in->n_poly, (unsigned)p->n_eps);
     fct_polygonization *mine[FCT_DESC_MAX_EPS] = {0};
+    fct_mesh *own_mesh = NULL;
+    fct_halfedge *own_he = NULL;
     const fct_polygonization *const *poly = in->poly;
     int rc = FCT_OK;
     if (own) {
-        if ((rc = own_polys(mine, p, in))) goto done;
+        if ((rc = own_polys(mine, &own_mesh, &own_he, p, in))) goto done;
         poly = (const fct_polygonization *const *)mine;
     }
     frame f;
@@ -257,5 +306,7 @@ int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input
     }
 done:
     for (uint32_t e = 0; e < FCT_DESC_MAX_EPS; e++) fct_poly_free(mine[e]);
+    fct_halfedge_free(own_he);
+    fct_mesh_free(own_mesh);
     return rc;
 }

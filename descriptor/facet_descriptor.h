@@ -71,11 +71,13 @@ typedef struct fct_desc_params {
     uint32_t d2_bins;              /* D2: histogram bins */
     uint64_t seed;                 /* D2: sampler seed (fixed: deterministic vectors) */
     double d2_weight;              /* combo: weight of the D2 block against the poly blocks */
-    uint32_t smooth;               /* poly: normal-filter rounds before growth; with rule 0
-                                      and smooth 0 the vectors use in->poly, otherwise the
-                                      descriptor polygonizes in->mesh itself at each eps */
+    uint32_t smooth;               /* poly: normal-filter rounds before growth; with rule,
+                                      smooth and taubin 0 the vectors use in->poly, otherwise
+                                      the descriptor polygonizes in->mesh itself at each eps */
     uint32_t rule;                 /* poly: growth rule of its own polygonizations
                                       (fct_grow_rule: 0 base face, 1 mean normal) */
+    uint32_t taubin;               /* poly: rounds of Taubin smoothing of a copy of the
+                                      mesh that its own polygonizations grow on (0: none) */
 } fct_desc_params;
 
 /* Defaults: eps 0.985, 0.945, 0.905; D2 with 2^19 pairs, 64 bins and a fixed

@@ -27,6 +27,9 @@ static void test_params_roundtrip(void)
     CHECK(fct_desc_params_parse(&q, "eps=2") == FCT_ERR_PARSE);
     CHECK_EQ_INT(fct_desc_params_parse(&q, "eps=0.95"), 0);
     CHECK(q.n_eps == 1 && q.eps[0] == 0.95);
+    CHECK_EQ_INT(fct_desc_params_parse(&q, "smooth=3;rule=0;taubin=7"), 0);
+    CHECK(q.smooth == 3 && q.rule == 0 && q.taubin == 7);
+    CHECK(fct_desc_params_parse(&q, "rule=2") == FCT_ERR_PARSE);
 }
 
 static void test_kinds(void)

@@ -103,36 +103,43 @@ static int describe(float *out, fct_desc_kind k, const fct_desc_params *prm, con
     return rc;
 }
 
-/* Rotating, scaling, moving (and with `shuffle` re-ordering) a solid moves
- * its vector much less than changing the solid; the same input gives the
- * same vector. */
-static void check_invariance(const fct_desc_params *prm, fct_desc_kind k, int shuffle)
+/* Rotating, scaling, moving (and with `shuffle` re-ordering) mesh m moves
+ * its vector much less (below `ratio` of the distance) than changing it for
+ * `other`; the same input gives the same vector.  Consumes m. */
+static void check_invariance(const fct_desc_params *prm, fct_desc_kind k, fct_mesh *m,
+                             const fct_mesh *other, int shuffle, double ratio)
 {
     static float a[2048], b[2048], c[2048], d[2048];
+    int dim = describe(a, k, prm, m);
+    CHECK_EQ_INT(dim, (int)fct_desc_dim(k, prm));
+    if (dim <= 0) goto done;
+    CHECK_EQ_INT(describe(b, k, prm, m), dim);
+    CHECK(!memcmp(a, b, sizeof(float) * (size_t)dim));
+    double R[9], t[3] = {1, 2, 3}, ax[3] = {0.3, -1, 0.5};
+    fct_rotation_axis_angle(R, ax, 1.1);
+    fct_mesh_transform(m, R, 0.25, t);
+    if (shuffle) CHECK_EQ_INT(fct_mesh_shuffle(m, 7), 0);
+    CHECK_EQ_INT(describe(c, k, prm, m), dim);
+    CHECK_EQ_INT(describe(d, k, prm, other), dim);
+    double same = fct_desc_distance(k, a, c, (uint32_t)dim);
+    double diff = fct_desc_distance(k, a, d, (uint32_t)dim);
+    CHECK_MSG(same < ratio * diff, "%s smooth %u rule %u taubin %u shuffle %d: moved copy %g, other %g",
+              fct_desc_kind_name(k), (unsigned)prm->smooth, (unsigned)prm->rule,
+              (unsigned)prm->taubin, shuffle, same, diff);
+done:
+    fct_mesh_free(m);
+}
+
+static void generated_case(const fct_desc_params *p, fct_desc_kind k, int shuffle)
+{
     fct_mesh *cyl = NULL, *cone = NULL;
     uint32_t sl = getenv("FCT_SANITIZED") ? 24 : 48;
     CHECK_EQ_INT(fct_gen_cylinder(&cyl, 1, 3, sl, 6), 0);
     CHECK_EQ_INT(fct_gen_cone(&cone, 1, 3, sl, 6), 0);
-    int dim = describe(a, k, prm, cyl);
-    CHECK_EQ_INT(dim, (int)fct_desc_dim(k, prm));
-    if (dim <= 0) goto done;
-    CHECK_EQ_INT(describe(b, k, prm, cyl), dim);
-    CHECK(!memcmp(a, b, sizeof(float) * (size_t)dim));
-    double R[9], t[3] = {1, 2, 3}, ax[3] = {0.3, -1, 0.5};
-    fct_rotation_axis_angle(R, ax, 1.1);
-    fct_mesh_transform(cyl, R, 0.25, t);
-    if (shuffle) CHECK_EQ_INT(fct_mesh_shuffle(cyl, 7), 0);
-    CHECK_EQ_INT(describe(c, k, prm, cyl), dim);
-    CHECK_EQ_INT(describe(d, k, prm, cone), dim);
-    double same = fct_desc_distance(k, a, c, (uint32_t)dim);
-    double other = fct_desc_distance(k, a, d, (uint32_t)dim);
     /* a faceted cylinder's side has no preferred strip partition, so a
-     * re-ordered copy moves more than a real model would; a third of the
-     * distance to the cone still separates them */
-    CHECK_MSG(same < other / 3, "%s smooth %u rule %u: moved copy %g, other solid %g",
-              fct_desc_kind_name(k), (unsigned)prm->smooth, (unsigned)prm->rule, same, other);
-done:
-    fct_mesh_free(cyl);
+     * re-ordered copy moves more than a real model would (see the camel) */
+    if (cyl && cone) check_invariance(p, k, cyl, cone, shuffle, 1.0 / 3);
+    else fct_mesh_free(cyl);
     fct_mesh_free(cone);
 }
 
@@ -141,15 +148,44 @@ static void test_poly_invariance(void)
     fct_desc_params p;
     fct_desc_params_default(&p);
     if (getenv("FCT_SANITIZED")) p.d2_samples = 1u << 14;
-    check_invariance(&p, FCT_DESC_POLY, 1);
-    check_invariance(&p, FCT_DESC_COMBO, 1);
+    generated_case(&p, FCT_DESC_POLY, 1);
+    generated_case(&p, FCT_DESC_COMBO, 1);
     /* Paper-mode polygonizations from the input: the base-face rule makes the
-     * regions depend on face order (a 48-sided cylinder's side splits into
-     * other strips), so only the rigid motion is checked here; that the
-     * defaults resist re-ordering is the point of the mean-normal rule. */
+     * regions depend on face order, so only the rigid motion is checked on
+     * the symmetric cylinder. */
     p.smooth = 0;
     p.rule = 0;
-    check_invariance(&p, FCT_DESC_POLY, 0);
+    p.taubin = 0;
+    generated_case(&p, FCT_DESC_POLY, 0);
+    p.rule = 1; /* mean rule on a Taubin-smoothed copy */
+    p.taubin = 10;
+    generated_case(&p, FCT_DESC_POLY, 0);
+}
+
+/* A real model (CGAL's camel, ~20k faces) re-ordered, against the elephant,
+ * another quadruped (measured ratios: defaults .24, Taubin .29, paper .40). */
+static void test_poly_invariance_real(void)
+{
+    const char *dir = fct_t_shared_data();
+    if (!dir) FCT_SKIP("no shared data");
+    if (getenv("FCT_SANITIZED")) FCT_SKIP("large meshes under sanitizers");
+    char pa[4096], pb[4096];
+    snprintf(pa, sizeof pa, "%s/cgal/camel.off", dir);
+    snprintf(pb, sizeof pb, "%s/cgal/elephant.off", dir);
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    for (int mode = 0; mode < 3; mode++) {
+        fct_mesh *a = NULL, *b = NULL;
+        if (fct_mesh_read(&a, pa, FCT_FMT_AUTO) || fct_mesh_read(&b, pb, FCT_FMT_AUTO)) {
+            fct_mesh_free(a);
+            fct_mesh_free(b);
+            FCT_SKIP("camel/elephant unreadable");
+        }
+        if (mode == 1) p.smooth = 0, p.rule = 1, p.taubin = 10;
+        if (mode == 2) p.smooth = 0, p.rule = 0, p.taubin = 0;
+        check_invariance(&p, FCT_DESC_POLY, a, b, 1, mode == 2 ? 0.5 : 1.0 / 3);
+        fct_mesh_free(b);
+    }
 }
 
 static void test_poly_input_checks(void)
@@ -158,6 +194,7 @@ static void test_poly_input_checks(void)
     fct_desc_params_default(&p);
     p.smooth = 0;
     p.rule = 0;
+    p.taubin = 0;
     fct_mesh *m = NULL;
     fct_halfedge *he = NULL;
     CHECK_EQ_INT(fct_gen_box(&m, 1, 1, 1, 2), 0);
@@ -180,4 +217,4 @@ static void test_poly_input_checks(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_signature_box), TEST(test_signature_partial), TEST(test_poly_invariance), TEST(test_poly_input_checks))
+FCT_TESTS(TEST(test_signature_box), TEST(test_signature_partial), TEST(test_poly_invariance), TEST(test_poly_invariance_real), TEST(test_poly_input_checks))
