@@ -180,6 +180,9 @@ void fcti_faces_free(fcti_faces *b);
  * (and the per-thread error set). */
 void *fcti_malloc_array(size_t n, size_t size);
 void *fcti_calloc_array(size_t n, size_t size);
+/* realloc to n * size bytes (old may be NULL); NULL on failure with the
+ * error set, `old` then still valid. */
+void *fcti_realloc_array(void *old, size_t n, size_t size);
 
 /*
  * Polygons with holes in 2D (engine/earclip.c), shared by the triangulation

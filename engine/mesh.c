@@ -6,6 +6,22 @@
 #include <string.h>
 #include <sys/mman.h>
 
+/* Big arrays are filled once, front to back: transparent huge pages cut
+ * the page faults that otherwise dominate reading a large mesh. */
+static void advise_huge(void *p, size_t bytes)
+{
+#ifdef MADV_HUGEPAGE
+    if (p && bytes >= ((size_t)8 << 20)) {
+        uintptr_t lo = ((uintptr_t)p + (2u << 20) - 1) & ~(uintptr_t)((2u << 20) - 1);
+        uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)((2u << 20) - 1);
+        if (hi > lo) madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+    }
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
 void *fcti_malloc_array(size_t n, size_t size)
 {
     if (size && n > SIZE_MAX / size) {
@@ -15,15 +31,20 @@ void *fcti_malloc_array(size_t n, size_t size)
     size_t bytes = n && size ? n * size : 1;
     void *p = malloc(bytes);
     if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", n * size);
-#ifdef MADV_HUGEPAGE
-    /* Big arrays are filled once, front to back: transparent huge pages cut
-     * the page faults that otherwise dominate reading a large mesh. */
-    else if (bytes >= ((size_t)8 << 20)) {
-        uintptr_t lo = ((uintptr_t)p + (2u << 20) - 1) & ~(uintptr_t)((2u << 20) - 1);
-        uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)((2u << 20) - 1);
-        if (hi > lo) madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+    advise_huge(p, bytes);
+    return p;
+}
+
+void *fcti_realloc_array(void *old, size_t n, size_t size)
+{
+    if (size && n > SIZE_MAX / size) {
+        fct_error_set(FCT_ERR_NOMEM, "allocation of %zu x %zu bytes overflows", n, size);
+        return NULL;
     }
-#endif
+    size_t bytes = n && size ? n * size : 1;
+    void *p = realloc(old, bytes);
+    if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", n * size);
+    advise_huge(p, bytes);
     return p;
 }
 

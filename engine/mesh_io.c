@@ -261,8 +261,8 @@ static int grow(void **p, size_t *cap, size_t need, size_t elem)
     size_t c = *cap ? *cap : 16;
     while (c < need) c = c > SIZE_MAX / 4 ? need : c + c / 2 + 16;
     if (c > SIZE_MAX / elem) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
-    void *np = realloc(*p, c * elem + 1);
-    if (!np) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    void *np = fcti_realloc_array(*p, c, elem);
+    if (!np) return FCT_ERR_NOMEM;
     *p = np;
     *cap = c;
     return FCT_OK;
@@ -275,7 +275,7 @@ static int faces_grow(fcti_faces *b)
     size_t nc = cap + cap / 2 + 16;
     if (nc > UINT32_MAX) nc = UINT32_MAX;
     if (b->sizes) {
-        uint32_t *s = realloc(b->sizes, nc * sizeof *s);
+        uint32_t *s = fcti_realloc_array(b->sizes, nc, sizeof *s);
         if (!s) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
         b->sizes = s;
     }

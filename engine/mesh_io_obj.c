@@ -93,7 +93,7 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
         if (c0 == 'v' && blank1) {
             if (nv == cap_v) {
                 size_t nc = cap_v + cap_v / 2 + 16;
-                double *np = nv >= UINT32_MAX - 1 ? NULL : realloc(pos, nc * 3 * sizeof(double));
+                double *np = nv >= UINT32_MAX - 1 ? NULL : fcti_realloc_array(pos, nc, 3 * sizeof(double));
                 if (!np) {
                     rc = nv >= UINT32_MAX - 1 ? fcti_text_error(FCT_ERR_LIMIT, &t, "more than 2^32 vertices")
                                               : fct_error_set(FCT_ERR_NOMEM, "out of memory");
