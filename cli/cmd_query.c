@@ -1,9 +1,12 @@
 /* facetdb query: the k stored models nearest to a mesh (or to a stored
  * model), by the descriptor parameters stored in the database. */
 #include "cli.h"
+#include "facet_render.h"
 #include "pipeline.h"
 
+#include <errno.h>
 #include <getopt.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -21,7 +24,78 @@ const char cmd_query_usage[] =
     "  --kind NAME   descriptor kind (default poly)\n"
     "  --exact       linear scan instead of the approximate index\n"
     "  --method M    auto (default: exact below 2000 vectors), exact or kdtree\n"
-    "  --json        machine-readable output\n";
+    "  --json        machine-readable output\n"
+    "  --html PAGE   also write a self-contained HTML page: the query and its\n"
+    "                nearest models as pictures (polygonized at the database's\n"
+    "                first threshold) with rank, distance, label and path\n";
+
+/* A card for the model file at `path`: its picture (none, with a note, when
+ * the file cannot be read or drawn) and its facts.  The PNG goes to *png. */
+static void html_card(fct_html_card *c, uint8_t **png, char *note, size_t cap, const char *path,
+                      double eps, int rank, double distance, const char *label)
+{
+    size_t len = 0;
+    fct_poly_report rep;
+    memset(c, 0, sizeof *c);
+    *png = NULL;
+    if (path && fct_render_file_png(path, eps, 320, 240, NULL, png, &len, &rep) == 0)
+        snprintf(note, cap, "#P=%u C=%.2f", rep.n_polygons, rep.compression);
+    else
+        snprintf(note, cap, "no picture: %s", path ? fct_last_error() : "no file");
+    *c = (fct_html_card){*png, len, rank, distance, label, path, note};
+}
+
+/* The results page: the query card, then one card per hit. */
+static int write_html(const char *page, fct_db *db, const fct_desc_params *params,
+                      const char *query_path, const char *query_label, const fct_db_hit *hits,
+                      int n)
+{
+    double eps = params->n_eps ? params->eps[0] : 0.985;
+    fct_html_card *cards = calloc((size_t)n + 1, sizeof *cards);
+    uint8_t **pngs = calloc((size_t)n + 1, sizeof *pngs);
+    char (*notes)[160] = calloc((size_t)n + 1, sizeof *notes);
+    fct_db_models **rows = calloc((size_t)n + 1, sizeof *rows);
+    int rc = CLI_FAIL;
+    FILE *fp = NULL;
+    if (!cards || !pngs || !notes || !rows) {
+        cli_error("out of memory");
+        goto done;
+    }
+    html_card(&cards[0], &pngs[0], notes[0], sizeof notes[0], query_path, eps, 0, NAN,
+              query_label);
+    for (int i = 0; i < n; i++) {
+        rows[i] = pipeline_model_get(db, hits[i].id);
+        if (!rows[i]) goto done;
+        const fct_db_model *x = rows[i]->n ? &rows[i]->items[0] : NULL;
+        html_card(&cards[i + 1], &pngs[i + 1], notes[i + 1], sizeof notes[i + 1],
+                  x ? x->path : NULL, eps, i + 1, hits[i].distance, x ? x->label : NULL);
+        cli_progress("pictures", (size_t)i + 1, (size_t)n);
+    }
+    fp = strcmp(page, "-") ? fopen(page, "w") : stdout;
+    if (!fp) {
+        cli_error("cannot write '%s': %s", page, strerror(errno));
+        goto done;
+    }
+    int w = fct_html_results_write(fp, "facetdb query", &cards[0], cards + 1, (uint32_t)n);
+    if (fp != stdout && fclose(fp) != 0 && w == 0) w = FCT_ERR_IO;
+    fp = NULL;
+    if (w) {
+        cli_error("cannot write '%s': %s", page, fct_last_error());
+        goto done;
+    }
+    rc = CLI_OK;
+done:
+    if (fp && fp != stdout) fclose(fp);
+    for (int i = 0; i <= n; i++) {
+        if (pngs) free(pngs[i]);
+        if (rows) fct_db_models_free(rows[i]);
+    }
+    free(cards);
+    free(pngs);
+    free(notes);
+    free(rows);
+    return rc;
+}
 
 static int find_row(const fct_db_vectors *v, int64_t id, size_t *row)
 {
@@ -47,8 +121,9 @@ int cmd_query(int argc, char **argv)
                                              {"exact", no_argument, NULL, 'x'},
                                              {"json", no_argument, NULL, 'J'},
                                              {"method", required_argument, NULL, 'M'},
+                                             {"html", required_argument, NULL, 'H'},
                                              {NULL, 0, NULL, 0}};
-    const char *db_path = NULL, *stored_path = NULL, *kind_name = "poly";
+    const char *db_path = NULL, *stored_path = NULL, *kind_name = "poly", *html = NULL;
     long k = 10, id = 0;
     int exact = 0, json = 0, c;
     fct_index_opts iopts;
@@ -69,6 +144,7 @@ int cmd_query(int argc, char **argv)
         case 'K': kind_name = optarg; break;
         case 'x': exact = 1; break;
         case 'J': json = 1; break;
+        case 'H': html = optarg; break;
         case 'M':
             if (!strcmp(optarg, "auto")) iopts.method = FCT_INDEX_AUTO;
             else if (!strcmp(optarg, "exact")) iopts.method = FCT_INDEX_EXACT;
@@ -202,6 +278,16 @@ int cmd_query(int argc, char **argv)
         printf("%d nearest of %zu models by '%s' (%s): open %.1f ms, analysis %.1f ms, "
                "search %.3f ms\n",
                n, v->n, kind_name, method, t_open * 1e3, t_an * 1e3, t_search * 1e3);
+    if (html) {
+        /* A stored query model shows its own file and label (hits and
+         * misses are then marked by label). */
+        fct_db_models *qm = id ? pipeline_model_get(db, id) : NULL;
+        const fct_db_model *qx = qm && qm->n ? &qm->items[0] : NULL;
+        int hr = write_html(html, db, &params, qx ? qx->path : mesh_path, qx ? qx->label : NULL,
+                            hits, n);
+        fct_db_models_free(qm);
+        if (hr != CLI_OK) goto done;
+    }
     rc = CLI_OK;
 done:
     free(hits);

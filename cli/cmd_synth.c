@@ -136,6 +136,26 @@ static void csv_field(FILE *fp, const char *s)
     fputc('"', fp);
 }
 
+/* mkdir -p: create `dir` and any missing parents (errno set on failure). */
+static int make_dirs(const char *dir)
+{
+    char buf[4096];
+    size_t n = strlen(dir);
+    if (n == 0 || n >= sizeof buf) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    memcpy(buf, dir, n + 1);
+    for (size_t i = 1; i <= n; i++) {
+        if (buf[i] != '/' && buf[i] != '\0') continue;
+        char c = buf[i];
+        buf[i] = '\0';
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+        buf[i] = c;
+    }
+    return 0;
+}
+
 int cmd_synth(int argc, char **argv)
 {
     static const struct option longopts[] = {{"count", required_argument, NULL, 'n'},
@@ -181,7 +201,7 @@ int cmd_synth(int argc, char **argv)
     for (size_t i = 0; i < N_CLASSES; i++)
         if (use[i]) classes[n_use++] = (int)i;
     if (n_use == 0) return cli_usage_error("synth", "no class chosen");
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+    if (make_dirs(dir) != 0)
         return cli_error("cannot create folder '%s': %s", dir, strerror(errno));
     size_t plen = strlen(dir) + 64;
     char *path = malloc(plen);
