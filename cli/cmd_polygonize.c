@@ -6,7 +6,6 @@
 
 #include <errno.h>
 #include <getopt.h>
-#include <malloc.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -196,11 +195,6 @@ static void print_json(const char *path, const fct_poly_report *r, const fct_che
 
 int cmd_polygonize(int argc, char **argv)
 {
-    /* Keep freed memory in the heap for the next allocation instead of
-     * returning it to the kernel: page faults are a large share of the
-     * polygonization's time on small and medium meshes (docs/polygonization.md). */
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     static const struct option lo[] = {{"eps", required_argument, NULL, 'e'},
                                        {"rule", required_argument, NULL, OPT_RULE},
                                        {"dist", required_argument, NULL, OPT_DIST},

@@ -5,7 +5,6 @@
 
 #include <errno.h>
 #include <getopt.h>
-#include <malloc.h>
 #include <math.h>
 #include <string.h>
 
@@ -87,11 +86,6 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
 
 int cmd_sweep(int argc, char **argv)
 {
-    /* Keep freed memory in the heap for the next allocation instead of
-     * returning it to the kernel: page faults are a large share of the
-     * polygonization's time on small and medium meshes (docs/polygonization.md). */
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     static const struct option lo[] = {{"eps", required_argument, NULL, 'e'},
                                        {"format", required_argument, NULL, 'f'},
                                        {"rule", required_argument, NULL, 'r'},

@@ -2,6 +2,7 @@
 #include "cli.h"
 #include "facet_engine.h"
 
+#include <malloc.h>
 #include <string.h>
 
 typedef struct cli_command {
@@ -54,6 +55,12 @@ static int cmd_help(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* Every command polygonizes: keep freed memory in the heap for the next
+     * allocation instead of returning it to the kernel, since page faults are
+     * a large share of the polygonization's time on small and medium meshes
+     * and index/query/eval process model after model (docs/polygonization.md). */
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     if (argc < 2) {
         print_overview(stderr);
         return CLI_USAGE;
