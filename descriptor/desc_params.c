@@ -18,8 +18,9 @@ void fct_desc_params_default(fct_desc_params *p)
     p->d2_bins = 64;
     p->seed = 0x5eed2002ull;
     p->d2_weight = 2.0;
-    p->smooth = 10;
+    p->smooth = 2;
     p->rule = 1;
+    p->taubin = 10;
 }
 
 /* Shortest of %.15g / %.17g that reads back as the same double. */

@@ -81,9 +81,10 @@ typedef struct fct_desc_params {
 } fct_desc_params;
 
 /* Defaults: eps 0.985, 0.945, 0.905; D2 with 2^19 pairs, 64 bins and a fixed
- * seed; combo D2 weight 2; poly from its own polygonizations with 10 rounds of
- * normal filtering and the mean-normal rule (robust to noise and face order;
- * docs/descriptor.md has the measurements). */
+ * seed; combo D2 weight 2; poly from its own polygonizations of a copy of the
+ * mesh smoothed by 10 Taubin rounds, with 2 rounds of normal filtering and the
+ * mean-normal rule (robust to noise and face order; docs/descriptor.md has
+ * the measurements). */
 void fct_desc_params_default(fct_desc_params *p);
 
 /* Canonical text form ("eps=0.985,0.945,0.905;d2_samples=...;...") written

@@ -130,16 +130,24 @@ done:
     fct_mesh_free(m);
 }
 
-static void generated_case(const fct_desc_params *p, fct_desc_kind k, int shuffle)
+/* Rigid motion of a faceted cylinder against a cone, and a shuffled box
+ * against the same cone.  A shuffled cylinder is not checked: its side has
+ * no preferred strip partition, so face order legitimately moves it (the
+ * camel below checks re-ordering on a real model). */
+static void generated_case(const fct_desc_params *p, fct_desc_kind k)
 {
-    fct_mesh *cyl = NULL, *cone = NULL;
+    fct_mesh *cyl = NULL, *cone = NULL, *box = NULL;
     uint32_t sl = getenv("FCT_SANITIZED") ? 24 : 48;
     CHECK_EQ_INT(fct_gen_cylinder(&cyl, 1, 3, sl, 6), 0);
     CHECK_EQ_INT(fct_gen_cone(&cone, 1, 3, sl, 6), 0);
-    /* a faceted cylinder's side has no preferred strip partition, so a
-     * re-ordered copy moves more than a real model would (see the camel) */
-    if (cyl && cone) check_invariance(p, k, cyl, cone, shuffle, 1.0 / 3);
-    else fct_mesh_free(cyl);
+    CHECK_EQ_INT(fct_gen_box(&box, 1, 2, 3, 6), 0);
+    if (cyl && cone && box) {
+        check_invariance(p, k, cyl, cone, 0, 0.2);
+        check_invariance(p, k, box, cone, 1, 0.2);
+    } else {
+        fct_mesh_free(cyl);
+        fct_mesh_free(box);
+    }
     fct_mesh_free(cone);
 }
 
@@ -148,22 +156,20 @@ static void test_poly_invariance(void)
     fct_desc_params p;
     fct_desc_params_default(&p);
     if (getenv("FCT_SANITIZED")) p.d2_samples = 1u << 14;
-    generated_case(&p, FCT_DESC_POLY, 1);
-    generated_case(&p, FCT_DESC_COMBO, 1);
-    /* Paper-mode polygonizations from the input: the base-face rule makes the
-     * regions depend on face order, so only the rigid motion is checked on
-     * the symmetric cylinder. */
-    p.smooth = 0;
+    generated_case(&p, FCT_DESC_POLY);
+    generated_case(&p, FCT_DESC_COMBO);
+    p.smooth = 0; /* paper-mode polygonizations from the input */
     p.rule = 0;
     p.taubin = 0;
-    generated_case(&p, FCT_DESC_POLY, 0);
-    p.rule = 1; /* mean rule on a Taubin-smoothed copy */
-    p.taubin = 10;
-    generated_case(&p, FCT_DESC_POLY, 0);
+    generated_case(&p, FCT_DESC_POLY);
+    p.smooth = 10; /* engine filtering only */
+    p.rule = 1;
+    generated_case(&p, FCT_DESC_POLY);
 }
 
 /* A real model (CGAL's camel, ~20k faces) re-ordered, against the elephant,
- * another quadruped (measured ratios: defaults .24, Taubin .29, paper .40). */
+ * another quadruped (measured ratios: filter only .24, Taubin only .29,
+ * paper .40). */
 static void test_poly_invariance_real(void)
 {
     const char *dir = fct_t_shared_data();
@@ -181,7 +187,7 @@ static void test_poly_invariance_real(void)
             fct_mesh_free(b);
             FCT_SKIP("camel/elephant unreadable");
         }
-        if (mode == 1) p.smooth = 0, p.rule = 1, p.taubin = 10;
+        if (mode == 1) p.smooth = 10, p.rule = 1, p.taubin = 0;
         if (mode == 2) p.smooth = 0, p.rule = 0, p.taubin = 0;
         check_invariance(&p, FCT_DESC_POLY, a, b, 1, mode == 2 ? 0.5 : 1.0 / 3);
         fct_mesh_free(b);
