@@ -56,6 +56,40 @@ static void skip_stmt(fcti_text *t)
     }
 }
 
+/* Estimate the vertex and face counts from three 64 kB windows (start,
+ * middle, end; the whole file when small), so the arrays are sized once
+ * without reading the file twice.  The arrays still grow if this is low. */
+static void estimate_counts(const char *d, size_t size, size_t *nv, size_t *nf)
+{
+    const size_t win = 65536;
+    size_t starts[3] = {0, size / 2, size > win ? size - win : 0};
+    int nwin = size <= 3 * win ? 1 : 3;
+    double sv = 0, sf = 0, sb = 0;
+    for (int k = 0; k < nwin; k++) {
+        const char *p = d + starts[k], *e = nwin == 1 ? d + size : p + win;
+        if (k > 0) { /* start at a line */
+            const char *nl = memchr(p, '\n', (size_t)(e - p));
+            p = nl ? nl + 1 : e;
+        }
+        const char *p0 = p;
+        while (p < e) {
+            if (e - p > 1 && (p[1] == ' ' || p[1] == '\t')) {
+                if (p[0] == 'v') sv++;
+                else if (p[0] == 'f') sf++;
+            }
+            const char *nl = memchr(p, '\n', (size_t)(e - p));
+            if (!nl) break;
+            p = nl + 1;
+        }
+        sb += (double)(p - p0);
+    }
+    double scale = sb > 0 ? (double)size / sb : 0;
+    double v = sv * scale * 1.05 + 16, f = sf * scale * 1.05 + 16;
+    double vmax = (double)size / 8 + 16, fmax = (double)size / 6 + 16; /* "v 0 0 0\n", "f 1 2 3\n" */
+    *nv = (size_t)(v < vmax ? v : vmax);
+    *nf = (size_t)(f < fmax ? f : fmax);
+}
+
 int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
 {
     fcti_text t;
@@ -71,11 +105,10 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
     int rc = FCT_OK;
     *out = NULL;
     fcti_text_init(&t, data, size);
-    /* Rough hints so that typical files never reallocate: ~40 bytes per
-     * vertex line, ~2 faces per vertex. */
-    cap_v = (size / 40 < (1u << 20) ? size / 40 : (1u << 20)) + 16;
+    size_t est_f;
+    estimate_counts(data, size, &cap_v, &est_f);
     pos = fcti_malloc_array(cap_v, 3 * sizeof(double));
-    if (!pos || (rc = fcti_faces_init(&fb, 2 * cap_v, 0))) {
+    if (!pos || (rc = fcti_faces_init(&fb, est_f, 0))) {
         rc = FCT_ERR_NOMEM;
         goto done;
     }
