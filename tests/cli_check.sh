@@ -1,48 +1,10 @@
 #!/usr/bin/env bash
 # End-to-end test of `facetdb check`: human and JSON output, --orient,
 # exit codes 0 (readable), 1 (unreadable), 2 (usage).
-set -u
-BIN=${1:?usage: cli_check.sh FACETDB}
-TMP=${FCT_TEST_TMP:-/tmp}/cli_check.$$
-mkdir -p "$TMP"
-trap 'rm -rf "$TMP"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+source "$(dirname "$0")/lib/cli_common.sh"
 
-# run EXPECTED_RC ARGS...: runs the binary, keeps stdout/stderr in $out/$err.
-run() {
-    local want=$1
-    shift
-    "$BIN" "$@" >"$TMP/out" 2>"$TMP/err"
-    rc=$?
-    out=$(cat "$TMP/out")
-    err=$(cat "$TMP/err")
-    if [ "$rc" -eq "$want" ]; then ok; else bad "facetdb $* -> exit $rc, want $want ($err)"; fi
-}
-has() { if grep -Eq -- "$2" <<<"$1"; then ok; else bad "output lacks /$2/: $1"; fi; }
-hasnt() { if grep -Eq -- "$2" <<<"$1"; then bad "output has /$2/: $1"; else ok; fi; }
-
-# A unit cube of quads, outward; and a tetrahedron wound inward.
-cat >"$TMP/cube.off" <<'EOF'
-OFF
-8 6 0
--1 -1 -1
-1 -1 -1
-1 1 -1
--1 1 -1
--1 -1 1
-1 -1 1
-1 1 1
--1 1 1
-4 0 3 2 1
-4 4 5 6 7
-4 0 1 5 4
-4 2 3 7 6
-4 1 2 6 5
-4 0 4 7 3
-EOF
+# A cube of quads [-1, 1]^3, outward; and a tetrahedron wound inward.
+write_cube "$TMP/cube.off"
 cat >"$TMP/tet_in.off" <<'EOF'
 OFF
 4 4 0
@@ -171,5 +133,4 @@ run 2 check --orient -o
 run 0 help check
 has "$out" '--orient'
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -3,23 +3,8 @@
 # picture loads (the page's own check script marks <body data-images>), a
 # page with a corrupted picture is caught, and the screenshot is not blank.
 # Skipped (exit 77) when Chromium is not installed.
-set -u
-BIN=${1:?usage: cli_html.sh FACETDB}
-CHROMIUM=""
-for c in chromium chromium-browser google-chrome; do
-    if command -v "$c" >/dev/null 2>&1; then CHROMIUM=$(command -v "$c"); break; fi
-done
-if [ -z "$CHROMIUM" ]; then
-    echo "skipped: chromium is not installed (apt-get install chromium)"
-    exit 77
-fi
-TMP=${FCT_TEST_TMP:-/tmp}/cli_html.$$
-mkdir -p "$TMP"
-trap 'rm -rf "$TMP"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+source "$(dirname "$0")/lib/cli_common.sh"
+need_chromium
 
 # Chromium without network, GPU, sandbox (containers) or first-run chatter;
 # a fresh profile per run.
@@ -82,5 +67,4 @@ if [ "$size" -gt 30000 ]; then ok; else bad "screenshot looks blank ($size bytes
 if [ -n "${FCT_KEEP_SCREENSHOT:-}" ]; then cp "$TMP/shot.png" "$FCT_KEEP_SCREENSHOT"; fi
 
 [ "$fail" -eq 0 ] || { echo "chromium log:" >&2; tail -20 "$TMP/chromium.log" >&2; }
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

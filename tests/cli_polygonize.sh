@@ -1,46 +1,10 @@
 #!/usr/bin/env bash
 # End-to-end test of `facetdb polygonize`: report (human, JSON), polygon mesh
 # (bridged, triangulated, coloured), labels, exit codes 0 / 1 / 2.
-set -u
-BIN=${1:?usage: cli_polygonize.sh FACETDB}
-TMP=${FCT_TEST_TMP:-/tmp}/cli_polygonize.$$
-mkdir -p "$TMP"
-trap 'rm -rf "$TMP"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-run() {
-    local want=$1
-    shift
-    "$BIN" "$@" >"$TMP/out" 2>"$TMP/err"
-    rc=$?
-    out=$(cat "$TMP/out")
-    err=$(cat "$TMP/err")
-    if [ "$rc" -eq "$want" ]; then ok; else bad "facetdb $* -> exit $rc, want $want ($err)"; fi
-}
-has() { if grep -Eq -- "$2" <<<"$1"; then ok; else bad "output lacks /$2/: $1"; fi; }
-eq() { if [ "$1" = "$2" ]; then ok; else bad "$3: got '$1', want '$2'"; fi; }
+source "$(dirname "$0")/lib/cli_common.sh"
 
 # A cube of quads (12 triangles once read).
-cat >"$TMP/cube.off" <<'EOF'
-OFF
-8 6 0
--1 -1 -1
-1 -1 -1
-1 1 -1
--1 1 -1
--1 -1 1
-1 -1 1
-1 1 1
--1 1 1
-4 0 3 2 1
-4 4 5 6 7
-4 0 1 5 4
-4 2 3 7 6
-4 1 2 6 5
-4 0 4 7 3
-EOF
+write_cube "$TMP/cube.off"
 # A flat 4x4 grid of quads at z = 0 with the middle 2x2 cells missing.
 awk 'BEGIN {
     print "OFF"; nf = 0
@@ -110,5 +74,4 @@ has "$err" "^facetdb: .*missing.off"
 run 1 polygonize "$TMP/cube.off" -o "$TMP/no/such/dir/x.off"
 has "$err" "^facetdb: "
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

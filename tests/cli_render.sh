@@ -2,26 +2,7 @@
 # End-to-end test of `facetdb render`: PNG size and bytes (deterministic),
 # SVG well-formed with one path per polygon, the four-threshold row, side by
 # side, the HTML page, exit codes 0 / 1 (unreadable) / 2 (usage).
-set -u
-BIN=${1:?usage: cli_render.sh FACETDB}
-TMP=${FCT_TEST_TMP:-/tmp}/cli_render.$$
-mkdir -p "$TMP"
-trap 'rm -rf "$TMP"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-
-run() {
-    local want=$1
-    shift
-    "$BIN" "$@" >"$TMP/out" 2>"$TMP/err"
-    rc=$?
-    err=$(cat "$TMP/err")
-    if [ "$rc" -eq "$want" ]; then ok; else bad "facetdb $* -> exit $rc, want $want ($err)"; fi
-}
-has() { if grep -Eq -- "$2" <<<"$1"; then ok; else bad "output lacks /$2/: ${1:0:300}"; fi; }
-eq() { if [ "$1" = "$2" ]; then ok; else bad "$3: '$1' != '$2'"; fi; }
+source "$(dirname "$0")/lib/cli_common.sh"
 
 # Width and height of a PNG from its IHDR chunk ("W H"), or "" when the file
 # does not start with the PNG signature.
@@ -35,25 +16,8 @@ png_size() {
     echo "$w $h"
 }
 
-# A cube of quads (six polygons at any threshold) and an L-shaped prism.
-cat >"$TMP/cube.off" <<'EOF'
-OFF
-8 6 0
--1 -1 -1
-1 -1 -1
-1 1 -1
--1 1 -1
--1 -1 1
-1 -1 1
-1 1 1
--1 1 1
-4 0 3 2 1
-4 4 5 6 7
-4 0 1 5 4
-4 2 3 7 6
-4 1 2 6 5
-4 0 4 7 3
-EOF
+# A cube of quads: six polygons at any threshold.
+write_cube "$TMP/cube.off"
 
 run 0 render "$TMP/cube.off" -o "$TMP/a.png" --size 200x150
 eq "$(png_size "$TMP/a.png")" "200 150" "png size"
@@ -114,5 +78,4 @@ run 2 render "$TMP/cube.off" -o "$TMP/x.png" --supersample 9
 run 0 render --help
 has "$(cat "$TMP/out")" "usage: facetdb render"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

@@ -1,26 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end test of `facetdb sweep`: one Table I row per eps as a table, CSV
 # (the columns of the paper's table1.csv) and JSON; exit codes.
-set -u
-BIN=${1:?usage: cli_sweep.sh FACETDB}
-TMP=${FCT_TEST_TMP:-/tmp}/cli_sweep.$$
-mkdir -p "$TMP"
-trap 'rm -rf "$TMP"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-run() {
-    local want=$1
-    shift
-    "$BIN" "$@" >"$TMP/out" 2>"$TMP/err"
-    rc=$?
-    out=$(cat "$TMP/out")
-    err=$(cat "$TMP/err")
-    if [ "$rc" -eq "$want" ]; then ok; else bad "facetdb $* -> exit $rc, want $want ($err)"; fi
-}
-has() { if grep -Eq -- "$2" <<<"$1"; then ok; else bad "output lacks /$2/: $1"; fi; }
-eq() { if [ "$1" = "$2" ]; then ok; else bad "$3: got '$1', want '$2'"; fi; }
+source "$(dirname "$0")/lib/cli_common.sh"
 
 # An octagonal prism: 8 side quads and two octagon caps, read as triangles.
 awk 'BEGIN {
@@ -59,5 +40,4 @@ run 2 sweep --format xml "$TMP/prism.off"
 run 1 sweep "$TMP/missing.off"
 has "$err" '^facetdb: '
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+finish

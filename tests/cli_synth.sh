@@ -1,30 +1,26 @@
 #!/usr/bin/env bash
 # facetdb synth: deterministic for a seed, labels.csv lists every file with
 # its class, --classes restricts the classes, shapes are closed meshes.
-set -u
-fdb=$1
-tmp=${FCT_TEST_TMP:-/tmp}/cli_synth.$$
-rm -rf "$tmp"; mkdir -p "$tmp"
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
-"$fdb" synth "$tmp/a" --count 14 --seed 4 >/dev/null || fail "synth a"
-"$fdb" synth "$tmp/b" --count 14 --seed 4 >/dev/null || fail "synth b"
-"$fdb" synth "$tmp/c" --count 14 --seed 5 >/dev/null || fail "synth c"
-diff -r "$tmp/a" "$tmp/b" >/dev/null || fail "same seed gave different files"
-diff -q "$tmp/a/box_000.off" "$tmp/c/box_000.off" >/dev/null && fail "another seed gave the same box"
-[ "$(head -1 "$tmp/a/labels.csv")" = "file,class" ] || fail "labels.csv header"
-[ "$(tail -n +2 "$tmp/a/labels.csv" | wc -l)" -eq 14 ] || fail "labels.csv rows"
-tail -n +2 "$tmp/a/labels.csv" | while IFS=, read -r file class; do
-  [ -f "$tmp/a/$file" ] || fail "labels.csv names a missing file $file"
-  case "$file" in "${class}_"*) ;; *) fail "$file labelled $class" ;; esac
+source "$(dirname "$0")/lib/cli_common.sh"
+
+"$BIN" synth "$TMP/a" --count 14 --seed 4 >/dev/null && ok || bad "synth a"
+"$BIN" synth "$TMP/b" --count 14 --seed 4 >/dev/null && ok || bad "synth b"
+"$BIN" synth "$TMP/c" --count 14 --seed 5 >/dev/null && ok || bad "synth c"
+diff -r "$TMP/a" "$TMP/b" >/dev/null && ok || bad "same seed gave different files"
+! diff -q "$TMP/a/box_000.off" "$TMP/c/box_000.off" >/dev/null && ok || bad "another seed gave the same box"
+[ "$(head -1 "$TMP/a/labels.csv")" = "file,class" ] && ok || bad "labels.csv header"
+[ "$(tail -n +2 "$TMP/a/labels.csv" | wc -l)" -eq 14 ] && ok || bad "labels.csv rows"
+# Read through a redirection, not a pipe: the loop must run in this shell
+# for its checks to count.
+while IFS=, read -r file class; do
+  [ -f "$TMP/a/$file" ] && ok || bad "labels.csv names a missing file $file"
+  case "$file" in "${class}_"*) ok ;; *) bad "$file labelled $class" ;; esac
+done < <(tail -n +2 "$TMP/a/labels.csv")
+[ "$(cut -d, -f2 "$TMP/a/labels.csv" | tail -n +2 | sort -u | wc -l)" -eq 7 ] && ok || bad "not 7 classes"
+"$BIN" synth "$TMP/d" --count 6 --seed 1 --classes torus,table >/dev/null && ok || bad "synth --classes"
+[ "$(cut -d, -f2 "$TMP/d/labels.csv" | tail -n +2 | sort -u | tr '\n' ' ')" = "table torus " ] && ok || bad "--classes filter"
+for f in "$TMP"/a/*.off; do
+  "$BIN" check "$f" --json 2>/dev/null | grep -Eq '"closed": ?true' && ok || bad "$f is not closed"
 done
-[ "$(cut -d, -f2 "$tmp/a/labels.csv" | tail -n +2 | sort -u | wc -l)" -eq 7 ] || fail "not 7 classes"
-"$fdb" synth "$tmp/d" --count 6 --seed 1 --classes torus,table >/dev/null || fail "synth --classes"
-[ "$(cut -d, -f2 "$tmp/d/labels.csv" | tail -n +2 | sort -u | tr '\n' ' ')" = "table torus " ] || fail "--classes filter"
-for f in "$tmp"/a/*.off; do
-  "$fdb" check "$f" --json 2>/dev/null | grep -Eq '"closed": ?true' || fail "$f is not closed"
-done
-"$fdb" synth "$tmp/e" --classes nosuch 2>/dev/null; [ $? -eq 2 ] || fail "unknown class not a usage error"
-[ $fails -eq 0 ] && echo "cli_synth: all passed" || echo "cli_synth: $fails failed"
-[ $fails -eq 0 ]
+"$BIN" synth "$TMP/e" --classes nosuch 2>/dev/null; [ $? -eq 2 ] && ok || bad "unknown class not a usage error"
+finish
