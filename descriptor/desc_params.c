@@ -171,9 +171,10 @@ int fct_desc_kind_parse(const char *name, fct_desc_kind *out)
 /* Encoding versions.  poly: 1 = four blocks per eps from the paper-mode
  * polygonizations; 2 = seven weighted blocks per eps, own polygonizations
  * when smooth/rule ask for them; 3 = square roots of the histogram bins;
- * 4 = shape blocks from the 128 largest polygons only.  d2: 1 = independent pairs, 2 = all pairs of
+ * 4 = shape blocks from the 128 largest polygons only; 5 = pair blocks (ang,
+ * dist) from the 12 largest instead of 32.  d2: 1 = independent pairs, 2 = all pairs of
  * sqrt(2 d2_samples) points (docs/descriptor.md has the history). */
-#define POLY_VERSION 4u
+#define POLY_VERSION 5u
 #define D2_VERSION 2u
 
 uint32_t fct_desc_version(fct_desc_kind k)

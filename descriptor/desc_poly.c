@@ -23,7 +23,7 @@ static const uint32_t block_len[N_BLOCKS] = {14, 16, 12, 12, 24, 8, 8};
  * search on FT + mAP, rounded; docs/descriptor.md).  A radial block (polygon
  * centroid distance from the centre) was tried and tuned to weight 0. */
 static const double block_w[N_BLOCKS] = {3, 0.5, 1, 1.5, 1, 0.7, 0.7};
-#define TOP_M 32      /* polygons that enter the pair blocks */
+#define TOP_M 12      /* polygons that enter the pair blocks (8..32 measured, docs) */
 #define TOP_SHAPE 128 /* polygons that enter the shape blocks */
 #define TOP_SORTED 128 /* the cumulative grid's last k; no block needs more in order */
 #define LOGA_LO (-12.0)
