@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Build the libFuzzer targets with clang and run each for SECONDS (default 60)
 # on a copy of its seed corpus, so new inputs never land in the repository.
-#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: off ply obj stl (default all)
+#   scripts/fuzz.sh [SECONDS] [TARGET...]     targets: off ply obj stl poly (default all)
 # A crash leaves its input in build-fuzz/artifacts/ and fails the script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(off ply obj stl)
+[ ${#targets[@]} -eq 0 ] && targets=(off ply obj stl poly)
 command -v clang >/dev/null || { echo "fuzz: clang is not installed (apt-get install clang libclang-rt-14-dev)" >&2; exit 1; }
 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DFCT_FUZZ=ON -DFCT_BUILD_BENCH=OFF >/dev/null
