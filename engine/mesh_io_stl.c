@@ -4,6 +4,7 @@
  * by exact position (-0.0 == 0.0) with a hash on the coordinates' bit
  * patterns, O(n), so a closed STL becomes a closed mesh. */
 #include "engine_internal.h"
+#include "halfedge_internal.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -142,6 +143,109 @@ static void weld_free(welder *w)
 
 /* ---- binary ------------------------------------------------------------------- */
 
+/* Binary STL holds floats, so its welder keys on the three 32-bit patterns
+ * stored inline in the slot: a probe needs one cache line and never touches
+ * the positions.  The table is a power of two sized once from the triangle
+ * count (a closed mesh has about n / 2 vertices; it doubles if a soup has
+ * more), and the slots of the triangles a few ahead are prefetched, so the
+ * random accesses of a large file overlap instead of waiting one by one.
+ * Vertices are numbered in order of first occurrence. */
+typedef struct fslot {
+    uint32_t k[3];
+    uint32_t id; /* vertex + 1; 0 = empty */
+} fslot;
+
+typedef struct fwelder {
+    fslot *slot;
+    uint32_t mask, nv;
+    double *pos; /* 3 * (mask + 1) / 2 */
+} fwelder;
+
+/* Triangles looked ahead for the prefetch: enough to cover a memory access. */
+#define AHEAD 8u
+
+static uint32_t fhash(const uint32_t *k)
+{
+    uint64_t h = ((uint64_t)k[0] << 32 | k[1]) * 0x9E3779B97F4A7C15ull;
+    h ^= (h >> 32) ^ ((uint64_t)k[2] * 0xC2B2AE3D27D4EB4Full);
+    h *= 0xBF58476D1CE4E5B9ull;
+    return (uint32_t)(h >> 32);
+}
+
+static int fweld_alloc(fwelder *w, uint32_t cap)
+{
+    w->slot = fcti_big_alloc(cap, sizeof *w->slot, 1); /* huge pages: random probes */
+    double *p = fcti_realloc_array(w->pos, (size_t)(cap / 2), 3 * sizeof(double));
+    if (p) w->pos = p;
+    if (!w->slot || !p) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    w->mask = cap - 1;
+    return FCT_OK;
+}
+
+static int fweld_grow(fwelder *w)
+{
+    if (w->mask >= (1u << 31) - 1) return fct_error_set(FCT_ERR_LIMIT, "too many vertices");
+    fslot *old = w->slot;
+    uint32_t n_old = w->mask + 1;
+    int rc = fweld_alloc(w, n_old * 2);
+    if (rc) {
+        free(w->slot);
+        w->slot = old;
+        return rc;
+    }
+    for (uint32_t i = 0; i < n_old; i++) {
+        if (!old[i].id) continue;
+        uint32_t h = fhash(old[i].k) & w->mask;
+        while (w->slot[h].id) h = (h + 1) & w->mask;
+        w->slot[h] = old[i];
+    }
+    free(old);
+    return FCT_OK;
+}
+
+/* Index of the vertex with key k (hash h), added when new; FCT_NONE when out
+ * of memory. */
+static uint32_t fweld(fwelder *w, const uint32_t *k, uint32_t h)
+{
+    for (uint32_t i = h & w->mask;; i = (i + 1) & w->mask) {
+        fslot *s = w->slot + i;
+        if (!s->id) {
+            if (w->nv >= (w->mask + 1) / 2) {
+                if (fweld_grow(w)) return FCT_NONE;
+                return fweld(w, k, h);
+            }
+            memcpy(s->k, k, sizeof s->k);
+            s->id = ++w->nv;
+            double *p = w->pos + 3 * (size_t)(w->nv - 1);
+            for (int j = 0; j < 3; j++) {
+                float f;
+                memcpy(&f, k + j, 4);
+                p[j] = f;
+            }
+            return w->nv - 1;
+        }
+        if (s->k[0] == k[0] && s->k[1] == k[1] && s->k[2] == k[2]) return s->id - 1;
+    }
+}
+
+/* Keys and hashes of triangle t's corners: bit patterns with -0.0 made +0.0.
+ * Returns the corner (0..2) that is NaN or Inf, or -1. */
+static int fkeys(const unsigned char *data, uint32_t t, uint32_t *k, uint32_t *h)
+{
+    const unsigned char *b = data + 84 + 50 * (size_t)t + 12;
+    memcpy(k, b, 36);
+    int bad = -1;
+    for (int j = 8; j >= 0; j--) {
+        uint32_t u = k[j];
+        if (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__) u = __builtin_bswap32(u);
+        if ((u & 0x7f800000u) == 0x7f800000u) bad = j / 3;
+        if ((u & 0x7fffffffu) == 0) u = 0;
+        k[j] = u;
+    }
+    for (int c = 0; c < 3; c++) h[c] = fhash(k + 3 * c);
+    return bad;
+}
+
 static int read_binary(fct_mesh **out, const char *data, size_t size)
 {
     uint32_t n;
@@ -152,48 +256,53 @@ static int read_binary(fct_mesh **out, const char *data, size_t size)
                              "offset 80: binary STL declares %u triangles (%llu bytes) but the "
                              "file has %zu bytes",
                              n, (unsigned long long)n * 50 + 84, size);
-    welder w;
+    fwelder w = {0};
     fct_mesh *m = NULL;
-    uint32_t *tri = NULL;
-    int rc = weld_init(&w, (uint64_t)n / 2 + 16);
+    const unsigned char *d = (const unsigned char *)data;
+    uint32_t *tri = fcti_malloc_array(n, 3 * sizeof(uint32_t));
+    uint32_t cap = 1u << 8;
+    while (cap < (uint64_t)n + 32 && cap < (1u << 31)) cap <<= 1; /* ~ 2 (n / 2) */
+    int rc = tri ? fweld_alloc(&w, cap) : FCT_ERR_NOMEM;
     if (rc) goto done;
-    tri = fcti_malloc_array(n, 3 * sizeof(uint32_t));
-    if (!tri) {
-        rc = FCT_ERR_NOMEM;
-        goto done;
-    }
-    const unsigned char *b = (const unsigned char *)data + 84;
-    for (uint32_t t = 0; t < n; t++, b += 50) {
-        for (int k = 0; k < 3; k++) {
-            float c[3];
-            memcpy(c, b + 12 + 12 * k, 12);
-            if (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)
-                for (int j = 0; j < 3; j++) {
-                    uint32_t u;
-                    memcpy(&u, c + j, 4);
-                    u = __builtin_bswap32(u);
-                    memcpy(c + j, &u, 4);
+    uint32_t key[AHEAD][9], hash[AHEAD][3];
+    for (uint32_t t = 0; t < n + AHEAD; t++) {
+        if (t >= AHEAD) { /* the triangle looked at AHEAD steps ago */
+            uint32_t u = t - AHEAD, *k = key[u % AHEAD], *h = hash[u % AHEAD];
+            for (int c = 0; c < 3; c++) {
+                uint32_t v = fweld(&w, k + 3 * c, h[c]);
+                if (v == FCT_NONE) {
+                    rc = FCT_ERR_NOMEM;
+                    goto done;
                 }
-            if (!isfinite(c[0]) || !isfinite(c[1]) || !isfinite(c[2])) {
-                rc = fct_error_set(FCT_ERR_PARSE, "offset %zu: triangle %u: coordinate is not finite",
-                                   (size_t)(b + 12 + 12 * k - (const unsigned char *)data), t);
-                goto done;
+                tri[3 * (size_t)u + c] = v;
             }
-            uint32_t v = weld(&w, c[0], c[1], c[2]);
-            if (v == FCT_NONE) {
-                rc = FCT_ERR_NOMEM;
-                goto done;
-            }
-            tri[3 * (size_t)t + k] = v;
+            if ((u & 0xffff) == 0) fcti_io_progress(data + 84 + 50 * (size_t)u);
         }
-        if ((t & 0xffff) == 0) fcti_io_progress((const char *)b);
+        if (t < n) { /* look ahead: keys, finiteness, prefetch */
+            uint32_t *k = key[t % AHEAD], *h = hash[t % AHEAD];
+            int bad = fkeys(d, t, k, h);
+            if (bad >= 0) {
+                rc = fct_error_set(FCT_ERR_PARSE, "offset %zu: triangle %u: coordinate is not finite",
+                                   84 + 50 * (size_t)t + 12 + 12 * (size_t)bad, t);
+                goto done;
+            }
+            for (int c = 0; c < 3; c++) __builtin_prefetch(w.slot + (h[c] & w.mask), 1);
+        }
     }
-    if ((rc = weld_finish(&w, &m))) goto done;
+    free(w.slot);
+    w.slot = NULL;
+    if ((rc = fcti_mesh_alloc(&m, 0))) goto done;
+    free(m->positions);
+    double *p = realloc(w.pos, ((size_t)w.nv ? w.nv : 1) * 3 * sizeof(double));
+    m->positions = p ? p : w.pos;
+    m->n_vertices = w.nv;
+    w.pos = NULL;
     rc = fcti_mesh_take_faces(m, n, NULL, tri, NULL, NULL);
     tri = NULL;
 done:
     free(tri);
-    weld_free(&w);
+    free(w.slot);
+    free(w.pos);
     if (rc) {
         fct_mesh_free(m);
         return rc;
