@@ -2,14 +2,18 @@
  * measures, fct_eval_new) over the labelled models of a database. */
 #include "cli.h"
 #include "pipeline.h"
+#include "facet_render.h"
 
+#include <errno.h>
 #include <getopt.h>
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 const char cmd_eval_usage[] =
     "usage: facetdb eval --db DB [--kind poly|d2|combo|all] [--json]\n"
-    "                    [--matrix FILE.bin --cla FILE.cla]\n"
+    "                    [--matrix FILE.bin --cla FILE.cla] [--html PAGE]\n"
     "\n"
     "Leave-one-out over every labelled model that has a vector of the kind: each\n"
     "model queries all the others by the kind's distance (L1).  Prints Nearest\n"
@@ -21,7 +25,13 @@ const char cmd_eval_usage[] =
     "  --json            machine-readable output\n"
     "  --matrix FILE     write the N x N distance matrix (float32, psbTable's binary\n"
     "                    format; rows in model id order); needs a single --kind\n"
-    "  --cla FILE        write the PSB class file (model ids are database ids)\n";
+    "  --cla FILE        write the PSB class file (model ids are database ids)\n"
+    "  --html PAGE       write a self-contained HTML page ('-' = stdout): the\n"
+    "                    per-class table and, for each class, its first model\n"
+    "                    with its 6 nearest models as pictures (polygonized at the\n"
+    "                    database's first eps; hits green, misses red).  With\n"
+    "                    --kind all the page is of the first kind evaluated\n"
+    "                    (poly when it has labelled vectors), one page only\n";
 
 /* The labelled rows of v, their classes renumbered 0..n_classes-1. */
 typedef struct eval_set {
@@ -88,10 +98,149 @@ static void text_scores(const char *name, int size, const fct_eval_scores *s)
     printf("  %.3f  %.3f  %.3f  %.3f  %.3f  %.3f\n", s->nn, s->ft, s->st, s->em, s->dcg, s->map);
 }
 
+/* The --html page: the per-class table and, for each class, its first model
+ * as the query beside its K nearest models (hits green, misses red).  n
+ * models with their file paths and compact class ids labels[i] in
+ * [0, res->n_classes), the n x n distance matrix dist (row = query); `eps`
+ * is the database's first threshold.  Returns CLI_OK or prints the error. */
+static int eval_write_html(const char *page, uint32_t n, const char *const *paths,
+                           const uint32_t *labels, const char *const *class_names,
+                           const float *dist, const fct_eval_result *res, double eps,
+                           const char *title)
+{
+    enum { K = 6, COLS = 8 };
+    static const char *const cols[COLS] = {"class", "models", "NN", "FT", "ST", "E", "DCG", "mAP"};
+    uint32_t nc = res->n_classes;
+    char (*cellbuf)[32] = calloc((size_t)(nc + 2) * COLS, sizeof *cellbuf);
+    const char **cells = calloc((size_t)(nc + 2) * COLS, sizeof *cells);
+    fct_html_row *rows = calloc(nc ? nc : 1, sizeof *rows);
+    fct_html_card *cards = calloc((size_t)(nc ? nc : 1) * (K + 1), sizeof *cards);
+    uint8_t **pngs = calloc((size_t)(nc ? nc : 1) * (K + 1), sizeof *pngs);
+    char (*notes)[160] = calloc((size_t)(nc ? nc : 1) * (K + 1), sizeof *notes);
+    uint32_t *order = malloc(sizeof *order * (n ? n : 1));
+    int rc = CLI_FAIL;
+    if (!cellbuf || !cells || !rows || !cards || !pngs || !notes || !order) {
+        cli_error("out of memory");
+        goto done;
+    }
+    /* The table: one row per class, then the micro and macro means. */
+    uint32_t nrows = 0;
+    for (uint32_t c = 0; c < nc + 2; c++) {
+        const fct_eval_scores *s = c < nc ? &res->per_class[c] : c == nc ? &res->micro : &res->macro;
+        char(*b)[32] = cellbuf + (size_t)nrows * COLS;
+        snprintf(b[0], 32, "%s", c < nc ? class_names[c] : c == nc ? "all (micro)" : "all (macro)");
+        snprintf(b[1], 32, "%u", c < nc ? res->class_size[c] : res->n_models);
+        const double v[6] = {s->nn, s->ft, s->st, s->em, s->dcg, s->map};
+        for (int k = 0; k < 6; k++) snprintf(b[2 + k], 32, "%.3f", v[k]);
+        for (int k = 0; k < COLS; k++) cells[(size_t)nrows * COLS + k] = b[k];
+        nrows++;
+    }
+    /* One query row per class: its first model and the K nearest others. */
+    uint32_t nr = 0;
+    for (uint32_t c = 0; c < nc; c++) {
+        uint32_t q = 0;
+        while (q < n && labels[q] != c) q++;
+        if (q == n) continue;
+        uint32_t m = 0;
+        for (uint32_t i = 0; i < n; i++)
+            if (i != q) order[m++] = i;
+        /* Partial selection sort of the K nearest (ties by index). */
+        uint32_t kk = m < K ? m : K;
+        for (uint32_t a = 0; a < kk; a++)
+            for (uint32_t b = a + 1; b < m; b++) {
+                float da = dist[(size_t)q * n + order[a]], db = dist[(size_t)q * n + order[b]];
+                if (db < da || (db == da && order[b] < order[a])) {
+                    uint32_t t = order[a];
+                    order[a] = order[b];
+                    order[b] = t;
+                }
+            }
+        fct_html_card *cq = cards + (size_t)nr * (K + 1);
+        uint8_t **pq = pngs + (size_t)nr * (K + 1);
+        char(*nq)[160] = notes + (size_t)nr * (K + 1);
+        for (uint32_t j = 0; j <= kk; j++) {
+            uint32_t id = j == 0 ? q : order[j - 1];
+            size_t len = 0;
+            fct_poly_report rep;
+            if (fct_render_file_png(paths[id], eps, 240, 180, NULL, &pq[j], &len, &rep) == 0)
+                snprintf(nq[j], 160, "#P=%u C=%.2f", rep.n_polygons, rep.compression);
+            else
+                snprintf(nq[j], 160, "no picture: %s", fct_last_error());
+            cq[j] = (fct_html_card){pq[j], len, (int)j, j ? dist[(size_t)q * n + id] : NAN,
+                                    class_names[labels[id]], paths[id], nq[j]};
+        }
+        rows[nr++] = (fct_html_row){class_names[c], &cq[0], &cq[1], kk};
+    }
+    FILE *fp = strcmp(page, "-") ? fopen(page, "w") : stdout;
+    if (!fp) {
+        cli_error("cannot write '%s': %s", page, strerror(errno));
+        goto done;
+    }
+    int w = fct_html_eval_write(fp, title, COLS, cols, nrows, cells, rows, nr);
+    if (fp != stdout && fclose(fp) != 0 && w == 0) w = FCT_ERR_IO;
+    if (w) {
+        cli_error("cannot write '%s': %s", page, fct_last_error());
+        goto done;
+    }
+    rc = CLI_OK;
+done:
+    if (pngs)
+        for (size_t i = 0; i < (size_t)(nc ? nc : 1) * (K + 1); i++) free(pngs[i]);
+    free(cellbuf);
+    free(cells);
+    free(rows);
+    free(cards);
+    free(pngs);
+    free(notes);
+    free(order);
+    return rc;
+}
+
+/* The --html page of one evaluated kind: looks up every model's file path
+ * (fct_db_models_get, ordered by id) and the first threshold, then renders.
+ * Cost: one pass over the models table plus a polygonization and render of
+ * each class's query and its K nearest models. */
+static int eval_html_kind(const char *page, fct_db *db, const eval_set *s, const float *dist,
+                          const fct_eval_result *r, const char *kind_name)
+{
+    fct_db_models *m = NULL;
+    fct_desc_params params;
+    const char **paths = NULL;
+    int rc = CLI_FAIL;
+    double eps = 0.985;
+    if (fct_db_params_get(db, &params) == 0 && params.n_eps) eps = params.eps[0];
+    if (fct_db_models_get(&m, db, NULL)) return cli_error_last();
+    paths = malloc(sizeof *paths * (s->n ? s->n : 1));
+    if (!paths) {
+        rc = cli_error("eval: out of memory");
+        goto done;
+    }
+    for (uint32_t i = 0; i < s->n; i++) {
+        size_t lo = 0, hi = m->n;
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo) / 2;
+            if (m->items[mid].id < (int64_t)s->ids[i]) lo = mid + 1;
+            else hi = mid;
+        }
+        paths[i] = lo < m->n && m->items[lo].id == (int64_t)s->ids[i] ? m->items[lo].path : NULL;
+        if (!paths[i]) {
+            rc = cli_error("eval: model %u has a vector but no models row", (unsigned)s->ids[i]);
+            goto done;
+        }
+    }
+    char title[96];
+    snprintf(title, sizeof title, "facetdb eval: %s", kind_name);
+    rc = eval_write_html(page, s->n, paths, s->label, s->names, dist, r, eps, title);
+done:
+    free(paths);
+    fct_db_models_free(m);
+    return rc;
+}
+
 /* Evaluate one kind; prints its table.  Returns CLI_OK, CLI_FAIL, or -1 when
  * the kind has no labelled vectors (skipped with --kind all). */
 static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const char *matrix,
-                     const char *cla, int required)
+                     const char *cla, const char *html, int required)
 {
     fct_db_vectors *v = NULL;
     eval_set s;
@@ -169,6 +318,7 @@ static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const 
         for (uint32_t c = 0; c < s.n_classes; c++)
             text_scores(s.names[c], (int)r->class_size[c], &r->per_class[c]);
     }
+    if (html && (rc = eval_html_kind(html, db, &s, dist, r, kn)) != CLI_OK) goto done;
     rc = CLI_OK;
 done:
     fct_eval_free(r);
@@ -183,8 +333,10 @@ int cmd_eval(int argc, char **argv)
     static const struct option longopts[] = {
         {"db", required_argument, NULL, 'd'},     {"kind", required_argument, NULL, 'k'},
         {"json", no_argument, NULL, 'J'},         {"matrix", required_argument, NULL, 'm'},
-        {"cla", required_argument, NULL, 'c'},    {NULL, 0, NULL, 0}};
-    const char *db_path = NULL, *kind_name = "all", *matrix = NULL, *cla = NULL;
+        {"cla", required_argument, NULL, 'c'},    {"html", required_argument, NULL, 'H'},
+        {NULL, 0, NULL, 0}};
+    const char *db_path = NULL, *kind_name = "all", *matrix = NULL, *cla = NULL,
+               *html = NULL;
     int json = 0, c;
     optind = 1;
     while ((c = getopt_long(argc, argv, "d:k:J", longopts, NULL)) != -1) {
@@ -194,6 +346,7 @@ int cmd_eval(int argc, char **argv)
         case 'J': json = 1; break;
         case 'm': matrix = optarg; break;
         case 'c': cla = optarg; break;
+        case 'H': html = optarg; break;
         default: return cli_usage_error("eval", "unknown option");
         }
     }
@@ -219,7 +372,8 @@ int cmd_eval(int argc, char **argv)
     int rc = CLI_OK, done_any = 0;
     if (json) printf("{\"db\":"), cli_json_string(stdout, db_path), printf(",\"kinds\":[");
     for (uint32_t k = 0; k < nk && rc == CLI_OK; k++) {
-        int r = eval_kind(db, kinds[k], json, !done_any, matrix, cla, !all);
+        /* --html: the page of the first kind that has labelled vectors. */
+        int r = eval_kind(db, kinds[k], json, !done_any, matrix, cla, done_any ? NULL : html, !all);
         if (r == CLI_OK) done_any = 1;
         else if (r != -1) rc = r;
     }
