@@ -93,6 +93,20 @@ has "$page" "<tr><td>all \(micro\)</td><td>$N</td><td>$nn</td>"
 # The query of each class is one of its models: a card marked query whose label is the heading.
 eq "$(grep -Ec '<div class="card query"><img alt="([a-z]+)".*<span class="label">\1</span>' <<<"$page")" \
     $CLASSES "query cards labelled with their class"
+# In headless Chromium every picture of the page decodes (the page's script
+# sets <body data-images="ok N">); without Chromium this one check is left
+# out with a notice (tests/cli_html.sh covers the page machinery itself).
+if command -v chromium >/dev/null 2>&1; then
+    profile=$(mktemp -d "$TMP/profile.XXXXXX")
+    dom=$(timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+        --disable-background-networking --disable-component-update --disable-sync \
+        --disable-dev-shm-usage --user-data-dir="$profile" --virtual-time-budget=10000 \
+        --dump-dom "file://$TMP/e.html" 2>"$TMP/chromium.log")
+    eq "$(grep -o 'data-images="[^"]*"' <<<"$dom" | head -1)" "data-images=\"ok $((CLASSES * 7))\"" \
+        "pictures decoded by chromium"
+else
+    echo "notice: chromium is not installed; the page was not opened in a browser"
+fi
 # --kind all writes one page, of the first kind (poly).
 run 0 eval --db "$TMP/d.db" --html "$TMP/all.html"
 has "$(cat "$TMP/all.html")" "<title>facetdb eval: poly</title>"
