@@ -198,14 +198,141 @@ int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_of
     return (int)len;
 }
 
+/* ---- ear clipping ------------------------------------------------------------ */
+
+/* Rings longer than this index their vertices in z-order (Morton code of the
+ * position quantized over the ring's bounding box, as mapbox's earcut does):
+ * a vertex inside or on a candidate ear lies in the ear's bounding box, so
+ * its code lies between the codes of the box's corners, and the ear test
+ * walks only that span of the z-sorted list instead of the whole ring. */
+#define Z_MIN_RING 16u
+
+typedef struct clip_ring {
+    const double *pts;
+    const uint32_t *ring; /* ring position -> point */
+    uint32_t *nx, *pv;    /* ring order */
+    uint32_t *z, *nz, *pz; /* Morton codes and z order, or NULL */
+    double minx, miny, inv;
+} clip_ring;
+
+static uint32_t spread16(uint32_t v)
+{
+    v = (v | (v << 8)) & 0x00FF00FFu;
+    v = (v | (v << 4)) & 0x0F0F0F0Fu;
+    v = (v | (v << 2)) & 0x33333333u;
+    return (v | (v << 1)) & 0x55555555u;
+}
+
+/* Morton code of (x, y); monotone in x and in y (rounding is monotone). */
+static inline uint32_t zcode(const clip_ring *r, double x, double y)
+{
+    double fx = (x - r->minx) * r->inv, fy = (y - r->miny) * r->inv;
+    uint32_t ux = fx < 65535 ? (uint32_t)fx : 65535, uy = fy < 65535 ? (uint32_t)fy : 65535;
+    return spread16(ux) | spread16(uy) << 1;
+}
+
+/* Sort k[0..n-1] by the high 32 bits (LSD radix, bytes; tmp holds n):
+ * cheaper than qsort for the many rings of a few dozen vertices. */
+static void sort_by_code(uint64_t *k, uint64_t *tmp, uint32_t n)
+{
+    for (int shift = 32; shift < 64; shift += 8) {
+        uint32_t cnt[256] = {0};
+        for (uint32_t i = 0; i < n; i++) cnt[(k[i] >> shift) & 255]++;
+        if (cnt[(k[0] >> shift) & 255] == n) continue; /* one digit: nothing to do */
+        for (uint32_t d = 0, sum = 0; d < 256; d++) {
+            uint32_t c = cnt[d];
+            cnt[d] = sum;
+            sum += c;
+        }
+        for (uint32_t i = 0; i < n; i++) tmp[cnt[(k[i] >> shift) & 255]++] = k[i];
+        memcpy(k, tmp, (size_t)n * sizeof *k);
+    }
+}
+
+/* Set up the z order of ring positions 0..L-1 (work: 2 L uint64).  Leaves z
+ * NULL (plain scan) when a coordinate is not finite. */
+static void z_index(clip_ring *r, uint32_t L, uint64_t *work)
+{
+    const double *pts = r->pts;
+    double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    for (uint32_t i = 0; i < L; i++) {
+        double x = PX(r->ring[i]), y = PY(r->ring[i]);
+        if (!isfinite(x) || !isfinite(y)) {
+            r->z = NULL;
+            return;
+        }
+        x0 = x < x0 ? x : x0, x1 = x > x1 ? x : x1;
+        y0 = y < y0 ? y : y0, y1 = y > y1 ? y : y1;
+    }
+    double span = x1 - x0 > y1 - y0 ? x1 - x0 : y1 - y0;
+    r->minx = x0, r->miny = y0, r->inv = span > 0 ? 32767.0 / span : 0;
+    for (uint32_t i = 0; i < L; i++) {
+        r->z[i] = zcode(r, PX(r->ring[i]), PY(r->ring[i]));
+        work[i] = (uint64_t)r->z[i] << 32 | i;
+    }
+    sort_by_code(work, work + L, L);
+    for (uint32_t k = 0; k < L; k++) {
+        uint32_t i = (uint32_t)work[k];
+        r->pz[i] = k ? (uint32_t)work[k - 1] : UINT32_MAX;
+        r->nz[i] = k + 1 < L ? (uint32_t)work[k + 1] : UINT32_MAX;
+    }
+}
+
+/* Does ring position q (not a, i or c) spoil the ear a, i, c (cr > 0)?  A
+ * strictly convex q never lies inside; positions at a corner's point do not
+ * count. */
+static inline int blocks(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c, uint32_t q)
+{
+    const double *pts = r->pts;
+    const uint32_t *ring = r->ring;
+    uint32_t pq = ring[q];
+    /* cheapest rejections first: most q lie outside the triangle */
+    if (!(orient(pts, ring[a], ring[i], pq) >= 0 && orient(pts, ring[i], ring[c], pq) >= 0 &&
+          orient(pts, ring[c], ring[a], pq) >= 0))
+        return 0;
+    if (same_pos(pts, pq, ring[a]) || same_pos(pts, pq, ring[i]) || same_pos(pts, pq, ring[c]))
+        return 0;
+    return !(orient(pts, ring[r->pv[q]], pq, ring[r->nx[q]]) > 0);
+}
+
+/* Is the convex corner i (between a and c) an ear: no other remaining ring
+ * position inside or on the triangle? */
+static int is_ear(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
+{
+    if (!r->z) {
+        for (uint32_t q = r->nx[c]; q != a; q = r->nx[q])
+            if (blocks(r, a, i, c, q)) return 0;
+        return 1;
+    }
+    const double *pts = r->pts;
+    uint32_t pa = r->ring[a], pi = r->ring[i], pc = r->ring[c];
+    double x0 = PX(pa), x1 = x0, y0 = PY(pa), y1 = y0; /* finite: no fmin's NaN care */
+    x0 = PX(pi) < x0 ? PX(pi) : x0, x1 = PX(pi) > x1 ? PX(pi) : x1;
+    x0 = PX(pc) < x0 ? PX(pc) : x0, x1 = PX(pc) > x1 ? PX(pc) : x1;
+    y0 = PY(pi) < y0 ? PY(pi) : y0, y1 = PY(pi) > y1 ? PY(pi) : y1;
+    y0 = PY(pc) < y0 ? PY(pc) : y0, y1 = PY(pc) > y1 ? PY(pc) : y1;
+    uint32_t zlo = zcode(r, x0, y0), zhi = zcode(r, x1, y1);
+    /* the code range also holds points outside the box: skip those cheaply */
+#define IN_BOX(q) (PX(r->ring[q]) >= x0 && PX(r->ring[q]) <= x1 && PY(r->ring[q]) >= y0 && PY(r->ring[q]) <= y1)
+    for (uint32_t q = r->pz[i]; q != UINT32_MAX && r->z[q] >= zlo; q = r->pz[q])
+        if (q != a && q != c && IN_BOX(q) && blocks(r, a, i, c, q)) return 0;
+    for (uint32_t q = r->nz[i]; q != UINT32_MAX && r->z[q] <= zhi; q = r->nz[q])
+        if (q != a && q != c && IN_BOX(q) && blocks(r, a, i, c, q)) return 0;
+#undef IN_BOX
+    return 1;
+}
+
 int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets, uint32_t n_loops)
 {
     if (n_loops == 0) return 0;
     size_t n = loop_offsets[n_loops] - loop_offsets[0];
     size_t cap = n + 2 * (size_t)(n_loops - 1);
-    uint32_t *ring = fcti_malloc_array(cap ? cap : 1, 3 * sizeof(uint32_t));
+    int big = cap >= Z_MIN_RING;
+    /* ring, nx, pv; for big rings also z, nz, pz and the sort's 2 cap uint64 */
+    uint32_t *ring = fcti_malloc_array(cap ? cap : 1, (big ? 10 : 3) * sizeof(uint32_t));
     if (!ring) return FCT_ERR_NOMEM;
-    uint32_t *nx = ring + cap, *pv = ring + 2 * cap;
+    clip_ring r = {pts, ring, ring + cap, ring + 2 * cap, NULL, NULL, NULL, 0, 0, 0};
+    uint32_t *nx = r.nx, *pv = r.pv;
     int len = fcti_bridge_holes(ring, pts, loop_offsets, n_loops);
     if (len < 0) {
         free(ring);
@@ -220,6 +347,10 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
         nx[i] = (i + 1) % L;
         pv[i] = (i + L - 1) % L;
     }
+    if (big && L >= Z_MIN_RING) {
+        r.z = ring + 3 * cap, r.nz = ring + 4 * cap, r.pz = ring + 5 * cap;
+        z_index(&r, L, (uint64_t *)(void *)(ring + 6 * cap));
+    }
 #define P(i) ring[i]
     uint32_t remaining = L, cur = 0, k = 0;
     while (remaining > 3) {
@@ -227,23 +358,7 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
         for (uint32_t step = 0; step < remaining; step++, i = nx[i]) {
             uint32_t a = pv[i], c = nx[i];
             double cr = orient(pts, P(a), P(i), P(c));
-            if (cr == 0) {
-                found = i;
-                break;
-            }
-            if (!(cr > 0)) continue;
-            int ear = 1;
-            for (uint32_t q = nx[c]; q != a && ear; q = nx[q]) {
-                uint32_t pq = P(q);
-                if (same_pos(pts, pq, P(a)) || same_pos(pts, pq, P(i)) ||
-                    same_pos(pts, pq, P(c)))
-                    continue;
-                if (orient(pts, P(pv[q]), pq, P(nx[q])) > 0) continue; /* convex: never inside */
-                if (orient(pts, P(a), P(i), pq) >= 0 && orient(pts, P(i), P(c), pq) >= 0 &&
-                    orient(pts, P(c), P(a), pq) >= 0)
-                    ear = 0;
-            }
-            if (ear) {
+            if (cr == 0 || (cr > 0 && is_ear(&r, a, i, c))) {
                 found = i;
                 break;
             }
@@ -268,6 +383,10 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
         k++;
         nx[a] = c;
         pv[c] = a;
+        if (r.z) {
+            if (r.pz[found] != UINT32_MAX) r.nz[r.pz[found]] = r.nz[found];
+            if (r.nz[found] != UINT32_MAX) r.pz[r.nz[found]] = r.pz[found];
+        }
         remaining--;
         cur = c;
     }
