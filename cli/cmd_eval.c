@@ -361,6 +361,8 @@ int cmd_eval(int argc, char **argv)
         if (fct_desc_kind_parse(kind_name, &kinds[0])) return cli_usage_error("eval", "%s", fct_last_error());
         nk = 1;
     }
+    if (json && html && !strcmp(html, "-"))
+        return cli_usage_error("eval", "--json and --html - would both write to stdout");
     if ((matrix || cla) && all)
         return cli_usage_error("eval", "--matrix and --cla need a single --kind");
     fct_db *db = NULL;
