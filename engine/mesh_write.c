@@ -23,6 +23,15 @@ static int fmt_double(char *buf, double d)
     return n;
 }
 
+/* Copy a string literal without its NUL; returns the end.  (sprintf of a
+ * literal made GCC's truncation analysis see a possible NULL at -O3.) */
+static char *put_lit(char *p, const char *lit)
+{
+    size_t n = strlen(lit);
+    memcpy(p, lit, n);
+    return p + n;
+}
+
 static char *put_u32(char *p, uint32_t v)
 {
     char tmp[12];
@@ -230,12 +239,12 @@ static void write_stl(const wctx *w, int binary)
     for (uint32_t t = 0; t < m->n_triangles; t++) {
         double nn[3];
         tri_normal(m, t, nn);
-        char *p = line + sprintf(line, "facet normal ");
+        char *p = put_lit(line, "facet normal ");
         p = put_xyz(p, nn, ' ');
-        p += sprintf(p, "\n outer loop\n");
+        p = put_lit(p, "\n outer loop\n");
         fwrite(line, 1, (size_t)(p - line), fp);
         for (int j = 0; j < 3; j++) {
-            p = line + sprintf(line, "  vertex ");
+            p = put_lit(line, "  vertex ");
             p = put_xyz(p, m->positions + 3 * (size_t)m->triangles[3 * (size_t)t + j], ' ');
             *p++ = '\n';
             fwrite(line, 1, (size_t)(p - line), fp);
