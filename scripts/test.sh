@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh Debian machine: install what is missing,
 # build (warnings as errors) and run every test with CTest; run each reader's
-# libFuzzer target for 30 s; then run the whole suite again under
-# AddressSanitizer + UndefinedBehaviorSanitizer (its CTest summary closes
-# the output).
+# libFuzzer target for 30 s; run the suite under valgrind (no memory error,
+# no leak); then run the whole suite again under AddressSanitizer +
+# UndefinedBehaviorSanitizer (its CTest summary closes the output).
 #   FCT_NO_SANITIZE=1  skip the sanitizer pass
 #   FCT_NO_FUZZ=1      skip the fuzz pass (FCT_FUZZ_SECONDS sets its length)
+#   FCT_NO_VALGRIND=1  skip the valgrind pass
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh test
@@ -15,6 +16,9 @@ cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
 if [ -z "${FCT_NO_FUZZ:-}" ]; then
   scripts/fuzz.sh "${FCT_FUZZ_SECONDS:-30}"
+fi
+if [ -z "${FCT_NO_VALGRIND:-}" ]; then
+  scripts/valgrind.sh
 fi
 if [ -z "${FCT_NO_SANITIZE:-}" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFCT_WERROR=ON -DFCT_SANITIZE=ON \
