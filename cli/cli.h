@@ -64,6 +64,10 @@ int cli_parse_long(const char *s, long lo, long hi, long *out);
 void cli_json_string(FILE *fp, const char *s);
 void cli_json_number(FILE *fp, double v);
 
+/* One CSV field (RFC 4180): quoted, with doubled quotes, only when it holds
+ * a comma, a quote or a line break (paths may hold all three). */
+void cli_csv_field(FILE *fp, const char *s);
+
 /* Progress on stderr only when it is a terminal: "label  done/total [####  ]".
  * Call with done == total to finish the line. */
 void cli_progress(const char *label, size_t done, size_t total);

@@ -109,6 +109,20 @@ void cli_json_number(FILE *fp, double v)
     fputs(buf, fp);
 }
 
+void cli_csv_field(FILE *fp, const char *s)
+{
+    if (!strpbrk(s, ",\"\n\r")) {
+        fputs(s, fp);
+        return;
+    }
+    fputc('"', fp);
+    for (; *s; s++) {
+        if (*s == '"') fputc('"', fp);
+        fputc(*s, fp);
+    }
+    fputc('"', fp);
+}
+
 void cli_progress(const char *label, size_t done, size_t total)
 {
     if (!isatty(STDERR_FILENO) || total == 0) return;

@@ -38,20 +38,6 @@ static void print_header(out_ctx *o)
                        "n_triangles,compactness,elongation,nx,ny,nz,cx,cy,cz\n");
 }
 
-static void csv_string(FILE *fp, const char *s)
-{
-    if (!strpbrk(s, ",\"\n\r")) {
-        fputs(s, fp);
-        return;
-    }
-    fputc('"', fp);
-    for (; *s; s++) {
-        if (*s == '"') fputc('"', fp);
-        fputc(*s, fp);
-    }
-    fputc('"', fp);
-}
-
 static void print_polygon(out_ctx *o, double eps, const fct_sig_polygon *p)
 {
     FILE *fp = o->fp;
@@ -73,7 +59,7 @@ static void print_polygon(out_ctx *o, double eps, const fct_sig_polygon *p)
         }
         fputc('}', fp);
     } else {
-        csv_string(fp, o->model);
+        cli_csv_field(fp, o->model);
         fprintf(fp, ",%lld,%.15g,%u,%.9g,%.9g,%.9g,%u,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
                 (long long)o->id, eps, p->rank, nums[0], nums[1], nums[2], p->n_vertices,
                 p->n_holes, p->n_triangles, nums[3], nums[4], nums[5], nums[6], nums[7], nums[8],

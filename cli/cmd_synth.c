@@ -122,20 +122,6 @@ static void random_pose(fct_mesh *m, uint64_t *s)
     fct_mesh_transform(m, R, uni(s, 0.5, 3), t);
 }
 
-static void csv_field(FILE *fp, const char *s)
-{
-    if (!strpbrk(s, ",\"\n\r")) {
-        fputs(s, fp);
-        return;
-    }
-    fputc('"', fp);
-    for (; *s; s++) {
-        if (*s == '"') fputc('"', fp);
-        fputc(*s, fp);
-    }
-    fputc('"', fp);
-}
-
 /* mkdir -p: create `dir` and any missing parents (errno set on failure). */
 static int make_dirs(const char *dir)
 {
@@ -228,7 +214,7 @@ int cmd_synth(int argc, char **argv)
             if (fct_mesh_write(m, path, NULL)) rc = cli_error_last();
         }
         fct_mesh_free(m);
-        csv_field(csv, file);
+        cli_csv_field(csv, file);
         fprintf(csv, ",%s\n", class_names[cls]);
         cli_progress("synth", (size_t)i + 1, (size_t)count);
     }
