@@ -1,11 +1,10 @@
-#!/bin/bash
+#!/usr/bin/env bash
 # facetdb convert end to end: every writer, stdin/stdout, exit codes, messages.
-B="$1"
-T="${FCT_TEST_TMP:-/tmp}/cli_convert.$$"
-mkdir -p "$T" || exit 1
-trap 'rm -rf "$T"' EXIT
-fail=0 pass=0
-ok() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fail=$((fail + 1)); fi; }
+source "$(dirname "$0")/lib/cli_common.sh"
+B=$BIN
+T=$TMP
+# check NAME EXPR: one check that the shell expression EXPR succeeds.
+check() { if eval "$2"; then ok; else bad "$1"; fi; }
 
 # a cube of 6 quads with colours
 cat > "$T/cube.off" <<'EOM'
@@ -28,36 +27,35 @@ OFF
 4 3 7 4 0 255 0 255
 EOM
 for f in off obj ply stl; do
-  ok "convert to $f" '"$B" convert "$T/cube.off" "$T/c.$f" >/dev/null 2>&1'
-  ok "convert back from $f" '"$B" convert "$T/c.$f" "$T/back_$f.off" >/dev/null 2>&1'
+  check "convert to $f" '"$B" convert "$T/cube.off" "$T/c.$f" >/dev/null 2>&1'
+  check "convert back from $f" '"$B" convert "$T/c.$f" "$T/back_$f.off" >/dev/null 2>&1'
 done
-ok "off and ply agree" 'cmp -s "$T/back_off.off" "$T/back_ply.off"'
-ok "obj keeps quads" 'grep -c "^f .* .* .* .*" "$T/c.obj" | grep -qx 6'
-ok "stl has 12 triangles" '[ "$(grep -c "endfacet" "$T/c.stl")" = 12 ]'
-ok "stl welded back to 8 vertices" 'sed -n 2p "$T/back_stl.off" | grep -q "^8 12 "'
-ok "binary ply" '"$B" convert "$T/cube.off" "$T/b.ply" --binary && head -c 200 "$T/b.ply" | grep -q binary_little_endian'
-ok "big-endian ply" '"$B" convert "$T/cube.off" "$T/be.ply" --big-endian && head -c 200 "$T/be.ply" | grep -q binary_big_endian'
-ok "binary round trip" '"$B" convert "$T/be.ply" "$T/be.off" && cmp -s "$T/be.off" "$T/back_off.off"'
-ok "colours kept" 'grep -q "^4 0 1 2 3 255 0 0 255$" "$T/back_off.off"'
-ok "no-colors" '"$B" convert "$T/cube.off" "$T/nc.off" --no-colors && grep -q "^4 0 1 2 3$" "$T/nc.off"'
-ok "stdin to stdout" '"$B" convert - - --format obj < "$T/cube.off" | grep -c "^v " | grep -qx 8'
-ok "sniff without extension" 'cp "$T/c.ply" "$T/noext" && "$B" convert "$T/noext" "$T/n.off"'
+check "off and ply agree" 'cmp -s "$T/back_off.off" "$T/back_ply.off"'
+check "obj keeps quads" 'grep -c "^f .* .* .* .*" "$T/c.obj" | grep -qx 6'
+check "stl has 12 triangles" '[ "$(grep -c "endfacet" "$T/c.stl")" = 12 ]'
+check "stl welded back to 8 vertices" 'sed -n 2p "$T/back_stl.off" | grep -q "^8 12 "'
+check "binary ply" '"$B" convert "$T/cube.off" "$T/b.ply" --binary && head -c 200 "$T/b.ply" | grep -q binary_little_endian'
+check "big-endian ply" '"$B" convert "$T/cube.off" "$T/be.ply" --big-endian && head -c 200 "$T/be.ply" | grep -q binary_big_endian'
+check "binary round trip" '"$B" convert "$T/be.ply" "$T/be.off" && cmp -s "$T/be.off" "$T/back_off.off"'
+check "colours kept" 'grep -q "^4 0 1 2 3 255 0 0 255$" "$T/back_off.off"'
+check "no-colors" '"$B" convert "$T/cube.off" "$T/nc.off" --no-colors && grep -q "^4 0 1 2 3$" "$T/nc.off"'
+check "stdin to stdout" '"$B" convert - - --format obj < "$T/cube.off" | grep -c "^v " | grep -qx 8'
+check "sniff without extension" 'cp "$T/c.ply" "$T/noext" && "$B" convert "$T/noext" "$T/n.off"'
 "$B" convert "$T/missing.off" "$T/x.off" 2> "$T/err"; rc=$?
-ok "missing file exits 1" '[ $rc = 1 ]'
-ok "missing file message" 'grep -q "^facetdb: cannot read .*missing.off" "$T/err"'
+check "missing file exits 1" '[ $rc = 1 ]'
+check "missing file message" 'grep -q "^facetdb: cannot read .*missing.off" "$T/err"'
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' > "$T/bad.off"
 "$B" convert "$T/bad.off" "$T/x.off" 2> "$T/err"; rc=$?
-ok "bad index exits 1" '[ $rc = 1 ]'
-ok "bad index message names line" 'grep -q "bad.off.*line 6.*out of range" "$T/err"'
+check "bad index exits 1" '[ $rc = 1 ]'
+check "bad index message names line" 'grep -q "bad.off.*line 6.*out of range" "$T/err"'
 "$B" convert "$T/cube.off" 2>/dev/null; rc=$?
-ok "one argument is a usage error" '[ $rc = 2 ]'
+check "one argument is a usage error" '[ $rc = 2 ]'
 "$B" convert --format xyz "$T/cube.off" "$T/x" 2>/dev/null; rc=$?
-ok "unknown format is a usage error" '[ $rc = 2 ]'
-ok "help" '"$B" convert --help | grep -q "usage: facetdb convert"'
+check "unknown format is a usage error" '[ $rc = 2 ]'
+check "help" '"$B" convert --help | grep -q "usage: facetdb convert"'
 printf 'OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n' | "$B" convert - "$T/x.off" 2> "$T/err"; rc=$?
-ok "stdin error exits 1" '[ $rc = 1 ]'
-ok "stdin error names stdin and line" 'grep -q "cannot read .<stdin>.: line 4: .*not finite" "$T/err"'
+check "stdin error exits 1" '[ $rc = 1 ]'
+check "stdin error names stdin and line" 'grep -q "cannot read .<stdin>.: line 4: .*not finite" "$T/err"'
 "$B" convert "$T" "$T/x.off" 2> "$T/err"; rc=$?
-ok "directory refused" '[ $rc = 1 ] && grep -q "is a directory" "$T/err"'
-echo "$pass passed, $fail failed"
-[ $fail = 0 ]
+check "directory refused" '[ $rc = 1 ] && grep -q "is a directory" "$T/err"'
+finish
