@@ -26,6 +26,13 @@ int fcti_mesh_set_faces(fct_mesh *m, uint32_t n_faces, const uint32_t *face_size
 int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
                          uint32_t *indices, uint8_t *colors, const char *name);
 
+/* Like fcti_mesh_take_faces but without splitting polygons into triangles:
+ * the mesh gets the faces and n_triangles 0 (unless every face is a
+ * triangle), for the writers only (FCT_POLYMESH_NGONS).  Takes ownership of
+ * the three arrays. */
+int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
+                         uint32_t *indices, uint8_t *colors);
+
 /*
  * Number parsing (engine/parse_num.c).  Each parses one token starting
  * exactly at p (no leading blanks) and stops at `end` at the latest; returns
@@ -177,11 +184,18 @@ int fcti_faces_finish(fcti_faces *b, fct_mesh *m);
 void fcti_faces_free(fcti_faces *b);
 
 /* Checked allocation helpers: n * size with overflow check; NULL on failure
- * (and the per-thread error set). */
+ * (and the per-thread error set).  Blocks of 1 MiB and more are 2 MiB
+ * aligned, rounded up to whole 2 MiB pages and marked MADV_HUGEPAGE on
+ * Linux, because first-touch page faults cost more than the work on them
+ * (measured on these VMs: 10 us per 4 KiB fault, 40 MiB touched in 107 ms
+ * with small pages, 4-50 ms with huge ones).  Free everything with free(). */
 void *fcti_malloc_array(size_t n, size_t size);
 void *fcti_calloc_array(size_t n, size_t size);
+/* fcti_calloc_array when `zero`, else fcti_malloc_array. */
+void *fcti_big_alloc(size_t n, size_t size, int zero);
 /* realloc to n * size bytes (old may be NULL); NULL on failure with the
- * error set, `old` then still valid. */
+ * error set, `old` then still valid.  Growing into a big block copies into a
+ * fresh advised one. */
 void *fcti_realloc_array(void *old, size_t n, size_t size);
 
 /*

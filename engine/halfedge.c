@@ -16,32 +16,6 @@
 #include "halfedge_internal.h"
 
 #include <string.h>
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
-void *fcti_big_alloc(size_t n, size_t size, int zero)
-{
-    if (size && n > SIZE_MAX / size) {
-        fct_error_set(FCT_ERR_NOMEM, "allocation of %zu x %zu bytes overflows", n, size);
-        return NULL;
-    }
-    size_t bytes = n * size;
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    const size_t huge = (size_t)2 << 20;
-    if (bytes >= 2 * huge) {
-        void *p = NULL;
-        if (posix_memalign(&p, huge, bytes) == 0) {
-            (void)madvise(p, bytes, MADV_HUGEPAGE); /* a hint: failure is harmless */
-            if (zero) memset(p, 0, bytes);
-            return p;
-        }
-        fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", bytes);
-        return NULL;
-    }
-#endif
-    return zero ? fcti_calloc_array(n, size) : fcti_malloc_array(n, size);
-}
 
 struct fct_halfedge {
     const fct_mesh *mesh;

@@ -17,11 +17,4 @@
 void fcti_orientation_classes(const fct_mesh *m, const fct_halfedge *he, uint32_t *root,
                               uint8_t *parity, uint8_t *bad);
 
-/* malloc (or calloc when `zero`) for large arrays: on Linux, arrays of 4 MB
- * and more are 2 MB aligned and marked MADV_HUGEPAGE, because first-touch
- * page faults cost more than the work on them (measured: 41 MB touched in
- * 160 ms with 4 KB pages, 8 ms with huge pages).  Free with free().  NULL
- * with the error set on failure. */
-void *fcti_big_alloc(size_t n, size_t size, int zero);
-
 #endif

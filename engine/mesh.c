@@ -4,54 +4,91 @@
 
 #include <math.h>
 #include <string.h>
+#include <malloc.h>
+#include <stdint.h>
 #include <sys/mman.h>
 
-/* Big arrays are filled once, front to back: transparent huge pages cut
- * the page faults that otherwise dominate reading a large mesh. */
-static void advise_huge(void *p, size_t bytes)
+/* Page faults are the largest single cost of a big mesh on a fresh process:
+ * on these VMs a 4 KiB fault costs about 10 us (2.7 ms per MiB touched), a
+ * 2 MiB transparent huge page about 0.1-1 ms.  So every array of at least
+ * HUGE_MIN bytes is 2 MiB-aligned, rounded up to whole huge pages and
+ * advised as huge before it is touched (docs/hardening.md, "Memory").  The
+ * blocks come from malloc's own allocator, so free() releases them. */
+#define HUGE_PAGE ((size_t)2 << 20)
+#define HUGE_MIN ((size_t)1 << 20)
+
+static void *huge_alloc(size_t bytes)
 {
-#ifdef MADV_HUGEPAGE
-    if (p && bytes >= ((size_t)8 << 20)) {
-        uintptr_t lo = ((uintptr_t)p + (2u << 20) - 1) & ~(uintptr_t)((2u << 20) - 1);
-        uintptr_t hi = ((uintptr_t)p + bytes) & ~(uintptr_t)((2u << 20) - 1);
-        if (hi > lo) madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
-    }
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    size_t r = (bytes + HUGE_PAGE - 1) & ~(HUGE_PAGE - 1);
+    void *p = NULL;
+    if (r < bytes || posix_memalign(&p, HUGE_PAGE, r) != 0) return NULL;
+    (void)madvise(p, r, MADV_HUGEPAGE); /* a hint: failure is harmless */
+    return p;
 #else
-    (void)p;
-    (void)bytes;
+    return malloc(bytes);
 #endif
+}
+
+static int mul_ok(size_t n, size_t size)
+{
+    if (size && n > SIZE_MAX / size) {
+        fct_error_set(FCT_ERR_NOMEM, "allocation of %zu x %zu bytes overflows", n, size);
+        return 0;
+    }
+    return 1;
 }
 
 void *fcti_malloc_array(size_t n, size_t size)
 {
-    if (size && n > SIZE_MAX / size) {
-        fct_error_set(FCT_ERR_NOMEM, "allocation of %zu x %zu bytes overflows", n, size);
-        return NULL;
-    }
+    if (!mul_ok(n, size)) return NULL;
     size_t bytes = n && size ? n * size : 1;
-    void *p = malloc(bytes);
-    if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", n * size);
-    advise_huge(p, bytes);
+    void *p = bytes >= HUGE_MIN ? huge_alloc(bytes) : malloc(bytes);
+    if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", bytes);
     return p;
+}
+
+void *fcti_big_alloc(size_t n, size_t size, int zero)
+{
+    if (!zero) return fcti_malloc_array(n, size);
+    return fcti_calloc_array(n, size);
 }
 
 void *fcti_realloc_array(void *old, size_t n, size_t size)
 {
-    if (size && n > SIZE_MAX / size) {
-        fct_error_set(FCT_ERR_NOMEM, "allocation of %zu x %zu bytes overflows", n, size);
-        return NULL;
-    }
+    if (!mul_ok(n, size)) return NULL;
     size_t bytes = n && size ? n * size : 1;
-    void *p = realloc(old, bytes);
-    if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", n * size);
-    advise_huge(p, bytes);
+    void *p;
+    if (bytes < HUGE_MIN) {
+        p = realloc(old, bytes);
+    } else {
+        /* Growing into a big block: a fresh aligned, advised block and one
+         * copy, rather than realloc's move into pages that would fault as
+         * small ones before any advice could reach them. */
+        size_t have = old ? malloc_usable_size(old) : 0;
+        if (old && have >= bytes && ((uintptr_t)old & (HUGE_PAGE - 1)) == 0) return old;
+        p = huge_alloc(bytes);
+        if (p && old) {
+            memcpy(p, old, have < bytes ? have : bytes);
+            free(old);
+        }
+    }
+    if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", bytes);
     return p;
 }
 
 void *fcti_calloc_array(size_t n, size_t size)
 {
-    void *p = calloc(n ? n : 1, size ? size : 1);
-    if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu x %zu bytes", n, size);
+    if (!mul_ok(n, size)) return NULL;
+    size_t bytes = n && size ? n * size : 1;
+    void *p;
+    if (bytes >= HUGE_MIN) {
+        p = huge_alloc(bytes);
+        if (p) memset(p, 0, bytes);
+    } else {
+        p = calloc(1, bytes);
+    }
+    if (!p) fct_error_set(FCT_ERR_NOMEM, "out of memory allocating %zu bytes", bytes);
     return p;
 }
 
@@ -271,6 +308,51 @@ int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
     indices = NULL;
 done:
     free(scratch);
+    free(face_sizes);
+    free(indices);
+    free(colors);
+    return rc;
+}
+
+int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
+                         uint32_t *indices, uint8_t *colors)
+{
+    int rc = FCT_OK;
+    size_t n_idx = 0;
+    int all_tri = 1;
+    for (uint32_t f = 0; face_sizes && f < n_faces; f++) {
+        n_idx += face_sizes[f];
+        all_tri &= face_sizes[f] == 3;
+    }
+    if (!face_sizes || all_tri) return fcti_mesh_take_faces(m, n_faces, face_sizes, indices, colors, NULL);
+    if (n_idx > UINT32_MAX) {
+        rc = fct_error_set(FCT_ERR_LIMIT, "too many face indices (%zu)", n_idx);
+        goto done;
+    }
+    for (size_t i = 0; i < n_idx; i++)
+        if (indices[i] >= m->n_vertices) {
+            rc = fct_error_set(FCT_ERR_INVALID, "face index %zu: vertex %u out of range (%u vertices)",
+                               i, indices[i], m->n_vertices);
+            goto done;
+        }
+    m->face_offsets = fcti_malloc_array((size_t)n_faces + 1, sizeof(uint32_t));
+    if (!m->face_offsets) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+    uint32_t off = 0;
+    for (uint32_t f = 0; f < n_faces; f++) {
+        m->face_offsets[f] = off;
+        off += face_sizes[f];
+    }
+    m->face_offsets[n_faces] = off;
+    m->n_faces = n_faces;
+    m->n_triangles = 0;
+    m->face_indices = indices;
+    m->face_colors = colors;
+    indices = NULL;
+    colors = NULL;
+done:
     free(face_sizes);
     free(indices);
     free(colors);
