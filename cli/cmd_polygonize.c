@@ -303,8 +303,11 @@ int cmd_polygonize(int argc, char **argv)
     double t1 = fct_time_now();
     if (outpath) {
         fct_write_opts wo = {FCT_FMT_AUTO, binary, 0, colors};
-        if (fct_poly_to_mesh(&out, p, tri ? FCT_POLYMESH_TRIANGULATE : FCT_POLYMESH_BRIDGE,
-                             colors) != 0 ||
+        /* Only STL needs the n-gons split into triangles. */
+        int mode = tri ? FCT_POLYMESH_TRIANGULATE
+                   : fct_format_from_path(outpath) == FCT_FMT_STL ? FCT_POLYMESH_BRIDGE
+                                                                  : FCT_POLYMESH_NGONS;
+        if (fct_poly_to_mesh(&out, p, mode, colors) != 0 ||
             fct_mesh_write(out, outpath, &wo) != 0) {
             ret = cli_error_last();
             goto done;

@@ -431,14 +431,18 @@ int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep);
 
 enum {
     FCT_POLYMESH_BRIDGE = 0,      /* one n-gon per region; holes bridged to the outer loop */
-    FCT_POLYMESH_TRIANGULATE = 1  /* ear-clipped triangles from boundary vertices only */
+    FCT_POLYMESH_TRIANGULATE = 1, /* ear-clipped triangles from boundary vertices only */
+    FCT_POLYMESH_NGONS = 2        /* the n-gons of BRIDGE, not split into triangles */
 };
 
 /* Turn the polygonization into a mesh of output vertices for the writers.
  * `colors` non-zero gives every polygon its own deterministic colour.
  * Regions without loops give no face.  Cost: O(P_s) plus ear clipping
  * (the n-gons of BRIDGE are triangulated by fct_mesh_new_copy), which grows
- * quadratically with a polygon's size.  *out is NULL on failure. */
+ * quadratically with a polygon's size.  NGONS skips that: its mesh has the
+ * faces of BRIDGE but no triangles (n_triangles 0 unless every face is a
+ * triangle), which is all the OFF, OBJ and PLY writers read, and is O(P_s)
+ * plus the bridging of holes.  *out is NULL on failure. */
 int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int colors);
 
 /* ------------------------------------------------------------------------ */

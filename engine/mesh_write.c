@@ -254,6 +254,16 @@ static void write_stl(const wctx *w, int binary)
     fputs("endsolid facetdb\n", fp);
 }
 
+/* STL holds triangles only: a faces-only mesh (FCT_POLYMESH_NGONS) has none
+ * to give it. */
+static int stl_refused(const fct_mesh *m, fct_format fmt, const char *nm)
+{
+    if (fmt != FCT_FMT_STL || m->n_triangles || m->n_faces <= m->n_dropped_faces) return 0;
+    return fct_error_set(FCT_ERR_INVALID,
+                         "cannot write '%s': STL needs triangles and this mesh has only polygon "
+                         "faces (FCT_POLYMESH_NGONS)", nm);
+}
+
 int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct_write_opts *opts)
 {
     const char *nm = name ? name : "<stream>";
@@ -261,6 +271,8 @@ int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct
     fct_format fmt = opts ? opts->format : FCT_FMT_AUTO;
     if (fmt == FCT_FMT_AUTO) fmt = fct_format_from_path(name);
     if (fmt == FCT_FMT_AUTO) fmt = FCT_FMT_OFF;
+    int rc = stl_refused(m, fmt, nm);
+    if (rc) return rc;
     wctx w = {m, fp, (opts ? opts->colors : 1) && m->face_colors, 0};
     for (uint32_t f = 0; f < m->n_faces; f++) {
         uint32_t n = fct_mesh_face_size(m, f);
@@ -292,6 +304,7 @@ int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *op
     if (o.format == FCT_FMT_AUTO) o.format = fct_format_from_path(path);
     if (o.format == FCT_FMT_AUTO) o.format = FCT_FMT_OFF;
     if (!strcmp(path, "-")) return fct_mesh_write_file(m, stdout, "<stdout>", &o);
+    if (m && stl_refused(m, o.format, path)) return FCT_ERR_INVALID; /* before creating the file */
     FILE *fp = fopen(path, "wb");
     if (!fp) return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
     static const size_t bufsize = 1 << 20;

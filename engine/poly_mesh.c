@@ -107,7 +107,8 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
     if (!out) return fct_error_set(FCT_ERR_INVALID, "poly to mesh: no output pointer");
     *out = NULL;
     if (!p) return fct_error_set(FCT_ERR_INVALID, "poly to mesh: no polygonization");
-    if (mode != FCT_POLYMESH_BRIDGE && mode != FCT_POLYMESH_TRIANGULATE)
+    if (mode != FCT_POLYMESH_BRIDGE && mode != FCT_POLYMESH_TRIANGULATE &&
+        mode != FCT_POLYMESH_NGONS)
         return fct_error_set(FCT_ERR_INVALID, "poly to mesh: unknown mode %d", mode);
     const int tri_mode = mode == FCT_POLYMESH_TRIANGULATE;
     int rc = FCT_OK;
@@ -192,6 +193,16 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
             goto done;
         }
         f = (size_t)kept;
+    }
+    if (mode == FCT_POLYMESH_NGONS) {
+        fct_mesh *m = NULL;
+        if ((rc = fcti_mesh_alloc(&m, p->n_vout))) goto done;
+        memcpy(m->positions, p->vertices, (size_t)p->n_vout * 3 * sizeof(double));
+        rc = fcti_mesh_take_ngons(m, (uint32_t)f, sizes, idx, col);
+        sizes = NULL, idx = NULL, col = NULL; /* taken, also on failure */
+        if (rc) fct_mesh_free(m);
+        else *out = m;
+        goto done;
     }
     rc = fct_mesh_new_copy(out, p->n_vout, p->vertices, (uint32_t)f, sizes, idx, col);
 done:

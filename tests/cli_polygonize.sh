@@ -56,6 +56,12 @@ run 0 check --json "$TMP/ring-tri.ply"
 has "$out" '"faces": 24,'
 has "$out" '"area": 12(,|\.0*[0-9]?,)'
 
+# STL output: the bridged ring split into triangles (the n-gon writers skip that step).
+run 0 polygonize "$TMP/ring.off" -o "$TMP/ring-poly.stl"
+run 0 check --json "$TMP/ring-poly.stl"
+has "$out" '"faces": 24,'
+has "$out" '"area": 12(,|\.0*[0-9]?,)'
+
 # Options.
 run 0 polygonize --rule mean --place lsq --lsq-weight 0.5 --smooth 2 --dist 0.1 --dist-relative \
     "$TMP/cube.off"

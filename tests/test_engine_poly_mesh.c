@@ -134,6 +134,62 @@ static void test_bridge_on_cube(void)
     fct_mesh_free(m);
 }
 
+static void test_ngons_match_bridge(void)
+{
+    /* NGONS is BRIDGE without the triangulation: same faces, same vertices,
+     * no triangles; OFF/PLY round trips give the same faces; STL, which
+     * needs triangles, is refused before a file is created. */
+    fct_mesh *m = NULL, *br = NULL, *ng = NULL, *back = NULL;
+    fct_halfedge *he = NULL;
+    CHECK_EQ_INT(fct_gen_plate_hole(&m, 10, 0.4), 0);
+    fct_polygonization *p = poly_of(m, &he, 0.985);
+    CHECK(p != NULL);
+    CHECK_EQ_INT(fct_poly_to_mesh(&br, p, FCT_POLYMESH_BRIDGE, 1), 0);
+    CHECK_EQ_INT(fct_poly_to_mesh(&ng, p, FCT_POLYMESH_NGONS, 1), 0);
+    if (!br || !ng) goto done;
+    CHECK_EQ_INT(ng->n_triangles, 0);
+    CHECK_EQ_INT(ng->n_faces, br->n_faces);
+    CHECK_EQ_INT(ng->n_vertices, br->n_vertices);
+    CHECK(memcmp(ng->positions, br->positions, 3 * sizeof(double) * br->n_vertices) == 0);
+    CHECK(memcmp(ng->face_colors, br->face_colors, 4 * (size_t)br->n_faces) == 0);
+    for (uint32_t f = 0; f < br->n_faces; f++) {
+        CHECK_EQ_INT(fct_mesh_face_size(ng, f), fct_mesh_face_size(br, f));
+        CHECK(memcmp(fct_mesh_face_verts(ng, f), fct_mesh_face_verts(br, f),
+                     4 * (size_t)fct_mesh_face_size(br, f)) == 0);
+    }
+    const char *names[] = {"poly_ngons.off", "poly_ngons.ply"};
+    for (int i = 0; i < 2; i++) {
+        char path[4096];
+        fct_t_tmp_path(path, sizeof path, names[i]);
+        fct_write_opts wo = {FCT_FMT_AUTO, i, 0, 1};
+        CHECK_EQ_INT(fct_mesh_write(ng, path, &wo), 0);
+        CHECK_EQ_INT(fct_mesh_read(&back, path, FCT_FMT_AUTO), 0);
+        if (!back) continue;
+        CHECK_EQ_INT(back->n_faces, br->n_faces);
+        CHECK_EQ_INT(back->n_triangles, br->n_triangles); /* the reader splits them again */
+        for (uint32_t f = 0; f < br->n_faces; f++)
+            CHECK(memcmp(fct_mesh_face_verts(back, f), fct_mesh_face_verts(br, f),
+                         4 * (size_t)fct_mesh_face_size(br, f)) == 0);
+        fct_mesh_free(back);
+        back = NULL;
+    }
+    char stl[4096];
+    fct_t_tmp_path(stl, sizeof stl, "poly_ngons.stl");
+    remove(stl);
+    CHECK_EQ_INT(fct_mesh_write(ng, stl, NULL), FCT_ERR_INVALID);
+    CHECK(strstr(fct_last_error(), "STL needs triangles") != NULL);
+    FILE *fp = fopen(stl, "rb");
+    CHECK(fp == NULL);
+    if (fp) fclose(fp);
+    CHECK_EQ_INT(fct_mesh_write(br, stl, NULL), 0); /* BRIDGE has its triangles */
+done:
+    fct_mesh_free(ng);
+    fct_mesh_free(br);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
 static void test_triangulated_box_is_closed(void)
 {
     /* A box with every side split 2 x 2: each side is an octagon whose edge
@@ -166,4 +222,4 @@ static void test_triangulated_box_is_closed(void)
 }
 
 FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_triangulated_box_is_closed), TEST(test_triangulated_sphere_is_closed),
-          TEST(test_bridge_on_cube))
+          TEST(test_bridge_on_cube), TEST(test_ngons_match_bridge))
