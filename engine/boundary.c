@@ -14,9 +14,10 @@
  * of the outer loop), and two wedges meeting only at a vertex give separate
  * loops.  A region with no boundary half-edge (a closed piece) has no loop.
  *
- * Growth marked the boundary half-edges (he_border) and counted them (sizes
- * loop_verts exactly); here the loops are walked region by region in BFS
- * order, so loops are grouped by region and the output is deterministic. */
+ * Growth marked the boundary half-edges (he_border), listed them in BFS
+ * order (he_marks, grouped by region) and counted them (sizes loop_verts
+ * exactly); here the loops are walked from that list, so loops are grouped
+ * by region and the output is deterministic. */
 #include "poly_internal.h"
 
 #include <string.h>
@@ -44,50 +45,47 @@ int fcti_find_boundaries(fct_polygonization *p)
     }
 
     size_t pos = 0, nl = 0;
-    for (uint32_t r = 0; r < p->n_regions; r++) {
-        p->region_loops[r] = (uint32_t)nl;
-        for (uint32_t i = p->region_tri_offsets[r]; i < p->region_tri_offsets[r + 1]; i++) {
-            uint32_t t = p->region_tris[i];
-            for (uint32_t k = 0; k < 3; k++) {
-                uint32_t h0 = 3 * t + k;
-                if (!BIT(border, h0) || BIT(seen, h0)) continue;
-                if (nl == cap) {
-                    cap *= 2;
-                    uint32_t *a = realloc(p->loop_offsets, (cap + 1) * sizeof *a);
-                    if (!a) {
-                        rc = fct_error_set(FCT_ERR_NOMEM, "out of memory growing loops");
-                        goto done;
-                    }
-                    p->loop_offsets = a;
-                }
-                p->loop_offsets[nl++] = (uint32_t)pos;
-                uint32_t h = h0;
-                do {
-                    if (pos >= nb || BIT(seen, h)) {
-                        rc = fct_error_set(FCT_ERR_INVALID,
-                                           "boundary walk of region %u: inconsistent twins", r);
-                        goto done;
-                    }
-                    seen[h >> 6] |= (uint64_t)1 << (h & 63);
-                    p->loop_verts[pos++] = tris[h];
-                    /* Rotate around the end vertex inside the region's wedge. */
-                    uint32_t g = fct_he_next(h);
-                    size_t steps = 0;
-                    while (!BIT(border, g)) { /* interior: twin exists, same region */
-                        g = fct_he_next(twins[g]);
-                        if (++steps > n_he) {
-                            rc = fct_error_set(FCT_ERR_INVALID,
-                                               "boundary walk of region %u: twins do not close a "
-                                               "fan",
-                                               r);
-                            goto done;
-                        }
-                    }
-                    h = g;
-                } while (h != h0);
+    uint32_t r = 0; /* regions before r have their region_loops entry */
+    for (size_t i = 0; i < nb; i++) {
+        uint32_t h0 = p->he_marks[i];
+        if (BIT(seen, h0)) continue;
+        uint32_t rr = p->tri_region[fct_he_face(h0)];
+        /* The regions from r to rr - 1 have no loop (closed pieces). */
+        while (r <= rr && r < p->n_regions) p->region_loops[r++] = (uint32_t)nl;
+        if (nl == cap) {
+            cap *= 2;
+            uint32_t *a = realloc(p->loop_offsets, (cap + 1) * sizeof *a);
+            if (!a) {
+                rc = fct_error_set(FCT_ERR_NOMEM, "out of memory growing loops");
+                goto done;
             }
+            p->loop_offsets = a;
         }
+        p->loop_offsets[nl++] = (uint32_t)pos;
+        uint32_t h = h0;
+        do {
+            if (pos >= nb || BIT(seen, h)) {
+                rc = fct_error_set(FCT_ERR_INVALID, "boundary walk of region %u: inconsistent twins",
+                                   rr);
+                goto done;
+            }
+            seen[h >> 6] |= (uint64_t)1 << (h & 63);
+            p->loop_verts[pos++] = tris[h];
+            /* Rotate around the end vertex inside the region's wedge. */
+            uint32_t g = fct_he_next(h);
+            size_t steps = 0;
+            while (!BIT(border, g)) { /* interior: twin exists, same region */
+                g = fct_he_next(twins[g]);
+                if (++steps > n_he) {
+                    rc = fct_error_set(FCT_ERR_INVALID,
+                                       "boundary walk of region %u: twins do not close a fan", rr);
+                    goto done;
+                }
+            }
+            h = g;
+        } while (h != h0);
     }
+    while (r < p->n_regions) p->region_loops[r++] = (uint32_t)nl;
     p->region_loops[p->n_regions] = (uint32_t)nl;
     p->loop_offsets[nl] = (uint32_t)pos;
     p->n_loops = (uint32_t)nl;

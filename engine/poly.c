@@ -48,6 +48,7 @@ void fct_poly_free(fct_polygonization *p)
     free(p->tri_region);
     free(p->region_tris);
     free(p->he_border);
+    free(p->he_marks);
     free(p->region_tri_offsets);
     free(p->region_base);
     free(p->region_size);
@@ -122,6 +123,8 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
     if ((rc = fcti_find_boundaries(p))) goto done;
     free(p->he_border);
     p->he_border = NULL;
+    free(p->he_marks);
+    p->he_marks = NULL;
     double t2 = fct_time_now();
     if ((rc = fcti_fit_planes(p))) goto done;
     double t3 = fct_time_now();

@@ -32,6 +32,8 @@ struct fct_polygonization {
     uint32_t *tri_region;  /* n_triangles */
     uint32_t *region_tris; /* n_triangles: triangles grouped by region, BFS order */
     uint64_t *he_border;   /* bit per half-edge: on its region's boundary (growth to boundary) */
+    uint32_t *he_marks;    /* the polygon_space boundary half-edges in the order growth marked
+                              them, so grouped by region (growth to boundary) */
     double area_in, volume_in; /* of the input triangles, summed during growth */
 
     /* per region */

@@ -121,37 +121,68 @@ static int within_dist(const grow_acc *g, const tri_geo *u, double dmax)
     return 1;
 }
 
-int fcti_grow_regions(fct_polygonization *p, const double *cmp)
+/* Region r's sums become its area, normal and centroid. */
+static void finish_region(fct_polygonization *p, uint32_t r, const grow_acc *g)
+{
+    p->area[r] = g->area;
+    double l = sqrt(g->va[0] * g->va[0] + g->va[1] * g->va[1] + g->va[2] * g->va[2]);
+    for (int k = 0; k < 3; k++) {
+        p->normal[3 * (size_t)r + k] = l > 0 ? g->va[k] / l : 0.0;
+        p->centroid[3 * (size_t)r + k] =
+            g->area > 0 ? g->ac[k] / (3 * g->area) : g->uc[k] / (3.0 * g->n);
+    }
+}
+
+typedef struct grow_state {
+    uint32_t cap, nr, tail;
+    size_t n_border, n_open;
+    double area_in, vol_in;
+} grow_state;
+
+/* The breadth-first growth.  `inline_sums` is a compile-time constant at
+ * both call sites: the mean rule and the distance bound need each region's
+ * running sums while it grows; the paper's base rule does not, and then
+ * the loop only tests normals and the sums are taken afterwards in the same
+ * (queue) order, so the results are bit for bit those of summing inline.
+ * The split halves the live state of the hot loop (the sums no longer
+ * spill to the stack). */
+static inline __attribute__((always_inline)) int
+grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr, double dmax,
+     grow_state *st)
 {
     const fct_mesh *m = p->mesh;
     const uint32_t *twins = fct_halfedge_twins(p->he);
     const uint32_t nt = p->n_triangles;
-    const fct_poly_opts *o = &p->opts;
-    /* eps = 1 means "exactly coplanar": the dot product of two unit normals
-     * of coplanar triangles computed in double lands within a few ulps of 1. */
-    const double thr = o->eps >= 1.0 ? 1.0 - 4.0 * DBL_EPSILON : o->eps;
-    double dmax = 0.0;
-    if (o->dist > 0) {
-        dmax = o->dist;
-        if (o->dist_relative) {
-            double lo[3], hi[3];
-            fct_mesh_bbox(m, lo, hi);
-            double dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
-            dmax *= sqrt(dx * dx + dy * dy + dz * dz);
-        }
-    }
-    p->dist_abs = dmax;
-    const int mean_rule = o->rule == FCT_GROW_MEAN;
+    const int mean_rule = p->opts.rule == FCT_GROW_MEAN;
     uint32_t *region = p->tri_region, *queue = p->region_tris;
-    for (uint32_t t = 0; t < nt; t++) region[t] = FCT_NONE; /* FCTI_UNASSIGNED | all ones */
-    uint32_t cap = 0, nr = 0, tail = 0;
-    int rc = reserve_regions(p, &cap, nt < 1024 ? nt : nt / 64 + 1024);
-    if (rc) return rc;
-
-    size_t n_border = 0, n_open = 0;
-    double area_in = 0.0, vol_in = 0.0;
     uint64_t *border = p->he_border;
-#define MARK(h) (border[(h) >> 6] |= (uint64_t)1 << ((h) & 63), n_border++)
+    uint32_t nr = st->nr, tail = st->tail;
+    size_t n_border = 0, n_open = 0;
+    int rc = FCT_OK;
+    /* The marks are listed too: boundaries then visit P_s half-edges
+     * instead of scanning all 3 n_triangles bits.  Same order as that scan:
+     * a region's triangles are dequeued in region_tris order and their
+     * half-edges classified in turn. */
+    uint32_t *marks = NULL;
+    size_t cap_marks = nt / 2 + 1024;
+    if (!(marks = fcti_malloc_array(cap_marks, sizeof *marks))) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+#define MARK(h)                                                                                \
+    do {                                                                                       \
+        if (n_border == cap_marks) {                                                           \
+            uint32_t *a_ = fcti_realloc_array(marks, 2 * cap_marks, sizeof *marks);            \
+            if (!a_) {                                                                         \
+                rc = FCT_ERR_NOMEM;                                                            \
+                goto done;                                                                     \
+            }                                                                                  \
+            marks = a_;                                                                        \
+            cap_marks *= 2;                                                                    \
+        }                                                                                      \
+        border[(h) >> 6] |= (uint64_t)1 << ((h) & 63);                                         \
+        marks[n_border++] = (h);                                                               \
+    } while (0)
     for (int pass = 0; pass < 2; pass++)
         for (uint32_t seed = 0; seed < nt; seed++) {
             if (!(region[seed] & FCTI_UNASSIGNED)) continue;
@@ -159,7 +190,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
             tri_geo_get(&gs, m, cmp, seed);
             int degen = gs.n[0] == 0 && gs.n[1] == 0 && gs.n[2] == 0;
             if (pass == 0 && degen) continue;
-            if ((rc = reserve_regions(p, &cap, nr + 1))) return rc;
+            if ((rc = reserve_regions(p, &st->cap, nr + 1))) goto done;
             uint32_t r = nr++;
             const double nb[3] = {gs.n[0], gs.n[1], gs.n[2]};
             grow_acc g;
@@ -169,7 +200,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
             p->region_base[r] = seed;
             region[seed] = r;
             queue[tail++] = seed;
-            accumulate(&g, &gs, mean_rule);
+            if (inline_sums) accumulate(&g, &gs, mean_rule);
             /* Every half-edge of a region triangle is classified exactly
              * once, when the triangle is dequeued: its neighbour is then in
              * the region, accepted now, or never in it (another region, or
@@ -206,7 +237,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
                     int ok = 1;
                     if (nu[0] != 0 || nu[1] != 0 || nu[2] != 0) {
                         double d;
-                        if (mean_rule) {
+                        if (inline_sums && mean_rule) {
                             double l = sqrt(g.cn[0] * g.cn[0] + g.cn[1] * g.cn[1] +
                                             g.cn[2] * g.cn[2]);
                             d = l > 0 ? (nu[0] * g.cn[0] + nu[1] * g.cn[1] + nu[2] * g.cn[2]) / l
@@ -216,7 +247,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
                         }
                         ok = d >= thr;
                     }
-                    if (ok && dmax > 0) ok = within_dist(&g, &gu, dmax);
+                    if (inline_sums && ok && dmax > 0) ok = within_dist(&g, &gu, dmax);
                     if (!ok) {
                         region[u] = r | FCTI_UNASSIGNED;
                         MARK(h);
@@ -224,21 +255,64 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
                     }
                     region[u] = r;
                     queue[tail++] = u;
-                    accumulate(&g, &gu, mean_rule);
+                    if (inline_sums) accumulate(&g, &gu, mean_rule);
+                }
+            }
+            if (!inline_sums) {
+                /* Same triangles, same order, same arithmetic as inline. */
+                for (uint32_t i = p->region_tri_offsets[r]; i < tail; i++) {
+                    tri_geo gt;
+                    tri_geo_get(&gt, m, NULL, queue[i]);
+                    accumulate(&g, &gt, 0);
                 }
             }
             p->region_size[r] = tail - p->region_tri_offsets[r];
-            p->area[r] = g.area;
-            area_in += g.area;
-            vol_in += g.vol / 6.0;
-            double l = sqrt(g.va[0] * g.va[0] + g.va[1] * g.va[1] + g.va[2] * g.va[2]);
-            for (int k = 0; k < 3; k++) {
-                p->normal[3 * (size_t)r + k] = l > 0 ? g.va[k] / l : 0.0;
-                p->centroid[3 * (size_t)r + k] =
-                    g.area > 0 ? g.ac[k] / (3 * g.area) : g.uc[k] / (3.0 * g.n);
-            }
+            st->area_in += g.area;
+            st->vol_in += g.vol / 6.0;
+            finish_region(p, r, &g);
         }
 #undef MARK
+done:
+    p->he_marks = marks;
+    st->nr = nr;
+    st->tail = tail;
+    st->n_border = n_border;
+    st->n_open = n_open;
+    return rc;
+}
+
+int fcti_grow_regions(fct_polygonization *p, const double *cmp)
+{
+    const fct_mesh *m = p->mesh;
+    const uint32_t nt = p->n_triangles;
+    const fct_poly_opts *o = &p->opts;
+    /* eps = 1 means "exactly coplanar": the dot product of two unit normals
+     * of coplanar triangles computed in double lands within a few ulps of 1. */
+    const double thr = o->eps >= 1.0 ? 1.0 - 4.0 * DBL_EPSILON : o->eps;
+    double dmax = 0.0;
+    if (o->dist > 0) {
+        dmax = o->dist;
+        if (o->dist_relative) {
+            double lo[3], hi[3];
+            fct_mesh_bbox(m, lo, hi);
+            double dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
+            dmax *= sqrt(dx * dx + dy * dy + dz * dz);
+        }
+    }
+    p->dist_abs = dmax;
+    uint32_t *region = p->tri_region;
+    for (uint32_t t = 0; t < nt; t++) region[t] = FCT_NONE; /* FCTI_UNASSIGNED | all ones */
+    grow_state st = {0, 0, 0, 0, 0, 0.0, 0.0};
+    int rc = reserve_regions(p, &st.cap, nt < 1024 ? nt : nt / 64 + 1024);
+    if (rc) return rc;
+    if (o->rule == FCT_GROW_MEAN || dmax > 0)
+        rc = grow(p, cmp, 1, thr, dmax, &st);
+    else
+        rc = grow(p, cmp, 0, thr, 0.0, &st);
+    if (rc) return rc;
+    const uint32_t nr = st.nr, tail = st.tail;
+    const size_t n_border = st.n_border, n_open = st.n_open;
+    const double area_in = st.area_in, vol_in = st.vol_in;
     p->polygon_space = (uint32_t)n_border;
     p->input_closed = n_open == 0;
     p->area_in = area_in;

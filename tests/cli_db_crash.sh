@@ -25,14 +25,26 @@ kills=0 round=0
 while [ "$kills" -lt 20 ] && [ "$round" -lt 40 ]; do
   round=$((round + 1))
   if [ "$round" -gt 3 ]; then
-    for i in $(seq 1 30); do
+    for i in $(seq 1 60); do
       n=${names[$((RANDOM % ${#names[@]}))]}
       cp "$TMP/pool$((RANDOM % 2))/$n" "$col/$n"
     done
   fi
+  before=$(wc -l < "$TMP/committed")
   "$BIN" index "$col" --db "$db" --batch 4 --jobs 2 -v >> "$TMP/committed" 2>"$TMP/err.$round" &
   pid=$!
-  sleep "0.$((RANDOM % 3))$((RANDOM % 10))"
+  if [ $((round % 2)) -eq 0 ]; then
+    # Every other round waits for the run's first commit and kills it a
+    # little later: mid-index however fast the machine is.
+    for _ in $(seq 1 500); do
+      [ "$(wc -l < "$TMP/committed")" -gt "$before" ] && break
+      kill -0 "$pid" 2>/dev/null || break
+      sleep 0.01
+    done
+    sleep "0.0$((RANDOM % 5))"
+  else
+    sleep "0.$((RANDOM % 3))$((RANDOM % 10))"
+  fi
   if kill -9 "$pid" 2>/dev/null; then kills=$((kills + 1)); fi
   wait "$pid" 2>/dev/null
   if ! "$BIN" info --db "$db" --check > "$TMP/info" 2>&1; then
