@@ -16,10 +16,13 @@
  */
 #include "facet_engine.h"
 
+#include <malloc.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 /* Peak resident set (VmHWM) in bytes, 0 when unknown. */
 static double peak_rss(void)
@@ -114,6 +117,38 @@ static int write_off(const fct_mesh *m, const char *path)
     return fclose(fp);
 }
 
+/* One mesh case in a forked child: generated there (shuffled when asked),
+ * the generator's freed temporaries handed back (malloc_trim) and the peak
+ * reset, so "peak" is what the mesh and the build themselves hold, and no
+ * case inherits the previous one's heap. */
+static int run_case(int big, int kind)
+{
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid < 0) return 1;
+    if (pid == 0) {
+        uint32_t k = big ? 2 : 1; /* 1M: 1000 x 500 torus; 4M: 2000 x 1000 */
+        fct_mesh *m = NULL;
+        char name[64];
+        static const char *names[] = {"torus", "shuffled", "sphere"};
+        int rc = kind == 2 ? fct_gen_sphere(&m, 1, 500 * k + 1, 1000 * k)
+                           : fct_gen_torus(&m, 3, 1, 1000 * k, 500 * k);
+        if (!rc && kind == 1) rc = fct_mesh_shuffle(m, 1);
+        if (rc) {
+            fprintf(stderr, "bench_halfedge: %s\n", fct_last_error());
+            _exit(1);
+        }
+        malloc_trim(0);
+        snprintf(name, sizeof name, "%s %uM", names[kind], 1u * k * k);
+        rc = bench_mesh(name, m);
+        fflush(stdout);
+        _exit(rc ? 1 : 0);
+    }
+    int status = 0;
+    if (waitpid(pid, &status, 0) < 0) return 1;
+    return !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+}
+
 int main(int argc, char **argv)
 {
     int quick = 0;
@@ -127,23 +162,8 @@ int main(int argc, char **argv)
         }
     }
     int rc = 0;
-    for (int big = 0; big <= (quick ? 0 : 1) && !rc; big++) {
-        uint32_t k = big ? 2 : 1; /* 1M: 1000 x 500 torus; 4M: 2000 x 1000 */
-        fct_mesh *m = NULL;
-        char name[64];
-        if (fct_gen_torus(&m, 3, 1, 1000 * k, 500 * k)) goto fail;
-        snprintf(name, sizeof name, "torus %uM", 1u * k * k);
-        rc |= bench_mesh(name, m);
-        if (fct_mesh_shuffle(m, 1)) goto fail;
-        snprintf(name, sizeof name, "shuffled %uM", 1u * k * k);
-        rc |= bench_mesh(name, m);
-        fct_mesh_free(m);
-        m = NULL;
-        if (fct_gen_sphere(&m, 1, 500 * k + 1, 1000 * k)) goto fail;
-        snprintf(name, sizeof name, "sphere %uM", 1u * k * k);
-        rc |= bench_mesh(name, m);
-        fct_mesh_free(m);
-    }
+    for (int big = 0; big <= (quick ? 0 : 1) && !rc; big++)
+        for (int kind = 0; kind < 3 && !rc; kind++) rc |= run_case(big, kind);
     if (readdir && !rc) {
         fct_mesh *m = NULL;
         char path[4096];
