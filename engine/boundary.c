@@ -14,86 +14,97 @@
  * of the outer loop), and two wedges meeting only at a vertex give separate
  * loops.  A region with no boundary half-edge (a closed piece) has no loop.
  *
- * Growth marked the boundary half-edges (he_border), listed them in BFS
- * order (he_marks, grouped by region) and counted them (sizes loop_verts
- * exactly); here the loops are walked from that list, so loops are grouped
- * by region and the output is deterministic. */
+ * Growth marks the boundary half-edges (he_border) and lists them in BFS
+ * order, grouped by region; it hands the list over in batches of a few
+ * thousand triangles' worth of regions, so the twins and marks the walk
+ * reads are still in cache (walking after all of growth missed the cache at
+ * almost every step of a large mesh).  Loops come out grouped by region in
+ * region order, so the output is deterministic. */
 #include "poly_internal.h"
 
 #include <string.h>
 
 #define BIT(set, h) (((set)[(h) >> 6] >> ((h) & 63)) & 1u)
 
-int fcti_find_boundaries(fct_polygonization *p)
+int fcti_walk_begin(fct_polygonization *p, fcti_walk *w)
+{
+    memset(w, 0, sizeof *w);
+    const size_t n_he = 3 * (size_t)p->n_triangles;
+    w->seen = fcti_calloc_array((n_he + 63) / 64, sizeof(uint64_t));
+    w->cap_loops = 1024;
+    p->loop_offsets = fcti_malloc_array(w->cap_loops + 1, sizeof(uint32_t));
+    w->cap_verts = 4096;
+    p->loop_verts = fcti_malloc_array(w->cap_verts, sizeof(uint32_t));
+    if (!w->seen || !p->loop_offsets || !p->loop_verts) return FCT_ERR_NOMEM;
+    return FCT_OK;
+}
+
+int fcti_walk_loops(fct_polygonization *p, fcti_walk *w, const uint32_t *marks, size_t n)
 {
     const uint32_t *twins = fct_halfedge_twins(p->he);
     const uint64_t *border = p->he_border;
     const uint32_t *tris = p->mesh->triangles;
     const size_t n_he = 3 * (size_t)p->n_triangles;
-    int rc = FCT_OK;
-    uint64_t *seen = NULL;
-
-    const size_t nb = p->polygon_space;
-    p->loop_verts = fcti_malloc_array(nb, sizeof(uint32_t));
-    p->region_loops = fcti_malloc_array((size_t)p->n_regions + 1, sizeof(uint32_t));
-    seen = fcti_calloc_array((n_he + 63) / 64, sizeof(uint64_t));
-    size_t cap = (size_t)p->n_regions + 16;
-    p->loop_offsets = fcti_malloc_array(cap + 1, sizeof(uint32_t));
-    if (!p->loop_verts || !p->region_loops || !seen || !p->loop_offsets) {
-        rc = FCT_ERR_NOMEM;
-        goto done;
+    uint64_t *seen = w->seen;
+    /* One loop vertex per boundary half-edge: the batch fits once there is
+     * room for all of its marks. */
+    if (w->pos + n > w->cap_verts) {
+        size_t cap = 2 * w->cap_verts;
+        while (cap < w->pos + n) cap *= 2;
+        uint32_t *a = fcti_realloc_array(p->loop_verts, cap, sizeof *a);
+        if (!a) return FCT_ERR_NOMEM;
+        p->loop_verts = a;
+        w->cap_verts = cap;
     }
-
-    size_t pos = 0, nl = 0;
-    uint32_t r = 0; /* regions before r have their region_loops entry */
-    for (size_t i = 0; i < nb; i++) {
-        uint32_t h0 = p->he_marks[i];
+    const size_t end = w->pos + n;
+    for (size_t i = 0; i < n; i++) {
+        uint32_t h0 = marks[i];
         if (BIT(seen, h0)) continue;
         uint32_t rr = p->tri_region[fct_he_face(h0)];
-        /* The regions from r to rr - 1 have no loop (closed pieces). */
-        while (r <= rr && r < p->n_regions) p->region_loops[r++] = (uint32_t)nl;
-        if (nl == cap) {
-            cap *= 2;
-            uint32_t *a = realloc(p->loop_offsets, (cap + 1) * sizeof *a);
-            if (!a) {
-                rc = fct_error_set(FCT_ERR_NOMEM, "out of memory growing loops");
-                goto done;
-            }
+        /* The regions from next_region to rr - 1 have no loop (closed pieces). */
+        while (w->next_region <= rr) p->region_loops[w->next_region++] = (uint32_t)w->nl;
+        if (w->nl == w->cap_loops) {
+            size_t cap = 2 * w->cap_loops;
+            uint32_t *a = fcti_realloc_array(p->loop_offsets, cap + 1, sizeof *a);
+            if (!a) return FCT_ERR_NOMEM;
             p->loop_offsets = a;
+            w->cap_loops = cap;
         }
-        p->loop_offsets[nl++] = (uint32_t)pos;
+        p->loop_offsets[w->nl++] = (uint32_t)w->pos;
         uint32_t h = h0;
         do {
-            if (pos >= nb || BIT(seen, h)) {
-                rc = fct_error_set(FCT_ERR_INVALID, "boundary walk of region %u: inconsistent twins",
-                                   rr);
-                goto done;
-            }
+            if (w->pos >= end || BIT(seen, h))
+                return fct_error_set(FCT_ERR_INVALID,
+                                     "boundary walk of region %u: inconsistent twins", rr);
             seen[h >> 6] |= (uint64_t)1 << (h & 63);
-            p->loop_verts[pos++] = tris[h];
+            p->loop_verts[w->pos++] = tris[h];
             /* Rotate around the end vertex inside the region's wedge. */
             uint32_t g = fct_he_next(h);
             size_t steps = 0;
             while (!BIT(border, g)) { /* interior: twin exists, same region */
                 g = fct_he_next(twins[g]);
-                if (++steps > n_he) {
-                    rc = fct_error_set(FCT_ERR_INVALID,
-                                       "boundary walk of region %u: twins do not close a fan", rr);
-                    goto done;
-                }
+                if (++steps > n_he)
+                    return fct_error_set(FCT_ERR_INVALID,
+                                         "boundary walk of region %u: twins do not close a fan",
+                                         rr);
             }
             h = g;
         } while (h != h0);
     }
-    while (r < p->n_regions) p->region_loops[r++] = (uint32_t)nl;
-    p->region_loops[p->n_regions] = (uint32_t)nl;
-    p->loop_offsets[nl] = (uint32_t)pos;
-    p->n_loops = (uint32_t)nl;
-    {
-        uint32_t *a = realloc(p->loop_offsets, (nl + 1) * sizeof *a);
-        if (a) p->loop_offsets = a;
-    }
-done:
-    free(seen);
-    return rc;
+    return FCT_OK;
+}
+
+void fcti_walk_end(fct_polygonization *p, fcti_walk *w)
+{
+    while (w->next_region < p->n_regions) p->region_loops[w->next_region++] = (uint32_t)w->nl;
+    p->region_loops[p->n_regions] = (uint32_t)w->nl;
+    p->loop_offsets[w->nl] = (uint32_t)w->pos;
+    p->n_loops = (uint32_t)w->nl;
+    /* Trim the slack (keep the old blocks if that fails). */
+    uint32_t *a = realloc(p->loop_offsets, (w->nl + 1) * sizeof *a);
+    if (a) p->loop_offsets = a;
+    a = realloc(p->loop_verts, (w->pos ? w->pos : 1) * sizeof *a);
+    if (a) p->loop_verts = a;
+    free(w->seen);
+    w->seen = NULL;
 }

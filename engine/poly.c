@@ -48,7 +48,6 @@ void fct_poly_free(fct_polygonization *p)
     free(p->tri_region);
     free(p->region_tris);
     free(p->he_border);
-    free(p->he_marks);
     free(p->region_tri_offsets);
     free(p->region_base);
     free(p->region_size);
@@ -119,19 +118,16 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
     if ((rc = fcti_grow_regions(p, cmp))) goto done;
     free(cmp);
     cmp = NULL;
-    double t1 = fct_time_now();
-    if ((rc = fcti_find_boundaries(p))) goto done;
     free(p->he_border);
     p->he_border = NULL;
-    free(p->he_marks);
-    p->he_marks = NULL;
     double t2 = fct_time_now();
+    /* Growth walked the loops as it went (engine/boundary.c) and timed that. */
+    double t1 = t2 - p->t_boundary;
     if ((rc = fcti_fit_planes(p))) goto done;
     double t3 = fct_time_now();
     if ((rc = fcti_place_vertices(p))) goto done;
     double t4 = fct_time_now();
     p->t_grow = t1 - t0;
-    p->t_boundary = t2 - t1;
     p->t_fit = t3 - t2;
     p->t_place = t4 - t3;
 done:

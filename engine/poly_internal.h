@@ -32,8 +32,6 @@ struct fct_polygonization {
     uint32_t *tri_region;  /* n_triangles */
     uint32_t *region_tris; /* n_triangles: triangles grouped by region, BFS order */
     uint64_t *he_border;   /* bit per half-edge: on its region's boundary (growth to boundary) */
-    uint32_t *he_marks;    /* the polygon_space boundary half-edges in the order growth marked
-                              them, so grouped by region (growth to boundary) */
     double area_in, volume_in; /* of the input triangles, summed during growth */
 
     /* per region */
@@ -74,8 +72,9 @@ uint32_t fcti_face_normals(const fct_mesh *m, double *n);
 void fcti_filter_normals(const fct_mesh *m, const uint32_t *twins, double *n, double *tmp,
                          int iters);
 
-/* Phase 1: fill tri_region, region_tris, region_tri_offsets, region_base,
- * region_size, area, normal, centroid, n_regions, the he_border bits (zeroed
+/* Phase 1 (and 2, see below): fill tri_region, region_tris,
+ * region_tri_offsets, region_base, region_size, region_loops, area, normal,
+ * centroid, n_regions, the loops, t_boundary, the he_border bits (zeroed
  * by the caller), polygon_space, input_closed, area_in and volume_in.  `cmp`
  * are the filtered normals compared by the angle rule, or NULL to use each
  * triangle's own normal computed on the fly.  tri_region and region_tris
@@ -84,8 +83,21 @@ void fcti_filter_normals(const fct_mesh *m, const uint32_t *twins, double *n, do
 int fcti_grow_regions(fct_polygonization *p, const double *cmp);
 
 /* Phase 2: the boundary loops of every region (loop_offsets, loop_verts as
- * input vertex ids, region_loops, n_loops, polygon_space). */
-int fcti_find_boundaries(fct_polygonization *p);
+ * input vertex ids, region_loops, n_loops), walked by growth in batches of
+ * finished regions while their half-edges are in cache (engine/boundary.c).
+ * begin allocates (FCT_ERR_NOMEM on failure; end or the polygonization's
+ * destructor frees), walk_loops walks the loops through the boundary
+ * half-edges `marks` (BFS order, regions complete and in order), end
+ * closes the arrays once p->n_regions is final. */
+typedef struct fcti_walk {
+    uint64_t *seen;   /* bit per half-edge: already in a loop */
+    size_t pos, nl;   /* loop vertices and loops so far */
+    size_t cap_verts, cap_loops;
+    uint32_t next_region; /* regions before it have their region_loops entry */
+} fcti_walk;
+int fcti_walk_begin(fct_polygonization *p, fcti_walk *w);
+int fcti_walk_loops(fct_polygonization *p, fcti_walk *w, const uint32_t *marks, size_t n);
+void fcti_walk_end(fct_polygonization *p, fcti_walk *w);
 
 /* Phase 3: one total-least-squares plane per region; also puts each region's
  * outer loop (largest projected area) first. */

@@ -16,12 +16,15 @@
 #include <math.h>
 #include <string.h>
 
+/* The sums are of twice the areas (|c| and c, not |c|/2 and c/2): scaling by
+ * two is exact in binary floating point, so halving once at the end gives
+ * the same bits as halving every term, and the normal, centroid and mean
+ * direction derived from them are ratios that do not see the factor. */
 typedef struct grow_acc {
-    double va[3];  /* sum of triangle vector areas (true normals) */
-    double cn[3];  /* area-weighted sum of the compared normals (mean rule) */
-    double area;   /* sum of triangle areas */
-    double ac[3];  /* area-weighted sum of triangle centroids */
-    double uc[3];  /* unweighted sum of triangle centroids (zero-area regions) */
+    double va[3];  /* sum of 2 x triangle vector areas (c) */
+    double cn[3];  /* 2 x area-weighted sum of the compared normals (mean rule) */
+    double area;   /* sum of 2 x triangle areas (|c|) */
+    double ac[3];  /* 2 x area-weighted sum of triangle centroids (x 3) */
     double vol;    /* 6 x the divergence-theorem volume of the region's triangles */
     uint32_t n;
 } grow_acc;
@@ -40,6 +43,7 @@ static int reserve_regions(fct_polygonization *p, uint32_t *cap, uint32_t need)
     GROW(region_tri_offsets, 1)
     GROW(region_base, 1)
     GROW(region_size, 1)
+    GROW(region_loops, 1)
     GROW(area, 1)
     GROW(normal, 3)
     GROW(centroid, 3)
@@ -90,12 +94,11 @@ static inline void tri_geo_get(tri_geo *g, const fct_mesh *m, const double *cmp,
  * end); cn only for the mean rule. */
 static inline void accumulate(grow_acc *g, const tri_geo *t, int mean_rule)
 {
-    double a = 0.5 * t->len;
+    double a = t->len;
     for (int k = 0; k < 3; k++) {
         double ctr3 = t->p[k] + t->q[k] + t->r[k];
-        g->va[k] += 0.5 * t->c[k];
+        g->va[k] += t->c[k];
         g->ac[k] += a * ctr3;
-        g->uc[k] += ctr3;
     }
     if (mean_rule)
         for (int k = 0; k < 3; k++) g->cn[k] += a * t->n[k];
@@ -121,15 +124,27 @@ static int within_dist(const grow_acc *g, const tri_geo *u, double dmax)
     return 1;
 }
 
-/* Region r's sums become its area, normal and centroid. */
+/* Region r's sums become its area, normal and centroid.  A region of zero
+ * area (degenerate triangles only) gets the plain mean of its triangles'
+ * centroids, summed here since it is rare. */
 static void finish_region(fct_polygonization *p, uint32_t r, const grow_acc *g)
 {
-    p->area[r] = g->area;
+    p->area[r] = 0.5 * g->area;
     double l = sqrt(g->va[0] * g->va[0] + g->va[1] * g->va[1] + g->va[2] * g->va[2]);
+    double uc[3] = {0.0, 0.0, 0.0};
+    if (!(g->area > 0)) {
+        const fct_mesh *m = p->mesh;
+        for (uint32_t i = p->region_tri_offsets[r]; i < p->region_tri_offsets[r] + g->n; i++) {
+            const uint32_t *v = m->triangles + 3 * (size_t)p->region_tris[i];
+            for (int k = 0; k < 3; k++)
+                uc[k] += m->positions[3 * (size_t)v[0] + k] + m->positions[3 * (size_t)v[1] + k] +
+                         m->positions[3 * (size_t)v[2] + k];
+        }
+    }
     for (int k = 0; k < 3; k++) {
         p->normal[3 * (size_t)r + k] = l > 0 ? g->va[k] / l : 0.0;
         p->centroid[3 * (size_t)r + k] =
-            g->area > 0 ? g->ac[k] / (3 * g->area) : g->uc[k] / (3.0 * g->n);
+            g->area > 0 ? g->ac[k] / (3 * g->area) : uc[k] / (3.0 * g->n);
     }
 }
 
@@ -137,7 +152,13 @@ typedef struct grow_state {
     uint32_t cap, nr, tail;
     size_t n_border, n_open;
     double area_in, vol_in;
+    double t_walk; /* seconds spent walking loops (phase 2) */
+    fcti_walk walk;
 } grow_state;
+
+/* Regions are handed to the loop walk once this many triangles' worth has
+ * grown: their twins and border bits are then still in L2. */
+#define WALK_BATCH 8192u
 
 /* The breadth-first growth.  `inline_sums` is a compile-time constant at
  * both call sites: the mean rule and the distance bound need each region's
@@ -159,12 +180,11 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
     uint32_t nr = st->nr, tail = st->tail;
     size_t n_border = 0, n_open = 0;
     int rc = FCT_OK;
-    /* The marks are listed too: boundaries then visit P_s half-edges
-     * instead of scanning all 3 n_triangles bits.  Same order as that scan:
-     * a region's triangles are dequeued in region_tris order and their
-     * half-edges classified in turn. */
+    /* The marks are listed too, in BFS order, for the loop walk (a
+     * region's marks are final once its BFS is done). */
     uint32_t *marks = NULL;
-    size_t cap_marks = nt / 2 + 1024;
+    size_t cap_marks = nt / 2 + 1024, walk_mark = 0;
+    uint32_t walk_tail = tail;
     if (!(marks = fcti_malloc_array(cap_marks, sizeof *marks))) {
         rc = FCT_ERR_NOMEM;
         goto done;
@@ -183,13 +203,17 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
         border[(h) >> 6] |= (uint64_t)1 << ((h) & 63);                                         \
         marks[n_border++] = (h);                                                               \
     } while (0)
-    for (int pass = 0; pass < 2; pass++)
+    size_t n_skipped = 0; /* degenerate seeds left for the second pass */
+    for (int pass = 0; pass < 2 && (pass == 0 || n_skipped); pass++)
         for (uint32_t seed = 0; seed < nt; seed++) {
             if (!(region[seed] & FCTI_UNASSIGNED)) continue;
             tri_geo gs;
             tri_geo_get(&gs, m, cmp, seed);
             int degen = gs.n[0] == 0 && gs.n[1] == 0 && gs.n[2] == 0;
-            if (pass == 0 && degen) continue;
+            if (pass == 0 && degen) {
+                n_skipped++;
+                continue;
+            }
             if ((rc = reserve_regions(p, &st->cap, nr + 1))) goto done;
             uint32_t r = nr++;
             const double nb[3] = {gs.n[0], gs.n[1], gs.n[2]};
@@ -267,13 +291,26 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                 }
             }
             p->region_size[r] = tail - p->region_tri_offsets[r];
-            st->area_in += g.area;
+            st->area_in += 0.5 * g.area;
             st->vol_in += g.vol / 6.0;
             finish_region(p, r, &g);
+            if (tail - walk_tail >= WALK_BATCH) {
+                double t0 = fct_time_now();
+                rc = fcti_walk_loops(p, &st->walk, marks + walk_mark, n_border - walk_mark);
+                st->t_walk += fct_time_now() - t0;
+                if (rc) goto done;
+                walk_mark = n_border;
+                walk_tail = tail;
+            }
         }
 #undef MARK
+    {
+        double t0 = fct_time_now();
+        rc = fcti_walk_loops(p, &st->walk, marks + walk_mark, n_border - walk_mark);
+        st->t_walk += fct_time_now() - t0;
+    }
 done:
-    p->he_marks = marks;
+    free(marks);
     st->nr = nr;
     st->tail = tail;
     st->n_border = n_border;
@@ -301,15 +338,23 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     }
     p->dist_abs = dmax;
     uint32_t *region = p->tri_region;
-    for (uint32_t t = 0; t < nt; t++) region[t] = FCT_NONE; /* FCTI_UNASSIGNED | all ones */
-    grow_state st = {0, 0, 0, 0, 0, 0.0, 0.0};
+    memset(region, 0xff, (size_t)nt * sizeof *region); /* FCT_NONE: FCTI_UNASSIGNED | all ones */
+    grow_state st;
+    memset(&st, 0, sizeof st);
     int rc = reserve_regions(p, &st.cap, nt < 1024 ? nt : nt / 64 + 1024);
     if (rc) return rc;
+    if ((rc = fcti_walk_begin(p, &st.walk))) {
+        free(st.walk.seen);
+        return rc;
+    }
     if (o->rule == FCT_GROW_MEAN || dmax > 0)
         rc = grow(p, cmp, 1, thr, dmax, &st);
     else
         rc = grow(p, cmp, 0, thr, 0.0, &st);
-    if (rc) return rc;
+    if (rc) {
+        free(st.walk.seen);
+        return rc;
+    }
     const uint32_t nr = st.nr, tail = st.tail;
     const size_t n_border = st.n_border, n_open = st.n_open;
     const double area_in = st.area_in, vol_in = st.vol_in;
@@ -319,6 +364,8 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     p->volume_in = vol_in;
     p->region_tri_offsets[nr] = tail;
     p->n_regions = nr;
+    fcti_walk_end(p, &st.walk);
+    p->t_boundary = st.t_walk;
     /* Shrink to the final count (never fails in practice; keep the old
      * block if it does). */
     void *a;
@@ -328,6 +375,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     SHRINK(region_tri_offsets, 1)
     SHRINK(region_base, 1)
     SHRINK(region_size, 1)
+    SHRINK(region_loops, 1)
     SHRINK(area, 1)
     SHRINK(normal, 3)
     SHRINK(centroid, 3)
