@@ -100,27 +100,42 @@ int fcti_place_vertices(fct_polygonization *p)
     uint32_t *vmap = NULL, *last = NULL, *inc_off = NULL, *inc = NULL;
     const size_t ps = p->polygon_space;
 
-    vmap = fcti_malloc_array(m->n_vertices, sizeof(uint32_t));
-    if (!vmap) {
+    /* Loop vertices are marked in a bitset (an eighth of a word per input
+     * vertex, so it stays in cache while the loops scatter into it); only
+     * marked vertices get a vmap entry, written in the numbering pass. */
+    const uint32_t n_in = m->n_vertices;
+    uint64_t *on_loop = fcti_calloc_array(((size_t)n_in + 63) / 64, sizeof(uint64_t));
+    vmap = fcti_malloc_array(n_in, sizeof(uint32_t));
+    if (!on_loop || !vmap) {
+        free(on_loop);
         rc = FCT_ERR_NOMEM;
         goto done;
     }
-    for (uint32_t v = 0; v < m->n_vertices; v++) vmap[v] = FCT_NONE;
-    for (size_t i = 0; i < ps; i++) vmap[p->loop_verts[i]] = 0;
+    for (size_t i = 0; i < ps; i++) {
+        uint32_t v = p->loop_verts[i];
+        on_loop[v >> 6] |= (uint64_t)1 << (v & 63);
+    }
     uint32_t nv = 0;
-    for (uint32_t v = 0; v < m->n_vertices; v++)
-        if (vmap[v] != FCT_NONE) vmap[v] = nv++;
+    const size_t n_words = ((size_t)n_in + 63) / 64;
+    for (size_t wd = 0; wd < n_words; wd++) nv += (uint32_t)__builtin_popcountll(on_loop[wd]);
     p->n_vout = nv;
     p->vertices = fcti_malloc_array(nv, 3 * sizeof(double));
     p->vertex_source = fcti_malloc_array(nv, sizeof(uint32_t));
     last = fcti_malloc_array(nv, sizeof(uint32_t));
     inc_off = fcti_calloc_array((size_t)nv + 1, sizeof(uint32_t));
     if (!p->vertices || !p->vertex_source || !last || !inc_off) {
+        free(on_loop);
         rc = FCT_ERR_NOMEM;
         goto done;
     }
-    for (uint32_t v = 0; v < m->n_vertices; v++)
-        if (vmap[v] != FCT_NONE) p->vertex_source[vmap[v]] = v;
+    uint32_t k = 0;
+    for (size_t wd = 0; wd < n_words; wd++)
+        for (uint64_t bits = on_loop[wd]; bits; bits &= bits - 1) {
+            uint32_t v = (uint32_t)(64 * wd) + (uint32_t)__builtin_ctzll(bits);
+            vmap[v] = k;
+            p->vertex_source[k++] = v;
+        }
+    free(on_loop);
     for (size_t i = 0; i < ps; i++) p->loop_verts[i] = vmap[p->loop_verts[i]];
 
     /* Count incarnations (distinct regions per vertex), then fill. */
