@@ -6,6 +6,14 @@
  * half-edges on one undirected edge are adjacent once sorted by the other end
  * vertex (buckets hold about six entries, so an insertion sort does it).
  *
+ * Meshes whose vertex order is scattered (shuffled files, some exporters)
+ * make every count and fill of that sort a cache miss.  For them the
+ * half-edges are first split by vertex range into partitions of
+ * PART_VERTS vertices (sequential writes into a few hundred streams), and
+ * each partition is then counting-sorted and matched in cache.  Buckets are
+ * visited in the same vertex order and sorted the same way, so both paths
+ * give identical results.
+ *
  * Edges that are not a clean pair (one half-edge: border; two with the same
  * direction: misoriented; three or more: non-manifold) keep twin FCT_NONE, so
  * walkers see the mesh cut there.  Their kind is kept per half-edge (one
@@ -105,6 +113,177 @@ static void sort_bucket(uint64_t *k, uint32_t n)
     }
 }
 
+/* Pair the half-edges of bucket v (k: its n entries, any order): sort them
+ * by (other vertex, half-edge), then one group per undirected edge. */
+static inline int match_bucket(fct_halfedge *he, const uint32_t *tri, uint64_t *k, uint32_t n,
+                               uint32_t v, int packed, unsigned sh, fct_halfedge_counts *c)
+{
+    if (n > 1) sort_bucket(k, n);
+    for (uint32_t i = 0; i < n;) {
+        uint32_t j = i + 1;
+        while (j < n && (k[j] >> 32) == (k[i] >> 32)) j++;
+        uint32_t g = j - i;
+        uint32_t h0 = (uint32_t)k[i] >> sh;
+        c->edges++;
+        if (g == 1) {
+            he->twin[h0] = FCT_NONE;
+            he->kind[h0] = FCT_HE_BORDER;
+            c->border_edges++;
+        } else if (g == 2) {
+            uint32_t h1 = (uint32_t)k[i + 1] >> sh;
+            /* Opposite directions iff exactly one starts at v. */
+            int d0 = packed ? (int)(k[i] & 1) : tri[h0] == v;
+            int d1 = packed ? (int)(k[i + 1] & 1) : tri[h1] == v;
+            if (d0 != d1) {
+                he->twin[h0] = h1;
+                he->twin[h1] = h0;
+            } else {
+                he->twin[h0] = he->twin[h1] = FCT_NONE;
+                he->kind[h0] = he->kind[h1] = FCT_HE_MISORIENTED;
+                c->misoriented_edges++;
+                int rc = push_cut(he, k + i, 2, sh);
+                if (rc) return rc;
+            }
+        } else {
+            for (uint32_t q = i; q < j; q++) {
+                he->twin[(uint32_t)k[q] >> sh] = FCT_NONE;
+                he->kind[(uint32_t)k[q] >> sh] = FCT_HE_NONMANIFOLD;
+            }
+            c->nonmanifold_edges++;
+            int rc = push_cut(he, k + i, g, sh);
+            if (rc) return rc;
+        }
+        i = j;
+    }
+    return FCT_OK;
+}
+
+/* Bucket entry of half-edge h = (a -> b): the larger vertex above, h (and,
+ * packed, "starts at the smaller vertex" in bit 0) below. */
+static inline uint64_t entry(uint32_t a, uint32_t b, uint32_t h, unsigned sh)
+{
+    uint32_t lo = a < b ? a : b, hi = a ^ b ^ lo;
+    return (uint64_t)hi << 32 | (uint64_t)h << sh | (sh & (a < b));
+}
+
+static int out_of_range(size_t h)
+{
+    return fct_error_set(FCT_ERR_INVALID, "halfedge: triangle %zu: vertex index out of range", h / 3);
+}
+
+/* cnt[(min(a, b) >> shift) + 1]++ for every half-edge a -> b, checking the
+ * vertex indices on the way. */
+static int count_smaller(const uint32_t *tri, size_t nh, uint32_t nv, unsigned shift,
+                         uint32_t *cnt)
+{
+    for (size_t h = 0; h < nh; h++) {
+        uint32_t a = tri[h], b = tri[fct_he_next((uint32_t)h)];
+        if (a >= nv || b >= nv) return out_of_range(h);
+        cnt[((a < b ? a : b) >> shift) + 1]++;
+    }
+    return FCT_OK;
+}
+
+#define PART_SHIFT 13u /* 8192 vertices: a partition's buckets fit in L2 */
+#define PART_VERTS (1u << PART_SHIFT)
+#define PF_AHEAD 64u   /* twin prefetch distance, in half-edges */
+
+/* Is the vertex order scattered?  Samples up to 4096 triangles spread over
+ * the mesh and calls it so when more than a quarter span more than 2^16
+ * vertex ids (a generated grid or a scanner's mesh spans a row or two). */
+static int scattered(const fct_mesh *m)
+{
+    const uint32_t nt = m->n_triangles;
+    if (m->n_vertices < 16 * PART_VERTS) return 0;
+    uint32_t n = nt < 4096 ? nt : 4096, far = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        const uint32_t *v = m->triangles + 3 * (size_t)((uint64_t)i * nt / n);
+        uint32_t lo = v[0], hi = v[0];
+        for (int k = 1; k < 3; k++) {
+            lo = v[k] < lo ? v[k] : lo;
+            hi = v[k] > hi ? v[k] : hi;
+        }
+        far += hi - lo > (1u << 16);
+    }
+    return 4 * far > n;
+}
+
+/* The partitioned build (see the top of the file). */
+static int build_partitioned(fct_halfedge *he, const fct_mesh *m, unsigned sh)
+{
+    const uint32_t nv = m->n_vertices, *tri = m->triangles;
+    const size_t nh = 3 * (size_t)m->n_triangles;
+    const uint32_t np = (uint32_t)(((size_t)nv + PART_VERTS - 1) >> PART_SHIFT);
+    const int packed = sh != 0;
+    int rc = FCT_OK;
+    uint32_t *pstart = fcti_calloc_array((size_t)np + 1, sizeof *pstart);
+    uint64_t *ent = fcti_malloc_array(nh, sizeof *ent);
+    uint16_t *low = fcti_malloc_array(nh, sizeof *low);
+    uint32_t *lstart = fcti_malloc_array(PART_VERTS + 1, sizeof *lstart);
+    uint64_t *scratch = NULL;
+    if (!pstart || !ent || !low || !lstart) {
+        rc = fct_error_set(FCT_ERR_NOMEM, "out of memory building half-edges (%zu)", nh);
+        goto done;
+    }
+    if ((rc = count_smaller(tri, nh, nv, PART_SHIFT, pstart))) goto done;
+    size_t max_part = 0;
+    for (uint32_t q = 0; q < np; q++) {
+        if (pstart[q + 1] > max_part) max_part = pstart[q + 1];
+        pstart[q + 1] += pstart[q];
+    }
+    /* Scatter into the partitions; pstart[q] advances to the start of q + 1. */
+    for (size_t t = 0; t < nh; t += 3) {
+        uint32_t v[3] = {tri[t], tri[t + 1], tri[t + 2]};
+        for (uint32_t k = 0; k < 3; k++) {
+            uint32_t a = v[k], b = v[k == 2 ? 0 : k + 1], lo = a < b ? a : b;
+            uint32_t at = pstart[lo >> PART_SHIFT]++;
+            ent[at] = entry(a, b, (uint32_t)t + k, sh);
+            low[at] = (uint16_t)(lo & (PART_VERTS - 1));
+        }
+    }
+    scratch = fcti_malloc_array(max_part ? max_part : 1, sizeof *scratch);
+    if (!scratch) {
+        rc = fct_error_set(FCT_ERR_NOMEM, "out of memory building half-edges (%zu)", nh);
+        goto done;
+    }
+    memset(he->kind, FCT_HE_PAIRED, nh);
+    fct_halfedge_counts c = {0, 0, 0, 0};
+    uint32_t p0 = 0;
+    for (uint32_t q = 0; q < np; q++) {
+        uint32_t p1 = pstart[q];
+        uint32_t base = q << PART_SHIFT;
+        uint32_t nloc = nv - base < PART_VERTS ? nv - base : PART_VERTS;
+        memset(lstart, 0, ((size_t)nloc + 1) * sizeof *lstart);
+        for (uint32_t i = p0; i < p1; i++) lstart[low[i] + 1]++;
+        for (uint32_t l = 0; l < nloc; l++) lstart[l + 1] += lstart[l];
+        for (uint32_t i = p0; i < p1; i++) scratch[lstart[low[i]]++] = ent[i];
+        /* The twin writes are the remaining scattered accesses: start them
+         * PF_AHEAD entries early (the partition's half-edges are all known). */
+        const uint32_t npart = p1 - p0;
+        uint32_t pf = 0;
+        uint32_t b0 = 0;
+        for (uint32_t l = 0; l < nloc; l++) {
+            uint32_t b1 = lstart[l];
+#if defined(__GNUC__)
+            for (; pf < b1 + PF_AHEAD && pf < npart; pf++)
+                __builtin_prefetch(he->twin + ((uint32_t)scratch[pf] >> sh), 1);
+#endif
+            if ((rc = match_bucket(he, tri, scratch + b0, b1 - b0, base + l, packed, sh, &c)))
+                goto done;
+            b0 = b1;
+        }
+        p0 = p1;
+    }
+    he->counts = c;
+done:
+    free(pstart);
+    free(ent);
+    free(low);
+    free(lstart);
+    free(scratch);
+    return rc;
+}
+
 int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
 {
     int rc = FCT_OK;
@@ -123,41 +302,38 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
     he->cut_offsets = malloc(64 * sizeof *he->cut_offsets);
     he->twin = fcti_big_alloc(nh, sizeof *he->twin, 0);
     he->kind = fcti_big_alloc(nh, 1, 0);
-    start = fcti_big_alloc((size_t)nv + 1, sizeof *start, 1);
-    bucket = fcti_big_alloc(nh, sizeof *bucket, 0);
-    if (!he->cut_offsets || !he->twin || !he->kind || !start || !bucket) {
+    if (!he->cut_offsets || !he->twin || !he->kind) {
         rc = fct_error_set(FCT_ERR_NOMEM, "out of memory building half-edges (%zu)", nh);
         goto done;
     }
     he->cap_cut = 64;
     he->cut_offsets[0] = 0;
-
-    /* Counting sort by the smaller end vertex: start[v + 1] counts bucket v. */
-    for (size_t h = 0; h < nh; h++) {
-        uint32_t a = tri[h], b = tri[fct_he_next((uint32_t)h)];
-        if (a >= nv || b >= nv) {
-            rc = fct_error_set(FCT_ERR_INVALID, "halfedge: triangle %zu: vertex index out of range",
-                               h / 3);
-            goto done;
-        }
-        start[(a < b ? a : b) + 1]++;
-    }
-    for (uint32_t v = 0; v < nv; v++) start[v + 1] += start[v];
-    /* Fill: start[v] then advances to the end of bucket v (= start of v + 1).
-     * The low word holds h, shifted left by one with "starts at the smaller
+    /* The low word holds h, shifted left by one with "starts at the smaller
      * vertex" in bit 0 when h fits in 31 bits (always, short of 715 million
      * triangles), which saves two scattered reads of the triangles per edge. */
     const int packed = nh <= 0x7fffffffu;
     const unsigned sh = packed ? 1u : 0u;
+    if (scattered(m)) {
+        rc = build_partitioned(he, m, sh);
+        goto done;
+    }
+    start = fcti_big_alloc((size_t)nv + 1, sizeof *start, 1);
+    bucket = fcti_big_alloc(nh, sizeof *bucket, 0);
+    if (!start || !bucket) {
+        rc = fct_error_set(FCT_ERR_NOMEM, "out of memory building half-edges (%zu)", nh);
+        goto done;
+    }
+
+    /* Counting sort by the smaller end vertex: start[v + 1] counts bucket v. */
+    if ((rc = count_smaller(tri, nh, nv, 0, start))) goto done;
+    for (uint32_t v = 0; v < nv; v++) start[v + 1] += start[v];
+    /* Fill: start[v] then advances to the end of bucket v (= start of v + 1). */
     for (size_t t = 0; t < nh; t += 3) {
-        uint32_t v0 = tri[t], v1 = tri[t + 1], v2 = tri[t + 2];
-        uint32_t lo, hi, h = (uint32_t)t;
-        lo = v0 < v1 ? v0 : v1, hi = v0 ^ v1 ^ lo;
-        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)h << sh | (sh & (v0 < v1));
-        lo = v1 < v2 ? v1 : v2, hi = v1 ^ v2 ^ lo;
-        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)(h + 1) << sh | (sh & (v1 < v2));
-        lo = v2 < v0 ? v2 : v0, hi = v2 ^ v0 ^ lo;
-        bucket[start[lo]++] = (uint64_t)hi << 32 | (uint64_t)(h + 2) << sh | (sh & (v2 < v0));
+        uint32_t v0 = tri[t], v1 = tri[t + 1], v2 = tri[t + 2], h = (uint32_t)t;
+        uint32_t l0 = v0 < v1 ? v0 : v1, l1 = v1 < v2 ? v1 : v2, l2 = v2 < v0 ? v2 : v0;
+        bucket[start[l0]++] = entry(v0, v1, h, sh);
+        bucket[start[l1]++] = entry(v1, v2, h + 1, sh);
+        bucket[start[l2]++] = entry(v2, v0, h + 2, sh);
     }
     /* Paired is the common kind: write it in one sequential sweep and only
      * the exceptions below. */
@@ -167,44 +343,8 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
     fct_halfedge_counts c = {0, 0, 0, 0};
     for (uint32_t v = 0; v < nv; v++) {
         uint32_t b1 = start[v];
-        uint64_t *k = bucket + b0;
-        uint32_t n = b1 - b0;
+        if ((rc = match_bucket(he, tri, bucket + b0, b1 - b0, v, packed, sh, &c))) goto done;
         b0 = b1;
-        if (n > 1) sort_bucket(k, n);
-        for (uint32_t i = 0; i < n;) {
-            uint32_t j = i + 1;
-            while (j < n && (k[j] >> 32) == (k[i] >> 32)) j++;
-            uint32_t g = j - i;
-            uint32_t h0 = (uint32_t)k[i] >> sh;
-            c.edges++;
-            if (g == 1) {
-                he->twin[h0] = FCT_NONE;
-                he->kind[h0] = FCT_HE_BORDER;
-                c.border_edges++;
-            } else if (g == 2) {
-                uint32_t h1 = (uint32_t)k[i + 1] >> sh;
-                /* Opposite directions iff exactly one starts at v. */
-                int d0 = packed ? (int)(k[i] & 1) : tri[h0] == v;
-                int d1 = packed ? (int)(k[i + 1] & 1) : tri[h1] == v;
-                if (d0 != d1) {
-                    he->twin[h0] = h1;
-                    he->twin[h1] = h0;
-                } else {
-                    he->twin[h0] = he->twin[h1] = FCT_NONE;
-                    he->kind[h0] = he->kind[h1] = FCT_HE_MISORIENTED;
-                    c.misoriented_edges++;
-                    if ((rc = push_cut(he, k + i, 2, sh))) goto done;
-                }
-            } else {
-                for (uint32_t q = i; q < j; q++) {
-                    he->twin[(uint32_t)k[q] >> sh] = FCT_NONE;
-                    he->kind[(uint32_t)k[q] >> sh] = FCT_HE_NONMANIFOLD;
-                }
-                c.nonmanifold_edges++;
-                if ((rc = push_cut(he, k + i, g, sh))) goto done;
-            }
-            i = j;
-        }
     }
     he->counts = c;
 

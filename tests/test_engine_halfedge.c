@@ -147,6 +147,69 @@ static void test_nonmanifold_and_misoriented(void)
     fct_mesh_free(m);
 }
 
+/* A mesh big and scattered enough for the partitioned build (more than
+ * 131072 vertices in shuffled order), with defects: every 997th triangle
+ * flipped (two misoriented edges each, none adjacent), one triangle made a
+ * copy of another (three non-manifold edges, three border edges where it
+ * was).  Counts and cut groups must equal those of the same mesh in
+ * generator order (the ordinary build), and every group must hold
+ * half-edges of one undirected edge. */
+static void defect_torus(fct_mesh **m)
+{
+    CHECK_EQ_INT(fct_gen_torus(m, 3, 1, 600, 300), 0);
+    for (uint32_t t = 0; t < (*m)->n_triangles; t += 997) {
+        uint32_t *v = (*m)->triangles + 3 * (size_t)t, x = v[0];
+        v[0] = v[1], v[1] = x;
+    }
+    for (int j = 0; j < 3; j++) (*m)->triangles[3 * 5 + j] = (*m)->triangles[3 * 7 + j];
+}
+
+static void test_partitioned_matches_ordered(void)
+{
+    fct_mesh *a = NULL, *b = NULL;
+    fct_halfedge *ha = NULL, *hb = NULL;
+    defect_torus(&a);
+    defect_torus(&b);
+    CHECK_EQ_INT(fct_mesh_shuffle(b, 3), 0);
+    CHECK(b->n_vertices > 131072);
+    CHECK_EQ_INT(fct_halfedge_new(&ha, a), 0);
+    CHECK_EQ_INT(fct_halfedge_new(&hb, b), 0);
+    if (!ha || !hb) goto done;
+    CHECK_EQ_INT(twin_violations(b, hb), 0);
+    fct_halfedge_counts ca, cb;
+    fct_halfedge_counts_get(ha, &ca);
+    fct_halfedge_counts_get(hb, &cb);
+    CHECK_EQ_INT(cb.edges, ca.edges);
+    CHECK_EQ_INT(cb.border_edges, 3);
+    CHECK_EQ_INT(cb.border_edges, ca.border_edges);
+    CHECK_EQ_INT(cb.misoriented_edges, ca.misoriented_edges);
+    CHECK(cb.misoriented_edges > 1000);
+    CHECK_EQ_INT(cb.nonmanifold_edges, 3);
+    const uint32_t *oa, *ob, *ea, *eb;
+    uint32_t ga = fct_halfedge_cut_edges(ha, &oa, &ea), gb = fct_halfedge_cut_edges(hb, &ob, &eb);
+    CHECK_EQ_INT(gb, ga);
+    size_t bad = 0;
+    for (uint32_t g = 0; g < gb; g++) {
+        uint32_t h0 = eb[ob[g]];
+        uint32_t lo0 = fct_he_origin(b, h0), hi0 = fct_he_origin(b, fct_he_next(h0));
+        for (uint32_t i = ob[g]; i < ob[g + 1]; i++) {
+            uint32_t x = fct_he_origin(b, eb[i]), y = fct_he_origin(b, fct_he_next(eb[i]));
+            bad += !((x == lo0 && y == hi0) || (x == hi0 && y == lo0));
+        }
+    }
+    CHECK_EQ_INT(bad, 0);
+    /* Same group sizes (the order differs: groups follow vertex ids). */
+    size_t sizes_a[8] = {0}, sizes_b[8] = {0};
+    for (uint32_t g = 0; g < ga; g++) sizes_a[oa[g + 1] - oa[g] < 7 ? oa[g + 1] - oa[g] : 7]++;
+    for (uint32_t g = 0; g < gb; g++) sizes_b[ob[g + 1] - ob[g] < 7 ? ob[g + 1] - ob[g] : 7]++;
+    for (int k = 0; k < 8; k++) CHECK_EQ_INT(sizes_b[k], sizes_a[k]);
+done:
+    fct_halfedge_free(ha);
+    fct_halfedge_free(hb);
+    fct_mesh_free(a);
+    fct_mesh_free(b);
+}
+
 static void test_empty_and_null(void)
 {
     fct_mesh *m = NULL;
@@ -166,4 +229,4 @@ static void test_empty_and_null(void)
 
 FCT_TESTS(TEST(test_box_all_paired), TEST(test_shuffled_sphere), TEST(test_high_valence),
           TEST(test_plate_border), TEST(test_nonmanifold_and_misoriented),
-          TEST(test_empty_and_null))
+          TEST(test_empty_and_null), TEST(test_partitioned_matches_ordered))
