@@ -184,7 +184,7 @@ int fcti_faces_finish(fcti_faces *b, fct_mesh *m);
 void fcti_faces_free(fcti_faces *b);
 
 /* Checked allocation helpers: n * size with overflow check; NULL on failure
- * (and the per-thread error set).  Blocks of 1 MiB and more are 2 MiB
+ * (and the per-thread error set).  Blocks of 2 MiB and more are 2 MiB
  * aligned, rounded up to whole 2 MiB pages and marked MADV_HUGEPAGE on
  * Linux, because first-touch page faults cost more than the work on them
  * (measured on these VMs: 10 us per 4 KiB fault, 40 MiB touched in 107 ms

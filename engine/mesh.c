@@ -12,10 +12,13 @@
  * on these VMs a 4 KiB fault costs about 10 us (2.7 ms per MiB touched), a
  * 2 MiB transparent huge page about 0.1-1 ms.  So every array of at least
  * HUGE_MIN bytes is 2 MiB-aligned, rounded up to whole huge pages and
- * advised as huge before it is touched (docs/hardening.md, "Memory").  The
- * blocks come from malloc's own allocator, so free() releases them. */
+ * advised as huge before it is touched (docs/architecture.md, "Memory").
+ * The threshold trades the rounding (at most one huge page per array)
+ * against faults: 1 MiB made a 100k-triangle run 207 B/triangle, 4 MiB made
+ * the 1M-triangle file-to-file run 10 % slower.  The blocks come from
+ * malloc's own allocator, so free() releases them. */
 #define HUGE_PAGE ((size_t)2 << 20)
-#define HUGE_MIN ((size_t)1 << 20)
+#define HUGE_MIN ((size_t)2 << 20)
 
 static void *huge_alloc(size_t bytes)
 {
