@@ -291,14 +291,21 @@ int main(int argc, char **argv)
         char in[4096], out[4096], name[64];
         snprintf(in, sizeof in, "%s/bench_poly_%zu.ply", tmp, sizes[i]);
         snprintf(out, sizeof out, "%s/bench_poly_%zu_out.ply", tmp, sizes[i]);
-        fct_mesh *m = NULL;
-        fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
-        if (make_sphere(&m, sizes[i], 1) || fct_mesh_write(m, in, &wo)) {
-            fprintf(stderr, "cannot write %s: %s\n", in, fct_last_error());
-            fct_mesh_free(m);
-            continue;
+        /* The input is made in a child of its own: made here, its freed
+         * pages would stay resident in this process (mallopt above) and
+         * every case's child would pay copy-on-write faults on them. */
+        fflush(stdout);
+        pid_t pid = fork();
+        if (pid == 0) {
+            fct_mesh *m = NULL;
+            fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
+            int bad = make_sphere(&m, sizes[i], 1) || fct_mesh_write(m, in, &wo);
+            if (bad) fprintf(stderr, "cannot write %s: %s\n", in, fct_last_error());
+            _exit(bad);
         }
-        fct_mesh_free(m);
+        int status = 0;
+        if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status))
+            continue;
         f2f_arg f = {in, out};
         snprintf(name, sizeof name, "bumpy sphere %zuk ply->ply", sizes[i] / 1000);
         run_case(name, case_f2f, &f);
