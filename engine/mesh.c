@@ -209,8 +209,9 @@ uint32_t fcti_triangulate_polygon(const uint32_t *v, uint32_t n, const double *p
     return k;
 }
 
-int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
-                         uint32_t *indices, uint8_t *colors, const char *name)
+/* fcti_mesh_take_faces and, with split 0, fcti_mesh_take_ngons. */
+static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint32_t *indices,
+                      uint8_t *colors, const char *name, int split)
 {
     const char *nm = name ? name : "";
     const char *sep = name ? ": " : "";
@@ -286,6 +287,21 @@ int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
         indices = NULL;
         goto done;
     }
+    if (!split) {
+        if (!(m->face_offsets = fcti_malloc_array((size_t)n_faces + 1, sizeof(uint32_t)))) {
+            rc = FCT_ERR_NOMEM;
+            goto done;
+        }
+        uint32_t off = 0;
+        for (uint32_t f = 0; f < n_faces; f++) {
+            m->face_offsets[f] = off;
+            off += face_sizes[f];
+        }
+        m->face_offsets[n_faces] = off;
+        m->face_indices = indices; /* n_triangles stays 0 */
+        indices = NULL;
+        goto done;
+    }
     m->face_offsets = fcti_malloc_array((size_t)n_faces + 1, sizeof(uint32_t));
     m->triangles = fcti_malloc_array(n_tri, 3 * sizeof(uint32_t));
     m->tri_face = fcti_malloc_array(n_tri, sizeof(uint32_t));
@@ -317,49 +333,16 @@ done:
     return rc;
 }
 
+int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
+                         uint32_t *indices, uint8_t *colors, const char *name)
+{
+    return take_faces(m, n_faces, face_sizes, indices, colors, name, 1);
+}
+
 int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
                          uint32_t *indices, uint8_t *colors)
 {
-    int rc = FCT_OK;
-    size_t n_idx = 0;
-    int all_tri = 1;
-    for (uint32_t f = 0; face_sizes && f < n_faces; f++) {
-        n_idx += face_sizes[f];
-        all_tri &= face_sizes[f] == 3;
-    }
-    if (!face_sizes || all_tri) return fcti_mesh_take_faces(m, n_faces, face_sizes, indices, colors, NULL);
-    if (n_idx > UINT32_MAX) {
-        rc = fct_error_set(FCT_ERR_LIMIT, "too many face indices (%zu)", n_idx);
-        goto done;
-    }
-    for (size_t i = 0; i < n_idx; i++)
-        if (indices[i] >= m->n_vertices) {
-            rc = fct_error_set(FCT_ERR_INVALID, "face index %zu: vertex %u out of range (%u vertices)",
-                               i, indices[i], m->n_vertices);
-            goto done;
-        }
-    m->face_offsets = fcti_malloc_array((size_t)n_faces + 1, sizeof(uint32_t));
-    if (!m->face_offsets) {
-        rc = FCT_ERR_NOMEM;
-        goto done;
-    }
-    uint32_t off = 0;
-    for (uint32_t f = 0; f < n_faces; f++) {
-        m->face_offsets[f] = off;
-        off += face_sizes[f];
-    }
-    m->face_offsets[n_faces] = off;
-    m->n_faces = n_faces;
-    m->n_triangles = 0;
-    m->face_indices = indices;
-    m->face_colors = colors;
-    indices = NULL;
-    colors = NULL;
-done:
-    free(face_sizes);
-    free(indices);
-    free(colors);
-    return rc;
+    return take_faces(m, n_faces, face_sizes, indices, colors, NULL, 0);
 }
 
 int fcti_mesh_set_faces(fct_mesh *m, uint32_t n_faces, const uint32_t *face_sizes,
