@@ -5,6 +5,8 @@
 
 #include "facet_engine.h"
 
+#include <float.h>
+#include <math.h>
 #include <stdlib.h>
 
 /* Allocate a mesh with room for n_vertices positions.  The face arrays are
@@ -182,6 +184,20 @@ int fcti_faces_color(fcti_faces *b, const uint8_t rgba[4]);
 /* Hand the faces to m (fcti_mesh_take_faces) and empty b. */
 int fcti_faces_finish(fcti_faces *b, fct_mesh *m);
 void fcti_faces_free(fcti_faces *b);
+
+/* |v| without overflow or underflow in the squares.  Cross products of
+ * coordinates beyond about 1e77 have squares beyond DBL_MAX, so a triangle
+ * there would get an infinite area (and count as degenerate) though its
+ * area is representable.  The plain formula when the sum of squares is a
+ * normal number (the same bits as always), a rescaled one otherwise (rare:
+ * zero vectors, huge or tiny ones, NaN). */
+double fcti_norm3_scaled(const double v[3]);
+static inline double fcti_norm3(const double v[3])
+{
+    double s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    if (s <= DBL_MAX && s >= DBL_MIN) return sqrt(s);
+    return fcti_norm3_scaled(v);
+}
 
 /* Checked allocation helpers: n * size with overflow check; NULL on failure
  * (and the per-thread error set).  Blocks of 2 MiB and more are 2 MiB

@@ -95,6 +95,17 @@ void *fcti_calloc_array(size_t n, size_t size)
     return p;
 }
 
+double fcti_norm3_scaled(const double v[3])
+{
+    double a = fabs(v[0]), b = fabs(v[1]), c = fabs(v[2]);
+    if (isnan(a) || isnan(b) || isnan(c)) return a + b + c;
+    double m = a > b ? a : b;
+    m = m > c ? m : c;
+    if (m == 0 || isinf(m)) return m;
+    a /= m, b /= m, c /= m;
+    return m * sqrt(a * a + b * b + c * c);
+}
+
 int fcti_mesh_alloc(fct_mesh **out, uint32_t n_vertices)
 {
     *out = NULL;
@@ -156,7 +167,8 @@ uint32_t fcti_triangulate_polygon(const uint32_t *v, uint32_t n, const double *p
         ny += (a[2] - b[2]) * (a[0] + b[0]);
         nz += (a[0] - b[0]) * (a[1] + b[1]);
     }
-    double len = sqrt(nx * nx + ny * ny + nz * nz);
+    const double nn[3] = {nx, ny, nz};
+    double len = fcti_norm3(nn);
     if (!(len > 0) || !isfinite(len)) return fan(v, n, tri);
     nx /= len;
     ny /= len;
@@ -423,7 +435,7 @@ void fct_mesh_area_volume(const fct_mesh *m, double *area, double *volume)
         double w[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
         double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
                        u[0] * w[1] - u[1] * w[0]};
-        a += 0.5 * sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        a += 0.5 * fcti_norm3(c);
         /* p . (q x r) / 6 */
         vol += (p[0] * (q[1] * r[2] - q[2] * r[1]) + p[1] * (q[2] * r[0] - q[0] * r[2]) +
                 p[2] * (q[0] * r[1] - q[1] * r[0])) /

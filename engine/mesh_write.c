@@ -204,7 +204,7 @@ static void tri_normal(const fct_mesh *m, uint32_t t, double n[3])
     n[0] = u[1] * v[2] - u[2] * v[1];
     n[1] = u[2] * v[0] - u[0] * v[2];
     n[2] = u[0] * v[1] - u[1] * v[0];
-    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    double l = fcti_norm3(n);
     for (int k = 0; k < 3; k++) n[k] = l > 0 ? n[k] / l : 0;
 }
 

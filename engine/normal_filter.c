@@ -24,7 +24,7 @@ double fcti_tri_cross(const fct_mesh *m, uint32_t t, double c[3])
     c[0] = u[1] * w[2] - u[2] * w[1];
     c[1] = u[2] * w[0] - u[0] * w[2];
     c[2] = u[0] * w[1] - u[1] * w[0];
-    return sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    return fcti_norm3(c);
 }
 
 uint32_t fcti_face_normals(const fct_mesh *m, double *n)
@@ -84,8 +84,8 @@ void fcti_filter_normals(const fct_mesh *m, const uint32_t *twins, double *n, do
                 s[1] += w * nj[1];
                 s[2] += w * nj[2];
             }
-            double len = sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
-            if (len > 0) {
+            double len = fcti_norm3(s);
+            if (len > 0 && isfinite(len)) {
                 o[0] = s[0] / len;
                 o[1] = s[1] / len;
                 o[2] = s[2] / len;

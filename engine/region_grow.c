@@ -71,7 +71,7 @@ static inline void tri_geo_get(tri_geo *g, const fct_mesh *m, const double *cmp,
     g->c[0] = u[1] * w[2] - u[2] * w[1];
     g->c[1] = u[2] * w[0] - u[0] * w[2];
     g->c[2] = u[0] * w[1] - u[1] * w[0];
-    double len = sqrt(g->c[0] * g->c[0] + g->c[1] * g->c[1] + g->c[2] * g->c[2]);
+    double len = fcti_norm3(g->c);
     if (len > 0 && isfinite(len)) {
         g->len = len;
         if (cmp) {
@@ -111,7 +111,7 @@ static inline void accumulate(grow_acc *g, const tri_geo *t, int mean_rule)
 /* Does triangle u pass the distance bound of the region so far? */
 static int within_dist(const grow_acc *g, const tri_geo *u, double dmax)
 {
-    double len = sqrt(g->va[0] * g->va[0] + g->va[1] * g->va[1] + g->va[2] * g->va[2]);
+    double len = fcti_norm3(g->va);
     if (!(g->area > 0) || !(len > 0)) return 1;
     double n[3] = {g->va[0] / len, g->va[1] / len, g->va[2] / len};
     double c[3] = {g->ac[0] / (3 * g->area), g->ac[1] / (3 * g->area), g->ac[2] / (3 * g->area)};
@@ -130,7 +130,7 @@ static int within_dist(const grow_acc *g, const tri_geo *u, double dmax)
 static void finish_region(fct_polygonization *p, uint32_t r, const grow_acc *g)
 {
     p->area[r] = 0.5 * g->area;
-    double l = sqrt(g->va[0] * g->va[0] + g->va[1] * g->va[1] + g->va[2] * g->va[2]);
+    double l = fcti_norm3(g->va);
     double uc[3] = {0.0, 0.0, 0.0};
     if (!(g->area > 0)) {
         const fct_mesh *m = p->mesh;
@@ -262,8 +262,7 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                     if (nu[0] != 0 || nu[1] != 0 || nu[2] != 0) {
                         double d;
                         if (inline_sums && mean_rule) {
-                            double l = sqrt(g.cn[0] * g.cn[0] + g.cn[1] * g.cn[1] +
-                                            g.cn[2] * g.cn[2]);
+                            double l = fcti_norm3(g.cn);
                             d = l > 0 ? (nu[0] * g.cn[0] + nu[1] * g.cn[1] + nu[2] * g.cn[2]) / l
                                       : 0.0;
                         } else {

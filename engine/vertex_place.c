@@ -67,7 +67,7 @@ static int poly_areas(fct_polygonization *p)
         for (uint32_t i = a; i < b; i++)
             for (int k = 0; k < 3; k++) c[k] += p->vertices[3 * (size_t)p->loop_verts[i] + k];
         for (int k = 0; k < 3; k++) c[k] = b > a ? c[k] / (b - a) : o[k];
-        p->poly_area[r] = sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]);
+        p->poly_area[r] = fcti_norm3(va);
     }
     return FCT_OK;
 }

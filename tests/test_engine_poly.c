@@ -220,6 +220,33 @@ static void test_cube_interior_split(void)
     }
 }
 
+/* Scale must not matter: at 1e90 the cross products' squares overflow and
+ * at 1e-90 they underflow, yet areas (1e180 / 1e-180) and volumes are
+ * representable; the triangles must not count as degenerate. */
+static void test_extreme_scales(void)
+{
+    const double scales[2] = {1e90, 1e-90};
+    for (int i = 0; i < 2; i++) {
+        fct_mesh *m = NULL;
+        CHECK_EQ_INT(fct_gen_box(&m, 1, 2, 3, 3), 0);
+        fct_mesh_transform(m, NULL, scales[i], NULL);
+        double a, v, s2 = scales[i] * scales[i];
+        fct_mesh_area_volume(m, &a, &v);
+        CHECK_MSG(fabs(a / s2 - 22) < 1e-9, "scale %g: area %g", scales[i], a);
+        CHECK_MSG(fabs(v / (s2 * scales[i]) - 6) < 1e-9, "scale %g: volume %g", scales[i], v);
+        run r;
+        fct_poly_opts o = opts_eps(0.999);
+        CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+        CHECK_EQ_INT(r.rep.n_polygons, 6);
+        CHECK_MSG(fabs(r.rep.area_in / s2 - 22) < 1e-9, "scale %g: area_in %g", scales[i], r.rep.area_in);
+        CHECK_MSG(fabs(r.rep.area_out / s2 - 22) < 1e-9, "scale %g: area_out %g", scales[i], r.rep.area_out);
+        for (uint32_t k = 0; k < 4 * r.v.n_regions; k++) CHECK(isfinite(r.v.plane[k]));
+        fct_poly_free(r.p);
+        fct_halfedge_free(r.he);
+        fct_mesh_free(m);
+    }
+}
+
 static void test_cube_subdivided(void)
 {
     for (int rot = 0; rot < 2; rot++) {
@@ -759,4 +786,4 @@ FCT_TESTS(TEST(test_reentrant_and_deterministic), TEST(test_cube_interior_split)
           TEST(test_open_and_nonmanifold), TEST(test_degenerate_triangles),
           TEST(test_base_vs_mean_rule), TEST(test_lsq_flatter_than_average),
           TEST(test_distance_bound), TEST(test_smoothing_resists_noise),
-          TEST(test_bad_arguments), TEST(test_report_measures))
+          TEST(test_bad_arguments), TEST(test_report_measures), TEST(test_extreme_scales))
