@@ -218,9 +218,9 @@ static int64_t fans_and_loops(const fct_mesh *m, const fct_halfedge *he, uint8_t
     const uint32_t *tri = m->triangles, *tw = fct_halfedge_twins(he);
     const uint8_t *kind = fct_halfedge_kinds(he);
     int64_t loops = 0;
-    uint32_t *mate = fcti_big_alloc(nh, sizeof *mate, 0);
-    uint32_t *luf = fcti_big_alloc(nh, sizeof *luf, 0); /* cut half-edges -> loop */
-    uint8_t *seen = fcti_big_alloc(nh, 1, 1);           /* bit 0 corner seen, bit 1 border loop */
+    uint32_t *mate = fcti_malloc_array(nh, sizeof *mate);
+    uint32_t *luf = fcti_malloc_array(nh, sizeof *luf); /* cut half-edges -> loop */
+    uint8_t *seen = fcti_calloc_array(nh, 1);           /* bit 0 corner seen, bit 1 border loop */
     if (!mate || !luf || !seen) {
         loops = FCT_ERR_NOMEM;
         goto done;
@@ -279,11 +279,11 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     rep->nonmanifold_edges = c.nonmanifold_edges;
     rep->misoriented_edges = c.misoriented_edges;
 
-    fans = fcti_big_alloc(nv, 1, 1);
-    comp = fcti_big_alloc(nt, sizeof *comp, 0);
-    oroot = fcti_big_alloc(nt, sizeof *oroot, 0);
-    parity = fcti_big_alloc(nt, 1, 0);
-    bad = fcti_big_alloc(nt, 1, 1);
+    fans = fcti_calloc_array(nv, 1);
+    comp = fcti_malloc_array(nt, sizeof *comp);
+    oroot = fcti_malloc_array(nt, sizeof *oroot);
+    parity = fcti_malloc_array(nt, 1);
+    bad = fcti_calloc_array(nt, 1);
     if (!fans || !comp || !oroot || !parity || !bad) {
         rc = FCT_ERR_NOMEM;
         goto done;

@@ -207,8 +207,6 @@ static inline double fcti_norm3(const double v[3])
  * with small pages, 4-50 ms with huge ones).  Free everything with free(). */
 void *fcti_malloc_array(size_t n, size_t size);
 void *fcti_calloc_array(size_t n, size_t size);
-/* fcti_calloc_array when `zero`, else fcti_malloc_array. */
-void *fcti_big_alloc(size_t n, size_t size, int zero);
 /* realloc to n * size bytes (old may be NULL); NULL on failure with the
  * error set, `old` then still valid.  Growing into a big block copies into a
  * fresh advised one. */

@@ -300,8 +300,8 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
     if (!he) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
     he->mesh = m;
     he->cut_offsets = malloc(64 * sizeof *he->cut_offsets);
-    he->twin = fcti_big_alloc(nh, sizeof *he->twin, 0);
-    he->kind = fcti_big_alloc(nh, 1, 0);
+    he->twin = fcti_malloc_array(nh, sizeof *he->twin);
+    he->kind = fcti_malloc_array(nh, 1);
     if (!he->cut_offsets || !he->twin || !he->kind) {
         rc = fct_error_set(FCT_ERR_NOMEM, "out of memory building half-edges (%zu)", nh);
         goto done;
@@ -317,8 +317,8 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
         rc = build_partitioned(he, m, sh);
         goto done;
     }
-    start = fcti_big_alloc((size_t)nv + 1, sizeof *start, 1);
-    bucket = fcti_big_alloc(nh, sizeof *bucket, 0);
+    start = fcti_calloc_array((size_t)nv + 1, sizeof *start);
+    bucket = fcti_malloc_array(nh, sizeof *bucket);
     if (!start || !bucket) {
         rc = fct_error_set(FCT_ERR_NOMEM, "out of memory building half-edges (%zu)", nh);
         goto done;

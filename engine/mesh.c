@@ -51,12 +51,6 @@ void *fcti_malloc_array(size_t n, size_t size)
     return p;
 }
 
-void *fcti_big_alloc(size_t n, size_t size, int zero)
-{
-    if (!zero) return fcti_malloc_array(n, size);
-    return fcti_calloc_array(n, size);
-}
-
 void *fcti_realloc_array(void *old, size_t n, size_t size)
 {
     if (!mul_ok(n, size)) return NULL;

@@ -174,7 +174,7 @@ static uint32_t fhash(const uint32_t *k)
 
 static int fweld_alloc(fwelder *w, uint32_t cap)
 {
-    w->slot = fcti_big_alloc(cap, sizeof *w->slot, 1); /* huge pages: random probes */
+    w->slot = fcti_calloc_array(cap, sizeof *w->slot); /* huge pages: random probes */
     double *p = fcti_realloc_array(w->pos, (size_t)(cap / 2), 3 * sizeof(double));
     if (p) w->pos = p;
     if (!w->slot || !p) return fct_error_set(FCT_ERR_NOMEM, "out of memory");

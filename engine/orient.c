@@ -38,13 +38,13 @@ int fct_mesh_orient(fct_mesh *m, uint32_t *n_flipped)
     const uint32_t nt = m->n_triangles;
     if (nt == 0) return FCT_OK;
     if ((rc = fct_halfedge_new(&he, m))) goto done;
-    root = fcti_big_alloc(nt, sizeof *root, 0);
-    count = fcti_big_alloc(nt, sizeof *count, 1);
-    parity = fcti_big_alloc(nt, 1, 0);
-    bad = fcti_big_alloc(nt, 1, 1);
-    open = fcti_big_alloc(nt, 1, 1);
-    flip = fcti_big_alloc(nt, 1, 1);
-    vol = fcti_big_alloc(nt, sizeof *vol, 1);
+    root = fcti_malloc_array(nt, sizeof *root);
+    count = fcti_calloc_array(nt, sizeof *count);
+    parity = fcti_malloc_array(nt, 1);
+    bad = fcti_calloc_array(nt, 1);
+    open = fcti_calloc_array(nt, 1);
+    flip = fcti_calloc_array(nt, 1);
+    vol = fcti_calloc_array(nt, sizeof *vol);
     if (!root || !count || !parity || !bad || !open || !flip || !vol) {
         rc = FCT_ERR_NOMEM;
         goto done;
