@@ -47,6 +47,13 @@ int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
  * signed) so callers can reject them with a precise message.
  */
 const char *fcti_parse_double(const char *p, const char *end, double *out);
+/* The shortest of printf's %.15g, %.16g and %.17g that reads back to d,
+ * into buf (at least 32 bytes, NUL-terminated); returns its length.  Same
+ * text as fcti_format_double_printf, the plain snprintf + strtod version
+ * (kept as the reference for tests), about ten times faster
+ * (engine/format_num.c). */
+int fcti_format_double(char *buf, double d);
+int fcti_format_double_printf(char *buf, double d);
 /* Unsigned decimal integer; sets *overflow (may be NULL) when > UINT64_MAX. */
 const char *fcti_parse_u64(const char *p, const char *end, uint64_t *out);
 /* Optionally signed decimal integer, saturating at +-INT64_MAX. */

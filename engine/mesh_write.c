@@ -2,8 +2,8 @@
  *
  * The input faces (n-gons) are written, not the triangulation (STL excepted:
  * it only knows triangles).  ASCII coordinates use the shortest of %.15g,
- * %.16g and %.17g that reads back to the same double, so a round trip is
- * bit-exact; binary PLY stores float64.  Binary STL stores float32 (its
+ * %.16g and %.17g that reads back to the same double (fcti_format_double),
+ * so a round trip is bit-exact; binary PLY stores float64.  Binary STL stores float32 (its
  * format), so it is exact only for coordinates that are floats already. */
 #include "engine_internal.h"
 
@@ -11,17 +11,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* Shortest round-trip text of d into buf (>= 32 bytes); returns its length. */
-static int fmt_double(char *buf, double d)
-{
-    int n = 0;
-    for (int prec = 15; prec <= 17; prec++) {
-        n = snprintf(buf, 32, "%.*g", prec, d);
-        if (prec == 17 || strtod(buf, NULL) == d) break;
-    }
-    return n;
-}
 
 /* Copy a string literal without its NUL; returns the end.  (sprintf of a
  * literal made GCC's truncation analysis see a possible NULL at -O3.) */
@@ -48,7 +37,7 @@ static char *put_xyz(char *p, const double *x, char sep)
 {
     for (int k = 0; k < 3; k++) {
         if (k) *p++ = sep;
-        p += fmt_double(p, x[k]);
+        p += fcti_format_double(p, x[k]);
     }
     return p;
 }

@@ -95,6 +95,60 @@ static void test_parse_double_exact(void)
 
 /* ---- OFF ------------------------------------------------------------------- */
 
+/* The fast writer formatting gives printf's text, byte for byte: edge cases
+ * of the %g layout (exponent switches at -5/-4 and at the precision), powers
+ * of ten and their neighbours, the fallback ranges, and random values of the
+ * kinds meshes hold.  The reference is the plain snprintf + strtod loop. */
+static void test_format_double(void)
+{
+    static const double cases[] = {
+        0.0, -0.0, 1, -1, 0.5, 0.1, -0.1, 1.0 / 3, 2.0 / 3, 1e-4, 1e-5, 9.9999999999999991e-5,
+        0.00012345678901234567, 1e14, 1e15, 1e16, 1e17, 123456789012345678.0, 1e22, 1e23,
+        9.999999999999999e22, 99999999999999.99, 999999999999999.9, 9999999999999998.0,
+        0.30000000000000004, 1e-300, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
+        1e300, -123.456, 4503599627370496.5, 0.999999999999999889, 1.0000000000000002,
+        9.5, 0.95, 0.095, 1e-11, 1e-12, 1e27, 1e28, 1e43, 1e44, 3.0e-5, 7.0e-310};
+    char a[40], b[40];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        for (int sgn = 0; sgn < 2; sgn++) {
+            double d = sgn ? -cases[i] : cases[i];
+            double nb[3] = {d, nextafter(d, INFINITY), nextafter(d, -INFINITY)};
+            for (int k = 0; k < 3; k++) {
+                int na = fcti_format_double(a, nb[k]), nr = fcti_format_double_printf(b, nb[k]);
+                CHECK_MSG(na == nr && !strcmp(a, b), "%a: '%s' vs printf '%s'", nb[k], a, b);
+            }
+        }
+    }
+    const double special[] = {NAN, INFINITY, -INFINITY};
+    for (int k = 0; k < 3; k++) {
+        fcti_format_double(a, special[k]);
+        fcti_format_double_printf(b, special[k]);
+        CHECK_MSG(!strcmp(a, b), "'%s' vs printf '%s'", a, b);
+    }
+    uint64_t st = 7;
+    int bad = 0;
+    int rounds = getenv("FCT_SANITIZED") ? 60000 : 300000;
+    for (int i = 0; i < rounds; i++) {
+        uint64_t bits = fct_rand_next(&st);
+        double d;
+        switch (i % 5) {
+        case 0: memcpy(&d, &bits, 8); break; /* any finite bit pattern */
+        case 1: d = (fct_rand_unit(&st) - 0.5) * 200; break;
+        case 2: d = (double)(int64_t)(bits % 2000001) / 1000.0 - 1000; break; /* short decimals */
+        case 3: d = (double)(float)(fct_rand_unit(&st) - 0.5); break;        /* floats */
+        default: d = (fct_rand_unit(&st) - 0.5) * pow(10, (int)(bits % 60) - 30); break;
+        }
+        if (!isfinite(d)) continue;
+        int na = fcti_format_double(a, d), nr = fcti_format_double_printf(b, d);
+        if (na != nr || strcmp(a, b)) {
+            if (bad++ < 5) CHECK_MSG(0, "%a: '%s' vs printf '%s'", d, a, b);
+        }
+        double back = 0;
+        if (fcti_parse_double(a, a + na, &back) != a + na || back != d) bad++;
+    }
+    CHECK_EQ_INT(bad, 0);
+}
+
 static void test_off_variants(void)
 {
     fct_mesh *m = rd("OFF\n# comment\n\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n", "a.off");
@@ -644,7 +698,7 @@ static void test_format_names(void)
     CHECK(!strcmp(fct_format_name(FCT_FMT_STL), "stl"));
 }
 
-FCT_TESTS(TEST(test_parse_double_exact), TEST(test_off_variants), TEST(test_off_polygons_colors),
+FCT_TESTS(TEST(test_parse_double_exact), TEST(test_format_double), TEST(test_off_variants), TEST(test_off_polygons_colors),
           TEST(test_off_errors), TEST(test_ply_binary), TEST(test_ply_ascii), TEST(test_ply_errors),
           TEST(test_obj), TEST(test_stl), TEST(test_round_trips), TEST(test_truncated_everywhere),
           TEST(test_files_and_garbage), TEST(test_big_garbage_file), TEST(test_format_names))
