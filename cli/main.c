@@ -1,9 +1,15 @@
 /* facetdb: the command table and dispatch, in git's manner. */
+#define _DEFAULT_SOURCE /* sbrk, madvise */
 #include "cli.h"
 #include "facet_engine.h"
 
 #include <malloc.h>
+#include <stdint.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 typedef struct cli_command {
     const char *name;
@@ -53,6 +59,32 @@ static int cmd_help(int argc, char **argv)
     return CLI_OK;
 }
 
+/* Back the heap with transparent huge pages.  On these VMs a first touch
+ * of a 4 KiB page costs about 10 us, so the engine's arrays under 2 MiB
+ * (which stay on small pages: see engine/mesh.c) faulted for longer than
+ * the work on them: polygonizing the 70k-triangle bunny spent 9-19 ms of
+ * its placement phase's 1 ms of work in faults.  glibc does this itself with
+ * GLIBC_TUNABLES=glibc.malloc.hugetlb=1, which can only be set before the
+ * process starts; so the heap is grown once by HEAP_RESERVE (address space
+ * only: pages are backed when touched, 2 MiB at a time) and advised.  Growth
+ * beyond it gets small pages again, except the engine's big arrays, which
+ * advise themselves.  A hint: any failure leaves the heap as it was. */
+#define HEAP_RESERVE ((size_t)96 << 20)
+static void heap_on_huge_pages(void)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    mallopt(M_TOP_PAD, (int)HEAP_RESERVE);
+    void *p = malloc((size_t)4 << 20); /* beyond the start-up heap: it grows */
+    if (!p) return;
+    void *end = sbrk(0);
+    uintptr_t lo = ((uintptr_t)p + huge - 1) & ~(huge - 1), hi = (uintptr_t)end & ~(huge - 1);
+    if (end != (void *)-1 && hi > lo) (void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+    free(p);
+    mallopt(M_TOP_PAD, 128 << 10); /* glibc's default again */
+#endif
+}
+
 int main(int argc, char **argv)
 {
     /* Every command polygonizes: keep freed memory in the heap for the next
@@ -61,6 +93,7 @@ int main(int argc, char **argv)
      * and index/query/eval process model after model (docs/polygonization.md). */
     mallopt(M_MMAP_THRESHOLD, 1 << 30);
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    heap_on_huge_pages();
     if (argc < 2) {
         print_overview(stderr);
         return CLI_USAGE;
