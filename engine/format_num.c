@@ -3,15 +3,16 @@
  * The text is the first of printf's %.15g, %.16g and %.17g that reads back
  * to the same double.  snprintf and strtod cost about a microsecond per
  * number, which made writing a polygonized bunny (70k coordinates) take
- * longer than reading and polygonizing it.  Here the digits come from one
+ * longer than reading and polygonizing it.  Here the 17 digits come from one
  * long double product d x 10^k (10^k exact up to k = 27, so the product is
- * off by at most 2^-64 relative: under 0.006 in the 17-digit integer), the
- * %g layout is done by hand, and the read-back check uses the engine's own
- * exact parser.  Whenever the rounding of that product could differ from
- * printf's exact rounding (its fraction within 0.02 of one half), the
- * exponent is out of that range or the value is not finite, the number
- * goes through snprintf as before, so the text is always the one printf
- * would give. */
+ * off by at most 2^-64 relative: under 0.004 in units of the 17th digit);
+ * the 15- and 16-digit roundings and whether they read back as d (distance
+ * to d under half its ulp) are decided on that product, the %g layout is
+ * done by hand.  A read-back decision too close to call goes to the
+ * engine's exact parser; a rounding too close to call (fraction within
+ * 0.006 of one half at 17 digits), an exponent out of that range or a value that is not
+ * finite goes through snprintf as before.  So the text is always the one
+ * printf would give. */
 #include "engine_internal.h"
 
 #include <math.h>
@@ -41,39 +42,6 @@ static const uint64_t pow10_u[18] = {1ull,
                                      1000000000000000ull,
                                      10000000000000000ull,
                                      100000000000000000ull};
-
-/* The p significant digits of a = |d| > 0 (p <= 17) as an integer in
- * [10^(p-1), 10^p) and the decimal exponent x of the first digit, rounded
- * to nearest as printf rounds; returns 0 when that is not certain here. */
-static int digits(double a, int p, int *e10io, uint64_t *mant, int *x)
-{
-    int e10 = *e10io;
-    for (int tries = 0; tries < 2; tries++) {
-        int k = p - 1 - e10; /* a x 10^k has p digits before the point */
-        if (k > 27 || k < -27) return 0;
-        long double s = k >= 0 ? (long double)a * pow10_ld[k] : (long double)a / pow10_ld[-k];
-        if (s < (long double)pow10_u[p - 1]) {
-            e10--;
-            continue;
-        }
-        if (s >= (long double)pow10_u[p]) {
-            e10++;
-            continue;
-        }
-        *e10io = e10; /* right for the next precision too */
-        long double fl = floorl(s), fr = s - fl;
-        if (fabsl(fr - 0.5L) < 0.02L) return 0;
-        uint64_t m = (uint64_t)fl + (fr > 0.5L);
-        if (m == pow10_u[p]) { /* 9.99.. rounded up to 10.0.. */
-            m = pow10_u[p - 1];
-            e10++;
-        }
-        *mant = m;
-        *x = e10;
-        return 1;
-    }
-    return 0;
-}
 
 /* printf's %.{p}g layout of sign, digits m (p of them) and exponent x. */
 static int layout(char *buf, int neg, uint64_t m, int p, int x)
@@ -129,24 +97,69 @@ int fcti_format_double_printf(char *buf, double d)
     return n;
 }
 
+/* From precision p on, as fcti_format_double_printf: for the cases the
+ * fast path cannot decide. */
+static int printf_from(char *buf, double d, int p)
+{
+    int n = 0;
+    for (; p <= 17; p++) {
+        n = snprintf(buf, 32, "%.*g", p, d);
+        if (p == 17 || strtod(buf, NULL) == d) break;
+    }
+    return n;
+}
+
 int fcti_format_double(char *buf, double d)
 {
     if (!isfinite(d) || d == 0) return fcti_format_double_printf(buf, d);
-    double a = fabs(d);
-    int e10 = (int)floor(log10(a));
+    const double a = fabs(d);
+    int e2;
+    (void)frexp(a, &e2); /* a in [2^(e2-1), 2^e2) */
+    /* floor(log10(2^(e2-1))): floor(log10(a)) or one less */
+    int e10 = (int)floor((e2 - 1) * 0.30102999566398120);
+    long double s17 = 0, h = 0;
+    int k = 0, ok = 0;
+    for (int tries = 0; tries < 2 && !ok; tries++) {
+        k = 16 - e10; /* a x 10^k has 17 digits before the point */
+        if (k > 27 || k < -27 || e2 < -1021) return fcti_format_double_printf(buf, d);
+        s17 = k >= 0 ? (long double)a * pow10_ld[k] : (long double)a / pow10_ld[-k];
+        if (s17 >= 1e17L)
+            e10++;
+        else
+            ok = 1;
+    }
+    if (!ok || s17 < 1e16L) return fcti_format_double_printf(buf, d);
+    /* Half an ulp of d in the same units: a decimal rounds to d when it is
+     * nearer than that (ties: the parser's even rule, checked exactly). */
+    h = k >= 0 ? ldexpl(pow10_ld[k], e2 - 54) : ldexpl(1.0L, e2 - 54) / pow10_ld[-k];
+    /* s17 < 2^57 is a x 10^k rounded once to 64 bits: off by at most 2^-8
+     * (half its ulp) in these units; s17 / 10 adds half an ulp of 2^54
+     * (2^-10) and s17 / 100 less.  Every decision keeps a margin of about
+     * 1.5 times that error, in units of the p-th digit, or asks the exact
+     * path: then printf (about 1.5 % of mesh-like values) or the parser. */
+    static const long double round_margin[3] = {0.0005L, 0.003L, 0.006L};
+    const long double margin = 0.006L; /* read-back distances, s17 units */
     for (int p = 15; p <= 17; p++) {
-        uint64_t m;
-        int x, n;
-        if (!digits(a, p, &e10, &m, &x)) {
-            /* Not certain here: printf from this precision on. */
-            for (;; p++) {
-                n = snprintf(buf, 32, "%.*g", p, d);
-                if (p == 17 || strtod(buf, NULL) == d) return n;
+        const long double q = p == 15 ? 100.0L : p == 16 ? 10.0L : 1.0L;
+        long double t = s17 / q, fl = floorl(t), fr = t - fl;
+        if (fabsl(fr - 0.5L) < round_margin[p - 15]) return printf_from(buf, d, p);
+        uint64_t m = (uint64_t)fl + (fr > 0.5L);
+        int x = e10;
+        long double dist = fabsl((long double)m * q - s17);
+        if (m == pow10_u[p]) { /* 9.99.. rounded up to 10.0.. */
+            m = pow10_u[p - 1];
+            x++;
+        }
+        if (p < 17) {
+            if (dist > h + margin) continue;         /* does not read back as d */
+            if (dist >= h - margin) {                /* too close to call here */
+                int n = layout(buf, d < 0, m, p, x);
+                double back;
+                if (fcti_parse_double(buf, buf + n, &back) == buf + n && back == d) return n;
+                continue;
             }
         }
-        n = layout(buf, d < 0, m, p, x);
-        double back;
-        if (p == 17 || (fcti_parse_double(buf, buf + n, &back) == buf + n && back == d)) return n;
+        return layout(buf, d < 0, m, p, x);
     }
     return 0; /* not reached: p == 17 returns */
 }
