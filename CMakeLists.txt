@@ -42,6 +42,17 @@ find_library(FLANN_LIBRARY NAMES flann NAMES_PER_DIR)
 if(NOT FLANN_INCLUDE_DIR OR NOT FLANN_LIBRARY OR FLANN_LIBRARY MATCHES "\\.a$")
   message(FATAL_ERROR "FLANN (shared libflann.so and flann/flann.h) not found: install the Debian package 'libflann-dev'")
 endif()
+# db/db_index.c loads the library at run time (dlopen) by its SONAME, read
+# from the library found here, so processes that never search do not pay
+# for binding libstdc++ (5.7 ms at every start).
+execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${FLANN_LIBRARY} OUTPUT_VARIABLE FLANN_DUMP ERROR_QUIET)
+string(REGEX MATCH "SONAME[ \t]+([^ \t\n]+)" FLANN_SONAME_MATCH "${FLANN_DUMP}")
+if(CMAKE_MATCH_1)
+  set(FLANN_SONAME ${CMAKE_MATCH_1})
+else()
+  get_filename_component(FLANN_SONAME ${FLANN_LIBRARY} NAME)
+endif()
+message(STATUS "FLANN: ${FLANN_LIBRARY} (loaded at run time as ${FLANN_SONAME})")
 
 find_package(PNG QUIET)
 if(NOT PNG_FOUND)
@@ -65,7 +76,8 @@ file(GLOB DB_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/db/*.c)
 add_library(facet_db STATIC ${DB_SRC})
 target_include_directories(facet_db PUBLIC ${CMAKE_SOURCE_DIR}/db)
 target_include_directories(facet_db PRIVATE ${FLANN_INCLUDE_DIR})
-target_link_libraries(facet_db PUBLIC facet_descriptor SQLite::SQLite3 ${FLANN_LIBRARY} Threads::Threads)
+target_compile_definitions(facet_db PRIVATE FCT_FLANN_SONAME="${FLANN_SONAME}")
+target_link_libraries(facet_db PUBLIC facet_descriptor SQLite::SQLite3 ${CMAKE_DL_LIBS} Threads::Threads)
 
 file(GLOB RENDER_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.c)
 add_library(facet_render STATIC ${RENDER_SRC})

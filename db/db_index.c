@@ -4,11 +4,18 @@
  * our 80-byte trailer.  The trailer ties the file to the database (its uid
  * and generation) and to the exact vectors (count, dimension, checksum), and
  * checksums FLANN's payload, so every byte is verified before FLANN parses
- * it: flann_load_index trusts its input and can crash on garbage. */
+ * it: flann_load_index trusts its input and can crash on garbage.
+ *
+ * libflann.so is loaded when the first index is opened, not linked: it is
+ * C++ and brings libstdc++ and libgomp, whose symbol binding cost every
+ * facetdb process 5.7 ms at start (a do-nothing C program: 3.4 ms without
+ * it, 9.1 ms with it), about as much as polygonizing a 20k-triangle mesh,
+ * for the commands that never search. */
 #include "db_internal.h"
 
 #include <flann/flann.h>
 
+#include <dlfcn.h>
 #include <errno.h>
 #include <math.h>
 #include <fcntl.h>
@@ -93,11 +100,69 @@ float fcti_l1(const float *a, const float *b, uint32_t dim)
     return l1_bounded(a, b, dim, INFINITY);
 }
 
+#ifndef FCT_FLANN_SONAME
+#define FCT_FLANN_SONAME "libflann.so.1.9"
+#endif
+
+/* The FLANN entry points used here, typed from flann.h. */
+static struct {
+    int ok;
+    char why[300];
+    __typeof__(&flann_set_distance_type) set_distance_type;
+    __typeof__(&flann_build_index) build_index;
+    __typeof__(&flann_save_index) save_index;
+    __typeof__(&flann_load_index) load_index;
+    __typeof__(&flann_free_index) free_index;
+    __typeof__(&flann_find_nearest_neighbors_index) find_nn_index;
+    const struct FLANNParameters *defaults;
+} fl;
+
 static pthread_once_t flann_once = PTHREAD_ONCE_INIT;
+static const char *flann_name;
+
+/* FACETDB_FLANN names another FLANN build (a path or a SONAME). */
 static void flann_init(void)
 {
+    const char *env = getenv("FACETDB_FLANN");
+    flann_name = env && *env ? env : FCT_FLANN_SONAME;
+    void *h = dlopen(flann_name, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        const char *e = dlerror();
+        snprintf(fl.why, sizeof fl.why, "%s", e ? e : "not found");
+        return;
+    }
+    /* dlsym returns data and functions alike as void *; POSIX makes the
+     * conversion to a function pointer valid, ISO C does not mention it. */
+#define SYM(field, name)                                                                       \
+    do {                                                                                       \
+        void *s_ = dlsym(h, name);                                                             \
+        if (!s_) {                                                                             \
+            snprintf(fl.why, sizeof fl.why, "symbol %s missing", name);                       \
+            return;                                                                            \
+        }                                                                                      \
+        memcpy(&fl.field, &s_, sizeof s_);                                                     \
+    } while (0)
+    SYM(set_distance_type, "flann_set_distance_type");
+    SYM(build_index, "flann_build_index");
+    SYM(save_index, "flann_save_index");
+    SYM(load_index, "flann_load_index");
+    SYM(free_index, "flann_free_index");
+    SYM(find_nn_index, "flann_find_nearest_neighbors_index");
+    SYM(defaults, "DEFAULT_FLANN_PARAMETERS");
+#undef SYM
     /* Global to the process: set once, before any index exists. */
-    flann_set_distance_type(FLANN_DIST_MANHATTAN, 0);
+    fl.set_distance_type(FLANN_DIST_MANHATTAN, 0);
+    fl.ok = 1; /* the handle stays open for the process */
+}
+
+/* Load FLANN once; 0, or the error naming the library. */
+static int flann_ready(void)
+{
+    pthread_once(&flann_once, flann_init);
+    if (fl.ok) return 0;
+    return fct_error_set(FCT_ERR_INDEX,
+                         "cannot load FLANN ('%s': %s): install the Debian package 'libflann1.9'",
+                         flann_name, fl.why);
 }
 
 int fct_db_index_file(char *buf, size_t cap, const char *db_path, fct_desc_kind kind)
@@ -182,7 +247,7 @@ static uint64_t vectors_hash(const fct_db_vectors *v)
 
 static void params_init(struct FLANNParameters *fp, const fct_index_opts *o)
 {
-    *fp = DEFAULT_FLANN_PARAMETERS;
+    *fp = *fl.defaults;
     fp->algorithm = FLANN_INDEX_KDTREE;
     fp->trees = (int)o->trees;
     fp->checks = o->checks;
@@ -194,7 +259,7 @@ static void params_init(struct FLANNParameters *fp, const fct_index_opts *o)
 static int build(fct_db_index *ix)
 {
     float speedup = 0;
-    ix->fl = flann_build_index(ix->v->data, (int)ix->v->n, (int)ix->v->dim, &speedup, &ix->fp);
+    ix->fl = fl.build_index(ix->v->data, (int)ix->v->n, (int)ix->v->dim, &speedup, &ix->fp);
     if (!ix->fl)
         return fct_error_set(FCT_ERR_INDEX, "cannot build the nearest-neighbour index of %zu "
                                             "vectors", ix->v->n);
@@ -224,7 +289,7 @@ static int save(fct_db_index *ix, fct_db *db, const char *file)
     char tmp[4400];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", file, (long)getpid());
     int st = 0, fd = -1;
-    if (flann_save_index(ix->fl, tmp) != 0) {
+    if (fl.save_index(ix->fl, tmp) != 0) {
         st = fct_error_set(FCT_ERR_INDEX, "cannot write index file '%s'", tmp);
         goto done;
     }
@@ -309,7 +374,7 @@ static int try_load(fct_db_index *ix, fct_db *db, const char *file, char *why, s
     /* Load the very file just verified, even if it is renamed over now. */
     char fdpath[64];
     snprintf(fdpath, sizeof fdpath, "/proc/self/fd/%d", fd);
-    ix->fl = flann_load_index(access(fdpath, R_OK) == 0 ? fdpath : (char *)file, ix->v->data,
+    ix->fl = fl.load_index(access(fdpath, R_OK) == 0 ? fdpath : (char *)file, ix->v->data,
                               (int)ix->v->n, (int)ix->v->dim);
     if (!ix->fl) {
         snprintf(why, cap, "could not be read by FLANN");
@@ -342,17 +407,17 @@ int fct_db_index_open(fct_db_index **out, fct_db *db, fct_desc_kind kind,
         o = *opts;
     else
         fct_index_opts_default(&o);
-    pthread_once(&flann_once, flann_init);
     fct_db_index *ix = calloc(1, sizeof *ix);
     if (!ix) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
-    params_init(&ix->fp, &o);
     int st = fct_db_vectors_load(&ix->v, db, kind);
     if (st) goto done;
     ix->method = o.method;
     if (ix->method == FCT_INDEX_AUTO)
         ix->method = ix->v->n < o.exact_below ? FCT_INDEX_EXACT : FCT_INDEX_KDTREE;
     if (ix->v->n < 2 || ix->v->dim == 0) ix->method = FCT_INDEX_EXACT;
-    if (ix->method == FCT_INDEX_EXACT) goto done;
+    if (ix->method == FCT_INDEX_EXACT) goto done; /* no FLANN needed */
+    if ((st = flann_ready())) goto done;
+    params_init(&ix->fp, &o);
     char file[4200], why[256];
     if ((st = fct_db_index_file(file, sizeof file, db->path, kind))) goto done;
     if (try_load(ix, db, file, why, sizeof why) == 0) goto done;
@@ -379,7 +444,7 @@ done:
 void fct_db_index_free(fct_db_index *ix)
 {
     if (!ix) return;
-    if (ix->fl) flann_free_index(ix->fl, &ix->fp);
+    if (ix->fl) fl.free_index(ix->fl, &ix->fp);
     fct_db_vectors_free(ix->v);
     free(ix);
 }
@@ -429,7 +494,7 @@ int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int 
     int idx[FLANN_MAX_K];
     float dist[FLANN_MAX_K];
     struct FLANNParameters fp = ix->fp;
-    if (flann_find_nearest_neighbors_index(ix->fl, (float *)q, 1, idx, dist, (int)k, &fp) != 0)
+    if (fl.find_nn_index(ix->fl, (float *)q, 1, idx, dist, (int)k, &fp) != 0)
         return fct_error_set(FCT_ERR_INDEX, "nearest-neighbour search failed");
     /* Recompute the distances ourselves so exact and approximate answers
      * agree to the bit, and order them by (distance, id). */

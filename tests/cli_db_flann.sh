@@ -24,6 +24,16 @@ kd_query() {
   fi
   [ -s "$ix" ] && ok || bad "$2: no index file afterwards"
 }
+# FLANN is loaded when the first kd-tree is needed: a missing library is a
+# clear error naming it (exit 1), and exact answers do not need it.
+FACETDB_FLANN=/nonexistent/libflann.so "$BIN" query "$q" --db "$db" -k 5 --method kdtree \
+  >/dev/null 2>"$TMP/err"
+[ $? -eq 1 ] && ok || bad "missing FLANN: exit status not 1"
+grep -q "cannot load FLANN ('/nonexistent/libflann.so'.*libflann1.9" "$TMP/err" && ok \
+  || bad "missing FLANN: message: $(cat "$TMP/err")"
+got=$(FACETDB_FLANN=/nonexistent/libflann.so "$BIN" query "$q" --db "$db" -k 5 --exact \
+  | awk 'NR > 1 && NR <= 6 { print $3 }' | tr '\n' ' ')
+[ "$got" = "$want" ] && ok || bad "exact query without FLANN: '$got', want '$want'"
 kd_query "is missing" "first use"
 kd_query none "second use"
 cp "$ix" "$TMP/good.flann"
