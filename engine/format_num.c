@@ -15,7 +15,9 @@
  * printf would give. */
 #include "engine_internal.h"
 
+#include <float.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -109,9 +111,25 @@ static int printf_from(char *buf, double d, int p)
     return n;
 }
 
+/* Is long double the x87 extended format at run time?  The error bounds
+ * below need a 64-bit mantissa.  Checked, not assumed: where long double is
+ * double (some ABIs) or is computed as double (valgrind emulates x87 with
+ * 64-bit doubles), the fast path would print wrong digits, so it is off. */
+static int extended_ok(void)
+{
+    static _Atomic int state; /* 0 unknown, 1 yes, 2 no */
+    int s = atomic_load_explicit(&state, memory_order_relaxed);
+    if (s == 0) {
+        volatile long double one = 1.0L, tiny = 0x1p-60L;
+        s = (LDBL_MANT_DIG >= 64 && one + tiny != one) ? 1 : 2;
+        atomic_store_explicit(&state, s, memory_order_relaxed);
+    }
+    return s == 1;
+}
+
 int fcti_format_double(char *buf, double d)
 {
-    if (!isfinite(d) || d == 0) return fcti_format_double_printf(buf, d);
+    if (!isfinite(d) || d == 0 || !extended_ok()) return fcti_format_double_printf(buf, d);
     const double a = fabs(d);
     int e2;
     (void)frexp(a, &e2); /* a in [2^(e2-1), 2^e2) */
