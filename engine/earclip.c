@@ -42,16 +42,71 @@ static double loop_area2(const double *pts, const uint32_t *idx, uint32_t n, uin
     return s;
 }
 
-/* Is point m inside the interior wedge at ring position j (ring CCW)? */
-static int locally_inside(const double *pts, const uint32_t *ring, uint32_t len, uint32_t j,
-                          uint32_t m)
+/* Is point m inside the interior wedge at q between a (before) and b
+ * (after) on a CCW ring? */
+static int wedge_inside(const double *pts, uint32_t a, uint32_t q, uint32_t b, uint32_t m)
 {
-    uint32_t a = ring[(j + len - 1) % len], q = ring[j], b = ring[(j + 1) % len];
     double x = PX(m), y = PY(m);
     int left_out = orient_pt(pts, q, b, x, y) >= 0; /* left of q->b */
     int left_in = orient_pt(pts, a, q, x, y) >= 0;  /* left of a->q */
     if (orient(pts, a, q, b) >= 0) return left_out && left_in;
     return left_out || left_in;
+}
+
+/* Is point m inside the interior wedge at ring position j (ring CCW)? */
+static int locally_inside(const double *pts, const uint32_t *ring, uint32_t len, uint32_t j,
+                          uint32_t m)
+{
+    return wedge_inside(pts, ring[(j + len - 1) % len], ring[j], ring[(j + 1) % len], m);
+}
+
+/* Where the ray from (mx, my) towards +x meets edge a -> b: returns 0 when
+ * it does not; else sets *x and *end (0: a, 1: b), the end the bridge
+ * candidate is taken from. */
+static int ray_hit(const double *pts, uint32_t a, uint32_t b, double mx, double my, double *x,
+                   int *end)
+{
+    double ay = PY(a), by = PY(b);
+    if ((ay > my && by > my) || (ay < my && by < my)) return 0;
+    if (ay == by) { /* horizontal edge on the ray: its nearer end ahead */
+        double ax = PX(a), bx = PX(b);
+        if (ax >= mx && (bx < mx || ax <= bx)) {
+            *x = ax;
+            *end = 0;
+        } else if (bx >= mx) {
+            *x = bx;
+            *end = 1;
+        } else {
+            return 0;
+        }
+        return 1;
+    }
+    *x = PX(a) + (my - ay) * (PX(b) - PX(a)) / (by - ay);
+    if (*x < mx) return 0;
+    if (ay == my) *end = 0;
+    else if (by == my) *end = 1;
+    else *end = PX(a) >= PX(b) ? 0 : 1;
+    return 1;
+}
+
+/* Eberly's refinement: may point q hide p from m, the ray having hit at
+ * (hx, my)?  Then *t is its angle measure (smaller: nearer the ray) and *dd
+ * its distance along x. */
+static int hides(const double *pts, uint32_t q, uint32_t p, uint32_t m, double hx, double *t,
+                 double *dd)
+{
+    double mx = PX(m), my = PY(m), px = PX(p), py = PY(p), qx = PX(q), qy = PY(q);
+    if (qx < mx || qx > (px > hx ? px : hx) || q == p || same_pos(pts, q, p)) return 0;
+    /* inside (or on) triangle m, (hx, my), p, either orientation */
+    double d1 = (hx - mx) * (qy - my) - 0 * (qx - mx);
+    double d2 = (px - hx) * (qy - my) - (py - my) * (qx - hx);
+    double d3 = (mx - px) * (qy - py) - (my - py) * (qx - px);
+    int neg = d1 < 0 || d2 < 0 || d3 < 0, pos = d1 > 0 || d2 > 0 || d3 > 0;
+    if (neg && pos) return 0;
+    if (qx == mx && qy == my) return 0;
+    *t = fabs(qy - my) / (qx - mx > 0 ? qx - mx : 1e-300);
+    *dd = qx - mx;
+    return 1;
 }
 
 typedef struct hole_key {
@@ -74,32 +129,12 @@ static uint32_t find_bridge(const double *pts, const uint32_t *ring, uint32_t le
     double mx = PX(m), my = PY(m), best_x = INFINITY;
     uint32_t best = UINT32_MAX;
     for (uint32_t j = 0; j < len; j++) {
-        uint32_t a = ring[j], b = ring[(j + 1) % len];
-        double ay = PY(a), by = PY(b);
-        if ((ay > my && by > my) || (ay < my && by < my)) continue;
         double x;
-        uint32_t cand;
-        if (ay == by) { /* horizontal edge on the ray: its nearer end ahead */
-            double ax = PX(a), bx = PX(b);
-            if (ax >= mx && (bx < mx || ax <= bx)) {
-                x = ax;
-                cand = j;
-            } else if (bx >= mx) {
-                x = bx;
-                cand = (j + 1) % len;
-            } else {
-                continue;
-            }
-        } else {
-            x = PX(a) + (my - ay) * (PX(b) - PX(a)) / (by - ay);
-            if (x < mx) continue;
-            if (ay == my) cand = j;
-            else if (by == my) cand = (j + 1) % len;
-            else cand = PX(a) >= PX(b) ? j : (j + 1) % len;
-        }
+        int end;
+        if (!ray_hit(pts, ring[j], ring[(j + 1) % len], mx, my, &x, &end)) continue;
         if (x < best_x) {
             best_x = x;
-            best = cand;
+            best = end ? (j + 1) % len : j;
         }
     }
     if (best == UINT32_MAX) {
@@ -117,27 +152,14 @@ static uint32_t find_bridge(const double *pts, const uint32_t *ring, uint32_t le
         /* Hit inside an edge: a ring vertex inside triangle (m, hit, p) may
          * hide p; take the one nearest in angle to the ray. */
         uint32_t p = ring[best];
-        double px = PX(p), py = PY(p), tmin = INFINITY, dmin = INFINITY;
-        for (uint32_t j = 0; j < len; j++) {
-            uint32_t q = ring[j];
-            double qx = PX(q), qy = PY(q);
-            if (qx < mx || qx > (px > best_x ? px : best_x) || q == p || same_pos(pts, q, p))
-                continue;
-            /* inside (or on) triangle m, (best_x, my), p, either orientation */
-            double d1 = (best_x - mx) * (qy - my) - 0 * (qx - mx);
-            double d2 = (px - best_x) * (qy - my) - (py - my) * (qx - best_x);
-            double d3 = (mx - px) * (qy - py) - (my - py) * (qx - px);
-            int neg = d1 < 0 || d2 < 0 || d3 < 0, pos = d1 > 0 || d2 > 0 || d3 > 0;
-            if (neg && pos) continue;
-            if (qx == mx && qy == my) continue;
-            double t = fabs(qy - my) / (qx - mx > 0 ? qx - mx : 1e-300);
-            double dd = qx - mx;
-            if ((t < tmin || (t == tmin && dd < dmin)) && locally_inside(pts, ring, len, j, m)) {
+        double tmin = INFINITY, dmin = INFINITY, t, dd;
+        for (uint32_t j = 0; j < len; j++)
+            if (hides(pts, ring[j], p, m, best_x, &t, &dd) &&
+                (t < tmin || (t == tmin && dd < dmin)) && locally_inside(pts, ring, len, j, m)) {
                 tmin = t;
                 dmin = dd;
                 best = j;
             }
-        }
     }
     /* Among ring positions holding the same point (bridges made earlier,
      * pinches), use one whose interior wedge contains m. */
