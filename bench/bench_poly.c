@@ -7,7 +7,8 @@
  * are realistic) and a plain UV sphere of about that many triangles; then
  * the real meshes under DIR (default $FCT_SHARED_DATA or ../shared/data);
  * then, for the sizes >= 1M, the file-to-file pipeline on a binary PLY
- * (read, half-edges, polygonize, bridge, write).  Each case runs in a forked
+ * (read, half-edges, polygonize, bridge, write); last a flat plate with
+ * 2500-40000 square holes (bridging).  Each case runs in a forked
  * child so its peak RSS is its own.  Reported: half-edge build, the four
  * phases (ms), grow+boundary+fit+place in ns per triangle, triangles per
  * second, peak RSS in bytes per triangle.  Targets, single thread: phases
@@ -209,6 +210,58 @@ static int case_f2f(const void *a, result *r)
     return 0;
 }
 
+/* A flat plate with k x k square holes: at eps = 1 one polygon with k^2
+ * holes, whose output needs every hole bridged (fcti_bridge_holes was
+ * O(n h): 9 s at k = 200).  Reported: polygonize, bridge (the n-gon
+ * output) and triangulate times; target: linear in faces, like the rest. */
+static void case_plate(int k)
+{
+    int g = 2 * k + 1;
+    uint32_t nv = (uint32_t)((g + 1) * (g + 1)), nt = 2u * (uint32_t)(g * g - k * k), t = 0;
+    double *pos = malloc(sizeof(double) * 3 * nv);
+    uint32_t *tri = malloc(sizeof(uint32_t) * 3 * nt);
+    if (!pos || !tri) return;
+    for (int y = 0, v = 0; y <= g; y++)
+        for (int x = 0; x <= g; x++, v++) pos[3 * v] = x, pos[3 * v + 1] = y, pos[3 * v + 2] = 0;
+    for (int y = 0; y < g; y++)
+        for (int x = 0; x < g; x++) {
+            if ((x & 1) && (y & 1)) continue; /* a hole */
+            uint32_t a = (uint32_t)(y * (g + 1) + x), b = a + 1, c = a + (uint32_t)g + 2,
+                     d = a + (uint32_t)g + 1;
+            const uint32_t q[6] = {a, b, c, a, c, d};
+            memcpy(tri + 3 * (size_t)t, q, sizeof q);
+            t += 2;
+        }
+    fct_mesh *m = NULL, *o1 = NULL, *o2 = NULL;
+    fct_halfedge *he = NULL;
+    fct_polygonization *p = NULL;
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    o.eps = 1.0;
+    if (fct_mesh_new_copy(&m, nv, pos, nt, NULL, tri, NULL) == 0 && fct_halfedge_new(&he, m) == 0) {
+        double t0 = fct_time_now();
+        int rc = fct_poly_new(&p, m, he, &o);
+        double t1 = fct_time_now();
+        rc = rc ? rc : fct_poly_to_mesh(&o1, p, FCT_POLYMESH_NGONS, 0);
+        double t2 = fct_time_now();
+        rc = rc ? rc : fct_poly_to_mesh(&o2, p, FCT_POLYMESH_TRIANGULATE, 0);
+        double t3 = fct_time_now();
+        if (!rc)
+            printf("perforated plate %3dx%-3d %8u tris, %6d holes: polygonize %7.1f, bridge %7.1f, "
+                   "triangulate %7.1f ms\n",
+                   k, k, nt, k * k, 1e3 * (t1 - t0), 1e3 * (t2 - t1), 1e3 * (t3 - t2));
+        else
+            printf("perforated plate %dx%d failed: %s\n", k, k, fct_last_error());
+    }
+    fct_mesh_free(o1);
+    fct_mesh_free(o2);
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+    free(pos);
+    free(tri);
+}
+
 int main(int argc, char **argv)
 {
     size_t sizes[8] = {100000, 1000000, 4000000};
@@ -312,5 +365,8 @@ int main(int argc, char **argv)
         remove(in);
         remove(out);
     }
+    /* Holes: k x k on a plate, in the largest size's range (k = 200: 240k
+     * triangles, 40000 holes). */
+    for (int k = 50; k <= 200; k *= 2) case_plate(k);
     return 0;
 }

@@ -6,8 +6,9 @@
  * step removes one ring vertex, preferring (1) zero-area ears, which never
  * change the covered area, (2) true ears (convex, no other vertex inside or
  * on the triangle), and only when neither exists (3) the convex-most vertex.
- * Cost: O(n h) for bridging h holes, O(n^2) typical and O(n^3) worst for
- * clipping, with a cheap test for convex vertices. */
+ * Cost: O(n h) for bridging h < 64 holes, about O(h sqrt(n)) beyond (rows,
+ * below), O(n^2) typical and O(n^3) worst for clipping, with a cheap test for
+ * convex vertices. */
 #include "engine_internal.h"
 
 #include <math.h>
@@ -171,6 +172,223 @@ static uint32_t find_bridge(const double *pts, const uint32_t *ring, uint32_t le
     return best;
 }
 
+/* ---- many holes: the same search on a linked ring indexed by rows ---------
+ *
+ * The array version scans the whole ring twice per hole and moves its tail
+ * to make room: O(n h).  A plate with 40000 holes (240k triangles) took 9 s
+ * to bridge.  Here the ring is a doubly linked list of nodes and the plane
+ * is cut into horizontal rows: every edge is listed in the rows its y-span
+ * covers, every node in the row of its y.  The ray from m meets only edges
+ * listed in m's row, and the points that may hide the hit lie in the rows of
+ * the triangle (m, hit, p), so each hole costs about one row's worth.  The
+ * tests are the array version's (ray_hit, hides, wedge_inside); only ties
+ * between equal candidates are met in row order instead of ring order, which
+ * can choose another of several equally valid bridges. */
+#define ROWS_MIN_HOLES 64u
+static uint32_t bridge_rows_min = ROWS_MIN_HOLES;
+
+void fcti_bridge_rows_threshold(uint32_t holes)
+{
+    bridge_rows_min = holes ? holes : ROWS_MIN_HOLES;
+}
+
+static int finite_points(const double *pts, const uint32_t *loop_offsets, uint32_t n_loops)
+{
+    for (uint32_t i = loop_offsets[0]; i < loop_offsets[n_loops]; i++)
+        if (!isfinite(PX(i)) || !isfinite(PY(i))) return 0;
+    return 1;
+}
+
+typedef struct row_list {
+    uint32_t *head;  /* per row: first entry, or UINT32_MAX */
+    uint32_t *id;    /* entry -> node */
+    uint32_t *next;  /* entry -> next entry of the same row */
+    size_t n, cap;
+} row_list;
+
+typedef struct lring {
+    const double *pts;
+    uint32_t *pt, *nx, *pv; /* node -> point, next node, previous node */
+    uint32_t n_nodes;
+    row_list edges, nodes; /* edge from node a to nx[a]; node positions */
+    uint32_t rows;
+    double y0, scale;
+} lring;
+
+static uint32_t row_of(const lring *r, double y)
+{
+    double f = (y - r->y0) * r->scale;
+    if (!(f > 0)) return 0;
+    return f < (double)(r->rows - 1) ? (uint32_t)f : r->rows - 1;
+}
+
+static int row_add(row_list *l, uint32_t row, uint32_t id)
+{
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 1024;
+        uint32_t *a = fcti_realloc_array(l->id, cap, sizeof *a);
+        if (!a) return FCT_ERR_NOMEM;
+        l->id = a;
+        a = fcti_realloc_array(l->next, cap, sizeof *a);
+        if (!a) return FCT_ERR_NOMEM;
+        l->next = a;
+        l->cap = cap;
+    }
+    l->id[l->n] = id;
+    l->next[l->n] = l->head[row];
+    l->head[row] = (uint32_t)l->n++;
+    return FCT_OK;
+}
+
+/* List node a's point and the edge a -> nx[a] in their rows. */
+static int lring_index(lring *r, uint32_t a)
+{
+    const double *pts = r->pts;
+    double ya = PY(r->pt[a]), yb = PY(r->pt[r->nx[a]]);
+    uint32_t r0 = row_of(r, ya < yb ? ya : yb), r1 = row_of(r, ya < yb ? yb : ya);
+    int rc = row_add(&r->nodes, row_of(r, ya), a);
+    for (uint32_t k = r0; k <= r1 && !rc; k++) rc = row_add(&r->edges, k, a);
+    return rc;
+}
+
+static int lring_inside(const lring *r, uint32_t j, uint32_t m)
+{
+    return wedge_inside(r->pts, r->pt[r->pv[j]], r->pt[j], r->pt[r->nx[j]], m);
+}
+
+/* find_bridge on the linked ring: the node after which hole point m goes. */
+static uint32_t lring_bridge(const lring *r, uint32_t m)
+{
+    const double *pts = r->pts;
+    double mx = PX(m), my = PY(m), best_x = INFINITY;
+    uint32_t best = UINT32_MAX;
+    for (uint32_t e = r->edges.head[row_of(r, my)]; e != UINT32_MAX; e = r->edges.next[e]) {
+        uint32_t a = r->edges.id[e];
+        double x;
+        int end;
+        if (!ray_hit(pts, r->pt[a], r->pt[r->nx[a]], mx, my, &x, &end)) continue;
+        if (x < best_x) {
+            best_x = x;
+            best = end ? r->nx[a] : a;
+        }
+    }
+    if (best == UINT32_MAX) { /* nothing to the right: nearest vertex (rare) */
+        double bd = INFINITY;
+        for (uint32_t j = 0; j < r->n_nodes; j++) {
+            double dx = PX(r->pt[j]) - mx, dy = PY(r->pt[j]) - my, d = dx * dx + dy * dy;
+            if (d < bd) {
+                bd = d;
+                best = j;
+            }
+        }
+        if (best == UINT32_MAX) return 0;
+    } else if (!(PY(r->pt[best]) == my && PX(r->pt[best]) == best_x)) {
+        uint32_t p = r->pt[best];
+        double py = PY(p), tmin = INFINITY, dmin = INFINITY, t, dd;
+        uint32_t k0 = row_of(r, py < my ? py : my), k1 = row_of(r, py < my ? my : py);
+        for (uint32_t k = k0; k <= k1; k++)
+            for (uint32_t e = r->nodes.head[k]; e != UINT32_MAX; e = r->nodes.next[e]) {
+                uint32_t j = r->nodes.id[e];
+                if (hides(pts, r->pt[j], p, m, best_x, &t, &dd) &&
+                    (t < tmin || (t == tmin && dd < dmin)) && lring_inside(r, j, m)) {
+                    tmin = t;
+                    dmin = dd;
+                    best = j;
+                }
+            }
+    }
+    uint32_t pt = r->pt[best];
+    if (lring_inside(r, best, m)) return best;
+    for (uint32_t e = r->nodes.head[row_of(r, PY(pt))]; e != UINT32_MAX; e = r->nodes.next[e]) {
+        uint32_t j = r->nodes.id[e];
+        if ((r->pt[j] == pt || same_pos(pts, r->pt[j], pt)) && lring_inside(r, j, m)) return j;
+    }
+    return best;
+}
+
+/* fcti_bridge_holes for many holes, the outer loop (n0 > 0 points, CCW
+ * order in ring[0 .. n0)) already in ring; keys sorted.  Returns the ring
+ * length, or a negative status. */
+static int bridge_rows(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
+                       uint32_t n_loops, uint32_t n0, const hole_key *keys, uint32_t nh)
+{
+    size_t cap = (size_t)loop_offsets[n_loops] - loop_offsets[0] + 2 * (size_t)(n_loops - 1);
+    lring r;
+    memset(&r, 0, sizeof r);
+    r.pts = pts;
+    int rc = FCT_OK;
+    double y0 = INFINITY, y1 = -INFINITY;
+    for (uint32_t i = loop_offsets[0]; i < loop_offsets[n_loops]; i++) {
+        y0 = PY(i) < y0 ? PY(i) : y0;
+        y1 = PY(i) > y1 ? PY(i) : y1;
+    }
+    r.rows = (uint32_t)sqrt((double)cap) + 1;
+    r.y0 = y0;
+    r.scale = y1 > y0 ? (r.rows - 1) / (y1 - y0) : 0;
+    if (!(r.scale < INFINITY)) r.scale = 0; /* spans too small to divide: one row */
+    r.pt = fcti_malloc_array(cap, 3 * sizeof(uint32_t));
+    r.edges.head = fcti_malloc_array(r.rows, sizeof(uint32_t));
+    r.nodes.head = fcti_malloc_array(r.rows, sizeof(uint32_t));
+    if (!r.pt || !r.edges.head || !r.nodes.head) {
+        rc = FCT_ERR_NOMEM;
+        goto done;
+    }
+    r.nx = r.pt + cap;
+    r.pv = r.pt + 2 * cap;
+    memset(r.edges.head, 0xff, r.rows * sizeof(uint32_t));
+    memset(r.nodes.head, 0xff, r.rows * sizeof(uint32_t));
+    for (uint32_t i = 0; i < n0; i++) {
+        r.pt[i] = ring[i];
+        r.nx[i] = (i + 1) % n0;
+        r.pv[i] = (i + n0 - 1) % n0;
+    }
+    r.n_nodes = n0;
+    uint32_t head = 0, len = n0;
+    for (uint32_t i = 0; i < n0 && !rc; i++) rc = lring_index(&r, i);
+    for (uint32_t h = 0; h < nh && !rc; h++) {
+        uint32_t l = keys[h].loop, o = loop_offsets[l], n = loop_offsets[l + 1] - o;
+        int hrev = loop_area2(pts, NULL, n, o) > 0;
+        uint32_t mi = 0;
+        for (uint32_t i = 1; i < n; i++) {
+            uint32_t a = o + (hrev ? n - 1 - i : i), b = o + (hrev ? n - 1 - mi : mi);
+            if (PX(a) > PX(b) || (PX(a) == PX(b) && PY(a) > PY(b))) mi = i;
+        }
+        uint32_t m = o + (hrev ? n - 1 - mi : mi);
+        uint32_t p = lring_bridge(&r, m);
+        /* ... w, p, x ...  becomes  ... w, p2, m, hole ..., m, p, x ...: the
+         * new copy p2 of p's point comes first, so p keeps its edge to x and
+         * w's edge ends at the same coordinates: no listed edge changes. */
+        uint32_t w = r.pv[p], p2 = r.n_nodes++;
+        r.pt[p2] = r.pt[p];
+        r.nx[w] = p2;
+        r.pv[p2] = w;
+        uint32_t prev = p2;
+        for (uint32_t i = 0; i <= n; i++) {
+            uint32_t k = (mi + i) % n, c = r.n_nodes++;
+            r.pt[c] = o + (hrev ? n - 1 - k : k);
+            r.nx[prev] = c;
+            r.pv[c] = prev;
+            prev = c;
+        }
+        r.nx[prev] = p;
+        r.pv[p] = prev;
+        if (p == head) head = p2;
+        len += n + 2;
+        for (uint32_t c = p2; c < r.n_nodes && !rc; c++) rc = lring_index(&r, c);
+    }
+    if (!rc)
+        for (uint32_t i = 0, c = head; i < len; i++, c = r.nx[c]) ring[i] = r.pt[c];
+done:
+    free(r.pt);
+    free(r.edges.head);
+    free(r.edges.id);
+    free(r.edges.next);
+    free(r.nodes.head);
+    free(r.nodes.id);
+    free(r.nodes.next);
+    return rc ? rc : (int)len;
+}
+
 int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
                       uint32_t n_loops)
 {
@@ -193,6 +411,11 @@ int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_of
         keys[nh++].loop = l;
     }
     qsort(keys, nh, sizeof *keys, cmp_hole);
+    if (nh >= bridge_rows_min && len > 0 && finite_points(pts, loop_offsets, n_loops)) {
+        int r = bridge_rows(ring, pts, loop_offsets, n_loops, len, keys, nh);
+        free(keys);
+        return r;
+    }
     for (uint32_t h = 0; h < nh; h++) {
         uint32_t l = keys[h].loop, o = loop_offsets[l], n = loop_offsets[l + 1] - o;
         /* holes run clockwise inside a counter-clockwise ring */

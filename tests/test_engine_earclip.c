@@ -216,39 +216,134 @@ static void test_self_intersecting_terminates(void)
 
 /* Random non-overlapping holes (squares and diamonds, both orientations) in
  * a random star: bridges must never cross each other or other holes. */
+/* A wobbly disc with up to 59 holes (squares and diamonds, either
+ * orientation) on a jittered grid; returns the number of holes. */
+static int random_holes_poly(poly *p, uint64_t *s)
+{
+    memset(p, 0, sizeof *p);
+    begin_loop(p);
+    int n = 8 + (int)(fct_rand_next(s) % 60);
+    for (int i = 0; i < n; i++) {
+        double r = 8 + 2 * fct_rand_unit(s), a = 2 * M_PI * i / n;
+        add_pt(p, r * cos(a), r * sin(a));
+    }
+    int nh = 0;
+    for (int gx = -3; gx <= 3 && p->n_loops < 60; gx++)
+        for (int gy = -3; gy <= 3 && p->n_loops < 60; gy++) {
+            if (gx * gx + gy * gy > 8 || fct_rand_unit(s) < 0.3) continue;
+            double cx = 1.9 * gx + 0.3 * (fct_rand_unit(s) - 0.5), cy = 1.9 * gy + 0.3 * (fct_rand_unit(s) - 0.5);
+            double h = 0.3 + 0.4 * fct_rand_unit(s);
+            int cw = (int)(fct_rand_next(s) & 1), diamond = (int)(fct_rand_next(s) & 1);
+            begin_loop(p);
+            for (int k = 0; k < 4; k++) {
+                int kk = cw ? 3 - k : k;
+                double a = M_PI / 2 * kk + (diamond ? 0 : M_PI / 4);
+                /* axis-aligned squares share x coordinates: the hard case */
+                add_pt(p, cx + h * (diamond ? cos(a) : (cos(a) > 0 ? 1 : -1)),
+                       cy + h * (diamond ? sin(a) : (sin(a) > 0 ? 1 : -1)));
+            }
+            nh++;
+        }
+    return nh;
+}
+
 static void test_random_holes(void)
 {
     uint64_t s = 2024;
     for (int round = 0; round < 40; round++) {
-        memset(&P, 0, sizeof P);
-        begin_loop(&P);
-        int n = 8 + (int)(fct_rand_next(&s) % 60);
-        for (int i = 0; i < n; i++) {
-            double r = 8 + 2 * fct_rand_unit(&s), a = 2 * M_PI * i / n;
-            add_pt(&P, r * cos(a), r * sin(a));
-        }
-        /* holes on a jittered grid inside radius 8 */
-        int nh = 0;
-        for (int gx = -3; gx <= 3 && P.n_loops < 60; gx++)
-            for (int gy = -3; gy <= 3 && P.n_loops < 60; gy++) {
-                if (gx * gx + gy * gy > 8 || fct_rand_unit(&s) < 0.3) continue;
-                double cx = 1.9 * gx + 0.3 * (fct_rand_unit(&s) - 0.5), cy = 1.9 * gy + 0.3 * (fct_rand_unit(&s) - 0.5);
-                double h = 0.3 + 0.4 * fct_rand_unit(&s);
-                int cw = (int)(fct_rand_next(&s) & 1), diamond = (int)(fct_rand_next(&s) & 1);
-                begin_loop(&P);
-                for (int k = 0; k < 4; k++) {
-                    int kk = cw ? 3 - k : k;
-                    double a = M_PI / 2 * kk + (diamond ? 0 : M_PI / 4);
-                    /* axis-aligned squares share x coordinates: the hard case */
-                    add_pt(&P, cx + h * (diamond ? cos(a) : (cos(a) > 0 ? 1 : -1)),
-                           cy + h * (diamond ? sin(a) : (sin(a) > 0 ? 1 : -1)));
-                }
-                nh++;
-            }
+        int nh = random_holes_poly(&P, &s);
         char what[64];
         snprintf(what, sizeof what, "random holes round %d (%d holes)", round, nh);
         check_clip(&P, 1, what);
     }
+}
+
+/* A square plate with k x k square holes on a grid (jittered when `jitter`
+ * so no two candidates tie), points in pts (2 per point), loop offsets in off. */
+static uint32_t perforated(double *pts, uint32_t *off, int k, int jitter, uint64_t *s)
+{
+    uint32_t n = 0, l = 0;
+    double size = 2.0 * k + 1;
+    off[l++] = n;
+    const double outer[4][2] = {{0, 0}, {size, 0}, {size, size}, {0, size}};
+    for (int i = 0; i < 4; i++) pts[2 * n] = outer[i][0], pts[2 * n + 1] = outer[i][1], n++;
+    for (int gy = 0; gy < k; gy++)
+        for (int gx = 0; gx < k; gx++) {
+            off[l++] = n;
+            double cx = 2.0 * gx + 1.5, cy = 2.0 * gy + 1.5, h = 0.4;
+            double jx = jitter ? 0.2 * (fct_rand_unit(s) - 0.5) : 0;
+            double jy = jitter ? 0.2 * (fct_rand_unit(s) - 0.5) : 0;
+            const double c[4][2] = {{-h, -h}, {-h, h}, {h, h}, {h, -h}}; /* clockwise */
+            for (int i = 0; i < 4; i++) {
+                double e = jitter ? 0.05 * (fct_rand_unit(s) - 0.5) : 0;
+                pts[2 * n] = cx + jx + c[i][0] + e, pts[2 * n + 1] = cy + jy + c[i][1] - e, n++;
+            }
+        }
+    off[l] = n;
+    return l;
+}
+
+/* The row-indexed bridging (64 holes and more) gives the plain search's ring
+ * where no two candidates tie, and a valid ring where they do (a regular
+ * grid: equal x everywhere), whose ear clipping covers the plate's area. */
+static void test_bridge_rows(void)
+{
+    uint64_t s = 99;
+    for (int round = 0; round < 6; round++) {
+        int k = 3 + 4 * round, jitter = round % 3 != 2;
+        uint32_t cap = 4 * (uint32_t)(k * k + 1);
+        double *pts = malloc(sizeof(double) * 2 * cap);
+        uint32_t *off = malloc(sizeof(uint32_t) * (uint32_t)(k * k + 2));
+        uint32_t nl = perforated(pts, off, k, jitter, &s);
+        uint32_t L = cap + 2 * (nl - 1);
+        uint32_t *r1 = malloc(sizeof(uint32_t) * L), *r2 = malloc(sizeof(uint32_t) * L);
+        uint32_t *tri = malloc(sizeof(uint32_t) * 3 * L);
+        fcti_bridge_rows_threshold(UINT32_MAX); /* plain */
+        int n1 = fcti_bridge_holes(r1, pts, off, nl);
+        fcti_bridge_rows_threshold(1); /* rows, whatever the count */
+        int n2 = fcti_bridge_holes(r2, pts, off, nl);
+        int nt = fcti_earclip(tri, pts, off, nl);
+        fcti_bridge_rows_threshold(0);
+        CHECK_EQ_INT(n1, (int)L);
+        CHECK_EQ_INT(n2, (int)L);
+        if (jitter && n1 == n2)
+            CHECK_MSG(memcmp(r1, r2, sizeof(uint32_t) * L) == 0, "k %d: rows ring differs", k);
+        /* every point once per loop visit, holes' points each n + 1 times in all */
+        CHECK_EQ_INT(nt, (int)L - 2);
+        double a = 0, want = 0;
+        for (int t = 0; t < nt; t++) a += area2(pts, tri[3 * t], tri[3 * t + 1], tri[3 * t + 2]) / 2;
+        for (uint32_t l = 0; l < nl; l++) {
+            double sl = 0;
+            for (uint32_t i = off[l]; i < off[l + 1]; i++) {
+                uint32_t j = i + 1 == off[l + 1] ? off[l] : i + 1;
+                sl += pts[2 * i] * pts[2 * j + 1] - pts[2 * j] * pts[2 * i + 1];
+            }
+            want += (l ? -1 : 1) * fabs(sl) / 2;
+        }
+        CHECK_MSG(fabs(a - want) < 1e-9 * want, "k %d jitter %d: clipped area %.12g, polygon %.12g",
+                  k, jitter, a, want);
+        free(pts), free(off), free(r1), free(r2), free(tri);
+    }
+    /* The random discs of test_random_holes through the rows path: the
+     * clipping checks hold, and the ring is the plain one (ties could part
+     * them; with this seed none does). */
+    s = 2024;
+    int same = 0;
+    for (int round = 0; round < 40; round++) {
+        int nh = random_holes_poly(&P, &s);
+        uint32_t L = P.n + 2 * (P.n_loops - 1), r1[8192], r2[8192];
+        fcti_bridge_rows_threshold(UINT32_MAX);
+        int n1 = fcti_bridge_holes(r1, P.pts, P.off, P.n_loops);
+        fcti_bridge_rows_threshold(1);
+        int n2 = fcti_bridge_holes(r2, P.pts, P.off, P.n_loops);
+        char what[64];
+        snprintf(what, sizeof what, "rows: random holes round %d (%d holes)", round, nh);
+        check_clip(&P, 1, what);
+        fcti_bridge_rows_threshold(0);
+        CHECK(n1 == (int)L && n2 == (int)L);
+        same += n1 == n2 && !memcmp(r1, r2, sizeof(uint32_t) * L);
+    }
+    CHECK_MSG(same == 40, "rows ring equal to the plain one in %d of 40 discs (all 40 with this seed)", same);
 }
 
 static void test_large_star(void)
@@ -305,4 +400,4 @@ static void test_mesh_polygon_faces(void)
 
 FCT_TESTS(TEST(test_square_and_hole), TEST(test_many_holes), TEST(test_l_and_comb),
           TEST(test_collinear_repeated), TEST(test_pinched), TEST(test_self_intersecting_terminates),
-          TEST(test_random_holes), TEST(test_large_star), TEST(test_mesh_polygon_faces))
+          TEST(test_random_holes), TEST(test_bridge_rows), TEST(test_large_star), TEST(test_mesh_polygon_faces))
