@@ -344,6 +344,39 @@ static void test_bridge_rows(void)
         same += n1 == n2 && !memcmp(r1, r2, sizeof(uint32_t) * L);
     }
     CHECK_MSG(same == 40, "rows ring equal to the plain one in %d of 40 discs (all 40 with this seed)", same);
+    /* Garbage through the rows path: 65-164 loops of 0-6 points on a coarse
+     * lattice (ties, repeats, empty and crossing loops, holes outside):
+     * indices in range, ring length n + 2 (non-empty holes), len - 2
+     * triangles. */
+    s = 4242;
+    int bad = 0;
+    for (int round = 0; round < 300; round++) {
+        memset(&P, 0, sizeof P);
+        int nl = 65 + (int)(fct_rand_next(&s) % 100), q = 1 + (int)(fct_rand_next(&s) % 8);
+        uint32_t off[200], want = 0;
+        double *pts = P.pts;
+        uint32_t n = 0;
+        for (int l = 0; l < nl; l++) {
+            off[l] = n;
+            int k = l ? (int)(fct_rand_next(&s) % 7) : 3 + (int)(fct_rand_next(&s) % 8);
+            for (int i = 0; i < k; i++, n++) {
+                int rep = n && fct_rand_next(&s) % 10 == 0;
+                pts[2 * n] = rep ? pts[2 * n - 2] : (double)(fct_rand_next(&s) % (10u * q)) / q;
+                pts[2 * n + 1] = rep ? pts[2 * n - 1] : (double)(fct_rand_next(&s) % (10u * q)) / q;
+            }
+            want += l && k ? (uint32_t)k + 2 : (uint32_t)k;
+        }
+        off[nl] = n;
+        uint32_t ring[8192], tri[3 * 8192];
+        fcti_bridge_rows_threshold(1);
+        int len = fcti_bridge_holes(ring, pts, off, (uint32_t)nl);
+        int nt = fcti_earclip(tri, pts, off, (uint32_t)nl);
+        fcti_bridge_rows_threshold(0);
+        bad += len != (int)want || nt != len - 2;
+        for (int i = 0; i < len && len > 0; i++) bad += ring[i] >= n;
+        for (int i = 0; i < 3 * nt && nt > 0; i++) bad += tri[i] >= n;
+    }
+    CHECK_EQ_INT(bad, 0);
 }
 
 static void test_large_star(void)
