@@ -45,12 +45,16 @@ endif()
 # db/db_index.c loads the library at run time (dlopen) by its SONAME, read
 # from the library found here, so processes that never search do not pay
 # for binding libstdc++ (5.7 ms at every start).
-execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${FLANN_LIBRARY} OUTPUT_VARIABLE FLANN_DUMP ERROR_QUIET)
+set(FLANN_DUMP "")
+if(CMAKE_OBJDUMP)
+  execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${FLANN_LIBRARY} OUTPUT_VARIABLE FLANN_DUMP ERROR_QUIET)
+endif()
 string(REGEX MATCH "SONAME[ \t]+([^ \t\n]+)" FLANN_SONAME_MATCH "${FLANN_DUMP}")
-if(CMAKE_MATCH_1)
+if(FLANN_SONAME_MATCH AND CMAKE_MATCH_1)
   set(FLANN_SONAME ${CMAKE_MATCH_1})
-else()
-  get_filename_component(FLANN_SONAME ${FLANN_LIBRARY} NAME)
+else() # no objdump: the versioned file the development link points to
+  get_filename_component(FLANN_REAL ${FLANN_LIBRARY} REALPATH)
+  get_filename_component(FLANN_SONAME ${FLANN_REAL} NAME)
 endif()
 message(STATUS "FLANN: ${FLANN_LIBRARY} (loaded at run time as ${FLANN_SONAME})")
 
