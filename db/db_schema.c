@@ -230,6 +230,9 @@ int fct_db_open(fct_db **out, const char *path, unsigned flags)
     int oflags = (flags & FCT_DB_READONLY) ? SQLITE_OPEN_READONLY
                                            : SQLITE_OPEN_READWRITE |
                                                  ((flags & FCT_DB_CREATE) ? SQLITE_OPEN_CREATE : 0);
+    int v = 0, recovered = 0;
+    int64_t n_tables = 0, vv = 0;
+reopen:;
     int rc = sqlite3_open_v2(path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL);
     if (rc != SQLITE_OK) {
         st = fcti_sql_fail(db, rc, "opening");
@@ -237,15 +240,41 @@ int fct_db_open(fct_db **out, const char *path, unsigned flags)
     }
     sqlite3_extended_result_codes(db->h, 0);
     sqlite3_busy_timeout(db->h, db->busy_ms);
-    int v = 0;
-    int64_t n_tables = 0, vv = 0;
     /* Version and table count from one snapshot: read apart, a schema
      * another process commits in between would look foreign. */
     if ((st = fcti_scalar(db,
                           "SELECT (SELECT user_version FROM pragma_user_version) * 4294967296 + "
                           "(SELECT count(*) FROM sqlite_master)",
-                          &vv, "reading the schema version")))
+                          &vv, "reading the schema version"))) {
+        /* A writer killed mid-transaction leaves a hot journal (or a WAL
+         * needing recovery) that a read-only connection may not replay:
+         * SQLite then answers "read-only".  Replaying it is what the next
+         * writer would do first, so do it through a read-write connection
+         * once, then read again; where the file cannot be written the
+         * message says what is needed. */
+        int ext = sqlite3_extended_errcode(db->h);
+        if ((flags & FCT_DB_READONLY) && (ext & 0xff) == SQLITE_READONLY && !recovered) {
+            recovered = 1;
+            sqlite3 *w = NULL;
+            int wrc = sqlite3_open_v2(path, &w, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, NULL);
+            if (wrc == SQLITE_OK) {
+                sqlite3_busy_timeout(w, db->busy_ms);
+                wrc = sqlite3_exec(w, "SELECT count(*) FROM sqlite_master", NULL, NULL, NULL);
+            }
+            sqlite3_close_v2(w);
+            if (wrc == SQLITE_OK) {
+                sqlite3_close_v2(db->h);
+                db->h = NULL;
+                goto reopen;
+            }
+            st = fct_error_set(FCT_ERR_DB,
+                               "database '%s' needs recovery after a crashed writer, and this "
+                               "process cannot write it: run facetdb index on it once where it "
+                               "is writable",
+                               path);
+        }
         goto done;
+    }
     v = (int)(vv >> 32);
     n_tables = vv & 0xffffffff;
     if (v > FCT_DB_SCHEMA_VERSION) {

@@ -6,6 +6,7 @@
 #include "fct_test.h"
 
 #include <sqlite3.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 static const char *tmp_db(char *buf, size_t cap, const char *name)
@@ -72,6 +73,27 @@ static void test_open_errors(void)
     CHECK_EQ_INT(fct_db_open(&db, path, 0), FCT_ERR_VERSION);
     CHECK_STR_CONTAINS(fct_last_error(), "schema version 99");
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_VERSION);
+
+    /* A writer killed inside its first transaction (index killed while it
+     * sets up a new database) leaves a hot rollback journal.  A read-only
+     * open used to fail with "read-only"; it replays the journal and sees
+     * the empty database the writer started from. */
+    tmp_db(path, sizeof path, "store_hot.db");
+    pid_t pid = fork();
+    if (pid == 0) {
+        sqlite3_open(path, &h);
+        sqlite3_exec(h, "PRAGMA cache_size = 1; BEGIN; CREATE TABLE t(x)", NULL, NULL, NULL);
+        for (int i = 0; i < 3000; i++) /* spills pages to the file: the journal is hot */
+            sqlite3_exec(h, "INSERT INTO t VALUES (printf('%0200d', 7))", NULL, NULL, NULL);
+        _exit(0); /* no COMMIT, no close */
+    }
+    int status = 0;
+    CHECK(pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status));
+    char journal[4300];
+    snprintf(journal, sizeof journal, "%s-journal", path);
+    CHECK_MSG(access(journal, F_OK) == 0, "no hot journal made");
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_DB);
+    CHECK_STR_CONTAINS(fct_last_error(), "is empty (not indexed yet)");
     fct_db_close(NULL);
 }
 
