@@ -176,6 +176,25 @@ static uint64_t random_uid(void)
     return v ? v : 1;
 }
 
+/* Switching to WAL needs the file to itself.  When two processes open a
+ * new database at the same moment, each may hold the read lock the other
+ * waits for, and SQLite answers BUSY at once rather than wait into a
+ * deadlock (the busy handler is not called).  The other process is done
+ * in milliseconds: retry within the busy timeout.  (cli_db_crash's schema
+ * race failed 4 times in 40 without this once start-up got faster.) */
+static int exec_retry_busy(fct_db *db, const char *sql, const char *what)
+{
+    double t0 = fct_time_now();
+    for (;;) {
+        int rc = sqlite3_exec(db->h, sql, NULL, NULL, NULL);
+        if (rc == SQLITE_OK) return 0;
+        if ((rc & 0xff) != SQLITE_BUSY || fct_time_now() - t0 > db->busy_ms / 1000.0)
+            return fcti_sql_fail(db, rc, what);
+        struct timespec ts = {0, 2000000};
+        nanosleep(&ts, NULL);
+    }
+}
+
 static int migrate(fct_db *db, int from)
 {
     int st = fcti_exec(db, "BEGIN IMMEDIATE", "starting the schema upgrade");
@@ -294,7 +313,7 @@ reopen:;
     if (!(flags & FCT_DB_READONLY)) {
         /* WAL lets queries read while index writes; it must be switched on
          * outside a transaction, and sticks to the file. */
-        if ((st = fcti_exec(db, "PRAGMA journal_mode = WAL", "switching to WAL"))) goto done;
+        if ((st = exec_retry_busy(db, "PRAGMA journal_mode = WAL", "switching to WAL"))) goto done;
         /* NORMAL in WAL mode: a killed process loses nothing committed; a
          * power cut may lose the last commits but never corrupts. */
         if ((st = fcti_exec(db, "PRAGMA synchronous = NORMAL", "setting synchronous")))
