@@ -6,9 +6,9 @@
  * step removes one ring vertex, preferring (1) zero-area ears, which never
  * change the covered area, (2) true ears (convex, no other vertex inside or
  * on the triangle), and only when neither exists (3) the convex-most vertex.
- * Cost: O(n h) for bridging h < 64 holes, about O(h sqrt(n)) beyond (rows,
- * below), O(n^2) typical and O(n^3) worst for clipping, with a cheap test for
- * convex vertices. */
+ * Cost: O(n h) for bridging h < 64 holes, near O(n) beyond for spread-out
+ * holes (cells, below); O(n^2) typical and O(n^3) worst for clipping, with a
+ * cheap test for convex vertices. */
 #include "engine_internal.h"
 
 #include <math.h>
@@ -172,24 +172,26 @@ static uint32_t find_bridge(const double *pts, const uint32_t *ring, uint32_t le
     return best;
 }
 
-/* ---- many holes: the same search on a linked ring indexed by rows ---------
+/* ---- many holes: the same search on a linked ring indexed by cells --------
  *
  * The array version scans the whole ring twice per hole and moves its tail
  * to make room: O(n h).  A plate with 40000 holes (240k triangles) took 9 s
  * to bridge.  Here the ring is a doubly linked list of nodes and the plane
- * is cut into horizontal rows: every edge is listed in the rows its y-span
- * covers, every node in the row of its y.  The ray from m meets only edges
- * listed in m's row, and the points that may hide the hit lie in the rows of
- * the triangle (m, hit, p), so each hole costs about one row's worth.  The
+ * is cut into square cells, about one per point: every edge is listed in
+ * the cells it crosses, every node in its cell.  The ray from m walks the
+ * cells of m's row rightwards and stops one cell past its best hit; the
+ * points that may hide the hit lie in the cells of the triangle (m, hit, p).
+ * So a hole costs a few cells' worth when holes are spread out (a first
+ * version with whole rows was O(h sqrt(n)): 7.9 s for 160000 holes).  The
  * tests are the array version's (ray_hit, hides, wedge_inside); only ties
- * between equal candidates are met in row order instead of ring order, which
- * can choose another of several equally valid bridges. */
-#define ROWS_MIN_HOLES 64u
-static uint32_t bridge_rows_min = ROWS_MIN_HOLES;
+ * between equal candidates are met in cell order instead of ring order,
+ * which can choose another of several equally valid bridges. */
+#define INDEX_MIN_HOLES 64u
+static uint32_t bridge_index_min = INDEX_MIN_HOLES;
 
-void fcti_bridge_rows_threshold(uint32_t holes)
+void fcti_bridge_index_threshold(uint32_t holes)
 {
-    bridge_rows_min = holes ? holes : ROWS_MIN_HOLES;
+    bridge_index_min = holes ? holes : INDEX_MIN_HOLES;
 }
 
 static int finite_points(const double *pts, const uint32_t *loop_offsets, uint32_t n_loops)
@@ -211,16 +213,19 @@ typedef struct lring {
     uint32_t *pt, *nx, *pv; /* node -> point, next node, previous node */
     uint32_t n_nodes;
     row_list edges, nodes; /* edge from node a to nx[a]; node positions */
-    uint32_t rows;
-    double y0, scale;
+    uint32_t rows, cols;   /* cells: rows x cols, row-major */
+    double x0, y0, scale;  /* cell size 1 / scale */
 } lring;
 
-static uint32_t row_of(const lring *r, double y)
+static uint32_t cell_coord(double v, double v0, double scale, uint32_t n)
 {
-    double f = (y - r->y0) * r->scale;
+    double f = (v - v0) * scale;
     if (!(f > 0)) return 0;
-    return f < (double)(r->rows - 1) ? (uint32_t)f : r->rows - 1;
+    return f < (double)(n - 1) ? (uint32_t)f : n - 1;
 }
+
+static uint32_t row_of(const lring *r, double y) { return cell_coord(y, r->y0, r->scale, r->rows); }
+static uint32_t col_of(const lring *r, double x) { return cell_coord(x, r->x0, r->scale, r->cols); }
 
 static int row_add(row_list *l, uint32_t row, uint32_t id)
 {
@@ -240,14 +245,32 @@ static int row_add(row_list *l, uint32_t row, uint32_t id)
     return FCT_OK;
 }
 
-/* List node a's point and the edge a -> nx[a] in their rows. */
+/* List node a's point in its cell and the edge a -> nx[a] in the cells it
+ * crosses: per row of its y-span, the columns of its x-range within that
+ * row's band, one more on each side for rounding.  O(rows + columns) cells
+ * per edge, so long diagonal edges do not fill whole rectangles. */
 static int lring_index(lring *r, uint32_t a)
 {
     const double *pts = r->pts;
-    double ya = PY(r->pt[a]), yb = PY(r->pt[r->nx[a]]);
-    uint32_t r0 = row_of(r, ya < yb ? ya : yb), r1 = row_of(r, ya < yb ? yb : ya);
-    int rc = row_add(&r->nodes, row_of(r, ya), a);
-    for (uint32_t k = r0; k <= r1 && !rc; k++) rc = row_add(&r->edges, k, a);
+    double xa = PX(r->pt[a]), ya = PY(r->pt[a]);
+    double xb = PX(r->pt[r->nx[a]]), yb = PY(r->pt[r->nx[a]]);
+    int rc = row_add(&r->nodes, row_of(r, ya) * r->cols + col_of(r, xa), a);
+    double ylo = ya < yb ? ya : yb, yhi = ya < yb ? yb : ya;
+    uint32_t r0 = row_of(r, ylo), r1 = row_of(r, yhi);
+    for (uint32_t k = r0; k <= r1 && !rc; k++) {
+        double xl = xa < xb ? xa : xb, xh = xa < xb ? xb : xa;
+        if (ya != yb && r->scale > 0 && r0 != r1) {
+            /* the segment's x at the band's ends (clipped to the segment) */
+            double b0 = r->y0 + (double)k / r->scale, b1 = r->y0 + (double)(k + 1) / r->scale;
+            b0 = b0 < ylo ? ylo : b0, b1 = b1 > yhi ? yhi : b1;
+            double u0 = xa + (b0 - ya) * (xb - xa) / (yb - ya);
+            double u1 = xa + (b1 - ya) * (xb - xa) / (yb - ya);
+            xl = u0 < u1 ? u0 : u1, xh = u0 < u1 ? u1 : u0;
+        }
+        uint32_t c0 = col_of(r, xl), c1 = col_of(r, xh);
+        c0 = c0 > 0 ? c0 - 1 : 0, c1 = c1 + 1 < r->cols ? c1 + 1 : c1;
+        for (uint32_t c = c0; c <= c1 && !rc; c++) rc = row_add(&r->edges, k * r->cols + c, a);
+    }
     return rc;
 }
 
@@ -262,14 +285,22 @@ static uint32_t lring_bridge(const lring *r, uint32_t m)
     const double *pts = r->pts;
     double mx = PX(m), my = PY(m), best_x = INFINITY;
     uint32_t best = UINT32_MAX;
-    for (uint32_t e = r->edges.head[row_of(r, my)]; e != UINT32_MAX; e = r->edges.next[e]) {
-        uint32_t a = r->edges.id[e];
-        double x;
-        int end;
-        if (!ray_hit(pts, r->pt[a], r->pt[r->nx[a]], mx, my, &x, &end)) continue;
-        if (x < best_x) {
-            best_x = x;
-            best = end ? r->nx[a] : a;
+    /* Cells of m's row from m's column rightwards, until a cell starts
+     * beyond the best hit: a nearer hit would lie in a cell already seen.
+     * (Cell starts are computed as the mapping's inverse, so stop one cell
+     * late rather than early.) */
+    const uint32_t row = row_of(r, my) * r->cols, cm = col_of(r, mx);
+    for (uint32_t c = cm > 0 ? cm - 1 : 0; c < r->cols; c++) {
+        if (c > 0 && r->scale > 0 && r->x0 + (double)(c - 1) / r->scale > best_x) break;
+        for (uint32_t e = r->edges.head[row + c]; e != UINT32_MAX; e = r->edges.next[e]) {
+            uint32_t a = r->edges.id[e];
+            double x;
+            int end;
+            if (!ray_hit(pts, r->pt[a], r->pt[r->nx[a]], mx, my, &x, &end)) continue;
+            if (x < best_x) {
+                best_x = x;
+                best = end ? r->nx[a] : a;
+            }
         }
     }
     if (best == UINT32_MAX) { /* nothing to the right: nearest vertex (rare) */
@@ -284,22 +315,26 @@ static uint32_t lring_bridge(const lring *r, uint32_t m)
         if (best == UINT32_MAX) return 0;
     } else if (!(PY(r->pt[best]) == my && PX(r->pt[best]) == best_x)) {
         uint32_t p = r->pt[best];
-        double py = PY(p), tmin = INFINITY, dmin = INFINITY, t, dd;
+        double px = PX(p), py = PY(p), tmin = INFINITY, dmin = INFINITY, t, dd;
         uint32_t k0 = row_of(r, py < my ? py : my), k1 = row_of(r, py < my ? my : py);
+        uint32_t c0 = col_of(r, mx), c1 = col_of(r, px > best_x ? px : best_x);
         for (uint32_t k = k0; k <= k1; k++)
-            for (uint32_t e = r->nodes.head[k]; e != UINT32_MAX; e = r->nodes.next[e]) {
-                uint32_t j = r->nodes.id[e];
-                if (hides(pts, r->pt[j], p, m, best_x, &t, &dd) &&
-                    (t < tmin || (t == tmin && dd < dmin)) && lring_inside(r, j, m)) {
-                    tmin = t;
-                    dmin = dd;
-                    best = j;
+            for (uint32_t c = c0; c <= c1; c++)
+                for (uint32_t e = r->nodes.head[k * r->cols + c]; e != UINT32_MAX;
+                     e = r->nodes.next[e]) {
+                    uint32_t j = r->nodes.id[e];
+                    if (hides(pts, r->pt[j], p, m, best_x, &t, &dd) &&
+                        (t < tmin || (t == tmin && dd < dmin)) && lring_inside(r, j, m)) {
+                        tmin = t;
+                        dmin = dd;
+                        best = j;
+                    }
                 }
-            }
     }
     uint32_t pt = r->pt[best];
     if (lring_inside(r, best, m)) return best;
-    for (uint32_t e = r->nodes.head[row_of(r, PY(pt))]; e != UINT32_MAX; e = r->nodes.next[e]) {
+    for (uint32_t e = r->nodes.head[row_of(r, PY(pt)) * r->cols + col_of(r, PX(pt))];
+         e != UINT32_MAX; e = r->nodes.next[e]) {
         uint32_t j = r->nodes.id[e];
         if ((r->pt[j] == pt || same_pos(pts, r->pt[j], pt)) && lring_inside(r, j, m)) return j;
     }
@@ -309,7 +344,7 @@ static uint32_t lring_bridge(const lring *r, uint32_t m)
 /* fcti_bridge_holes for many holes, the outer loop (n0 > 0 points, CCW
  * order in ring[0 .. n0)) already in ring; keys sorted.  Returns the ring
  * length, or a negative status. */
-static int bridge_rows(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
+static int bridge_indexed(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
                        uint32_t n_loops, uint32_t n0, const hole_key *keys, uint32_t nh)
 {
     size_t cap = (size_t)loop_offsets[n_loops] - loop_offsets[0] + 2 * (size_t)(n_loops - 1);
@@ -317,26 +352,35 @@ static int bridge_rows(uint32_t *ring, const double *pts, const uint32_t *loop_o
     memset(&r, 0, sizeof r);
     r.pts = pts;
     int rc = FCT_OK;
-    double y0 = INFINITY, y1 = -INFINITY;
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
     for (uint32_t i = loop_offsets[0]; i < loop_offsets[n_loops]; i++) {
+        x0 = PX(i) < x0 ? PX(i) : x0;
+        x1 = PX(i) > x1 ? PX(i) : x1;
         y0 = PY(i) < y0 ? PY(i) : y0;
         y1 = PY(i) > y1 ? PY(i) : y1;
     }
-    r.rows = (uint32_t)sqrt((double)cap) + 1;
-    r.y0 = y0;
-    r.scale = y1 > y0 ? (r.rows - 1) / (y1 - y0) : 0;
-    if (!(r.scale < INFINITY)) r.scale = 0; /* spans too small to divide: one row */
+    /* Square cells, about one per point; the longer side gets at most
+     * 4 sqrt(cap) of them (a thin polygon: rows or columns only). */
+    double w = x1 - x0, hgt = y1 - y0, side = w > hgt ? w : hgt;
+    double nmax = 4 * sqrt((double)cap) + 1, cell = sqrt(w * hgt / (double)cap);
+    if (!(cell >= side / nmax)) cell = side / nmax;
+    r.scale = cell > 0 ? 1.0 / cell : 0;
+    if (!(r.scale < INFINITY)) r.scale = 0; /* spans too small to divide: one cell */
+    r.x0 = x0, r.y0 = y0;
+    r.rows = r.scale > 0 ? (uint32_t)(hgt * r.scale) + 1 : 1;
+    r.cols = r.scale > 0 ? (uint32_t)(w * r.scale) + 1 : 1;
+    size_t n_cells = (size_t)r.rows * r.cols;
     r.pt = fcti_malloc_array(cap, 3 * sizeof(uint32_t));
-    r.edges.head = fcti_malloc_array(r.rows, sizeof(uint32_t));
-    r.nodes.head = fcti_malloc_array(r.rows, sizeof(uint32_t));
+    r.edges.head = fcti_malloc_array(n_cells, sizeof(uint32_t));
+    r.nodes.head = fcti_malloc_array(n_cells, sizeof(uint32_t));
     if (!r.pt || !r.edges.head || !r.nodes.head) {
         rc = FCT_ERR_NOMEM;
         goto done;
     }
     r.nx = r.pt + cap;
     r.pv = r.pt + 2 * cap;
-    memset(r.edges.head, 0xff, r.rows * sizeof(uint32_t));
-    memset(r.nodes.head, 0xff, r.rows * sizeof(uint32_t));
+    memset(r.edges.head, 0xff, n_cells * sizeof(uint32_t));
+    memset(r.nodes.head, 0xff, n_cells * sizeof(uint32_t));
     for (uint32_t i = 0; i < n0; i++) {
         r.pt[i] = ring[i];
         r.nx[i] = (i + 1) % n0;
@@ -411,8 +455,8 @@ int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_of
         keys[nh++].loop = l;
     }
     qsort(keys, nh, sizeof *keys, cmp_hole);
-    if (nh >= bridge_rows_min && len > 0 && finite_points(pts, loop_offsets, n_loops)) {
-        int r = bridge_rows(ring, pts, loop_offsets, n_loops, len, keys, nh);
+    if (nh >= bridge_index_min && len > 0 && finite_points(pts, loop_offsets, n_loops)) {
+        int r = bridge_indexed(ring, pts, loop_offsets, n_loops, len, keys, nh);
         free(keys);
         return r;
     }

@@ -231,14 +231,15 @@ void *fcti_realloc_array(void *old, size_t n, size_t size);
 /* Join the holes to the outer loop by bridge edges into one ring of point
  * indices written to ring[0 .. n + 2 (n_loops - 1)) and return its length
  * (negative status on failure).  The ring runs counter-clockwise.  Cost:
- * O(n h) for few holes, about O(n + h sqrt(n)) from 64 holes on (rows). */
+ * O(n h) for few holes; from 64 holes on a cell index, near O(n) when the
+ * holes are spread out. */
 int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
                       uint32_t n_loops);
 
-/* From how many holes fcti_bridge_holes uses its row-indexed search (64 by
+/* From how many holes fcti_bridge_holes uses its cell-indexed search (64 by
  * default, 0 restores it); for tests, which compare it with the plain one.
  * Not thread-safe: set it before any bridging. */
-void fcti_bridge_rows_threshold(uint32_t holes);
+void fcti_bridge_index_threshold(uint32_t holes);
 
 /* Ear-clip the polygon with holes into triangles (point indices, counter-
  * clockwise) written to tri[0 .. 3 * (n + 2 (n_loops - 1) - 2)); returns

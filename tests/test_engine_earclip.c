@@ -283,10 +283,10 @@ static uint32_t perforated(double *pts, uint32_t *off, int k, int jitter, uint64
     return l;
 }
 
-/* The row-indexed bridging (64 holes and more) gives the plain search's ring
+/* The cell-indexed bridging (64 holes and more) gives the plain search's ring
  * where no two candidates tie, and a valid ring where they do (a regular
  * grid: equal x everywhere), whose ear clipping covers the plate's area. */
-static void test_bridge_rows(void)
+static void test_bridge_index(void)
 {
     uint64_t s = 99;
     for (int round = 0; round < 6; round++) {
@@ -298,16 +298,16 @@ static void test_bridge_rows(void)
         uint32_t L = cap + 2 * (nl - 1);
         uint32_t *r1 = malloc(sizeof(uint32_t) * L), *r2 = malloc(sizeof(uint32_t) * L);
         uint32_t *tri = malloc(sizeof(uint32_t) * 3 * L);
-        fcti_bridge_rows_threshold(UINT32_MAX); /* plain */
+        fcti_bridge_index_threshold(UINT32_MAX); /* plain */
         int n1 = fcti_bridge_holes(r1, pts, off, nl);
-        fcti_bridge_rows_threshold(1); /* rows, whatever the count */
+        fcti_bridge_index_threshold(1); /* cells, whatever the count */
         int n2 = fcti_bridge_holes(r2, pts, off, nl);
         int nt = fcti_earclip(tri, pts, off, nl);
-        fcti_bridge_rows_threshold(0);
+        fcti_bridge_index_threshold(0);
         CHECK_EQ_INT(n1, (int)L);
         CHECK_EQ_INT(n2, (int)L);
         if (jitter && n1 == n2)
-            CHECK_MSG(memcmp(r1, r2, sizeof(uint32_t) * L) == 0, "k %d: rows ring differs", k);
+            CHECK_MSG(memcmp(r1, r2, sizeof(uint32_t) * L) == 0, "k %d: cells ring differs", k);
         /* every point once per loop visit, holes' points each n + 1 times in all */
         CHECK_EQ_INT(nt, (int)L - 2);
         double a = 0, want = 0;
@@ -324,7 +324,7 @@ static void test_bridge_rows(void)
                   k, jitter, a, want);
         free(pts), free(off), free(r1), free(r2), free(tri);
     }
-    /* The random discs of test_random_holes through the rows path: the
+    /* The random discs of test_random_holes through the cells path: the
      * clipping checks hold, and the ring is the plain one (ties could part
      * them; with this seed none does). */
     s = 2024;
@@ -332,19 +332,19 @@ static void test_bridge_rows(void)
     for (int round = 0; round < 40; round++) {
         int nh = random_holes_poly(&P, &s);
         uint32_t L = P.n + 2 * (P.n_loops - 1), r1[8192], r2[8192];
-        fcti_bridge_rows_threshold(UINT32_MAX);
+        fcti_bridge_index_threshold(UINT32_MAX);
         int n1 = fcti_bridge_holes(r1, P.pts, P.off, P.n_loops);
-        fcti_bridge_rows_threshold(1);
+        fcti_bridge_index_threshold(1);
         int n2 = fcti_bridge_holes(r2, P.pts, P.off, P.n_loops);
         char what[64];
-        snprintf(what, sizeof what, "rows: random holes round %d (%d holes)", round, nh);
+        snprintf(what, sizeof what, "cells: random holes round %d (%d holes)", round, nh);
         check_clip(&P, 1, what);
-        fcti_bridge_rows_threshold(0);
+        fcti_bridge_index_threshold(0);
         CHECK(n1 == (int)L && n2 == (int)L);
         same += n1 == n2 && !memcmp(r1, r2, sizeof(uint32_t) * L);
     }
-    CHECK_MSG(same == 40, "rows ring equal to the plain one in %d of 40 discs (all 40 with this seed)", same);
-    /* Garbage through the rows path: 65-164 loops of 0-6 points on a coarse
+    CHECK_MSG(same == 40, "cells ring equal to the plain one in %d of 40 discs (all 40 with this seed)", same);
+    /* Garbage through the cells path: 65-164 loops of 0-6 points on a coarse
      * lattice (ties, repeats, empty and crossing loops, holes outside):
      * indices in range, ring length n + 2 (non-empty holes), len - 2
      * triangles. */
@@ -368,10 +368,10 @@ static void test_bridge_rows(void)
         }
         off[nl] = n;
         uint32_t ring[8192], tri[3 * 8192];
-        fcti_bridge_rows_threshold(1);
+        fcti_bridge_index_threshold(1);
         int len = fcti_bridge_holes(ring, pts, off, (uint32_t)nl);
         int nt = fcti_earclip(tri, pts, off, (uint32_t)nl);
-        fcti_bridge_rows_threshold(0);
+        fcti_bridge_index_threshold(0);
         bad += len != (int)want || nt != len - 2;
         for (int i = 0; i < len && len > 0; i++) bad += ring[i] >= n;
         for (int i = 0; i < 3 * nt && nt > 0; i++) bad += tri[i] >= n;
@@ -433,4 +433,4 @@ static void test_mesh_polygon_faces(void)
 
 FCT_TESTS(TEST(test_square_and_hole), TEST(test_many_holes), TEST(test_l_and_comb),
           TEST(test_collinear_repeated), TEST(test_pinched), TEST(test_self_intersecting_terminates),
-          TEST(test_random_holes), TEST(test_bridge_rows), TEST(test_large_star), TEST(test_mesh_polygon_faces))
+          TEST(test_random_holes), TEST(test_bridge_index), TEST(test_large_star), TEST(test_mesh_polygon_faces))
