@@ -10,9 +10,9 @@
  * to d under half its ulp) are decided on that product, the %g layout is
  * done by hand.  A read-back decision too close to call goes to the
  * engine's exact parser; a rounding too close to call (fraction within
- * 0.006 of one half at 17 digits), an exponent out of that range or a value that is not
- * finite goes through snprintf as before.  So the text is always the one
- * printf would give. */
+ * 0.006 of one half at 17 digits), an exponent out of that range or a
+ * value that is not finite goes through snprintf as before.  So the text is
+ * always the one printf would give. */
 #include "engine_internal.h"
 
 #include <float.h>
@@ -89,18 +89,8 @@ static int layout(char *buf, int neg, uint64_t m, int p, int x)
     return (int)(o - buf);
 }
 
-int fcti_format_double_printf(char *buf, double d)
-{
-    int n = 0;
-    for (int prec = 15; prec <= 17; prec++) {
-        n = snprintf(buf, 32, "%.*g", prec, d);
-        if (prec == 17 || strtod(buf, NULL) == d) break;
-    }
-    return n;
-}
-
-/* From precision p on, as fcti_format_double_printf: for the cases the
- * fast path cannot decide. */
+/* The first of %.{p}g .. %.17g that reads back as d: the reference from
+ * p = 15, and the rest of the way where the fast path cannot decide. */
 static int printf_from(char *buf, double d, int p)
 {
     int n = 0;
@@ -110,6 +100,8 @@ static int printf_from(char *buf, double d, int p)
     }
     return n;
 }
+
+int fcti_format_double_printf(char *buf, double d) { return printf_from(buf, d, 15); }
 
 /* Is long double the x87 extended format at run time?  The error bounds
  * below need a 64-bit mantissa.  Checked, not assumed: where long double is
