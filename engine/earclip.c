@@ -172,6 +172,22 @@ static uint32_t find_bridge(const double *pts, const uint32_t *ring, uint32_t le
     return best;
 }
 
+/* Hole loop o .. o + n: whether it is walked backwards (holes run clockwise
+ * inside a counter-clockwise ring) into *rev, the position of its rightmost
+ * point in walking order into *mi; returns that point. */
+static uint32_t hole_start(const double *pts, uint32_t o, uint32_t n, int *rev, uint32_t *mi)
+{
+    int hrev = loop_area2(pts, NULL, n, o) > 0;
+    uint32_t best = 0;
+    for (uint32_t i = 1; i < n; i++) {
+        uint32_t a = o + (hrev ? n - 1 - i : i), b = o + (hrev ? n - 1 - best : best);
+        if (PX(a) > PX(b) || (PX(a) == PX(b) && PY(a) > PY(b))) best = i;
+    }
+    *rev = hrev;
+    *mi = best;
+    return o + (hrev ? n - 1 - best : best);
+}
+
 /* ---- many holes: the same search on a linked ring indexed by cells --------
  *
  * The array version scans the whole ring twice per hole and moves its tail
@@ -201,18 +217,18 @@ static int finite_points(const double *pts, const uint32_t *loop_offsets, uint32
     return 1;
 }
 
-typedef struct row_list {
-    uint32_t *head;  /* per row: first entry, or UINT32_MAX */
+typedef struct cell_list {
+    uint32_t *head;  /* per cell: first entry, or UINT32_MAX */
     uint32_t *id;    /* entry -> node */
-    uint32_t *next;  /* entry -> next entry of the same row */
+    uint32_t *next;  /* entry -> next entry of the same cell */
     size_t n, cap;
-} row_list;
+} cell_list;
 
 typedef struct lring {
     const double *pts;
     uint32_t *pt, *nx, *pv; /* node -> point, next node, previous node */
     uint32_t n_nodes;
-    row_list edges, nodes; /* edge from node a to nx[a]; node positions */
+    cell_list edges, nodes; /* edge from node a to nx[a]; node positions */
     uint32_t rows, cols;   /* cells: rows x cols, row-major */
     double x0, y0, scale;  /* cell size 1 / scale */
 } lring;
@@ -227,7 +243,7 @@ static uint32_t cell_coord(double v, double v0, double scale, uint32_t n)
 static uint32_t row_of(const lring *r, double y) { return cell_coord(y, r->y0, r->scale, r->rows); }
 static uint32_t col_of(const lring *r, double x) { return cell_coord(x, r->x0, r->scale, r->cols); }
 
-static int row_add(row_list *l, uint32_t row, uint32_t id)
+static int cell_add(cell_list *l, uint32_t cell, uint32_t id)
 {
     if (l->n == l->cap) {
         size_t cap = l->cap ? 2 * l->cap : 1024;
@@ -240,8 +256,8 @@ static int row_add(row_list *l, uint32_t row, uint32_t id)
         l->cap = cap;
     }
     l->id[l->n] = id;
-    l->next[l->n] = l->head[row];
-    l->head[row] = (uint32_t)l->n++;
+    l->next[l->n] = l->head[cell];
+    l->head[cell] = (uint32_t)l->n++;
     return FCT_OK;
 }
 
@@ -254,7 +270,7 @@ static int lring_index(lring *r, uint32_t a)
     const double *pts = r->pts;
     double xa = PX(r->pt[a]), ya = PY(r->pt[a]);
     double xb = PX(r->pt[r->nx[a]]), yb = PY(r->pt[r->nx[a]]);
-    int rc = row_add(&r->nodes, row_of(r, ya) * r->cols + col_of(r, xa), a);
+    int rc = cell_add(&r->nodes, row_of(r, ya) * r->cols + col_of(r, xa), a);
     double ylo = ya < yb ? ya : yb, yhi = ya < yb ? yb : ya;
     uint32_t r0 = row_of(r, ylo), r1 = row_of(r, yhi);
     for (uint32_t k = r0; k <= r1 && !rc; k++) {
@@ -269,7 +285,7 @@ static int lring_index(lring *r, uint32_t a)
         }
         uint32_t c0 = col_of(r, xl), c1 = col_of(r, xh);
         c0 = c0 > 0 ? c0 - 1 : 0, c1 = c1 + 1 < r->cols ? c1 + 1 : c1;
-        for (uint32_t c = c0; c <= c1 && !rc; c++) rc = row_add(&r->edges, k * r->cols + c, a);
+        for (uint32_t c = c0; c <= c1 && !rc; c++) rc = cell_add(&r->edges, k * r->cols + c, a);
     }
     return rc;
 }
@@ -390,14 +406,9 @@ static int bridge_indexed(uint32_t *ring, const double *pts, const uint32_t *loo
     uint32_t head = 0, len = n0;
     for (uint32_t i = 0; i < n0 && !rc; i++) rc = lring_index(&r, i);
     for (uint32_t h = 0; h < nh && !rc; h++) {
-        uint32_t l = keys[h].loop, o = loop_offsets[l], n = loop_offsets[l + 1] - o;
-        int hrev = loop_area2(pts, NULL, n, o) > 0;
-        uint32_t mi = 0;
-        for (uint32_t i = 1; i < n; i++) {
-            uint32_t a = o + (hrev ? n - 1 - i : i), b = o + (hrev ? n - 1 - mi : mi);
-            if (PX(a) > PX(b) || (PX(a) == PX(b) && PY(a) > PY(b))) mi = i;
-        }
-        uint32_t m = o + (hrev ? n - 1 - mi : mi);
+        uint32_t l = keys[h].loop, o = loop_offsets[l], n = loop_offsets[l + 1] - o, mi;
+        int hrev;
+        uint32_t m = hole_start(pts, o, n, &hrev, &mi);
         uint32_t p = lring_bridge(&r, m);
         /* ... w, p, x ...  becomes  ... w, p2, m, hole ..., m, p, x ...: the
          * new copy p2 of p's point comes first, so p keeps its edge to x and
@@ -461,15 +472,9 @@ int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_of
         return r;
     }
     for (uint32_t h = 0; h < nh; h++) {
-        uint32_t l = keys[h].loop, o = loop_offsets[l], n = loop_offsets[l + 1] - o;
-        /* holes run clockwise inside a counter-clockwise ring */
-        int hrev = loop_area2(pts, NULL, n, o) > 0;
-        uint32_t mi = 0; /* position (in hole order) of the rightmost point */
-        for (uint32_t i = 1; i < n; i++) {
-            uint32_t a = o + (hrev ? n - 1 - i : i), b = o + (hrev ? n - 1 - mi : mi);
-            if (PX(a) > PX(b) || (PX(a) == PX(b) && PY(a) > PY(b))) mi = i;
-        }
-        uint32_t m = o + (hrev ? n - 1 - mi : mi);
+        uint32_t l = keys[h].loop, o = loop_offsets[l], n = loop_offsets[l + 1] - o, mi;
+        int hrev;
+        uint32_t m = hole_start(pts, o, n, &hrev, &mi);
         if (len == 0) { /* no outer loop: keep the points, nothing to bridge */
             for (uint32_t i = 0; i <= n + 1; i++) ring[len++] = m;
             continue;
