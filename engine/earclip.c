@@ -240,6 +240,23 @@ static uint32_t cell_coord(double v, double v0, double scale, uint32_t n)
     return f < (double)(n - 1) ? (uint32_t)f : n - 1;
 }
 
+/* Square cells over [x0, x1] x [y0, y1], about one per point of `count`;
+ * the longer side gets at most 4 sqrt(count) of them (a thin box: rows or
+ * columns only), so there are never many more cells than points.  scale 0
+ * (one cell) when the box has no extent or is not finite. */
+static void grid_size(double x0, double x1, double y0, double y1, size_t count, double *scale,
+                      uint32_t *rows, uint32_t *cols)
+{
+    double w = x1 - x0, hgt = y1 - y0, side = w > hgt ? w : hgt;
+    double nmax = 4 * sqrt((double)count) + 1, cell = sqrt(w * hgt / (double)count);
+    if (!(cell >= side / nmax)) cell = side / nmax;
+    double sc = cell > 0 ? 1.0 / cell : 0;
+    if (!(sc < INFINITY)) sc = 0;
+    *scale = sc;
+    *rows = sc > 0 ? (uint32_t)(hgt * sc) + 1 : 1;
+    *cols = sc > 0 ? (uint32_t)(w * sc) + 1 : 1;
+}
+
 static uint32_t row_of(const lring *r, double y) { return cell_coord(y, r->y0, r->scale, r->rows); }
 static uint32_t col_of(const lring *r, double x) { return cell_coord(x, r->x0, r->scale, r->cols); }
 
@@ -375,16 +392,8 @@ static int bridge_indexed(uint32_t *ring, const double *pts, const uint32_t *loo
         y0 = PY(i) < y0 ? PY(i) : y0;
         y1 = PY(i) > y1 ? PY(i) : y1;
     }
-    /* Square cells, about one per point; the longer side gets at most
-     * 4 sqrt(cap) of them (a thin polygon: rows or columns only). */
-    double w = x1 - x0, hgt = y1 - y0, side = w > hgt ? w : hgt;
-    double nmax = 4 * sqrt((double)cap) + 1, cell = sqrt(w * hgt / (double)cap);
-    if (!(cell >= side / nmax)) cell = side / nmax;
-    r.scale = cell > 0 ? 1.0 / cell : 0;
-    if (!(r.scale < INFINITY)) r.scale = 0; /* spans too small to divide: one cell */
+    grid_size(x0, x1, y0, y1, cap, &r.scale, &r.rows, &r.cols);
     r.x0 = x0, r.y0 = y0;
-    r.rows = r.scale > 0 ? (uint32_t)(hgt * r.scale) + 1 : 1;
-    r.cols = r.scale > 0 ? (uint32_t)(w * r.scale) + 1 : 1;
     size_t n_cells = (size_t)r.rows * r.cols;
     r.pt = fcti_malloc_array(cap, 3 * sizeof(uint32_t));
     r.edges.head = fcti_malloc_array(n_cells, sizeof(uint32_t));
@@ -501,12 +510,36 @@ int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_of
  * walks only that span of the z-sorted list instead of the whole ring. */
 #define Z_MIN_RING 16u
 
+/* Rings of this length and more use a cell grid instead: a Morton span
+ * between the corners of a box that straddles a high-order boundary holds
+ * most of the ring, and the bridged ring of a plate with 40000 holes spent
+ * most of its 0.6 s clipping in such spans.  Cells of about one vertex each
+ * hold every remaining ring position; an ear test looks at the cells of the
+ * ear's bounding box.  Either index only says which positions to try, the
+ * test (blocks) decides, so the triangulation is the same. */
+#define GRID_MIN_RING 4096u
+static uint32_t grid_min_ring = GRID_MIN_RING;
+
+void fcti_earclip_grid_threshold(uint32_t ring_len)
+{
+    grid_min_ring = ring_len ? ring_len : GRID_MIN_RING;
+}
+
+typedef struct clip_grid {
+    uint32_t *head;          /* per cell: first remaining position, or UINT32_MAX */
+    uint32_t *cnx, *cpv;     /* per position: next / previous in its cell */
+    uint32_t *cell;          /* per position: its cell */
+    uint32_t rows, cols;
+    double x0, y0, scale;
+} clip_grid;
+
 typedef struct clip_ring {
     const double *pts;
     const uint32_t *ring; /* ring position -> point */
     uint32_t *nx, *pv;    /* ring order */
     uint32_t *z, *nz, *pz; /* Morton codes and z order, or NULL */
     double minx, miny, inv;
+    clip_grid *g;          /* the cell grid instead of z order, or NULL */
 } clip_ring;
 
 static uint32_t spread16(uint32_t v)
@@ -589,11 +622,48 @@ static inline int blocks(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c,
     return !(orient(pts, ring[r->pv[q]], pq, ring[r->nx[q]]) > 0);
 }
 
+/* Put ring positions 0 .. L-1 in cells; -1 (no grid: z order is used) when
+ * a coordinate is not finite or memory runs out. */
+static int grid_build(clip_grid *g, const double *pts, const uint32_t *ring, uint32_t L)
+{
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (uint32_t i = 0; i < L; i++) {
+        double x = PX(ring[i]), y = PY(ring[i]);
+        if (!isfinite(x) || !isfinite(y)) return -1;
+        x0 = x < x0 ? x : x0, x1 = x > x1 ? x : x1;
+        y0 = y < y0 ? y : y0, y1 = y > y1 ? y : y1;
+    }
+    grid_size(x0, x1, y0, y1, L, &g->scale, &g->rows, &g->cols);
+    g->x0 = x0, g->y0 = y0;
+    size_t n_cells = (size_t)g->rows * g->cols;
+    g->head = fcti_malloc_array(n_cells, sizeof(uint32_t));
+    g->cnx = fcti_malloc_array(L, 3 * sizeof(uint32_t));
+    if (!g->head || !g->cnx) {
+        free(g->head);
+        free(g->cnx);
+        memset(g, 0, sizeof *g);
+        return -1;
+    }
+    g->cpv = g->cnx + L;
+    g->cell = g->cnx + 2 * (size_t)L;
+    memset(g->head, 0xff, n_cells * sizeof(uint32_t));
+    for (uint32_t i = L; i-- > 0;) { /* pushed in reverse: each cell lists in ring order */
+        uint32_t c = cell_coord(PY(ring[i]), y0, g->scale, g->rows) * g->cols +
+                     cell_coord(PX(ring[i]), x0, g->scale, g->cols);
+        g->cell[i] = c;
+        g->cnx[i] = g->head[c];
+        g->cpv[i] = UINT32_MAX;
+        if (g->head[c] != UINT32_MAX) g->cpv[g->head[c]] = i;
+        g->head[c] = i;
+    }
+    return 0;
+}
+
 /* Is the convex corner i (between a and c) an ear: no other remaining ring
  * position inside or on the triangle? */
 static int is_ear(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
 {
-    if (!r->z) {
+    if (!r->z && !r->g) {
         for (uint32_t q = r->nx[c]; q != a; q = r->nx[q])
             if (blocks(r, a, i, c, q)) return 0;
         return 1;
@@ -605,9 +675,21 @@ static int is_ear(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
     x0 = PX(pc) < x0 ? PX(pc) : x0, x1 = PX(pc) > x1 ? PX(pc) : x1;
     y0 = PY(pi) < y0 ? PY(pi) : y0, y1 = PY(pi) > y1 ? PY(pi) : y1;
     y0 = PY(pc) < y0 ? PY(pc) : y0, y1 = PY(pc) > y1 ? PY(pc) : y1;
-    uint32_t zlo = zcode(r, x0, y0), zhi = zcode(r, x1, y1);
     /* the code range also holds points outside the box: skip those cheaply */
 #define IN_BOX(q) (PX(r->ring[q]) >= x0 && PX(r->ring[q]) <= x1 && PY(r->ring[q]) >= y0 && PY(r->ring[q]) <= y1)
+    if (r->g) {
+        const clip_grid *g = r->g;
+        uint32_t r0 = cell_coord(y0, g->y0, g->scale, g->rows);
+        uint32_t r1 = cell_coord(y1, g->y0, g->scale, g->rows);
+        uint32_t c0 = cell_coord(x0, g->x0, g->scale, g->cols);
+        uint32_t c1 = cell_coord(x1, g->x0, g->scale, g->cols);
+        for (uint32_t k = r0; k <= r1; k++)
+            for (uint32_t cc = c0; cc <= c1; cc++)
+                for (uint32_t q = g->head[k * g->cols + cc]; q != UINT32_MAX; q = g->cnx[q])
+                    if (q != a && q != i && q != c && IN_BOX(q) && blocks(r, a, i, c, q)) return 0;
+        return 1;
+    }
+    uint32_t zlo = zcode(r, x0, y0), zhi = zcode(r, x1, y1);
     for (uint32_t q = r->pz[i]; q != UINT32_MAX && r->z[q] >= zlo; q = r->pz[q])
         if (q != a && q != c && IN_BOX(q) && blocks(r, a, i, c, q)) return 0;
     for (uint32_t q = r->nz[i]; q != UINT32_MAX && r->z[q] <= zhi; q = r->nz[q])
@@ -625,7 +707,7 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
     /* ring, nx, pv; for big rings also z, nz, pz and the sort's 2 cap uint64 */
     uint32_t *ring = fcti_malloc_array(cap ? cap : 1, (big ? 10 : 3) * sizeof(uint32_t));
     if (!ring) return FCT_ERR_NOMEM;
-    clip_ring r = {pts, ring, ring + cap, ring + 2 * cap, NULL, NULL, NULL, 0, 0, 0};
+    clip_ring r = {pts, ring, ring + cap, ring + 2 * cap, NULL, NULL, NULL, 0, 0, 0, NULL};
     uint32_t *nx = r.nx, *pv = r.pv;
     int len = fcti_bridge_holes(ring, pts, loop_offsets, n_loops);
     if (len < 0) {
@@ -641,7 +723,12 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
         nx[i] = (i + 1) % L;
         pv[i] = (i + L - 1) % L;
     }
-    if (big && L >= Z_MIN_RING) {
+    clip_grid grid;
+    memset(&grid, 0, sizeof grid);
+    if (big && L >= grid_min_ring && grid_build(&grid, pts, ring, L) == 0) {
+        r.g = &grid;
+        r.z = NULL;
+    } else if (big && L >= Z_MIN_RING) {
         r.z = ring + 3 * cap, r.nz = ring + 4 * cap, r.pz = ring + 5 * cap;
         z_index(&r, L, (uint64_t *)(void *)(ring + 6 * cap));
     }
@@ -681,6 +768,12 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
             if (r.pz[found] != UINT32_MAX) r.nz[r.pz[found]] = r.nz[found];
             if (r.nz[found] != UINT32_MAX) r.pz[r.nz[found]] = r.pz[found];
         }
+        if (r.g) {
+            clip_grid *g = r.g;
+            if (g->cpv[found] != UINT32_MAX) g->cnx[g->cpv[found]] = g->cnx[found];
+            else g->head[g->cell[found]] = g->cnx[found];
+            if (g->cnx[found] != UINT32_MAX) g->cpv[g->cnx[found]] = g->cpv[found];
+        }
         remaining--;
         cur = c;
     }
@@ -690,5 +783,7 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
     k++;
 #undef P
     free(ring);
+    free(grid.head);
+    free(grid.cnx);
     return (int)k;
 }

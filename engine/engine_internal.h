@@ -241,6 +241,11 @@ int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_of
  * Not thread-safe: set it before any bridging. */
 void fcti_bridge_index_threshold(uint32_t holes);
 
+/* From which ring length fcti_earclip finds blocking vertices through a cell
+ * grid instead of z order (4096 by default, 0 restores it; at least 16
+ * takes effect); for tests, which compare the two.  Not thread-safe. */
+void fcti_earclip_grid_threshold(uint32_t ring_len);
+
 /* Ear-clip the polygon with holes into triangles (point indices, counter-
  * clockwise) written to tri[0 .. 3 * (n + 2 (n_loops - 1) - 2)); returns
  * the number of triangles.  Never fails on degenerate input (collinear,

@@ -379,6 +379,46 @@ static void test_bridge_index(void)
     CHECK_EQ_INT(bad, 0);
 }
 
+/* The ear test's cell grid (rings of 4096 and more) and its z order give
+ * the same triangles: they only choose which vertices to try. */
+static void test_clip_grid_same(void)
+{
+    uint64_t s = 5;
+    int same = 0, cases = 0;
+    for (int round = 0; round < 8; round++) {
+        int k = 4 + 5 * round, jitter = round % 2;
+        uint32_t cap = 4 * (uint32_t)(k * k + 1);
+        double *pts = malloc(sizeof(double) * 2 * cap);
+        uint32_t *off = malloc(sizeof(uint32_t) * (uint32_t)(k * k + 2));
+        uint32_t nl = perforated(pts, off, k, jitter, &s);
+        uint32_t L = cap + 2 * (nl - 1);
+        uint32_t *t1 = malloc(sizeof(uint32_t) * 3 * L), *t2 = malloc(sizeof(uint32_t) * 3 * L);
+        fcti_earclip_grid_threshold(UINT32_MAX); /* z order */
+        int n1 = fcti_earclip(t1, pts, off, nl);
+        fcti_earclip_grid_threshold(16); /* the grid */
+        int n2 = fcti_earclip(t2, pts, off, nl);
+        fcti_earclip_grid_threshold(0);
+        cases++;
+        same += n1 == n2 && n1 > 0 && !memcmp(t1, t2, sizeof(uint32_t) * 3 * (size_t)n1);
+        free(pts), free(off), free(t1), free(t2);
+    }
+    for (int round = 0; round < 40; round++) {
+        random_holes_poly(&P, &s);
+        uint32_t L = P.n + 2 * (P.n_loops - 1), t1[3 * 8192], t2[3 * 8192];
+        fcti_earclip_grid_threshold(UINT32_MAX);
+        int n1 = fcti_earclip(t1, P.pts, P.off, P.n_loops);
+        fcti_earclip_grid_threshold(16);
+        int n2 = fcti_earclip(t2, P.pts, P.off, P.n_loops);
+        char what[64];
+        snprintf(what, sizeof what, "grid: random holes round %d", round);
+        check_clip(&P, 1, what);
+        fcti_earclip_grid_threshold(0);
+        cases++;
+        same += n1 == n2 && n1 == (int)L - 2 && !memcmp(t1, t2, sizeof(uint32_t) * 3 * (size_t)n1);
+    }
+    CHECK_MSG(same == cases, "grid and z order agree on %d of %d polygons", same, cases);
+}
+
 static void test_large_star(void)
 {
     memset(&P, 0, sizeof P);
@@ -433,4 +473,4 @@ static void test_mesh_polygon_faces(void)
 
 FCT_TESTS(TEST(test_square_and_hole), TEST(test_many_holes), TEST(test_l_and_comb),
           TEST(test_collinear_repeated), TEST(test_pinched), TEST(test_self_intersecting_terminates),
-          TEST(test_random_holes), TEST(test_bridge_index), TEST(test_large_star), TEST(test_mesh_polygon_faces))
+          TEST(test_random_holes), TEST(test_bridge_index), TEST(test_clip_grid_same), TEST(test_large_star), TEST(test_mesh_polygon_faces))
