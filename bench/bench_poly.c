@@ -220,7 +220,11 @@ static void case_plate(int k)
     uint32_t nv = (uint32_t)((g + 1) * (g + 1)), nt = 2u * (uint32_t)(g * g - k * k), t = 0;
     double *pos = malloc(sizeof(double) * 3 * nv);
     uint32_t *tri = malloc(sizeof(uint32_t) * 3 * nt);
-    if (!pos || !tri) return;
+    if (!pos || !tri) {
+        free(pos);
+        free(tri);
+        return;
+    }
     for (int y = 0, v = 0; y <= g; y++)
         for (int x = 0; x <= g; x++, v++) pos[3 * v] = x, pos[3 * v + 1] = y, pos[3 * v + 2] = 0;
     for (int y = 0; y < g; y++)
