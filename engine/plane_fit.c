@@ -197,16 +197,52 @@ static int fast_normal(const double C[9], const double n0[3], double x[3], doubl
     return 1;
 }
 
+/* Three boundary points (a one-triangle region, the commonest region on
+ * finely curved meshes: over half of them on the CGAL dragon at 0.985) lie
+ * on one plane exactly, so the smallest eigenvector of their covariance is
+ * their cross product's direction: computed directly, with no covariance or
+ * iteration.  Fills x (unit, not yet oriented) and returns 1; returns 0 for
+ * the general path when the points are nearly collinear, where the
+ * eigenvector is ill-determined and the general path's rule (the mean
+ * normal within the principal span) applies.  For three points centred on c
+ * the covariance's two nonzero eigenvalues have product |cross|^2 / 3 and
+ * sum T (the squared distances to c), so lambda1 / lambda2 >= D / T^2 and
+ * the test below keeps this path far from the general path's 1e-9 cut. */
+static int three_point_normal(const fct_polygonization *p, uint32_t r, const double c[3],
+                              double x[3])
+{
+    const double *pos = p->mesh->positions;
+    uint32_t l0 = p->region_loops[r];
+    if (p->region_loops[r + 1] != l0 + 1) return 0;
+    const uint32_t *ids = p->loop_verts + p->loop_offsets[l0];
+    const double *a = pos + 3 * (size_t)ids[0], *b = pos + 3 * (size_t)ids[1],
+                 *e = pos + 3 * (size_t)ids[2];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double v[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]};
+    double q[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    double T = 0.0;
+    for (int k = 0; k < 3; k++) {
+        double da = a[k] - c[k], db = b[k] - c[k], de = e[k] - c[k];
+        T += da * da + db * db + de * de;
+    }
+    double D = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]) / 3.0;
+    if (!(T > 0) || !isfinite(T) || !isfinite(D) || !(D > 1e-6 * T * T)) return 0;
+    double l = sqrt(3.0 * D);
+    x[0] = q[0] / l, x[1] = q[1] / l, x[2] = q[2] / l;
+    return 1;
+}
+
 static void fit_one(fct_polygonization *p, uint32_t r)
 {
     double s[3] = {0, 0, 0}, C[9] = {0};
     uint32_t n = 0;
     region_points(p, r, NULL, s, &n);
     double c[3] = {s[0] / n, s[1] / n, s[2] / n};
-    region_points(p, r, c, C, &n);
-    double w[3], V[9];
     const double *mn = p->normal + 3 * (size_t)r;
     double nr[3];
+    if (n == 3 && three_point_normal(p, r, c, nr)) goto orient;
+    region_points(p, r, c, C, &n);
+    double w[3], V[9];
     if (fast_normal(C, mn, nr, w) && w[1] - w[0] > 1e-9 * w[2]) {
         V[0] = nr[0], V[3] = nr[1], V[6] = nr[2]; /* only column 0 is used below */
     } else {
@@ -226,6 +262,7 @@ static void fit_one(fct_polygonization *p, uint32_t r)
         double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
         if (l > 1e-12) nr[0] = q[0] / l, nr[1] = q[1] / l, nr[2] = q[2] / l;
     }
+orient:
     if (nr[0] * mn[0] + nr[1] * mn[1] + nr[2] * mn[2] < 0) nr[0] = -nr[0], nr[1] = -nr[1], nr[2] = -nr[2];
     double *pl = p->plane + 4 * (size_t)r;
     pl[0] = nr[0], pl[1] = nr[1], pl[2] = nr[2];
