@@ -153,30 +153,42 @@ static void region_points(const fct_polygonization *p, uint32_t r, const double 
 }
 
 /* Fast path for the smallest eigenvector of the covariance C (upper
- * triangle): inverse iteration with the adjugate (adj C = det C . C^-1, no
- * division; exact in one step when the points are coplanar, C singular),
- * started from the region's mean normal n0.  Each step shrinks the error by
- * lambda0 / lambda1, tiny for nearly planar boundaries.  Fills x and the
+ * triangle): Rayleigh quotient iteration started from the region's mean
+ * normal n0.  Each step multiplies by the adjugate of C - rho I, rho the
+ * Rayleigh quotient of the current vector: adj(C - rho I) is
+ * det(C - rho I) (C - rho I)^-1 without the division, so it stays finite
+ * (rank one, along the eigenvector) as rho reaches lambda0, and the error
+ * falls cubically: two or three steps where plain inverse iteration
+ * (rho = 0, error times lambda0 / lambda1 per step) took five to seven on
+ * curved meshes and often did not converge in eight.  Fills x and the
  * eigenvalues w (lambda0 as the Rayleigh quotient, lambda1 <= lambda2 of C
  * restricted to the plane) and returns 1; returns 0, for the Jacobi path,
  * when it does not converge in a few steps, lands on a larger eigenvalue, or
- * the adjugate is too small to be accurate (nearly collinear points). */
+ * the eigenvalues are too close to tell apart (nearly collinear points). */
 static int fast_normal(const double C[9], const double n0[3], double x[3], double w[3])
 {
     double tr = C[0] + C[4] + C[8];
     if (!(tr > 0) || !isfinite(tr) || !(n0[0] != 0 || n0[1] != 0 || n0[2] != 0)) return 0;
     double s = 1.0 / tr;
     double a = C[0] * s, b = C[1] * s, c = C[2] * s, d = C[4] * s, e = C[5] * s, f = C[8] * s;
-    double A0 = d * f - e * e, A1 = c * e - b * f, A2 = b * e - c * d;
-    double A4 = a * f - c * c, A5 = b * c - a * e, A8 = a * d - b * b;
+#define QF(p, q)                                                                                \
+    ((p)[0] * (a * (q)[0] + b * (q)[1] + c * (q)[2]) + (p)[1] * (b * (q)[0] + d * (q)[1] + e * (q)[2]) + \
+     (p)[2] * (c * (q)[0] + e * (q)[1] + f * (q)[2]))
     x[0] = n0[0], x[1] = n0[1], x[2] = n0[2];
     int conv = 0;
-    for (int it = 0; it < 8 && !conv; it++) {
+    for (int it = 0; it < 6 && !conv; it++) {
+        double rho = QF(x, x);
+        double as = a - rho, ds = d - rho, fs = f - rho;
+        double A0 = ds * fs - e * e, A1 = c * e - b * fs, A2 = b * e - c * ds;
+        double A4 = as * fs - c * c, A5 = b * c - as * e, A8 = as * ds - b * b;
         double y[3] = {A0 * x[0] + A1 * x[1] + A2 * x[2], A1 * x[0] + A4 * x[1] + A5 * x[2],
                        A2 * x[0] + A5 * x[1] + A8 * x[2]};
-        double l = sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
-        if (!(l > 1e-200) || !isfinite(l)) return 0;
-        y[0] /= l, y[1] /= l, y[2] /= l;
+        double l2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+        if (!(l2 > 1e-300) || !isfinite(l2)) return 0;
+        /* The shifted adjugate's sign follows det(C - rho I): keep the
+         * direction of x so the step test below compares like with like. */
+        double inv = (y[0] * x[0] + y[1] * x[1] + y[2] * x[2] < 0 ? -1.0 : 1.0) / sqrt(l2);
+        y[0] *= inv, y[1] *= inv, y[2] *= inv;
         double dx = y[0] - x[0], dy = y[1] - x[1], dz = y[2] - x[2];
         conv = dx * dx + dy * dy + dz * dz < 1e-28;
         x[0] = y[0], x[1] = y[1], x[2] = y[2];
@@ -184,9 +196,6 @@ static int fast_normal(const double C[9], const double n0[3], double x[3], doubl
     if (!conv) return 0;
     double u[3], v[3];
     fcti_plane_basis(x, u, v);
-#define QF(p, q)                                                                                \
-    ((p)[0] * (a * (q)[0] + b * (q)[1] + c * (q)[2]) + (p)[1] * (b * (q)[0] + d * (q)[1] + e * (q)[2]) + \
-     (p)[2] * (c * (q)[0] + e * (q)[1] + f * (q)[2]))
     double l0 = QF(x, x), puu = QF(u, u), puv = QF(u, v), pvv = QF(v, v);
 #undef QF
     double mid = 0.5 * (puu + pvv), h = 0.5 * (puu - pvv);
