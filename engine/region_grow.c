@@ -282,8 +282,12 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                 }
             }
             if (!inline_sums) {
-                /* Same triangles, same order, same arithmetic as inline. */
-                for (uint32_t i = p->region_tri_offsets[r]; i < tail; i++) {
+                /* Same triangles, same order, same arithmetic as inline.
+                 * The seed's sums come from gs (its cross product, area and
+                 * corners do not depend on cmp): one geometry fewer per
+                 * region, which on the smallest regions is a third. */
+                accumulate(&g, &gs, 0);
+                for (uint32_t i = p->region_tri_offsets[r] + 1; i < tail; i++) {
                     tri_geo gt;
                     tri_geo_get(&gt, m, NULL, queue[i]);
                     accumulate(&g, &gt, 0);
