@@ -15,7 +15,10 @@
  * the corner where their planes meet, one on two regions near their common
  * line, so polygons stay flat where planes meet.
  *
- * Incarnations are gathered in a vertex -> regions list (counting pass,
+ * The average is summed region by region straight into the output vertices
+ * (each region adds its projections), in O(P_s) time with no list.  The
+ * least-squares placement needs each vertex's planes together, so its
+ * incarnations are gathered in a vertex -> regions list (counting pass,
  * offsets, fill pass): O(P_s) time and memory, no per-vertex allocation. */
 #include "poly_internal.h"
 
@@ -93,6 +96,37 @@ static void gather(const fct_polygonization *p, uint32_t *last, uint32_t *inc_of
     }
 }
 
+/* FCT_PLACE_AVERAGE: every output vertex becomes the mean of its
+ * projections on the planes of the distinct regions it bounds.  cnt has
+ * n_vout zeroed entries, last n_vout (any contents). */
+static void average_scatter(fct_polygonization *p, uint32_t *last, uint32_t *cnt)
+{
+    const double *pos = p->mesh->positions;
+    double *acc = p->vertices;
+    const uint32_t nv = p->n_vout;
+    for (uint32_t v = 0; v < nv; v++) last[v] = FCT_NONE;
+    memset(acc, 0, 3 * (size_t)nv * sizeof *acc);
+    for (uint32_t r = 0; r < p->n_regions; r++) {
+        uint32_t a = p->loop_offsets[p->region_loops[r]];
+        uint32_t b = p->loop_offsets[p->region_loops[r + 1]];
+        const double *pl = p->plane + 4 * (size_t)r;
+        for (uint32_t i = a; i < b; i++) {
+            uint32_t v = p->loop_verts[i];
+            if (last[v] == r) continue;
+            last[v] = r;
+            const double *x = pos + 3 * (size_t)p->vertex_source[v];
+            double s = pl[0] * x[0] + pl[1] * x[1] + pl[2] * x[2] + pl[3];
+            double *o = acc + 3 * (size_t)v;
+            for (int k = 0; k < 3; k++) o[k] += x[k] - s * pl[k];
+            cnt[v]++;
+        }
+    }
+    for (uint32_t v = 0; v < nv; v++) {
+        double *o = acc + 3 * (size_t)v;
+        for (int k = 0; k < 3; k++) o[k] /= cnt[v];
+    }
+}
+
 int fcti_place_vertices(fct_polygonization *p)
 {
     const fct_mesh *m = p->mesh;
@@ -138,6 +172,15 @@ int fcti_place_vertices(fct_polygonization *p)
     free(on_loop);
     for (size_t i = 0; i < ps; i++) p->loop_verts[i] = vmap[p->loop_verts[i]];
 
+    const int lsq = p->opts.place == FCT_PLACE_LSQ;
+    const double w = p->opts.lsq_weight;
+    if (!lsq) {
+        /* The average needs no vertex -> regions lists: each region adds
+         * its incarnations into its vertices' sums, in region order, which
+         * is the order the lists would have held (same bits). */
+        average_scatter(p, last, inc_off);
+        goto areas;
+    }
     /* Count incarnations (distinct regions per vertex), then fill. */
     gather(p, last, inc_off, NULL);
     for (uint32_t v = 0; v < nv; v++) inc_off[v + 1] += inc_off[v];
@@ -148,8 +191,6 @@ int fcti_place_vertices(fct_polygonization *p)
     }
     gather(p, last, inc_off, inc);
     /* inc_off[v] now holds the end of v's list; its start is inc_off[v-1]. */
-    const int lsq = p->opts.place == FCT_PLACE_LSQ;
-    const double w = p->opts.lsq_weight;
     for (uint32_t v = 0; v < nv; v++) {
         uint32_t a = v ? inc_off[v - 1] : 0, b = inc_off[v];
         const double *x = m->positions + 3 * (size_t)p->vertex_source[v];
@@ -181,6 +222,7 @@ int fcti_place_vertices(fct_polygonization *p)
                 for (int k = 0; k < 3; k++) o[k] += y[k];
         }
     }
+areas:
     rc = poly_areas(p);
 done:
     free(vmap);
