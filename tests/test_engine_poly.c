@@ -768,6 +768,42 @@ static void test_planes_are_tls(void)
         }
 }
 
+/* Two triangles hinged on a shared edge, the second tilted so the cosine
+ * between their normals is just above or just below eps: they form one
+ * region exactly when the cosine is at least eps, for positive, zero and
+ * negative eps, at unit size and at sizes whose squared cross products
+ * leave double's normal range (growth's squared test and its exact
+ * fallback), and with the second triangle seeding (order swapped). */
+static void test_angle_threshold(void)
+{
+    const double epss[5] = {0.985, 0.905, 0.3, 0.0, -0.6};
+    const double scales[3] = {1.0, 1e-80, 1e80};
+    for (int ie = 0; ie < 5; ie++)
+        for (int is = 0; is < 3; is++)
+            for (int above = 0; above < 2; above++)
+                for (int swap = 0; swap < 2; swap++) {
+                    double eps = epss[ie];
+                    /* 1e-7 in the angle moves the cosine by ~1e-7 sin: far beyond rounding. */
+                    double phi = acos(eps) + (above ? -1e-7 : 1e-7);
+                    double pos[12] = {0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -cos(phi), sin(phi)};
+                    for (int k = 0; k < 12; k++) pos[k] *= scales[is];
+                    uint32_t tri[6] = {0, 1, 2, 1, 0, 3};
+                    if (swap) {
+                        uint32_t t2[6] = {1, 0, 3, 0, 1, 2};
+                        memcpy(tri, t2, sizeof tri);
+                    }
+                    fct_mesh *m = NULL;
+                    CHECK_EQ_INT(fct_mesh_new_copy(&m, 4, pos, 2, NULL, tri, NULL), 0);
+                    run r;
+                    fct_poly_opts o = opts_eps(eps);
+                    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+                    CHECK_MSG(r.rep.n_polygons == (above ? 1u : 2u),
+                              "eps %g scale %g cos %s eps (swap %d): %u polygons", eps,
+                              scales[is], above ? "above" : "below", swap, r.rep.n_polygons);
+                    run_free(&r);
+                }
+}
+
 static void test_bad_arguments(void)
 {
     fct_mesh *m = NULL, *m2 = NULL;
@@ -877,4 +913,4 @@ FCT_TESTS(TEST(test_reentrant_and_deterministic), TEST(test_cube_interior_split)
           TEST(test_base_vs_mean_rule), TEST(test_lsq_flatter_than_average),
           TEST(test_distance_bound), TEST(test_smoothing_resists_noise),
           TEST(test_bad_arguments), TEST(test_report_measures), TEST(test_extreme_scales),
-          TEST(test_planes_are_tls))
+          TEST(test_planes_are_tls), TEST(test_angle_threshold))
