@@ -148,6 +148,33 @@ static void finish_region(fct_polygonization *p, uint32_t r, const grow_acc *g)
     }
 }
 
+/* The base rule's angle test of triangle u against the unit base normal nb,
+ * decided on u's cross product c itself: cos >= thr is c.nb >= thr |c|,
+ * compared squared, so no square root or division lies between the loads
+ * and the branch (they were most of the test's latency).  Only when |c|^2 is
+ * in double's normal range, where this answers as the unit-normal test does
+ * up to its rounding; returns 0 otherwise (tiny, huge, degenerate or not
+ * finite: the caller's exact path), else sets *ok and returns 1. */
+static inline int base_test(const fct_mesh *m, uint32_t u, const double nb[3], double thr,
+                            double thr2, int *ok)
+{
+    const uint32_t *tv = m->triangles + 3 * (size_t)u;
+    const double *a = m->positions + 3 * (size_t)tv[0];
+    const double *b = m->positions + 3 * (size_t)tv[1];
+    const double *e = m->positions + 3 * (size_t)tv[2];
+    double du[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double dw[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]};
+    double c0 = du[1] * dw[2] - du[2] * dw[1];
+    double c1 = du[2] * dw[0] - du[0] * dw[2];
+    double c2 = du[0] * dw[1] - du[1] * dw[0];
+    double ss = c0 * c0 + c1 * c1 + c2 * c2;
+    if (!(ss >= DBL_MIN && ss <= DBL_MAX)) return 0;
+    double dot = c0 * nb[0] + c1 * nb[1] + c2 * nb[2];
+    /* |dot| <= |c|: dot^2 overflows only when cos is 1 within rounding. */
+    *ok = thr >= 0 ? dot >= 0 && dot * dot >= thr2 * ss : dot >= 0 || dot * dot <= thr2 * ss;
+    return 1;
+}
+
 typedef struct grow_state {
     uint32_t cap, nr, tail;
     size_t n_border, n_open;
@@ -178,6 +205,7 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
     uint32_t *region = p->tri_region, *queue = p->region_tris;
     uint64_t *border = p->he_border;
     uint32_t nr = st->nr, tail = st->tail;
+    const double thr2 = thr * thr;
     size_t n_border = 0, n_open = 0;
     int rc = FCT_OK;
     /* The marks are listed too, in BFS order, for the loop walk (a
@@ -255,22 +283,24 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                         MARK(h);
                         continue;
                     }
-                    tri_geo gu;
-                    tri_geo_get(&gu, m, cmp, u);
-                    const double *nu = gu.n;
                     int ok = 1;
-                    if (nu[0] != 0 || nu[1] != 0 || nu[2] != 0) {
-                        double d;
-                        if (inline_sums && mean_rule) {
-                            double l = fcti_norm3(g.cn);
-                            d = l > 0 ? (nu[0] * g.cn[0] + nu[1] * g.cn[1] + nu[2] * g.cn[2]) / l
-                                      : 0.0;
-                        } else {
-                            d = nu[0] * nb[0] + nu[1] * nb[1] + nu[2] * nb[2];
+                    tri_geo gu;
+                    if (inline_sums || cmp || !base_test(m, u, nb, thr, thr2, &ok)) {
+                        tri_geo_get(&gu, m, cmp, u);
+                        const double *nu = gu.n;
+                        if (nu[0] != 0 || nu[1] != 0 || nu[2] != 0) {
+                            double d;
+                            if (inline_sums && mean_rule) {
+                                double l = fcti_norm3(g.cn);
+                                d = l > 0 ? (nu[0] * g.cn[0] + nu[1] * g.cn[1] + nu[2] * g.cn[2]) / l
+                                          : 0.0;
+                            } else {
+                                d = nu[0] * nb[0] + nu[1] * nb[1] + nu[2] * nb[2];
+                            }
+                            ok = d >= thr;
                         }
-                        ok = d >= thr;
+                        if (inline_sums && ok && dmax > 0) ok = within_dist(&g, &gu, dmax);
                     }
-                    if (inline_sums && ok && dmax > 0) ok = within_dist(&g, &gu, dmax);
                     if (!ok) {
                         region[u] = r | FCTI_UNASSIGNED;
                         MARK(h);
