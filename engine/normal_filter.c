@@ -15,15 +15,7 @@
 
 double fcti_tri_cross(const fct_mesh *m, uint32_t t, double c[3])
 {
-    const uint32_t *v = m->triangles + 3 * (size_t)t;
-    const double *p = m->positions + 3 * (size_t)v[0];
-    const double *q = m->positions + 3 * (size_t)v[1];
-    const double *r = m->positions + 3 * (size_t)v[2];
-    double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-    double w[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-    c[0] = u[1] * w[2] - u[2] * w[1];
-    c[1] = u[2] * w[0] - u[0] * w[2];
-    c[2] = u[0] * w[1] - u[1] * w[0];
+    fcti_tri_cross_raw(m, t, c);
     return fcti_norm3(c);
 }
 

@@ -58,8 +58,22 @@ struct fct_polygonization {
     double t_grow, t_boundary, t_fit, t_place;
 };
 
-/* Cross product (q - p) x (r - p) of triangle t into c; returns its length
- * (twice the area). */
+/* Cross product (q - p) x (r - p) of triangle t into c (no length: growth's
+ * angle test avoids the square root). */
+static inline void fcti_tri_cross_raw(const fct_mesh *m, uint32_t t, double c[3])
+{
+    const uint32_t *v = m->triangles + 3 * (size_t)t;
+    const double *p = m->positions + 3 * (size_t)v[0];
+    const double *q = m->positions + 3 * (size_t)v[1];
+    const double *r = m->positions + 3 * (size_t)v[2];
+    double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+    double w[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+    c[0] = u[1] * w[2] - u[2] * w[1];
+    c[1] = u[2] * w[0] - u[0] * w[2];
+    c[2] = u[0] * w[1] - u[1] * w[0];
+}
+
+/* The same into c; returns its length (twice the area). */
 double fcti_tri_cross(const fct_mesh *m, uint32_t t, double c[3]);
 
 /* Unit face normals of m's triangles into n (3 per triangle); a triangle of

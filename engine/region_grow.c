@@ -158,18 +158,11 @@ static void finish_region(fct_polygonization *p, uint32_t r, const grow_acc *g)
 static inline int base_test(const fct_mesh *m, uint32_t u, const double nb[3], double thr,
                             double thr2, int *ok)
 {
-    const uint32_t *tv = m->triangles + 3 * (size_t)u;
-    const double *a = m->positions + 3 * (size_t)tv[0];
-    const double *b = m->positions + 3 * (size_t)tv[1];
-    const double *e = m->positions + 3 * (size_t)tv[2];
-    double du[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    double dw[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]};
-    double c0 = du[1] * dw[2] - du[2] * dw[1];
-    double c1 = du[2] * dw[0] - du[0] * dw[2];
-    double c2 = du[0] * dw[1] - du[1] * dw[0];
-    double ss = c0 * c0 + c1 * c1 + c2 * c2;
+    double c[3];
+    fcti_tri_cross_raw(m, u, c);
+    double ss = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
     if (!(ss >= DBL_MIN && ss <= DBL_MAX)) return 0;
-    double dot = c0 * nb[0] + c1 * nb[1] + c2 * nb[2];
+    double dot = c[0] * nb[0] + c[1] * nb[1] + c[2] * nb[2];
     /* |dot| <= |c|: dot^2 overflows only when cos is 1 within rounding. */
     *ok = thr >= 0 ? dot >= 0 && dot * dot >= thr2 * ss : dot >= 0 || dot * dot <= thr2 * ss;
     return 1;
