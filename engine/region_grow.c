@@ -60,6 +60,24 @@ typedef struct tri_geo {
     double n[3]; /* compared normal: cmp[t] or c / len; zero when degenerate */
 } tri_geo;
 
+/* What the sums need of triangle t: corners, cross product, its length
+ * (zero when degenerate or not finite, as tri_geo_get), and no normal. */
+static inline void tri_geo_sums(tri_geo *g, const fct_mesh *m, uint32_t t)
+{
+    const uint32_t *v = m->triangles + 3 * (size_t)t;
+    g->p = m->positions + 3 * (size_t)v[0];
+    g->q = m->positions + 3 * (size_t)v[1];
+    g->r = m->positions + 3 * (size_t)v[2];
+    fcti_tri_cross_raw(m, t, g->c);
+    double len = fcti_norm3(g->c);
+    if (len > 0 && isfinite(len)) {
+        g->len = len;
+    } else {
+        g->len = 0.0;
+        g->c[0] = g->c[1] = g->c[2] = 0.0;
+    }
+}
+
 static inline void tri_geo_get(tri_geo *g, const fct_mesh *m, const double *cmp, uint32_t t)
 {
     const uint32_t *v = m->triangles + 3 * (size_t)t;
@@ -312,7 +330,7 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                 accumulate(&g, &gs, 0);
                 for (uint32_t i = p->region_tri_offsets[r] + 1; i < tail; i++) {
                     tri_geo gt;
-                    tri_geo_get(&gt, m, NULL, queue[i]);
+                    tri_geo_sums(&gt, m, queue[i]);
                     accumulate(&g, &gt, 0);
                 }
             }
