@@ -127,11 +127,61 @@ static void average_scatter(fct_polygonization *p, uint32_t *last, uint32_t *cnt
     }
 }
 
+/* FCT_PLACE_LSQ: every output vertex gets the least-squares point of the
+ * planes of the distinct regions it bounds, pulled toward their average.
+ * The planes of a vertex are needed together, so they are gathered first
+ * into a vertex -> regions list.  inc_off has n_vout + 1 zeroed entries,
+ * last n_vout (any contents). */
+static int place_lsq(fct_polygonization *p, uint32_t *last, uint32_t *inc_off)
+{
+    const double *pos = p->mesh->positions;
+    const uint32_t nv = p->n_vout;
+    const double w = p->opts.lsq_weight;
+    /* Count incarnations (distinct regions per vertex), then fill. */
+    gather(p, last, inc_off, NULL);
+    for (uint32_t v = 0; v < nv; v++) inc_off[v + 1] += inc_off[v];
+    uint32_t *inc = fcti_malloc_array(inc_off[nv], sizeof(uint32_t));
+    if (!inc) return FCT_ERR_NOMEM;
+    gather(p, last, inc_off, inc);
+    /* inc_off[v] now holds the end of v's list; its start is inc_off[v-1]. */
+    for (uint32_t v = 0; v < nv; v++) {
+        uint32_t a = v ? inc_off[v - 1] : 0, b = inc_off[v];
+        const double *x = pos + 3 * (size_t)p->vertex_source[v];
+        double avg[3] = {0, 0, 0};
+        double M[9] = {0}, rhs[3] = {0, 0, 0};
+        for (uint32_t i = a; i < b; i++) {
+            const double *pl = p->plane + 4 * (size_t)inc[i];
+            double s = pl[0] * x[0] + pl[1] * x[1] + pl[2] * x[2] + pl[3];
+            for (int k = 0; k < 3; k++) avg[k] += x[k] - s * pl[k];
+            M[0] += pl[0] * pl[0], M[1] += pl[0] * pl[1], M[2] += pl[0] * pl[2];
+            M[4] += pl[1] * pl[1], M[5] += pl[1] * pl[2], M[8] += pl[2] * pl[2];
+            for (int k = 0; k < 3; k++) rhs[k] -= pl[3] * pl[k];
+        }
+        double *o = p->vertices + 3 * (size_t)v;
+        uint32_t cnt = b - a;
+        for (int k = 0; k < 3; k++) o[k] = cnt ? avg[k] / cnt : x[k];
+        if (cnt > 1) {
+            /* Solve for the offset from the average: better conditioned
+             * when the model sits far from the origin. */
+            double y[3];
+            double Ms[9] = {M[0] + w, M[1], M[2], M[1], M[4] + w, M[5], M[2], M[5], M[8] + w};
+            double r2[3]; /* rhs - N a, N = sum n n^T */
+            for (int k = 0; k < 3; k++)
+                r2[k] = rhs[k] - (Ms[3 * k] * o[0] + Ms[3 * k + 1] * o[1] + Ms[3 * k + 2] * o[2]) +
+                        w * o[k];
+            if (solve_spd3(Ms, r2, y))
+                for (int k = 0; k < 3; k++) o[k] += y[k];
+        }
+    }
+    free(inc);
+    return FCT_OK;
+}
+
 int fcti_place_vertices(fct_polygonization *p)
 {
     const fct_mesh *m = p->mesh;
     int rc = FCT_OK;
-    uint32_t *vmap = NULL, *last = NULL, *inc_off = NULL, *inc = NULL;
+    uint32_t *vmap = NULL, *last = NULL, *inc_off = NULL;
     const size_t ps = p->polygon_space;
 
     /* Loop vertices are marked in a bitset (an eighth of a word per input
@@ -172,62 +222,18 @@ int fcti_place_vertices(fct_polygonization *p)
     free(on_loop);
     for (size_t i = 0; i < ps; i++) p->loop_verts[i] = vmap[p->loop_verts[i]];
 
-    const int lsq = p->opts.place == FCT_PLACE_LSQ;
-    const double w = p->opts.lsq_weight;
-    if (!lsq) {
+    if (p->opts.place == FCT_PLACE_LSQ) {
+        rc = place_lsq(p, last, inc_off);
+    } else {
         /* The average needs no vertex -> regions lists: each region adds
          * its incarnations into its vertices' sums, in region order, which
          * is the order the lists would have held (same bits). */
         average_scatter(p, last, inc_off);
-        goto areas;
     }
-    /* Count incarnations (distinct regions per vertex), then fill. */
-    gather(p, last, inc_off, NULL);
-    for (uint32_t v = 0; v < nv; v++) inc_off[v + 1] += inc_off[v];
-    inc = fcti_malloc_array(inc_off[nv], sizeof(uint32_t));
-    if (!inc) {
-        rc = FCT_ERR_NOMEM;
-        goto done;
-    }
-    gather(p, last, inc_off, inc);
-    /* inc_off[v] now holds the end of v's list; its start is inc_off[v-1]. */
-    for (uint32_t v = 0; v < nv; v++) {
-        uint32_t a = v ? inc_off[v - 1] : 0, b = inc_off[v];
-        const double *x = m->positions + 3 * (size_t)p->vertex_source[v];
-        double avg[3] = {0, 0, 0};
-        double M[9] = {0}, rhs[3] = {0, 0, 0};
-        for (uint32_t i = a; i < b; i++) {
-            const double *pl = p->plane + 4 * (size_t)inc[i];
-            double s = pl[0] * x[0] + pl[1] * x[1] + pl[2] * x[2] + pl[3];
-            for (int k = 0; k < 3; k++) avg[k] += x[k] - s * pl[k];
-            if (lsq) {
-                M[0] += pl[0] * pl[0], M[1] += pl[0] * pl[1], M[2] += pl[0] * pl[2];
-                M[4] += pl[1] * pl[1], M[5] += pl[1] * pl[2], M[8] += pl[2] * pl[2];
-                for (int k = 0; k < 3; k++) rhs[k] -= pl[3] * pl[k];
-            }
-        }
-        double *o = p->vertices + 3 * (size_t)v;
-        uint32_t cnt = b - a;
-        for (int k = 0; k < 3; k++) o[k] = cnt ? avg[k] / cnt : x[k];
-        if (lsq && cnt > 1) {
-            /* Solve for the offset from the average: better conditioned
-             * when the model sits far from the origin. */
-            double y[3];
-            double Ms[9] = {M[0] + w, M[1], M[2], M[1], M[4] + w, M[5], M[2], M[5], M[8] + w};
-            double r2[3]; /* rhs - N a, N = sum n n^T */
-            for (int k = 0; k < 3; k++)
-                r2[k] = rhs[k] - (Ms[3 * k] * o[0] + Ms[3 * k + 1] * o[1] + Ms[3 * k + 2] * o[2]) +
-                        w * o[k];
-            if (solve_spd3(Ms, r2, y))
-                for (int k = 0; k < 3; k++) o[k] += y[k];
-        }
-    }
-areas:
-    rc = poly_areas(p);
+    if (!rc) rc = poly_areas(p);
 done:
     free(vmap);
     free(last);
     free(inc_off);
-    free(inc);
     return rc;
 }
