@@ -158,7 +158,8 @@ static void region_points(const fct_polygonization *p, uint32_t r, const double 
  * Rayleigh quotient of the current vector: adj(C - rho I) is
  * det(C - rho I) (C - rho I)^-1 without the division, so it stays finite
  * (rank one, along the eigenvector) as rho reaches lambda0, and the error
- * falls cubically: two or three steps where plain inverse iteration
+ * falls cubically: three or four steps (the last one confirming) where
+ * plain inverse iteration
  * (rho = 0, error times lambda0 / lambda1 per step) took five to seven on
  * curved meshes and often did not converge in eight.  Fills x and the
  * eigenvalues w (lambda0 as the Rayleigh quotient, lambda1 <= lambda2 of C
@@ -241,15 +242,14 @@ static int three_point_normal(const fct_polygonization *p, uint32_t r, const dou
     return 1;
 }
 
-static void fit_one(fct_polygonization *p, uint32_t r)
+/* The general path: the smallest eigenvector of the covariance of region
+ * r's points about their centroid c, into nr (not yet oriented); mn is the
+ * region's mean normal, for the undetermined cases. */
+static void covariance_normal(const fct_polygonization *p, uint32_t r, const double c[3],
+                              const double mn[3], double nr[3])
 {
-    double s[3] = {0, 0, 0}, C[9] = {0};
+    double C[9] = {0};
     uint32_t n = 0;
-    region_points(p, r, NULL, s, &n);
-    double c[3] = {s[0] / n, s[1] / n, s[2] / n};
-    const double *mn = p->normal + 3 * (size_t)r;
-    double nr[3];
-    if (n == 3 && three_point_normal(p, r, c, nr)) goto orient;
     region_points(p, r, c, C, &n);
     double w[3], V[9];
     if (fast_normal(C, mn, nr, w) && w[1] - w[0] > 1e-9 * w[2]) {
@@ -271,7 +271,17 @@ static void fit_one(fct_polygonization *p, uint32_t r)
         double l = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
         if (l > 1e-12) nr[0] = q[0] / l, nr[1] = q[1] / l, nr[2] = q[2] / l;
     }
-orient:
+}
+
+static void fit_one(fct_polygonization *p, uint32_t r)
+{
+    double s[3] = {0, 0, 0};
+    uint32_t n = 0;
+    region_points(p, r, NULL, s, &n);
+    double c[3] = {s[0] / n, s[1] / n, s[2] / n};
+    const double *mn = p->normal + 3 * (size_t)r;
+    double nr[3];
+    if (!(n == 3 && three_point_normal(p, r, c, nr))) covariance_normal(p, r, c, mn, nr);
     if (nr[0] * mn[0] + nr[1] * mn[1] + nr[2] * mn[2] < 0) nr[0] = -nr[0], nr[1] = -nr[1], nr[2] = -nr[2];
     double *pl = p->plane + 4 * (size_t)r;
     pl[0] = nr[0], pl[1] = nr[1], pl[2] = nr[2];
