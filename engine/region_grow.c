@@ -60,8 +60,8 @@ typedef struct tri_geo {
     double n[3]; /* compared normal: cmp[t] or c / len; zero when degenerate */
 } tri_geo;
 
-/* What the sums need of triangle t: corners, cross product, its length
- * (zero when degenerate or not finite, as tri_geo_get), and no normal. */
+/* What the sums need of triangle t: corners, cross product and its length
+ * (both zero when degenerate or not finite); no normal. */
 static inline void tri_geo_sums(tri_geo *g, const fct_mesh *m, uint32_t t)
 {
     const uint32_t *v = m->triangles + 3 * (size_t)t;
@@ -78,32 +78,21 @@ static inline void tri_geo_sums(tri_geo *g, const fct_mesh *m, uint32_t t)
     }
 }
 
+/* The sums' geometry and the compared normal. */
 static inline void tri_geo_get(tri_geo *g, const fct_mesh *m, const double *cmp, uint32_t t)
 {
-    const uint32_t *v = m->triangles + 3 * (size_t)t;
-    g->p = m->positions + 3 * (size_t)v[0];
-    g->q = m->positions + 3 * (size_t)v[1];
-    g->r = m->positions + 3 * (size_t)v[2];
-    double u[3] = {g->q[0] - g->p[0], g->q[1] - g->p[1], g->q[2] - g->p[2]};
-    double w[3] = {g->r[0] - g->p[0], g->r[1] - g->p[1], g->r[2] - g->p[2]};
-    g->c[0] = u[1] * w[2] - u[2] * w[1];
-    g->c[1] = u[2] * w[0] - u[0] * w[2];
-    g->c[2] = u[0] * w[1] - u[1] * w[0];
-    double len = fcti_norm3(g->c);
-    if (len > 0 && isfinite(len)) {
-        g->len = len;
+    tri_geo_sums(g, m, t);
+    if (g->len > 0) {
         if (cmp) {
             const double *n = cmp + 3 * (size_t)t;
             g->n[0] = n[0], g->n[1] = n[1], g->n[2] = n[2];
         } else {
             /* 1/len then products: one more rounding than division, far
              * inside the 4-ulp tolerance of eps = 1. */
-            double inv = 1.0 / len;
+            double inv = 1.0 / g->len;
             g->n[0] = g->c[0] * inv, g->n[1] = g->c[1] * inv, g->n[2] = g->c[2] * inv;
         }
     } else { /* degenerate: no area, no direction */
-        g->len = 0.0;
-        g->c[0] = g->c[1] = g->c[2] = 0.0;
         g->n[0] = g->n[1] = g->n[2] = 0.0;
     }
 }
