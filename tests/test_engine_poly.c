@@ -525,6 +525,31 @@ static void test_open_and_nonmanifold(void)
     CHECK(r.rep.area_out > 0);
     run_free(&r);
 
+    /* No border edge, yet not closed: two tetrahedra sharing an edge (four
+     * half-edges on it), and a tetrahedron with one face flipped (its three
+     * edges misoriented).  Either way some half-edge has no twin, so the
+     * volume is not defined. */
+    const double tpos[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1};
+    const uint32_t two[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3,
+                            0, 4, 1, 0, 1, 5, 0, 5, 4, 1, 4, 5};
+    const uint32_t flip[] = {0, 1, 2, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    struct {
+        const uint32_t *idx;
+        uint32_t nt, nonmanifold, misoriented;
+    } cut[] = {{two, 8, 1, 0}, {flip, 4, 0, 3}};
+    for (int c = 0; c < 2; c++) {
+        CHECK_EQ_INT(fct_mesh_new_copy(&m, 6, tpos, cut[c].nt, NULL, cut[c].idx, NULL), 0);
+        CHECK_EQ_INT(run_poly(&r, m, NULL), 0);
+        fct_halfedge_counts hc;
+        fct_halfedge_counts_get(r.he, &hc);
+        CHECK_EQ_INT(hc.border_edges, 0);
+        CHECK_EQ_INT(hc.nonmanifold_edges, cut[c].nonmanifold);
+        CHECK_EQ_INT(hc.misoriented_edges, cut[c].misoriented);
+        CHECK(!r.rep.input_closed && isnan(r.rep.volume_out));
+        check_partition(&r);
+        run_free(&r);
+    }
+
     /* Open cylinder-like: a torus is closed; the plate is open. */
     CHECK_EQ_INT(fct_gen_plate_hole(&m, 4, 0), 0);
     CHECK_EQ_INT(run_poly(&r, m, NULL), 0);
