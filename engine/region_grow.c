@@ -177,7 +177,7 @@ static inline int base_test(const fct_mesh *m, uint32_t u, const double nb[3], d
 
 typedef struct grow_state {
     uint32_t cap, nr, tail;
-    size_t n_border, n_open;
+    size_t n_border;
     double area_in, vol_in;
     double t_walk; /* seconds spent walking loops (phase 2) */
     fcti_walk walk;
@@ -206,7 +206,7 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
     uint64_t *border = p->he_border;
     uint32_t nr = st->nr, tail = st->tail;
     const double thr2 = thr * thr;
-    size_t n_border = 0, n_open = 0;
+    size_t n_border = 0;
     int rc = FCT_OK;
     /* The marks are listed too, in BFS order, for the loop walk (a
      * region's marks are final once its BFS is done). */
@@ -272,7 +272,6 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                     uint32_t h = 3 * t + k;
                     uint32_t tw = twins[h];
                     if (tw == FCT_NONE) {
-                        n_open++;
                         MARK(h);
                         continue;
                     }
@@ -347,7 +346,6 @@ done:
     st->nr = nr;
     st->tail = tail;
     st->n_border = n_border;
-    st->n_open = n_open;
     return rc;
 }
 
@@ -389,10 +387,13 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
         return rc;
     }
     const uint32_t nr = st.nr, tail = st.tail;
-    const size_t n_border = st.n_border, n_open = st.n_open;
+    const size_t n_border = st.n_border;
     const double area_in = st.area_in, vol_in = st.vol_in;
     p->polygon_space = (uint32_t)n_border;
-    p->input_closed = n_open == 0;
+    /* Twinless half-edges are exactly these three kinds (halfedge.c). */
+    fct_halfedge_counts hc;
+    fct_halfedge_counts_get(p->he, &hc);
+    p->input_closed = !hc.border_edges && !hc.misoriented_edges && !hc.nonmanifold_edges;
     p->area_in = area_in;
     p->volume_in = vol_in;
     p->region_tri_offsets[nr] = tail;
