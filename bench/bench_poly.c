@@ -11,7 +11,9 @@
  * 2500-40000 square holes (bridging).  Each case runs in a forked
  * child so its peak RSS is its own.  Reported: half-edge build, the four
  * phases (ms), grow+boundary+fit+place in ns per triangle, triangles per
- * second, peak RSS in bytes per triangle.  Targets, single thread: phases
+ * second, peak RSS in bytes per triangle, and under each mesh the time of a
+ * bare breadth-first traversal of the same regions (the floor under region
+ * growing, timed in a second child).  Targets, single thread: phases
  * <= 50 ns/triangle; 1M-triangle binary PLY file to file <= 0.3 s; peak
  * memory <= 150 B per input triangle. */
 #include "facet_engine.h"
@@ -37,12 +39,14 @@ static double cpu_now(void)
 typedef struct result {
     double t_cpu; /* thread CPU time of fct_poly_new (robust on a loaded machine) */
     double t_he, t_grow, t_boundary, t_fit, t_place, t_total;
+    double t_bfs; /* bare_bfs over the same regions: the traversal's floor */
     uint32_t tris, polys;
     int ok;
 } result;
 
 static double eps_opt = 0.985;
 static int reps = 1;
+static int floor_pass; /* set: polygonize() also times bare_bfs (see run_case) */
 
 /* Sphere of ~n triangles (2 * slices * (stacks - 1), slices = 2 stacks). */
 static int make_sphere(fct_mesh **m, size_t n, int bumpy)
@@ -60,6 +64,40 @@ static int make_sphere(fct_mesh **m, size_t n, int bumpy)
     return 0;
 }
 
+/* The floor under region growing: a breadth-first traversal of the regions
+ * already found (each triangle's region known: no geometry, no test, no
+ * sums, no boundary), branch-free like the fastest such loop measured here.
+ * Growth must do at least this much on the same mesh.  region: n_triangles
+ * ids; lab and queue: scratch of n_triangles + 1.  Returns seconds. */
+static double bare_bfs(const fct_mesh *m, const fct_halfedge *he, const uint32_t *region,
+                       uint32_t *lab, uint32_t *queue)
+{
+    const uint32_t *twins = fct_halfedge_twins(he);
+    const uint32_t nt = m->n_triangles;
+    double t0 = fct_time_now();
+    memset(lab, 0xff, (size_t)nt * sizeof *lab);
+    uint32_t tail = 0;
+    for (uint32_t s = 0; s < nt; s++) {
+        if (lab[s] != FCT_NONE) continue;
+        uint32_t r = region[s], head = tail;
+        lab[s] = r;
+        queue[tail++] = s;
+        while (head < tail) {
+            uint32_t t = queue[head++];
+            for (uint32_t k = 0; k < 3; k++) {
+                uint32_t tw = twins[3 * t + k];
+                uint32_t u = tw == FCT_NONE ? t : fct_he_face(tw);
+                uint32_t lu = lab[u], join = (lu == FCT_NONE) & (region[u] == r);
+                lab[u] = lu ^ ((lu ^ r) & (0u - join));
+                queue[tail] = u;
+                tail += join;
+            }
+        }
+    }
+    double t = fct_time_now() - t0;
+    return tail == nt ? t : -1.0; /* every triangle once, or the regions were not connected */
+}
+
 static int polygonize(const fct_mesh *m, result *r)
 {
     fct_halfedge *he = NULL;
@@ -68,12 +106,15 @@ static int polygonize(const fct_mesh *m, result *r)
     fct_poly_opts_default(&o);
     o.eps = eps_opt;
     memset(r, 0, sizeof *r);
-    r->t_grow = r->t_boundary = r->t_fit = r->t_place = r->t_he = r->t_cpu = INFINITY;
+    r->t_grow = r->t_boundary = r->t_fit = r->t_place = r->t_he = r->t_cpu = r->t_bfs = INFINITY;
+    /* Only on the floor pass: its arrays would raise the peak RSS. */
+    uint32_t *region = NULL, *lab = NULL, *queue = NULL;
+    int rc = -1;
     for (int k = 0; k < reps; k++) {
         double t0 = fct_time_now();
-        if (fct_halfedge_new(&he, m)) return -1;
+        if (fct_halfedge_new(&he, m)) goto done;
         double t1 = fct_time_now(), c1 = cpu_now();
-        if (fct_poly_new(&p, m, he, &o)) return -1;
+        if (fct_poly_new(&p, m, he, &o)) goto done;
         r->t_cpu = fmin(r->t_cpu, cpu_now() - c1);
         fct_poly_report rep;
         fct_poly_report_get(p, &rep);
@@ -83,12 +124,39 @@ static int polygonize(const fct_mesh *m, result *r)
         r->t_fit = fmin(r->t_fit, rep.t_fit);
         r->t_place = fmin(r->t_place, rep.t_place);
         r->polys = rep.n_polygons;
+        if (!floor_pass) {
+            fct_poly_free(p);
+            p = NULL;
+            fct_halfedge_free(he);
+            he = NULL;
+            continue;
+        }
+        if (!region && !(region = malloc(((size_t)m->n_triangles + 1) * sizeof *region)))
+            goto done;
+        fct_poly_view v;
+        fct_poly_view_get(p, &v);
+        memcpy(region, v.tri_region, (size_t)m->n_triangles * sizeof *region);
         fct_poly_free(p);
+        p = NULL;
+        if (!lab) lab = malloc(((size_t)m->n_triangles + 1) * sizeof *lab);
+        if (!queue) queue = malloc(((size_t)m->n_triangles + 1) * sizeof *queue);
+        if (!lab || !queue) goto done;
+        double tb = bare_bfs(m, he, region, lab, queue);
+        if (tb < 0) goto done;
+        r->t_bfs = fmin(r->t_bfs, tb);
         fct_halfedge_free(he);
+        he = NULL;
     }
     r->tris = m->n_triangles;
     r->ok = 1;
-    return 0;
+    rc = 0;
+done:
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    free(region);
+    free(lab);
+    free(queue);
+    return rc;
 }
 
 static void print_row(const char *name, const result *r, long rss_kb)
@@ -98,6 +166,8 @@ static void print_row(const char *name, const result *r, long rss_kb)
            r->tris, r->polys, 1e3 * r->t_he, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
            1e3 * r->t_place, 1e9 * ph / r->tris, 1e9 * r->t_cpu / r->tris, r->tris / ph / 1e6,
            rss_kb * 1024.0 / r->tris);
+    if (r->t_bfs > 0 && isfinite(r->t_bfs)) /* 0: no floor pass */
+        printf("%-30s bare BFS over the same regions: %.1f ns/tri\n", "", 1e9 * r->t_bfs / r->tris);
     if (r->t_total > 0) printf("%-30s total %.3f s file to file\n", "", r->t_total);
     fflush(stdout);
 }
@@ -109,33 +179,51 @@ typedef int (*case_fn)(const void *arg, result *r);
 static double plot_faces[64], plot_secs[64];
 static uint32_t plot_n;
 
-static void run_case(const char *name, case_fn fn, const void *arg)
+/* Run fn(arg) in a child (so its peak RSS is its own): 0 and *r, *rss_kb
+ * filled, or -1. */
+static int run_child(case_fn fn, const void *arg, result *r, long *rss_kb)
 {
     int fd[2];
-    if (pipe(fd)) return;
+    if (pipe(fd)) return -1;
     fflush(stdout);
     pid_t pid = fork();
     if (pid == 0) {
         close(fd[0]);
-        result r;
-        memset(&r, 0, sizeof r);
-        if (fn(arg, &r)) r.ok = 0;
-        ssize_t w = write(fd[1], &r, sizeof r);
-        _exit(w == (ssize_t)sizeof r ? 0 : 1);
+        memset(r, 0, sizeof *r);
+        if (fn(arg, r)) r->ok = 0;
+        ssize_t w = write(fd[1], r, sizeof *r);
+        _exit(w == (ssize_t)sizeof *r ? 0 : 1);
     }
     close(fd[1]);
-    result r;
-    memset(&r, 0, sizeof r);
-    ssize_t n = read(fd[0], &r, sizeof r);
+    memset(r, 0, sizeof *r);
+    ssize_t n = read(fd[0], r, sizeof *r);
     close(fd[0]);
     int status;
     struct rusage ru;
     memset(&ru, 0, sizeof ru);
-    if (wait4(pid, &status, 0, &ru) < 0 || n != (ssize_t)sizeof r || !r.ok) {
+    if (wait4(pid, &status, 0, &ru) < 0 || n != (ssize_t)sizeof *r || !r->ok) return -1;
+    *rss_kb = ru.ru_maxrss;
+    return 0;
+}
+
+/* with_floor: fn polygonizes through polygonize(), whose floor pass then
+ * runs in a second child. */
+static void run_case(const char *name, case_fn fn, const void *arg, int with_floor)
+{
+    result r, f;
+    long rss_kb, rss_floor;
+    if (run_child(fn, arg, &r, &rss_kb)) {
         printf("%-30s failed\n", name);
         return;
     }
-    print_row(name, &r, ru.ru_maxrss);
+    /* The traversal floor in a child of its own: its arrays stay out of
+     * the polygonization's peak RSS. */
+    if (with_floor) {
+        floor_pass = 1;
+        if (run_child(fn, arg, &f, &rss_floor) == 0) r.t_bfs = f.t_bfs;
+        floor_pass = 0;
+    }
+    print_row(name, &r, rss_kb);
     if (plot_n < 64) {
         plot_faces[plot_n] = r.tris;
         plot_secs[plot_n++] = r.t_cpu;
@@ -314,7 +402,7 @@ int main(int argc, char **argv)
             gen_arg g = {sizes[i], b};
             char name[64];
             snprintf(name, sizeof name, "%s sphere %zuk", b ? "bumpy" : "plain", sizes[i] / 1000);
-            run_case(name, case_gen, &g);
+            run_case(name, case_gen, &g, 1);
         }
     static const char *real[] = {"paper/bunny-34834v-69664f.off", "cgal/bunny00.off",
                                  "cgal/ChineseDragon-10kv.off",   "cgal/camel.off",
@@ -324,7 +412,7 @@ int main(int argc, char **argv)
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", data, real[i]);
         if (access(path, R_OK)) continue;
-        run_case(real[i], case_file, path);
+        run_case(real[i], case_file, path, 1);
     }
     if (plot) {
         /* Fig. 5 of the paper: time against size for the cases above
@@ -365,7 +453,7 @@ int main(int argc, char **argv)
             continue;
         f2f_arg f = {in, out};
         snprintf(name, sizeof name, "bumpy sphere %zuk ply->ply", sizes[i] / 1000);
-        run_case(name, case_f2f, &f);
+        run_case(name, case_f2f, &f, 0);
         remove(in);
         remove(out);
     }
