@@ -175,9 +175,10 @@ static uint32_t find_bridge(const double *pts, const uint32_t *ring, uint32_t le
 /* Hole loop o .. o + n: whether it is walked backwards (holes run clockwise
  * inside a counter-clockwise ring) into *rev, the position of its rightmost
  * point in walking order into *mi; returns that point. */
-static uint32_t hole_start(const double *pts, uint32_t o, uint32_t n, int *rev, uint32_t *mi)
+static uint32_t hole_start(const double *pts, uint32_t o, uint32_t n, int oriented, int *rev,
+                           uint32_t *mi)
 {
-    int hrev = loop_area2(pts, NULL, n, o) > 0;
+    int hrev = !oriented && loop_area2(pts, NULL, n, o) > 0;
     uint32_t best = 0;
     for (uint32_t i = 1; i < n; i++) {
         uint32_t a = o + (hrev ? n - 1 - i : i), b = o + (hrev ? n - 1 - best : best);
@@ -378,7 +379,8 @@ static uint32_t lring_bridge(const lring *r, uint32_t m)
  * order in ring[0 .. n0)) already in ring; keys sorted.  Returns the ring
  * length, or a negative status. */
 static int bridge_indexed(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
-                       uint32_t n_loops, uint32_t n0, const hole_key *keys, uint32_t nh)
+                          uint32_t n_loops, uint32_t n0, const hole_key *keys, uint32_t nh,
+                          int oriented)
 {
     size_t cap = (size_t)loop_offsets[n_loops] - loop_offsets[0] + 2 * (size_t)(n_loops - 1);
     lring r;
@@ -417,7 +419,7 @@ static int bridge_indexed(uint32_t *ring, const double *pts, const uint32_t *loo
     for (uint32_t h = 0; h < nh && !rc; h++) {
         uint32_t l = keys[h].loop, o = loop_offsets[l], n = loop_offsets[l + 1] - o, mi;
         int hrev;
-        uint32_t m = hole_start(pts, o, n, &hrev, &mi);
+        uint32_t m = hole_start(pts, o, n, oriented, &hrev, &mi);
         uint32_t p = lring_bridge(&r, m);
         /* ... w, p, x ...  becomes  ... w, p2, m, hole ..., m, p, x ...: the
          * new copy p2 of p's point comes first, so p keeps its edge to x and
@@ -456,9 +458,15 @@ done:
 int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
                       uint32_t n_loops)
 {
+    return fcti_bridge_holes_oriented(ring, pts, loop_offsets, n_loops, 0);
+}
+
+int fcti_bridge_holes_oriented(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
+                               uint32_t n_loops, int oriented)
+{
     if (n_loops == 0) return 0;
     uint32_t o0 = loop_offsets[0], n0 = loop_offsets[1] - loop_offsets[0];
-    int rev = loop_area2(pts, NULL, n0, o0) < 0;
+    int rev = !oriented && loop_area2(pts, NULL, n0, o0) < 0;
     for (uint32_t i = 0; i < n0; i++) ring[i] = rev ? o0 + n0 - 1 - i : o0 + i;
     uint32_t len = n0;
     if (n_loops == 1) return (int)len;
@@ -476,14 +484,14 @@ int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_of
     }
     qsort(keys, nh, sizeof *keys, cmp_hole);
     if (nh >= bridge_index_min && len > 0 && finite_points(pts, loop_offsets, n_loops)) {
-        int r = bridge_indexed(ring, pts, loop_offsets, n_loops, len, keys, nh);
+        int r = bridge_indexed(ring, pts, loop_offsets, n_loops, len, keys, nh, oriented);
         free(keys);
         return r;
     }
     for (uint32_t h = 0; h < nh; h++) {
         uint32_t l = keys[h].loop, o = loop_offsets[l], n = loop_offsets[l + 1] - o, mi;
         int hrev;
-        uint32_t m = hole_start(pts, o, n, &hrev, &mi);
+        uint32_t m = hole_start(pts, o, n, oriented, &hrev, &mi);
         if (len == 0) { /* no outer loop: keep the points, nothing to bridge */
             for (uint32_t i = 0; i <= n + 1; i++) ring[len++] = m;
             continue;
@@ -700,6 +708,12 @@ static int is_ear(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
 
 int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets, uint32_t n_loops)
 {
+    return fcti_earclip_opts(tri, pts, loop_offsets, n_loops, NULL);
+}
+
+int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
+                      uint32_t n_loops, const fcti_clip_opts *o)
+{
     if (n_loops == 0) return 0;
     size_t n = loop_offsets[n_loops] - loop_offsets[0];
     size_t cap = n + 2 * (size_t)(n_loops - 1);
@@ -709,7 +723,7 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
     if (!ring) return FCT_ERR_NOMEM;
     clip_ring r = {pts, ring, ring + cap, ring + 2 * cap, NULL, NULL, NULL, 0, 0, 0, NULL};
     uint32_t *nx = r.nx, *pv = r.pv;
-    int len = fcti_bridge_holes(ring, pts, loop_offsets, n_loops);
+    int len = fcti_bridge_holes_oriented(ring, pts, loop_offsets, n_loops, o && o->oriented);
     if (len < 0) {
         free(ring);
         return len;

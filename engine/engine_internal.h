@@ -236,6 +236,14 @@ void *fcti_realloc_array(void *old, size_t n, size_t size);
 int fcti_bridge_holes(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
                       uint32_t n_loops);
 
+/* The same for loops whose orientation is already known (the
+ * polygonization's: outer loop counter-clockwise, holes clockwise, from the
+ * half-edges) when `oriented` is non-zero: no loop is reversed, whatever its
+ * area, so the ring keeps the mesh's orientation even where vertex placement
+ * has folded a polygon over. */
+int fcti_bridge_holes_oriented(uint32_t *ring, const double *pts, const uint32_t *loop_offsets,
+                               uint32_t n_loops, int oriented);
+
 /* From how many holes fcti_bridge_holes uses its cell-indexed search (64 by
  * default, 0 restores it); for tests, which compare it with the plain one.
  * Not thread-safe: set it before any bridging. */
@@ -252,5 +260,14 @@ void fcti_earclip_grid_threshold(uint32_t ring_len);
  * repeated or self-touching points): it falls back to clipping the least bad
  * ear, so it always terminates with ring length - 2 triangles. */
 int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets, uint32_t n_loops);
+
+/* What the polygonization's re-triangulation adds to fcti_earclip. */
+typedef struct fcti_clip_opts {
+    int oriented; /* as fcti_bridge_holes_oriented */
+} fcti_clip_opts;
+
+/* fcti_earclip with `o` (NULL: fcti_earclip itself). */
+int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
+                      uint32_t n_loops, const fcti_clip_opts *o);
 
 #endif

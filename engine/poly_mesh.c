@@ -158,12 +158,27 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
             pts[2 * (size_t)(i - a)] = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
             pts[2 * (size_t)(i - a) + 1] = d[0] * v[0] + d[1] * v[1] + d[2] * v[2];
         }
+        /* The loops' orientation comes from the half-edges (outer loop
+         * counter-clockwise about the normal, holes clockwise) and is kept:
+         * placement can fold a small polygon over, so that its outer loop
+         * runs clockwise on its own plane; reversing it there (as the 2D
+         * helpers do for loops of unknown orientation) would turn the
+         * polygon against its neighbours.  Mirroring the projection instead
+         * gives the 2D helpers the counter-clockwise outer loop they need. */
+        double area2 = 0;
+        for (uint32_t i = 0, n0 = p->loop_offsets[l0 + 1] - a; i < n0; i++) {
+            const double *q0 = pts + 2 * (size_t)i, *q1 = pts + 2 * (size_t)((i + 1) % n0);
+            area2 += q0[0] * q1[1] - q1[0] * q0[1];
+        }
+        if (area2 < 0)
+            for (uint32_t i = 0; i < b - a; i++) pts[2 * (size_t)i + 1] = -pts[2 * (size_t)i + 1];
         for (uint32_t l = l0; l <= l1; l++) loff[l - l0] = p->loop_offsets[l] - a;
         uint8_t rgba[4];
         if (colors) polygon_color(poly, rgba);
         poly++;
         if (tri_mode) {
-            int nt = fcti_earclip(buf, pts, loff, l1 - l0);
+            const fcti_clip_opts co = {1};
+            int nt = fcti_earclip_opts(buf, pts, loff, l1 - l0, &co);
             if (nt < 0) {
                 rc = nt;
                 goto done;
@@ -175,7 +190,7 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
                 f++;
             }
         } else {
-            int len = fcti_bridge_holes(buf, pts, loff, l1 - l0);
+            int len = fcti_bridge_holes_oriented(buf, pts, loff, l1 - l0, 1);
             if (len < 0) {
                 rc = len;
                 goto done;

@@ -1,6 +1,7 @@
 /* fct_poly_to_mesh (engine/poly_mesh.c): bridged n-gons and re-triangulated
- * polygons, written and read back. */
-#include "facet_engine.h"
+ * polygons, written and read back.  One test reaches into the
+ * polygonization (poly_internal.h) to fold a polygon over on its plane. */
+#include "poly_internal.h"
 #include "fct_test.h"
 
 static fct_polygonization *poly_of(fct_mesh *m, fct_halfedge **he, double eps)
@@ -221,5 +222,75 @@ static void test_triangulated_box_is_closed(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_triangulated_box_is_closed), TEST(test_triangulated_sphere_is_closed),
+/* Misoriented and non-manifold edges of `out` (as the check counts them);
+ * closed into *closed. */
+static void out_defects(const fct_mesh *out, uint32_t *mis, uint32_t *nm, int *closed)
+{
+    fct_halfedge *he = NULL;
+    fct_check_report cr;
+    *mis = *nm = UINT32_MAX;
+    *closed = 0;
+    if (fct_halfedge_new(&he, out) || fct_mesh_check(&cr, out, he)) {
+        fct_halfedge_free(he);
+        return;
+    }
+    *mis = cr.misoriented_edges;
+    *nm = cr.nonmanifold_edges;
+    *closed = cr.closed;
+    fct_halfedge_free(he);
+}
+
+static void test_folded_polygon_keeps_orientation(void)
+{
+    /* Placement can fold a small polygon over on its own plane (camel.off
+     * at 0.985 has one such triangle).  Here the tetrahedron's apex is
+     * moved through the base after polygonizing: the three side polygons'
+     * loops now run clockwise on their planes.  The written faces must keep
+     * the loops' orientation (from the half-edges), not re-orient each
+     * polygon by its projected area, which turned those three against the
+     * base: 3 misoriented edges before. */
+    static const double pos[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.2, 0.2, 1};
+    static const uint32_t tri[12] = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
+    fct_mesh *m = NULL, *out = NULL;
+    fct_halfedge *he = NULL;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 4, pos, 4, NULL, tri, NULL), 0);
+    fct_polygonization *p = poly_of(m, &he, 1.0);
+    CHECK(p != NULL);
+    if (!p) goto done;
+    CHECK_EQ_INT(p->n_regions, 4);
+    CHECK_EQ_INT(p->n_vout, 4);
+    uint32_t apex = UINT32_MAX;
+    for (uint32_t v = 0; v < p->n_vout; v++)
+        if (p->vertex_source[v] == 3) apex = v;
+    CHECK(apex != UINT32_MAX);
+    if (apex == UINT32_MAX) goto done;
+    p->vertices[3 * apex + 2] = -1.0;
+    uint32_t folded = 0;
+    for (uint32_t r = 0; r < 4; r++) { /* loop vector area against the plane */
+        double va[3], o[3] = {0, 0, 0};
+        uint32_t a = p->loop_offsets[p->region_loops[r]];
+        fcti_loop_vector_area(p->vertices, p->loop_verts + a, 3, o, va);
+        const double *n = p->plane + 4 * r;
+        folded += va[0] * n[0] + va[1] * n[1] + va[2] * n[2] < 0;
+    }
+    CHECK_EQ_INT(folded, 3);
+    const int modes[2] = {FCT_POLYMESH_TRIANGULATE, FCT_POLYMESH_BRIDGE};
+    for (int i = 0; i < 2; i++) {
+        CHECK_EQ_INT(fct_poly_to_mesh(&out, p, modes[i], 0), 0);
+        if (!out) continue;
+        uint32_t mis, nm;
+        int closed;
+        out_defects(out, &mis, &nm, &closed);
+        CHECK_MSG(mis == 0 && nm == 0 && closed, "mode %d: %u misoriented, %u non-manifold",
+                  modes[i], mis, nm);
+        fct_mesh_free(out);
+        out = NULL;
+    }
+done:
+    fct_poly_free(p);
+    fct_halfedge_free(he);
+    fct_mesh_free(m);
+}
+
+FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_folded_polygon_keeps_orientation), TEST(test_triangulated_box_is_closed), TEST(test_triangulated_sphere_is_closed),
           TEST(test_bridge_on_cube), TEST(test_ngons_match_bridge))
