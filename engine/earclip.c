@@ -715,6 +715,7 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
                       uint32_t n_loops, const fcti_clip_opts *o)
 {
     if (n_loops == 0) return 0;
+    int (*avoid)(void *, uint32_t, uint32_t) = o ? o->avoid : NULL;
     size_t n = loop_offsets[n_loops] - loop_offsets[0];
     size_t cap = n + 2 * (size_t)(n_loops - 1);
     int big = cap >= Z_MIN_RING;
@@ -737,6 +738,21 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
         nx[i] = (i + 1) % L;
         pv[i] = (i + L - 1) % L;
     }
+    if (avoid && o->repeated && n_loops > 1) {
+        /* Bridges: ring steps between loops (each is walked both ways; the
+         * hole's points are contiguous, so the loop changes only there). */
+        for (uint32_t i = 0; i < L; i++) {
+            uint32_t a = ring[i], b = ring[(i + 1) % L], lo = 0, hi = n_loops;
+            while (hi - lo > 1) { /* loop of a: loop_offsets[lo] <= a < loop_offsets[lo + 1] */
+                uint32_t mid = lo + (hi - lo) / 2;
+                if (a >= loop_offsets[mid]) lo = mid;
+                else hi = mid;
+            }
+            if (b >= loop_offsets[lo] && b < loop_offsets[lo + 1])
+                continue;
+            if (a < b && avoid(o->ctx, a, b)) o->repeated(o->ctx, a, b);
+        }
+    }
     clip_grid grid;
     memset(&grid, 0, sizeof grid);
     if (big && L >= grid_min_ring && grid_build(&grid, pts, ring, L) == 0) {
@@ -749,19 +765,29 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
 #define P(i) ring[i]
     uint32_t remaining = L, cur = 0, k = 0;
     while (remaining > 3) {
-        uint32_t found = UINT32_MAX, i = cur;
+        uint32_t found = UINT32_MAX, avoided = UINT32_MAX, i = cur;
         for (uint32_t step = 0; step < remaining; step++, i = nx[i]) {
             uint32_t a = pv[i], c = nx[i];
             double cr = orient(pts, P(a), P(i), P(c));
             if (cr == 0 || (cr > 0 && is_ear(&r, a, i, c))) {
+                if (avoid && avoid(o->ctx, P(a), P(c))) {
+                    if (avoided == UINT32_MAX) avoided = i;
+                    continue;
+                }
                 found = i;
                 break;
             }
         }
+        if (found == UINT32_MAX && avoided != UINT32_MAX) {
+            found = avoided;
+            if (o->repeated) o->repeated(o->ctx, P(pv[found]), P(nx[found]));
+        }
         if (found == UINT32_MAX) {
             /* No ear (self-intersecting or numerically odd input): clip the
-             * most convex corner so that we still terminate. */
-            double best = -INFINITY;
+             * most convex corner so that we still terminate; one whose
+             * diagonal is not to be avoided if there is one. */
+            double best = -INFINITY, best_ok = -INFINITY;
+            uint32_t found_ok = UINT32_MAX;
             i = cur;
             for (uint32_t step = 0; step < remaining; step++, i = nx[i]) {
                 double cr = orient(pts, P(pv[i]), P(i), P(nx[i]));
@@ -769,9 +795,19 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
                     best = cr;
                     found = i;
                 }
+                if (avoid && (cr > best_ok || found_ok == UINT32_MAX) &&
+                    !avoid(o->ctx, P(pv[i]), P(nx[i]))) {
+                    best_ok = cr;
+                    found_ok = i;
+                }
+            }
+            if (avoid) {
+                if (found_ok != UINT32_MAX) found = found_ok;
+                else if (o->repeated) o->repeated(o->ctx, P(pv[found]), P(nx[found]));
             }
         }
         uint32_t a = pv[found], c = nx[found];
+        if (o && o->took) o->took(o->ctx, P(a), P(c));
         tri[3 * k] = P(a);
         tri[3 * k + 1] = P(found);
         tri[3 * k + 2] = P(c);

@@ -264,6 +264,20 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
 /* What the polygonization's re-triangulation adds to fcti_earclip. */
 typedef struct fcti_clip_opts {
     int oriented; /* as fcti_bridge_holes_oriented */
+    /* Non-zero when the diagonal between points a and b would repeat an edge
+     * the rest of the mesh already has; an ear adding it is taken only when
+     * no other ear is left (an edge shared by four triangles is not
+     * manifold).  May be NULL. */
+    int (*avoid)(void *ctx, uint32_t a, uint32_t b);
+    /* Told of every edge a-b the triangulation has although avoid flags it:
+     * a diagonal no other ear could replace, or a hole's bridge (bridges
+     * are placed by visibility alone).  May be NULL. */
+    void (*repeated)(void *ctx, uint32_t a, uint32_t b);
+    /* Told of every diagonal a-b as it is taken (so that avoid knows the
+     * polygon's own: a bridged ring holds the bridge ends twice).  May be
+     * NULL. */
+    void (*took)(void *ctx, uint32_t a, uint32_t b);
+    void *ctx;
 } fcti_clip_opts;
 
 /* fcti_earclip with `o` (NULL: fcti_earclip itself). */

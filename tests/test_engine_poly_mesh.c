@@ -195,8 +195,8 @@ static void test_triangulated_box_is_closed(void)
 {
     /* A box with every side split 2 x 2: each side is an octagon whose edge
      * midpoints are collinear with their neighbours.  The re-triangulation
-     * must stay closed, with no duplicate (folded) ear pairs.  (Such pairs
-     * occur on camel.off at 0.985 and are removed: test_engine_poly_bunny.) */
+     * must stay closed, with no duplicate (folded) ear pairs: two sides
+     * clipping the same ear (a, b, c) and (c, b, a) at a midpoint b. */
     fct_mesh *m = NULL, *out = NULL;
     fct_halfedge *he = NULL, *he2 = NULL;
     CHECK_EQ_INT(fct_gen_box(&m, 1, 1, 1, 2), 0);
@@ -292,5 +292,46 @@ done:
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_folded_polygon_keeps_orientation), TEST(test_triangulated_box_is_closed), TEST(test_triangulated_sphere_is_closed),
+static void test_triangulated_cones_are_manifold(void)
+{
+    /* A wedge of a cone's (or cylinder's) side and the cap share a run of
+     * rim points, which bends outwards seen on either polygon's plane.
+     * Clipped one polygon at a time, both used to cut that run off with the
+     * same diagonal (cone 15 x 2 at 0.905: rim points 14 and 2 of the
+     * output), an edge of four triangles: 39 of these 90 cases (21 cones,
+     * 18 cylinders) had one before the re-triangulation learned to avoid
+     * edges the mesh already has. */
+    const double eps[3] = {0.985, 0.945, 0.905};
+    uint32_t bad = 0, runs = 0;
+    for (uint32_t slices = 12; slices <= 24; slices += 3)
+        for (uint32_t stacks = 2; stacks <= 6; stacks += 2)
+            for (int kind = 0; kind < 2; kind++)
+                for (int e = 0; e < 3; e++) {
+                    fct_mesh *m = NULL, *out = NULL;
+                    fct_halfedge *he = NULL;
+                    int rc = kind ? fct_gen_cylinder(&m, 1, 2, slices, stacks)
+                                  : fct_gen_cone(&m, 1, 2, slices, stacks);
+                    CHECK_EQ_INT(rc, 0);
+                    fct_polygonization *p = m ? poly_of(m, &he, eps[e]) : NULL;
+                    CHECK(p != NULL);
+                    if (p && fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0) == 0) {
+                        uint32_t mis, nm;
+                        int closed;
+                        out_defects(out, &mis, &nm, &closed);
+                        runs++;
+                        bad += mis || nm || !closed;
+                        CHECK_MSG(!mis && !nm && closed, "%s %u x %u at %g: %u misoriented, %u non-manifold",
+                                  kind ? "cylinder" : "cone", slices, stacks, eps[e], mis, nm);
+                    }
+                    fct_mesh_free(out);
+                    fct_poly_free(p);
+                    fct_halfedge_free(he);
+                    fct_mesh_free(m);
+                }
+    CHECK_EQ_INT(runs, 5 * 3 * 2 * 3);
+    CHECK_EQ_INT(bad, 0);
+}
+
+FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_folded_polygon_keeps_orientation),
+          TEST(test_triangulated_cones_are_manifold), TEST(test_triangulated_box_is_closed), TEST(test_triangulated_sphere_is_closed),
           TEST(test_bridge_on_cube), TEST(test_ngons_match_bridge))
