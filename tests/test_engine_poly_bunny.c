@@ -1,10 +1,11 @@
 /* Real meshes from ../shared/data (skipped without it).  The Table I bunny
  * (paper/bunny-34834v-69664f.off): our #P, #v, P_s and C within 15 % of the
  * paper's at eps 0.985, 0.945, 0.905, |%dA| and |%dV| of the same order
- * (< 10 %).  CGAL's meshes: every one polygonizes; closed ones give a
- * closed re-triangulated output (a few misoriented edges are tolerated where
- * the input self-intersects: camel); solids without coplanar neighbours are
- * kept whole at eps 1. */
+ * (< 10 %), and the re-triangulated bunny is closed and manifold.  CGAL's
+ * meshes: every one polygonizes at eps 1, 0.985 and 0.905; the
+ * re-triangulated output has no misoriented and no non-manifold edge, and
+ * closed inputs give a closed output; solids without coplanar neighbours
+ * are kept whole at eps 1. */
 #include "facet_engine.h"
 #include "fct_test.h"
 
@@ -56,6 +57,21 @@ static void test_bunny_table1(void)
                   paper[i].C);
         CHECK(fabs(r.dA_pct) < 10);
         CHECK(fabs(r.dV_pct) < 10);
+        /* Before the re-triangulation kept folded polygons' orientation and
+         * avoided repeated diagonals: 9 misoriented and 1 non-manifold edge
+         * at 0.945, 6 misoriented at 0.905. */
+        fct_mesh *out = NULL;
+        fct_halfedge *he2 = NULL;
+        fct_check_report c;
+        CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
+        if (out && fct_halfedge_new(&he2, out) == 0 && fct_mesh_check(&c, out, he2) == 0)
+            CHECK_MSG(c.closed && c.misoriented_edges == 0 && c.nonmanifold_edges == 0,
+                      "re-triangulated at %g: %u misoriented, %u non-manifold, %u border",
+                      o.eps, c.misoriented_edges, c.nonmanifold_edges, c.border_edges);
+        else
+            CHECK_MSG(0, "re-triangulated at %g: %s", o.eps, fct_last_error());
+        fct_halfedge_free(he2);
+        fct_mesh_free(out);
         fct_poly_free(p);
     }
     fct_halfedge_free(he);
@@ -75,7 +91,11 @@ static void test_cgal_meshes(void)
                   {"camel.off", 1, 0},         {"elephant.off", 1, 0},
                   {"fandisk.off", 1, 0},       {"elephant-with-holes.off", 0, 0},
                   {"mech-holes-shark.off", 0, 0}, {"pig.stl", 0, 0},
-                  {"torus_quad.off", 1, 0}};
+                  {"torus_quad.off", 1, 0},    {"bunny00.off", 1, 0},
+                  {"blobby.off", 1, 0},        {"cow.off", 1, 0},
+                  {"hedra.off", 1, 0},         {"knot1.off", 1, 0},
+                  {"sphere.stl", 1, 0},        {"cylinder.off", 0, 0},
+                  {"mushroom.off", 0, 0}};
     int ran = 0;
     for (size_t i = 0; i < sizeof meshes / sizeof meshes[0]; i++) {
         char path[4096];
@@ -85,10 +105,10 @@ static void test_cgal_meshes(void)
         if (fct_mesh_read(&m, path, FCT_FMT_AUTO)) continue;
         ran++;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
-        for (int e = 0; e < 2; e++) {
+        for (int e = 0; e < 3; e++) {
             fct_poly_opts o;
             fct_poly_opts_default(&o);
-            o.eps = e ? 0.985 : 1.0;
+            o.eps = e == 0 ? 1.0 : e == 1 ? 0.985 : 0.905;
             fct_polygonization *p = NULL;
             fct_poly_report r;
             CHECK_MSG(fct_poly_new(&p, m, he, &o) == 0, "%s: %s", meshes[i].file, fct_last_error());
@@ -101,17 +121,24 @@ static void test_cgal_meshes(void)
             CHECK_MSG(fabs(r.dA_pct) < 5, "%s: dA %g", meshes[i].file, r.dA_pct);
             CHECK_EQ_INT(r.input_closed, meshes[i].closed);
             CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
-            if (out && meshes[i].closed) {
+            if (out) {
                 fct_check_report c;
                 CHECK_EQ_INT(fct_halfedge_new(&he2, out), 0);
                 CHECK_EQ_INT(fct_mesh_check(&c, out, he2), 0);
-                CHECK_MSG(c.border_edges == 0, "%s at eps %g: %u border edges", meshes[i].file,
-                          o.eps, c.border_edges);
-                CHECK_MSG(c.closed && c.nonmanifold_edges == 0, "%s at eps %g: %u non-manifold",
-                          meshes[i].file, o.eps, c.nonmanifold_edges);
-                CHECK_MSG(c.misoriented_edges * 1000 <= c.edges, "%s at eps %g: %u misoriented",
-                          meshes[i].file, o.eps, c.misoriented_edges);
-                CHECK(fabs(r.dV_pct) < 10);
+                /* Camel at 0.985 had 3 misoriented edges (a triangle folded
+                 * over by placement and then re-oriented by its area), the
+                 * generated cones and cylinders a repeated diagonal. */
+                CHECK_MSG(c.nonmanifold_edges == 0 && c.misoriented_edges == 0,
+                          "%s at eps %g: %u non-manifold, %u misoriented", meshes[i].file, o.eps,
+                          c.nonmanifold_edges, c.misoriented_edges);
+                if (meshes[i].closed) {
+                    CHECK_MSG(c.border_edges == 0 && c.closed, "%s at eps %g: %u border edges",
+                              meshes[i].file, o.eps, c.border_edges);
+                    /* knot1's thin tube loses 11.3 % at 0.905 (the paper's
+                     * bunny 8.5 %): coarse polygons cut across its bends. */
+                    CHECK_MSG(fabs(r.dV_pct) < (e == 2 ? 20 : 10), "%s at eps %g: dV %g %%",
+                              meshes[i].file, o.eps, r.dV_pct);
+                }
                 fct_halfedge_free(he2);
                 he2 = NULL;
             }
