@@ -738,9 +738,10 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
         nx[i] = (i + 1) % L;
         pv[i] = (i + L - 1) % L;
     }
-    if (avoid && o->repeated && n_loops > 1) {
+    if (o && (o->took || (avoid && o->repeated)) && n_loops > 1) {
         /* Bridges: ring steps between loops (each is walked both ways; the
-         * hole's points are contiguous, so the loop changes only there). */
+         * hole's points are contiguous, so the loop changes only there).
+         * They are edges of the result like the diagonals. */
         for (uint32_t i = 0; i < L; i++) {
             uint32_t a = ring[i], b = ring[(i + 1) % L], lo = 0, hi = n_loops;
             while (hi - lo > 1) { /* loop of a: loop_offsets[lo] <= a < loop_offsets[lo + 1] */
@@ -750,7 +751,9 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
             }
             if (b >= loop_offsets[lo] && b < loop_offsets[lo + 1])
                 continue;
-            if (a < b && avoid(o->ctx, a, b)) o->repeated(o->ctx, a, b);
+            if (a > b) continue;
+            if (avoid && o->repeated && avoid(o->ctx, a, b)) o->repeated(o->ctx, a, b);
+            if (o->took) o->took(o->ctx, a, b);
         }
     }
     clip_grid grid;

@@ -273,9 +273,9 @@ typedef struct fcti_clip_opts {
      * a diagonal no other ear could replace, or a hole's bridge (bridges
      * are placed by visibility alone).  May be NULL. */
     void (*repeated)(void *ctx, uint32_t a, uint32_t b);
-    /* Told of every diagonal a-b as it is taken (so that avoid knows the
-     * polygon's own: a bridged ring holds the bridge ends twice).  May be
-     * NULL. */
+    /* Told of every bridge and every diagonal a-b as it is taken (so that
+     * avoid knows the polygon's own: a bridged ring holds the bridge ends
+     * twice).  May be NULL. */
     void (*took)(void *ctx, uint32_t a, uint32_t b);
     void *ctx;
 } fcti_clip_opts;

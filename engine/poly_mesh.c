@@ -487,6 +487,13 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
             }
             for (int t = 0; t < nt; t++) {
                 for (int j = 0; j < 3; j++) idx[k++] = p->loop_verts[a + buf[3 * t + j]];
+                /* An ear at a pinch or a bridge end can repeat a vertex:
+                 * (x, y, y) covers nothing and runs x-y both ways, so it
+                 * would make x-y an edge of four triangles. */
+                if (idx[k - 3] == idx[k - 2] || idx[k - 2] == idx[k - 1] || idx[k - 1] == idx[k - 3]) {
+                    k -= 3;
+                    continue;
+                }
                 if (colors) memcpy(col + 4 * f, rgba, 4);
                 poly_of[f] = poly;
                 f++;

@@ -74,6 +74,32 @@ static void test_bunny_table1(void)
         fct_mesh_free(out);
         fct_poly_free(p);
     }
+    {
+        /* With --place lsq at 0.905 a pinched polygon's bridge was repeated
+         * by a later polygon's diagonal (bridges were not yet known to the
+         * clipper's edge set) and an ear at the pinch gave a triangle
+         * (x, y, y): one non-manifold edge. */
+        fct_poly_opts o;
+        fct_poly_opts_default(&o);
+        o.eps = 0.905;
+        o.place = FCT_PLACE_LSQ;
+        fct_polygonization *p = NULL;
+        fct_mesh *out = NULL;
+        fct_halfedge *he2 = NULL;
+        fct_check_report c;
+        CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), 0);
+        CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
+        if (out && fct_halfedge_new(&he2, out) == 0 && fct_mesh_check(&c, out, he2) == 0)
+            CHECK_MSG(c.closed && c.misoriented_edges == 0 && c.nonmanifold_edges == 0 &&
+                          c.degenerate_faces == 0,
+                      "lsq at 0.905: %u misoriented, %u non-manifold, %u degenerate",
+                      c.misoriented_edges, c.nonmanifold_edges, c.degenerate_faces);
+        else
+            CHECK_MSG(0, "lsq at 0.905: %s", fct_last_error());
+        fct_halfedge_free(he2);
+        fct_mesh_free(out);
+        fct_poly_free(p);
+    }
     fct_halfedge_free(he);
     fct_mesh_free(m);
 }
