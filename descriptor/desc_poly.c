@@ -247,32 +247,24 @@ done:
     return rc;
 }
 
-/* The descriptor's own polygonizations at each eps with its own options: of
- * a Taubin-smoothed copy of in->mesh (kept in *own_mesh) when p->taubin > 0,
- * else of in->mesh; normal filtering and growth rule from p; half-edges built
- * here (kept in *own_he) when in->he is NULL or the mesh is the copy. */
-static int own_polys(fct_polygonization **poly, fct_mesh **own_mesh, fct_halfedge **own_he,
-                     const fct_desc_params *p, const fct_desc_input *in)
+/* What the descriptor's own polygonizations are made of: a Taubin-smoothed
+ * copy of in->mesh (kept in *own_mesh) when p->taubin > 0, else in->mesh,
+ * into *m; half-edges built here (kept in *own_he) when in->he is NULL or
+ * the mesh is the copy, into *he. */
+static int own_input(const fct_mesh **m, const fct_halfedge **he, fct_mesh **own_mesh,
+                     fct_halfedge **own_he, const fct_desc_params *p, const fct_desc_input *in)
 {
-    const fct_mesh *m = in->mesh;
-    const fct_halfedge *he = in->he;
     int rc = FCT_OK;
+    *m = in->mesh;
+    *he = in->he;
     if (p->taubin > 0) {
-        if ((rc = taubin_copy(own_mesh, m, p->taubin))) return rc;
-        m = *own_mesh;
-        he = NULL;
+        if ((rc = taubin_copy(own_mesh, *m, p->taubin))) return rc;
+        *m = *own_mesh;
+        *he = NULL;
     }
-    if (!he) {
-        if ((rc = fct_halfedge_new(own_he, m))) return rc;
-        he = *own_he;
-    }
-    for (uint32_t e = 0; rc == FCT_OK && e < p->n_eps; e++) {
-        fct_poly_opts o;
-        fct_poly_opts_default(&o);
-        o.eps = p->eps[e];
-        o.smooth_normals = (int)p->smooth;
-        o.rule = p->rule ? FCT_GROW_MEAN : FCT_GROW_BASE;
-        rc = fct_poly_new(&poly[e], m, he, &o);
+    if (!*he) {
+        if ((rc = fct_halfedge_new(own_he, *m))) return rc;
+        *he = *own_he;
     }
     return rc;
 }
@@ -284,28 +276,41 @@ int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input
         return fct_error_set(FCT_ERR_INVALID,
                              "poly descriptor: %u polygonizations given, parameters expect %u",
                              (unsigned)in->n_poly, (unsigned)p->n_eps);
-    fct_polygonization *mine[FCT_DESC_MAX_EPS] = {0};
+    fct_polygonization *mine = NULL;
     fct_mesh *own_mesh = NULL;
     fct_halfedge *own_he = NULL;
-    const fct_polygonization *const *poly = in->poly;
+    const fct_mesh *om = NULL;
+    const fct_halfedge *ohe = NULL;
     int rc = FCT_OK;
-    if (own) {
-        if ((rc = own_polys(mine, &own_mesh, &own_he, p, in))) goto done;
-        poly = (const fct_polygonization *const *)mine;
-    }
+    if (own && (rc = own_input(&om, &ohe, &own_mesh, &own_he, p, in))) goto done;
     frame f;
     surface_frame(in->mesh, &f);
     uint32_t pe = per_eps();
     for (uint32_t e = 0; e < p->n_eps; e++) {
-        if (!poly[e]) {
+        const fct_polygonization *pg = own ? NULL : in->poly[e];
+        if (own) {
+            /* One eps at a time: each level's blocks need only its own
+             * polygonization (indexing a 1M-triangle model: heap peak 269
+             * -> 238 MB, massif). */
+            fct_poly_opts o;
+            fct_poly_opts_default(&o);
+            o.eps = p->eps[e];
+            o.smooth_normals = (int)p->smooth;
+            o.rule = p->rule ? FCT_GROW_MEAN : FCT_GROW_BASE;
+            fct_poly_free(mine);
+            mine = NULL;
+            if ((rc = fct_poly_new(&mine, om, ohe, &o))) goto done;
+            pg = mine;
+        }
+        if (!pg) {
             rc = fct_error_set(FCT_ERR_INVALID, "poly descriptor: polygonization %u missing",
                                (unsigned)e);
             goto done;
         }
-        if ((rc = poly_blocks(out + e * pe, poly[e], &f))) goto done;
+        if ((rc = poly_blocks(out + e * pe, pg, &f))) goto done;
     }
 done:
-    for (uint32_t e = 0; e < FCT_DESC_MAX_EPS; e++) fct_poly_free(mine[e]);
+    fct_poly_free(mine);
     fct_halfedge_free(own_he);
     fct_mesh_free(own_mesh);
     return rc;
