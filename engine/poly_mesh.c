@@ -46,7 +46,7 @@ static void polygon_color(uint32_t k, uint8_t rgba[4])
  * removed; the rest of the two polygons then meet along a-c and the surface
  * stays closed.  Hash on the sorted vertex triple, O(triangles).  Compacts
  * idx/col in place; returns the new triangle count (or a negative status). */
-static int64_t drop_folded_pairs(uint32_t *idx, uint8_t *col, const uint32_t *poly_of, size_t nt)
+static int64_t drop_folded_pairs(uint32_t *idx, uint8_t *col, const uint32_t *region_of, size_t nt)
 {
     size_t cap = 16;
     while (cap < 2 * nt) cap *= 2;
@@ -82,7 +82,7 @@ static int64_t drop_folded_pairs(uint32_t *idx, uint8_t *col, const uint32_t *po
             /* Opposite orientation: (a,b,c) is (q1,q0,..) rotated. */
             int opposite = (q[0] == b && q[1] == a) || (q[1] == b && q[2] == a) ||
                            (q[2] == b && q[0] == a);
-            if (opposite && !drop[u] && poly_of[u] != poly_of[t]) {
+            if (opposite && !drop[u] && region_of[u] != region_of[t]) {
                 drop[u] = drop[t] = 1;
                 slot[k] = FCT_NONE - 1; /* tombstone: keeps later probes going */
             }
@@ -258,9 +258,9 @@ static int faces_along(const double *pos, uint32_t a, uint32_t b, uint32_t c, co
  * two triangles, both candidates, and its new edge is new); `e` has room
  * for their 3 n edge uses.  One pass; *n_flips says whether it did
  * anything.  Returns the number of edges still repeated. */
-static size_t flip_pass(uint32_t *idx, const uint32_t *poly_of, const uint32_t *cand, size_t n,
-                        const fct_polygonization *p, const uint32_t *reg, edge_set *es,
-                        const edge_set *rep, edge_use *e, int strict, size_t *n_flips)
+static size_t flip_pass(uint32_t *idx, const uint32_t *region_of, const uint32_t *cand, size_t n,
+                        const fct_polygonization *p, edge_set *es, const edge_set *rep,
+                        edge_use *e, int strict, size_t *n_flips)
 {
     size_t ne = 0, left = 0;
     *n_flips = 0;
@@ -281,12 +281,12 @@ static size_t flip_pass(uint32_t *idx, const uint32_t *poly_of, const uint32_t *
         for (size_t x = i; x < j && uses > 2; x++) {
             if (!e[x].up) continue;
             for (size_t y = i; y < j; y++) {
-                if (e[y].up || poly_of[e[y].tri] != poly_of[e[x].tri]) continue;
+                if (e[y].up || region_of[e[y].tri] != region_of[e[x].tri]) continue;
                 uint32_t u = (uint32_t)(e[i].key >> 32), v = (uint32_t)e[i].key;
                 uint32_t *t1 = idx + 3 * (size_t)e[x].tri, *t2 = idx + 3 * (size_t)e[y].tri;
                 if (!rotate_to(t1, u, v) || !rotate_to(t2, v, u)) continue; /* flipped already */
                 uint32_t b1 = t1[2], b2 = t2[2];
-                const double *nr = p->plane + 4 * (size_t)reg[poly_of[e[x].tri]];
+                const double *nr = p->plane + 4 * (size_t)region_of[e[x].tri];
                 if (b1 == b2 || edge_set_has(es, b1, b2) ||
                     (strict && (!faces_along(p->vertices, u, b2, b1, nr) ||
                                 !faces_along(p->vertices, b2, v, b1, nr))))
@@ -309,18 +309,17 @@ static size_t flip_pass(uint32_t *idx, const uint32_t *poly_of, const uint32_t *
  * edges `rep_keys` until none is repeated or a pass changes nothing.
  * O(t) to find the candidates, then O(c log c) per pass.  Returns the
  * number of edges still repeated, or a negative status. */
-static int64_t flip_repeated_diagonals(uint32_t *idx, const uint32_t *poly_of, size_t nt,
+static int64_t flip_repeated_diagonals(uint32_t *idx, const uint32_t *region_of, size_t nt,
                                        const fct_polygonization *p, edge_set *es,
                                        const uint64_t *rep_keys, size_t n_rep)
 {
     edge_set rep;
-    uint32_t *reg = fcti_malloc_array((size_t)p->n_regions + 1, sizeof *reg);
     uint32_t *cand = NULL;
     edge_use *e = NULL;
     size_t n = 0, cap = 64;
     int64_t left = -1;
     int rc_rep = edge_set_init(&rep, p->n_vout, n_rep);
-    if (!reg || rc_rep || !(cand = fcti_malloc_array(cap, sizeof *cand))) {
+    if (rc_rep || !(cand = fcti_malloc_array(cap, sizeof *cand))) {
         left = FCT_ERR_NOMEM;
         goto done;
     }
@@ -330,9 +329,6 @@ static int64_t flip_repeated_diagonals(uint32_t *idx, const uint32_t *poly_of, s
         left = FCT_ERR_NOMEM;
         goto done;
     }
-    uint32_t np = 0;
-    for (uint32_t r = 0; r < p->n_regions; r++)
-        if (p->region_loops[r + 1] > p->region_loops[r]) reg[++np] = r; /* poly_of is 1-based */
     for (size_t t = 0; t < nt; t++) {
         const uint32_t *q = idx + 3 * t;
         if (!edge_set_has(&rep, q[0], q[1]) && !edge_set_has(&rep, q[1], q[2]) &&
@@ -357,12 +353,11 @@ static int64_t flip_repeated_diagonals(uint32_t *idx, const uint32_t *poly_of, s
     for (int strict = 1; left > 0 && strict >= 0; strict--)
         for (int pass = 0; pass < 8 && left > 0; pass++) {
             size_t n_flips;
-            left = (int64_t)flip_pass(idx, poly_of, cand, n, p, reg, es, &rep, e, strict, &n_flips);
+            left = (int64_t)flip_pass(idx, region_of, cand, n, p, es, &rep, e, strict, &n_flips);
             if (!n_flips) break;
         }
 done:
     edge_set_free(&rep);
-    free(reg);
     free(cand);
     free(e);
     return left;
@@ -425,12 +420,12 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
     uint32_t *idx = fcti_malloc_array(n_idx + 1, sizeof(uint32_t));
     uint32_t *sizes = tri_mode ? NULL : fcti_malloc_array(n_faces + 1, sizeof(uint32_t));
     uint8_t *col = colors ? fcti_malloc_array(n_faces + 1, 4) : NULL;
-    uint32_t *poly_of = tri_mode ? fcti_malloc_array(n_faces + 1, sizeof(uint32_t)) : NULL;
+    uint32_t *region_of = tri_mode ? fcti_malloc_array(n_faces + 1, sizeof(uint32_t)) : NULL;
     edge_set es;
     memset(&es, 0, sizeof es);
     avoid_ctx ac = {&es, NULL, NULL, 0, 0, 0};
     if (!pts || !buf || !loff || !idx || (!tri_mode && !sizes) || (colors && !col) ||
-        (tri_mode && !poly_of)) {
+        (tri_mode && !region_of)) {
         rc = FCT_ERR_NOMEM;
         goto done;
     }
@@ -490,12 +485,13 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
                 /* An ear at a pinch or a bridge end can repeat a vertex:
                  * (x, y, y) covers nothing and runs x-y both ways, so it
                  * would make x-y an edge of four triangles. */
-                if (idx[k - 3] == idx[k - 2] || idx[k - 2] == idx[k - 1] || idx[k - 1] == idx[k - 3]) {
+                const uint32_t *q = idx + k - 3;
+                if (q[0] == q[1] || q[1] == q[2] || q[2] == q[0]) {
                     k -= 3;
                     continue;
                 }
                 if (colors) memcpy(col + 4 * f, rgba, 4);
-                poly_of[f] = poly;
+                region_of[f] = r;
                 f++;
             }
         } else {
@@ -511,15 +507,13 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
         }
     }
     if (tri_mode && ac.n_rep) {
-        int64_t left = flip_repeated_diagonals(idx, poly_of, f, p, &es, ac.rep, ac.n_rep);
+        int64_t left = flip_repeated_diagonals(idx, region_of, f, p, &es, ac.rep, ac.n_rep);
         if (left < 0 || es.nomem) {
             rc = left < 0 ? (int)left : FCT_ERR_NOMEM;
             goto done;
         }
-    }
-    if (tri_mode && ac.n_rep) {
         /* A folded pair repeats its diagonal too, so only then. */
-        int64_t kept = drop_folded_pairs(idx, col, poly_of, f);
+        int64_t kept = drop_folded_pairs(idx, col, region_of, f);
         if (kept < 0) {
             rc = (int)kept;
             goto done;
@@ -540,7 +534,7 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
 done:
     free(ac.rep);
     edge_set_free(&es);
-    free(poly_of);
+    free(region_of);
     free(pts);
     free(buf);
     free(loff);

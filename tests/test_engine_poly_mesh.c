@@ -320,7 +320,8 @@ static void test_triangulated_cones_are_manifold(void)
                         out_defects(out, &mis, &nm, &closed);
                         runs++;
                         bad += mis || nm || !closed;
-                        CHECK_MSG(!mis && !nm && closed, "%s %u x %u at %g: %u misoriented, %u non-manifold",
+                        CHECK_MSG(!mis && !nm && closed,
+                                  "%s %u x %u at %g: %u misoriented, %u non-manifold",
                                   kind ? "cylinder" : "cone", slices, stacks, eps[e], mis, nm);
                     }
                     fct_mesh_free(out);
@@ -333,5 +334,6 @@ static void test_triangulated_cones_are_manifold(void)
 }
 
 FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_folded_polygon_keeps_orientation),
-          TEST(test_triangulated_cones_are_manifold), TEST(test_triangulated_box_is_closed), TEST(test_triangulated_sphere_is_closed),
+          TEST(test_triangulated_cones_are_manifold), TEST(test_triangulated_box_is_closed),
+          TEST(test_triangulated_sphere_is_closed),
           TEST(test_bridge_on_cube), TEST(test_ngons_match_bridge))
