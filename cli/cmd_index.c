@@ -388,7 +388,6 @@ static void run_job(shared *S, job *j)
     j->existed = e != NULL;
     j->label = csv_label ? csv_label : e ? e->label : NULL;
     int st = pipeline_analyse(&j->m, j->path, data, size, S->params, 0, 0);
-    free(data);
     if (st) goto fail;
     j->act = ACT_PUT;
     return;

@@ -55,13 +55,26 @@ done:
     return 0;
 }
 
-int pipeline_analyse(pipeline_model *m, const char *name, const void *data, size_t size,
+int pipeline_analyse(pipeline_model *m, const char *name, void *data, size_t size,
                      const fct_desc_params *params, uint32_t kind_mask, int keep_poly)
 {
     memset(m, 0, sizeof *m);
     double t0 = fct_time_now();
     int st = fct_mesh_read_memory(&m->mesh, data, size, FCT_FMT_AUTO, name);
+    /* The file's bytes are not needed past parsing: free them before the
+     * polygonizations are made (25 MB of a 1M-triangle binary PLY, more as
+     * text). */
+    free(data);
     if (st) return st;
+    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
+    uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
+    unsigned reads = 0;
+    for (uint32_t i = 0; i < nk; i++)
+        if (!kind_mask || (kind_mask >> kinds[i] & 1u)) reads |= fct_desc_reads(kinds[i], params);
+    /* Polygonizations the descriptors never read (the default poly kind
+     * makes its own) go as soon as their report and signature exist, so
+     * at most one is alive while the descriptors run theirs. */
+    const int free_poly = !keep_poly && !(reads & FCT_DESC_READS_POLY);
     if ((st = fct_halfedge_new(&m->he, m->mesh))) return fct_error_prefix(st, name);
     fct_mesh_bbox(m->mesh, m->bbox_lo, m->bbox_hi);
     fct_mesh_area_volume(m->mesh, &m->area, &m->volume);
@@ -80,21 +93,28 @@ int pipeline_analyse(pipeline_model *m, const char *name, const void *data, size
         if (!m->sig[l]) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
         lv->n_polygons = fct_desc_signature(m->sig[l], n, m->poly[l]);
         lv->polygons = m->sig[l];
+        if (free_poly) {
+            fct_poly_free(m->poly[l]);
+            m->poly[l] = NULL;
+        }
     }
     /* The input volume is meaningful only for a closed mesh: the report
      * knows (NAN otherwise). */
     if (m->n_levels) m->volume = m->levels[0].report.volume_in;
+    if (free_poly && !(reads & FCT_DESC_READS_HE)) {
+        fct_halfedge_free(m->he);
+        m->he = NULL;
+    }
     double t2 = fct_time_now();
     m->t_poly = t2 - t1;
 
-    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
-    uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS), total = 0;
+    uint32_t total = 0;
     for (uint32_t i = 0; i < nk; i++)
         if (!kind_mask || (kind_mask >> kinds[i] & 1u)) total += fct_desc_dim(kinds[i], params);
     m->vector_data = malloc((total ? total : 1) * sizeof(float));
     if (!m->vector_data) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
-    fct_desc_input in = {m->mesh, m->he, m->n_levels,
-                         (const fct_polygonization *const *)m->poly};
+    fct_desc_input in = {m->mesh, m->he, free_poly ? 0 : m->n_levels,
+                         free_poly ? NULL : (const fct_polygonization *const *)m->poly};
     uint32_t off = 0;
     for (uint32_t i = 0; i < nk; i++) {
         if (kind_mask && !(kind_mask >> kinds[i] & 1u)) continue;
@@ -135,9 +155,7 @@ int pipeline_analyse_file(pipeline_model *m, const char *path, const fct_desc_pa
     memset(m, 0, sizeof *m);
     int st = pipeline_read_file(path, &data, &size);
     if (st) return st;
-    st = pipeline_analyse(m, path, data, size, params, kind_mask, keep_poly);
-    free(data);
-    return st;
+    return pipeline_analyse(m, path, data, size, params, kind_mask, keep_poly);
 }
 
 const fct_db_vector *pipeline_vector(const pipeline_model *m, fct_desc_kind k)

@@ -34,12 +34,15 @@ int pipeline_read_file(const char *path, void **data, size_t *size);
 
 /*
  * Analyse the mesh file held in data[0..size) (`name` gives the format by
- * extension and appears in messages).  kind_mask: bit k set = compute kind
- * k; 0 = every kind.  With keep_poly 0 the polygonizations are freed once
- * the vectors exist (signatures and reports stay).  Release with
- * pipeline_model_release, also after a failure.
+ * extension and appears in messages); takes data (malloc'ed) and frees it
+ * once parsed, also on failure.  kind_mask: bit k set = compute kind k;
+ * 0 = every kind.  With keep_poly 0 the polygonizations are freed once the
+ * vectors exist (signatures and reports stay), or as soon as each is
+ * reported when no chosen kind reads them, and then the half-edges too when
+ * none reads those (fct_desc_reads).  Release with pipeline_model_release,
+ * also after a failure.
  */
-int pipeline_analyse(pipeline_model *out, const char *name, const void *data, size_t size,
+int pipeline_analyse(pipeline_model *out, const char *name, void *data, size_t size,
                      const fct_desc_params *params, uint32_t kind_mask, int keep_poly);
 
 /* Same, reading `path` first. */

@@ -11,6 +11,10 @@ uint32_t fcti_poly_dim(const fct_desc_params *p);
 /* Compute the D2 histogram (fcti_d2_dim floats) of in->mesh into out. */
 int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *in);
 
+/* Does the poly descriptor polygonize the mesh itself under p (smoothing,
+ * the mean rule or a Taubin copy) rather than read in->poly? */
+int fcti_poly_own(const fct_desc_params *p);
+
 /* Compute the poly blocks (fcti_poly_dim floats) into out. */
 int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input *in);
 

@@ -197,6 +197,15 @@ uint32_t fct_desc_dim(fct_desc_kind k, const fct_desc_params *p)
     return 0;
 }
 
+unsigned fct_desc_reads(fct_desc_kind k, const fct_desc_params *p)
+{
+    if (!p || (k != FCT_DESC_POLY && k != FCT_DESC_COMBO)) return 0; /* D2 reads the mesh only */
+    /* As fcti_poly_compute: its own polygonizations grow on a Taubin copy
+     * (own half-edges) or on the mesh itself (in->he when given). */
+    if (!fcti_poly_own(p)) return FCT_DESC_READS_POLY;
+    return p->taubin > 0 ? 0u : FCT_DESC_READS_HE;
+}
+
 int fct_desc_compute(float *out, uint32_t cap, fct_desc_kind k, const fct_desc_params *params,
                      const fct_desc_input *in)
 {

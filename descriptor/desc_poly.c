@@ -269,9 +269,14 @@ static int own_input(const fct_mesh **m, const fct_halfedge **he, fct_mesh **own
     return rc;
 }
 
+int fcti_poly_own(const fct_desc_params *p)
+{
+    return p->smooth > 0 || p->rule != 0 || p->taubin > 0;
+}
+
 int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input *in)
 {
-    int own = p->smooth > 0 || p->rule != 0 || p->taubin > 0;
+    int own = fcti_poly_own(p);
     if (!own && (in->n_poly != p->n_eps || (p->n_eps && !in->poly)))
         return fct_error_set(FCT_ERR_INVALID,
                              "poly descriptor: %u polygonizations given, parameters expect %u",

@@ -116,6 +116,18 @@ typedef struct fct_desc_input {
     const fct_polygonization *const *poly;
 } fct_desc_input;
 
+/* What fct_desc_compute reads of its input, as bits. */
+enum {
+    FCT_DESC_READS_POLY = 1u, /* in->poly: the paper-mode polygonizations */
+    FCT_DESC_READS_HE = 2u    /* in->he, when given (else the kind builds its own) */
+};
+
+/* Which parts of fct_desc_input kind k reads under params p (the mesh is
+ * always read): lets a caller free the polygonizations or the half-edges
+ * before computing vectors that never look at them.  0 for an unknown kind
+ * or a NULL p. */
+unsigned fct_desc_reads(fct_desc_kind k, const fct_desc_params *p);
+
 /* Compute the kind's vector into out[0 .. cap) and return its dimension, or
  * a negative status (FCT_ERR_LIMIT when cap < dim, FCT_ERR_INVALID when the
  * input does not match params).  Deterministic for the same input. */

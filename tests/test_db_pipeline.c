@@ -46,6 +46,12 @@ static void test_pipeline_kinds(void)
         CHECK_EQ_INT(v->version, fct_desc_version(v->kind));
         free(x);
     }
+    /* The default poly kind makes its own polygonizations: without
+     * keep_poly the paper ones and the half-edges are gone, with it they
+     * stay, and the vectors are the same either way (checked above). */
+    CHECK_EQ_INT(fct_desc_reads(FCT_DESC_POLY, &p), 0);
+    CHECK(b.he == NULL && a.he != NULL);
+    for (uint32_t l = 0; l < a.n_levels; l++) CHECK(b.poly[l] == NULL && a.poly[l] != NULL);
     fct_db_entry e;
     pipeline_entry(&a, &e);
     CHECK_EQ_INT(e.model.n_triangles, m->n_triangles);
@@ -64,6 +70,44 @@ static void test_pipeline_kinds(void)
     fct_mesh_free(m);
 }
 
+/* Parameters under which the poly kind reads the paper polygonizations and
+ * the half-edges: the pipeline must keep both until the vectors exist. */
+static void test_pipeline_keeps_what_is_read(void)
+{
+    fct_mesh *m = NULL;
+    char path[4200];
+    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 2, 24, 3), 0);
+    if (!m) return;
+    CHECK_EQ_INT(write_mesh(m, path, sizeof path, "pipeline_cyl2.off"), 0);
+    fct_desc_params paper, smooth;
+    fct_desc_params_default(&paper);
+    paper.taubin = 0, paper.smooth = 0, paper.rule = 0;
+    smooth = paper;
+    smooth.smooth = 2;
+    CHECK_EQ_INT(fct_desc_reads(FCT_DESC_POLY, &paper), FCT_DESC_READS_POLY);
+    CHECK_EQ_INT(fct_desc_reads(FCT_DESC_COMBO, &paper), FCT_DESC_READS_POLY);
+    CHECK_EQ_INT(fct_desc_reads(FCT_DESC_POLY, &smooth), FCT_DESC_READS_HE);
+    CHECK_EQ_INT(fct_desc_reads(FCT_DESC_D2, &paper), 0);
+    const fct_desc_params *ps[2] = {&paper, &smooth};
+    for (int k = 0; k < 2; k++) {
+        pipeline_model a, b;
+        CHECK_EQ_INT(pipeline_analyse_file(&a, path, ps[k], 0, 1), 0);
+        CHECK_EQ_INT(pipeline_analyse_file(&b, path, ps[k], 0, 0), 0);
+        CHECK_EQ_INT(a.n_vectors, b.n_vectors);
+        for (uint32_t i = 0; i < a.n_vectors && i < b.n_vectors; i++)
+            CHECK(a.vectors[i].dim == b.vectors[i].dim &&
+                  !memcmp(a.vectors[i].data, b.vectors[i].data, a.vectors[i].dim * sizeof(float)));
+        /* Only D2 asked: nothing is read, so both go. */
+        pipeline_model c;
+        CHECK_EQ_INT(pipeline_analyse_file(&c, path, ps[k], 1u << FCT_DESC_D2, 0), 0);
+        CHECK(c.he == NULL && c.poly[0] == NULL);
+        pipeline_model_release(&a);
+        pipeline_model_release(&b);
+        pipeline_model_release(&c);
+    }
+    fct_mesh_free(m);
+}
+
 static void test_pipeline_errors(void)
 {
     fct_desc_params p;
@@ -76,9 +120,14 @@ static void test_pipeline_errors(void)
     CHECK_STR_CONTAINS(fct_last_error(), "pipeline_missing.off");
     pipeline_model_release(&a);
     const char bad[] = "OFF\n3 1 0\n0 0 0\n1 0 0\n";
-    CHECK(pipeline_analyse(&a, "bad.off", bad, sizeof bad - 1, &p, 0, 0) != 0);
+    char *copy = malloc(sizeof bad); /* pipeline_analyse takes and frees it */
+    CHECK(copy != NULL);
+    if (!copy) return;
+    memcpy(copy, bad, sizeof bad);
+    CHECK(pipeline_analyse(&a, "bad.off", copy, sizeof bad - 1, &p, 0, 0) != 0);
     CHECK_STR_CONTAINS(fct_last_error(), "bad.off");
     pipeline_model_release(&a);
 }
 
-FCT_TESTS(TEST(test_pipeline_kinds), TEST(test_pipeline_errors))
+FCT_TESTS(TEST(test_pipeline_kinds), TEST(test_pipeline_keeps_what_is_read),
+          TEST(test_pipeline_errors))
