@@ -55,6 +55,12 @@ done:
     return 0;
 }
 
+/* Is kind k among those kind_mask asks for (0: every kind)? */
+static int chosen(uint32_t kind_mask, fct_desc_kind k)
+{
+    return !kind_mask || (kind_mask >> k & 1u);
+}
+
 int pipeline_analyse(pipeline_model *m, const char *name, void *data, size_t size,
                      const fct_desc_params *params, uint32_t kind_mask, int keep_poly)
 {
@@ -70,7 +76,7 @@ int pipeline_analyse(pipeline_model *m, const char *name, void *data, size_t siz
     uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
     unsigned reads = 0;
     for (uint32_t i = 0; i < nk; i++)
-        if (!kind_mask || (kind_mask >> kinds[i] & 1u)) reads |= fct_desc_reads(kinds[i], params);
+        if (chosen(kind_mask, kinds[i])) reads |= fct_desc_reads(kinds[i], params);
     /* Polygonizations the descriptors never read (the default poly kind
      * makes its own) go as soon as their report and signature exist, so
      * at most one is alive while the descriptors run theirs. */
@@ -110,14 +116,14 @@ int pipeline_analyse(pipeline_model *m, const char *name, void *data, size_t siz
 
     uint32_t total = 0;
     for (uint32_t i = 0; i < nk; i++)
-        if (!kind_mask || (kind_mask >> kinds[i] & 1u)) total += fct_desc_dim(kinds[i], params);
+        if (chosen(kind_mask, kinds[i])) total += fct_desc_dim(kinds[i], params);
     m->vector_data = malloc((total ? total : 1) * sizeof(float));
     if (!m->vector_data) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
     fct_desc_input in = {m->mesh, m->he, free_poly ? 0 : m->n_levels,
                          free_poly ? NULL : (const fct_polygonization *const *)m->poly};
     uint32_t off = 0;
     for (uint32_t i = 0; i < nk; i++) {
-        if (kind_mask && !(kind_mask >> kinds[i] & 1u)) continue;
+        if (!chosen(kind_mask, kinds[i])) continue;
         uint32_t dim = fct_desc_dim(kinds[i], params);
         const fct_db_vector *vp = pipeline_vector(m, FCT_DESC_POLY);
         const fct_db_vector *vd = pipeline_vector(m, FCT_DESC_D2);

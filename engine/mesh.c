@@ -20,8 +20,8 @@
  * memalign asks for size + alignment every time, so in a heap that keeps
  * freed memory (facetdb raises the mmap threshold) a freed aligned block
  * could never take the next one and the heap grew with every
- * polygonization: indexing six 1M-triangle models peaked at 1.1 GB of RSS,
- * 0.30 GB with malloc blocks.  The size asked is k huge pages less 24 bytes,
+ * polygonization: indexing six 1M-triangle models peaked at 0.8-1.3 GB of
+ * RSS, 0.30 GB with malloc blocks.  The size asked is k huge pages less 24 bytes,
  * so where malloc maps a block on its own (above its mmap threshold, the
  * default for big blocks) the mapping is exactly k huge pages, which Linux
  * (6.7 on) puts on a 2 MiB boundary: the block starts 16 bytes past one.
