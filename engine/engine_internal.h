@@ -207,11 +207,12 @@ static inline double fcti_norm3(const double v[3])
 }
 
 /* Checked allocation helpers: n * size with overflow check; NULL on failure
- * (and the per-thread error set).  Blocks of 2 MiB and more are 2 MiB
- * aligned, rounded up to whole 2 MiB pages and marked MADV_HUGEPAGE on
- * Linux, because first-touch page faults cost more than the work on them
- * (measured on these VMs: 10 us per 4 KiB fault, 40 MiB touched in 107 ms
- * with small pages, 4-50 ms with huge ones).  Free everything with free(). */
+ * (and the per-thread error set).  Blocks of 2 MiB and more are rounded up
+ * to whole 2 MiB pages and marked MADV_HUGEPAGE on Linux (engine/mesh.c
+ * says how), because first-touch page faults cost more than the work on
+ * them (measured on these VMs: 10 us per 4 KiB fault, 40 MiB touched in
+ * 107 ms with small pages, 4-50 ms with huge ones).  Free everything with
+ * free(). */
 void *fcti_malloc_array(size_t n, size_t size);
 void *fcti_calloc_array(size_t n, size_t size);
 /* realloc to n * size bytes (old may be NULL); NULL on failure with the
