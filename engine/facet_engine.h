@@ -205,7 +205,10 @@ typedef struct fct_write_opts {
  * significant digits that reads back exactly; binary PLY stores float64).
  * STL gets the triangulation; binary STL refuses coordinates beyond float
  * range (FCT_ERR_INVALID) and rounds the rest to float.  OBJ has no face
- * colours.  On failure the partly written file is removed.
+ * colours.  A regular file is written beside its path and renamed over it
+ * once complete, so on failure an existing file is left as it was (its
+ * mode is kept; a symbolic link keeps pointing to the new file); a device,
+ * FIFO or multiply linked file is written in place and never removed.
  */
 int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *opts);
 

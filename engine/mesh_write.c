@@ -8,9 +8,14 @@
 #include "engine_internal.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdatomic.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 /* Copy a string literal without its NUL; returns the end.  (sprintf of a
  * literal made GCC's truncation analysis see a possible NULL at -O3.) */
@@ -253,6 +258,18 @@ static int stl_refused(const fct_mesh *m, fct_format fmt, const char *nm)
                          "faces (FCT_POLYMESH_NGONS)", nm);
 }
 
+/* Binary STL stores floats: refuse a coordinate beyond their range. */
+static int float_refused(const fct_mesh *m, fct_format fmt, int binary, const char *nm)
+{
+    if (fmt != FCT_FMT_STL || !binary) return 0;
+    for (size_t i = 0; i < 3 * (size_t)m->n_vertices; i++)
+        if (fabs(m->positions[i]) > 3.4028234663852886e38)
+            return fct_error_set(FCT_ERR_INVALID,
+                                 "cannot write '%s': coordinate %g is beyond binary STL's float range",
+                                 nm, m->positions[i]);
+    return 0;
+}
+
 int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct_write_opts *opts)
 {
     const char *nm = name ? name : "<stream>";
@@ -267,12 +284,7 @@ int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct
         uint32_t n = fct_mesh_face_size(m, f);
         if (n > w.max_face) w.max_face = n;
     }
-    if (fmt == FCT_FMT_STL && opts && opts->binary)
-        for (size_t i = 0; i < 3 * (size_t)m->n_vertices; i++)
-            if (fabs(m->positions[i]) > 3.4028234663852886e38)
-                return fct_error_set(FCT_ERR_INVALID,
-                                     "cannot write '%s': coordinate %g is beyond binary STL's float range",
-                                     nm, m->positions[i]);
+    if ((rc = float_refused(m, fmt, opts && opts->binary, nm))) return rc;
     switch (fmt) {
     case FCT_FMT_OFF: write_off(&w); break;
     case FCT_FMT_OBJ: write_obj(&w); break;
@@ -285,6 +297,50 @@ int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct
     return FCT_OK;
 }
 
+/* Where the bytes go.  A regular file (or a new one) is written to a
+ * temporary file beside it, named into *tmp, that replaces it (*dest: the
+ * file itself, not a symbolic link to it) only once complete, so a failed
+ * write leaves what was there before.  Anything else (a device, a FIFO, a
+ * file with other hard links) is written in place and never removed: *tmp
+ * is then empty.  Both buffers hold cap bytes. */
+static int open_target(const char *path, char *tmp, char *dest, size_t cap, FILE **fp)
+{
+    static atomic_uint serial;
+    struct stat st;
+    tmp[0] = '\0';
+    int ok = snprintf(dest, cap, "%s", path) < (int)cap;
+    if (ok && lstat(path, &st) == 0 && S_ISLNK(st.st_mode)) {
+        char *r = realpath(path, NULL);
+        ok = r && strlen(r) < cap;
+        if (ok) strcpy(dest, r);
+        free(r);
+    }
+    int exists = ok && stat(dest, &st) == 0;
+    if (!ok || (exists && (!S_ISREG(st.st_mode) || st.st_nlink > 1))) {
+        *fp = fopen(path, "wb");
+        return *fp ? 0 : fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    }
+    for (int attempt = 0; attempt < 100; attempt++) {
+        int n = snprintf(tmp, cap, "%s.tmp-%ld-%u", dest, (long)getpid(),
+                         atomic_fetch_add(&serial, 1u));
+        if (n < 0 || (size_t)n >= cap) break;
+        int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd < 0 && errno == EEXIST) continue;
+        int e = errno;
+        if (fd >= 0 && exists) (void)fchmod(fd, st.st_mode & 07777); /* keep its mode */
+        if (fd >= 0 && (*fp = fdopen(fd, "wb"))) return 0;
+        if (fd >= 0) {
+            e = errno;
+            close(fd);
+            unlink(tmp);
+        }
+        tmp[0] = '\0';
+        return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(e));
+    }
+    tmp[0] = '\0';
+    return fct_error_set(FCT_ERR_IO, "cannot write '%s': no temporary name beside it", path);
+}
+
 int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *opts)
 {
     if (!path) return fct_error_set(FCT_ERR_INVALID, "cannot write: no path given");
@@ -293,15 +349,25 @@ int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *op
     if (o.format == FCT_FMT_AUTO) o.format = fct_format_from_path(path);
     if (o.format == FCT_FMT_AUTO) o.format = FCT_FMT_OFF;
     if (!strcmp(path, "-")) return fct_mesh_write_file(m, stdout, "<stdout>", &o);
-    if (m && stl_refused(m, o.format, path)) return FCT_ERR_INVALID; /* before creating the file */
-    FILE *fp = fopen(path, "wb");
-    if (!fp) return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    /* What would be refused is refused before anything is opened. */
+    if (m && (stl_refused(m, o.format, path) || float_refused(m, o.format, o.binary, path)))
+        return FCT_ERR_INVALID;
+    size_t cap = strlen(path) + PATH_MAX + 64;
+    char *tmp = malloc(cap), *dest = malloc(cap), *buf = NULL;
+    FILE *fp = NULL;
+    int rc = tmp && dest ? open_target(path, tmp, dest, cap, &fp)
+                         : fct_error_set(FCT_ERR_NOMEM, "cannot write '%s': out of memory", path);
+    if (rc) goto done;
     static const size_t bufsize = 1 << 20;
-    char *buf = malloc(bufsize);
-    if (buf) setvbuf(fp, buf, _IOFBF, bufsize);
-    int rc = fct_mesh_write_file(m, fp, path, &o);
+    if ((buf = malloc(bufsize))) setvbuf(fp, buf, _IOFBF, bufsize);
+    rc = fct_mesh_write_file(m, fp, path, &o);
     if (fclose(fp) != 0 && !rc) rc = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    if (tmp[0] && !rc && rename(tmp, dest) != 0)
+        rc = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    if (tmp[0] && rc) unlink(tmp);
+done:
     free(buf);
-    if (rc) remove(path);
+    free(tmp);
+    free(dest);
     return rc;
 }

@@ -58,4 +58,22 @@ check "stdin error exits 1" '[ $rc = 1 ]'
 check "stdin error names stdin and line" 'grep -q "cannot read .<stdin>.: line 4: .*not finite" "$T/err"'
 "$B" convert "$T" "$T/x.off" 2> "$T/err"; rc=$?
 check "directory refused" '[ $rc = 1 ] && grep -q "is a directory" "$T/err"'
+
+# A failed write leaves an existing output as it was (the file used to be
+# truncated, then removed): the bytes go to a file beside it first.
+mkdir -p "$T/keep"
+echo precious > "$T/keep/k.stl"
+printf 'OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 1 0\n3 0 1 2\n' > "$T/keep/huge.off"
+"$B" convert "$T/keep/huge.off" "$T/keep/k.stl" --binary 2> "$T/err"; rc=$?
+check "refused write exits 1" '[ $rc = 1 ] && grep -q "beyond binary STL" "$T/err"'
+check "refused write keeps the old file" '[ "$(cat "$T/keep/k.stl")" = precious ]'
+"$B" convert "$T/cube.off" "$T/keep/k.stl" >/dev/null 2>&1
+check "a good write then replaces it" 'grep -q endsolid "$T/keep/k.stl"'
+echo old > "$T/keep/real.off"
+chmod 640 "$T/keep/real.off"
+ln -sf real.off "$T/keep/link.off"
+"$B" convert "$T/cube.off" "$T/keep/link.off" >/dev/null 2>&1
+check "through a symlink: the link stays" '[ -L "$T/keep/link.off" ] && cmp -s "$T/keep/real.off" "$T/back_off.off"'
+check "the replaced file keeps its mode" '[ "$(stat -c %a "$T/keep/real.off")" = 640 ]'
+check "no temporary file left" '[ -z "$(ls "$T/keep" | grep tmp)" ]'
 finish
