@@ -3,8 +3,10 @@
 #include "cli.h"
 #include "facet_engine.h"
 
+#include <errno.h>
 #include <malloc.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -85,7 +87,24 @@ static void heap_on_huge_pages(void)
 #endif
 }
 
+/* Output that could not be written is a failure: a command that printed
+ * its report into a full disk or a closed pipe must not exit 0. */
+static int stdout_checked(int rc)
+{
+    errno = 0;
+    if ((fflush(stdout) == 0 && !ferror(stdout)) || rc != CLI_OK) return rc; /* failed: said why */
+    fprintf(stderr, "facetdb: cannot write standard output: %s\n", strerror(errno ? errno : EIO));
+    return CLI_FAIL;
+}
+
+static int run(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    return stdout_checked(run(argc, argv));
+}
+
+static int run(int argc, char **argv)
 {
     /* Every command polygonizes: keep freed memory in the heap for the next
      * allocation instead of returning it to the kernel, since page faults are

@@ -80,4 +80,11 @@ has "$err" "^facetdb: .*missing.off"
 run 1 polygonize "$TMP/cube.off" -o "$TMP/no/such/dir/x.off"
 has "$err" "^facetdb: "
 
+# A report that cannot be written is a failure (it used to exit 0).
+if [ -c /dev/full ]; then
+    "$BIN" polygonize "$TMP/cube.off" >/dev/full 2>"$TMP/err"; rc=$?
+    eq "$rc" 1 "polygonize to a full stdout: exit status"
+    has "$(cat "$TMP/err")" "^facetdb: cannot write standard output: "
+fi
+
 finish
