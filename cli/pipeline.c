@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 uint32_t pipeline_kinds(fct_desc_kind *kinds, uint32_t cap)
 {
@@ -22,6 +23,12 @@ int pipeline_read_file(const char *path, void **data, size_t *size)
     int is_stdin = !strcmp(path, "-");
     FILE *fp = is_stdin ? stdin : fopen(path, "rb");
     if (!fp) return fct_error_set(FCT_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
+    struct stat sb;
+    if (!is_stdin && fstat(fileno(fp), &sb) == 0 &&
+        (S_ISCHR(sb.st_mode) || S_ISBLK(sb.st_mode) || S_ISSOCK(sb.st_mode))) {
+        fclose(fp); /* /dev/zero would be read until memory runs out */
+        return fct_error_set(FCT_ERR_IO, "cannot read '%s': is a device, not a file", path);
+    }
     size_t cap = 1 << 16, n = 0;
     char *buf = malloc(cap);
     int st = 0;

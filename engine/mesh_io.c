@@ -218,6 +218,11 @@ int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt)
         close(fd);
         return fct_error_set(FCT_ERR_IO, "cannot read '%s': is a directory", path);
     }
+    if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode)) {
+        /* /dev/zero would be read until memory runs out */
+        close(fd);
+        return fct_error_set(FCT_ERR_IO, "cannot read '%s': is a device, not a file", path);
+    }
     if (S_ISREG(st.st_mode) && st.st_size > 0) {
         size = (size_t)st.st_size;
         void *map = mmap(NULL, size, PROT_READ, MAP_PRIVATE, fd, 0);

@@ -133,4 +133,11 @@ run 2 check --orient -o
 run 0 help check
 has "$out" '--orient'
 
+# A device is refused at once: /dev/zero used to be read until memory ran out.
+if [ -c /dev/zero ]; then
+    timeout 20 "$BIN" check /dev/zero >/dev/null 2>"$TMP/err"; rc=$?
+    eq "$rc" 1 "check /dev/zero: exit status"
+    has "$(cat "$TMP/err")" "cannot read '/dev/zero': is a device"
+fi
+
 finish
