@@ -124,6 +124,18 @@ int cmd_signature(int argc, char **argv)
         if (optind < argc || (!all && !id) || (all && id))
             return cli_usage_error("signature", "with --db give --all or --id ID");
         if (pipeline_open_db(&o.db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
+        fct_db_models *known = NULL;
+        if (!all) { /* an id not in the database is an error, not an empty list */
+            known = pipeline_model_get(o.db, id);
+            if (known && !known->n)
+                cli_error("database '%s' has no model %ld", db_path, id);
+        }
+        if (!all && (!known || !known->n)) {
+            fct_db_models_free(known);
+            fct_db_close(o.db);
+            return CLI_FAIL;
+        }
+        fct_db_models_free(known);
         print_header(&o);
         if (fct_db_begin_read(o.db) || fct_db_polygons_foreach(o.db, id, db_polygon, &o))
             cli_error_last();

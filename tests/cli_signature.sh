@@ -83,6 +83,10 @@ run 2 signature "$TMP/cube.off" --format xml
 run 1 signature "$TMP/nope.off"
 has "$err" "^facetdb: cannot (open|read) '.*nope.off'"
 run 1 signature --db "$TMP/missing.db" --all
+# An id the database does not hold is an error (it printed an empty list, exit 0).
+run 1 signature --db "$TMP/s.db" --id 999999 --format json
+has "$err" "has no model 999999"
+eq "$out" "" "signature of a missing id: no output"
 has "$err" '^facetdb: '
 
 finish
