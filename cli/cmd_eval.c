@@ -26,12 +26,13 @@ const char cmd_eval_usage[] =
     "  --matrix FILE     write the N x N distance matrix (float32, psbTable's binary\n"
     "                    format; rows in model id order); needs a single --kind\n"
     "  --cla FILE        write the PSB class file (model ids are database ids)\n"
-    "  --html PAGE       write a self-contained HTML page ('-' = stdout): the\n"
-    "                    per-class table and, for each class, its first model\n"
-    "                    with its 6 nearest models as pictures (polygonized at the\n"
-    "                    database's first eps; hits green, misses red).  With\n"
-    "                    --kind all the page is of the first kind evaluated\n"
-    "                    (poly when it has labelled vectors), one page only\n";
+    "  --html PAGE       write a self-contained HTML page: the per-class table\n"
+    "                    and, for each class, its first model with its 6 nearest\n"
+    "                    models as pictures (polygonized at the database's first\n"
+    "                    eps; hits green, misses red).  With --kind all the page\n"
+    "                    is of the first kind evaluated (poly when it has\n"
+    "                    labelled vectors), one page only.  '-': the page on\n"
+    "                    stdout, instead of the tables\n";
 
 /* The labelled rows of v, their classes renumbered 0..n_classes-1. */
 typedef struct eval_set {
@@ -237,8 +238,9 @@ done:
     return rc;
 }
 
-/* Evaluate one kind; prints its table.  Returns CLI_OK, CLI_FAIL, or -1 when
- * the kind has no labelled vectors (skipped with --kind all). */
+/* Evaluate one kind; prints its table (json: as JSON; -1: not at all, the
+ * HTML page has stdout).  Returns CLI_OK, CLI_FAIL, or -1 when the kind has
+ * no labelled vectors (skipped with --kind all). */
 static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const char *matrix,
                      const char *cla, const char *html, int required)
 {
@@ -291,7 +293,7 @@ static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const 
         goto done;
     }
     const char *kn = fct_desc_kind_name(kind);
-    if (json) {
+    if (json > 0) {
         printf("%s{\"kind\":\"%s\",\"version\":%u,\"dim\":%u,\"models\":%u,\"classes\":%u,",
                first ? "" : ",", kn, (unsigned)v->version, (unsigned)v->dim, (unsigned)s.n,
                (unsigned)s.n_classes);
@@ -307,7 +309,7 @@ static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const 
             printf("}");
         }
         printf("]}");
-    } else {
+    } else if (json == 0) {
         if (!first) printf("\n");
         printf("kind %s (version %u, dim %u): %u labelled models, %u classes\n", kn,
                (unsigned)v->version, (unsigned)v->dim, (unsigned)s.n, (unsigned)s.n_classes);
@@ -375,7 +377,9 @@ int cmd_eval(int argc, char **argv)
     if (json) printf("{\"db\":"), cli_json_string(stdout, db_path), printf(",\"kinds\":[");
     for (uint32_t k = 0; k < nk && rc == CLI_OK; k++) {
         /* --html: the page of the first kind that has labelled vectors. */
-        int r = eval_kind(db, kinds[k], json, !done_any, matrix, cla, done_any ? NULL : html, !all);
+        /* With the page on stdout the page is all that goes there. */
+        int mode = html && !strcmp(html, "-") ? -1 : json;
+        int r = eval_kind(db, kinds[k], mode, !done_any, matrix, cla, done_any ? NULL : html, !all);
         if (r == CLI_OK) done_any = 1;
         else if (r != -1) rc = r;
     }

@@ -27,7 +27,8 @@ const char cmd_query_usage[] =
     "  --json        machine-readable output\n"
     "  --html PAGE   also write a self-contained HTML page: the query and its\n"
     "                nearest models as pictures (polygonized at the database's\n"
-    "                first threshold) with rank, distance, label and path\n";
+    "                first threshold) with rank, distance, label and path;\n"
+    "                '-': the page on stdout, instead of the list\n";
 
 /* A card for the model file at `path`: its picture (none, with a note, when
  * the file cannot be read or drawn) and its facts.  The PNG goes to *png. */
@@ -156,6 +157,8 @@ int cmd_query(int argc, char **argv)
     }
     const char *mesh_path = optind < argc ? argv[optind] : NULL;
     if (!db_path) return cli_usage_error("query", "--db is required");
+    if (json && html && !strcmp(html, "-"))
+        return cli_usage_error("query", "--json and --html - would both write to stdout");
     if ((mesh_path != NULL) + (id != 0) + (stored_path != NULL) != 1 || optind + 1 < argc)
         return cli_usage_error("query", "give one MESH, --id or --path");
     fct_desc_kind kind;
@@ -237,6 +240,8 @@ int cmd_query(int argc, char **argv)
         goto done;
     }
     const char *method = exact || fct_db_index_method(ix) == FCT_INDEX_EXACT ? "exact" : "kd-forest";
+    /* With the page on stdout the page is all that goes there. */
+    const int text = !json && !(html && !strcmp(html, "-"));
     if (json) {
         printf("{\"query\":");
         if (mesh_path)
@@ -251,7 +256,7 @@ int cmd_query(int argc, char **argv)
         printf(",\"search_ms\":");
         cli_json_number(stdout, t_search * 1e3);
         printf(",\"results\":[");
-    } else {
+    } else if (text) {
         printf("%4s  %10s  %6s  %-12s  %s\n", "rank", "distance", "id", "label", "path");
     }
     for (int i = 0; i < n; i++) {
@@ -266,7 +271,7 @@ int cmd_query(int argc, char **argv)
             printf(",\"label\":");
             cli_json_string(stdout, x ? x->label : NULL);
             printf("}");
-        } else {
+        } else if (text) {
             printf("%4d  %10.6g  %6lld  %-12s  %s\n", i + 1, hits[i].distance,
                    (long long)hits[i].id, x && x->label ? x->label : "-", x ? x->path : "?");
         }
@@ -274,7 +279,7 @@ int cmd_query(int argc, char **argv)
     }
     if (json)
         printf("]}\n");
-    else
+    else if (text)
         printf("%d nearest of %zu models by '%s' (%s): open %.1f ms, analysis %.1f ms, "
                "search %.3f ms\n",
                n, v->n, kind_name, method, t_open * 1e3, t_an * 1e3, t_search * 1e3);

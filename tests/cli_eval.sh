@@ -110,9 +110,11 @@ fi
 # --kind all writes one page, of the first kind (poly).
 run 0 eval --db "$TMP/d.db" --html "$TMP/all.html"
 has "$(cat "$TMP/all.html")" "<title>facetdb eval: poly</title>"
-# '-' writes the page to stdout after the table; not together with --json.
+# '-' writes the page to stdout instead of the table (a page after the
+# table was no HTML document); not together with --json.
 run 0 eval --db "$TMP/d.db" --kind d2 --html -
-has "$out" "^kind d2 "
+eq "$(head -n 1 "$TMP/out")" "<!DOCTYPE html>" "eval --html -: the page comes first"
+hasnt "$out" "^kind d2 "
 has "$out" "<title>facetdb eval: d2</title>"
 run 2 eval --db "$TMP/d.db" --json --html -
 # An unwritable page fails with a message.
