@@ -3,6 +3,7 @@
  * SQLite's result codes into fct_status at this boundary. */
 #include "db_internal.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -222,6 +223,37 @@ done:
     return st;
 }
 
+/* Is there a write-ahead log with content beside the database (commits not
+ * yet in the main file, or a writer at work)? */
+static int wal_pending(const char *path)
+{
+    size_t n = strlen(path);
+    char *wal = malloc(n + 5);
+    if (!wal) return 1;
+    memcpy(wal, path, n);
+    memcpy(wal + n, "-wal", 5);
+    struct stat sb;
+    int pending = stat(wal, &sb) == 0 && sb.st_size > 0;
+    free(wal);
+    return pending;
+}
+
+/* "file:PATH?immutable=1" with PATH percent-encoded; NULL when out of
+ * memory. */
+static char *immutable_uri(const char *path)
+{
+    size_t n = strlen(path);
+    char *u = malloc(3 * n + 32), *q = u;
+    if (!u) return NULL;
+    q += sprintf(q, "file:");
+    for (const unsigned char *c = (const unsigned char *)path; *c; c++) {
+        if (isalnum(*c) || strchr("/._-~", *c)) *q++ = (char)*c;
+        else q += sprintf(q, "%%%02X", *c);
+    }
+    strcpy(q, "?immutable=1");
+    return u;
+}
+
 int fct_db_open(fct_db **out, const char *path, unsigned flags)
 {
     *out = NULL;
@@ -242,6 +274,7 @@ int fct_db_open(fct_db **out, const char *path, unsigned flags)
     db->flags = flags;
     db->busy_ms = 10000;
     int st = 0;
+    char *uri = NULL; /* set when the file is read as immutable (below) */
     if (!db->path) {
         st = fct_error_set(FCT_ERR_NOMEM, "out of memory");
         goto done;
@@ -252,7 +285,9 @@ int fct_db_open(fct_db **out, const char *path, unsigned flags)
     int v = 0, recovered = 0;
     int64_t n_tables = 0, vv = 0;
 reopen:;
-    int rc = sqlite3_open_v2(path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL);
+    int rc = uri ? sqlite3_open_v2(uri, &db->h, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI |
+                                                     SQLITE_OPEN_NOMUTEX, NULL)
+                 : sqlite3_open_v2(path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL);
     if (rc != SQLITE_OK) {
         st = fcti_sql_fail(db, rc, "opening");
         goto done;
@@ -272,7 +307,8 @@ reopen:;
          * once, then read again; where the file cannot be written the
          * message says what is needed. */
         int ext = sqlite3_extended_errcode(db->h);
-        if ((flags & FCT_DB_READONLY) && (ext & 0xff) == SQLITE_READONLY && !recovered) {
+        if ((flags & FCT_DB_READONLY) && !uri &&
+            ((ext & 0xff) == SQLITE_READONLY || (ext & 0xff) == SQLITE_CANTOPEN) && !recovered) {
             recovered = 1;
             sqlite3 *w = NULL;
             int wrc = sqlite3_open_v2(path, &w, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, NULL);
@@ -281,9 +317,16 @@ reopen:;
                 wrc = sqlite3_exec(w, "SELECT count(*) FROM sqlite_master", NULL, NULL, NULL);
             }
             sqlite3_close_v2(w);
-            if (wrc == SQLITE_OK) {
-                sqlite3_close_v2(db->h);
-                db->h = NULL;
+            sqlite3_close_v2(db->h);
+            db->h = NULL;
+            if (wrc == SQLITE_OK) goto reopen;
+            /* Not writable here (another user's file, a read-only
+             * mount): a reader cannot create the shared-memory file WAL
+             * needs.  With no log pending the main file holds every
+             * commit, and is read as immutable (no locks, no -shm). */
+            if (!wal_pending(path)) {
+                st = (uri = immutable_uri(path)) ? 0 : fct_error_set(FCT_ERR_NOMEM, "out of memory");
+                if (st) goto done;
                 goto reopen;
             }
             st = fct_error_set(FCT_ERR_DB,
@@ -338,6 +381,7 @@ reopen:;
     if ((st = fcti_setting_get(db, "uid", buf, sizeof buf, &found))) goto done;
     db->uid = found ? strtoull(buf, NULL, 16) : 0;
 done:
+    free(uri);
     if (st) {
         fct_db_close(db);
         return st;

@@ -127,4 +127,22 @@ out=$("$BIN" list --db "$TMP/future.db" 2>&1); rc=$?
 
 "$BIN" info --db "$db" --check | grep -q "integrity     ok" && ok || bad "integrity check"
 echo "copies found first: $found/$total"
+
+# A database the user may read but not write (another user's file, a
+# read-only mount): list, info and query read it; they used to fail with
+# "needs recovery after a crashed writer".  Needs root to play another user.
+if [ "$(id -u)" = 0 ] && command -v runuser >/dev/null && id nobody >/dev/null 2>&1; then
+    ro=$TMP/ro
+    n_rw=$("$BIN" list --db "$db" | wc -l)
+    mkdir -p "$ro" && cp "$db" "$ro/r.db" && chmod 755 "$ro" && chmod 644 "$ro/r.db"
+    if runuser -u nobody -- test -r "$ro/r.db" 2>/dev/null; then
+        n_ro=$(runuser -u nobody -- "$BIN" list --db "$ro/r.db" 2>"$TMP/err" | wc -l)
+        [ "$n_ro" = "$n_rw" ] && [ "$n_rw" -gt 1 ] && ok || bad "read-only list: $n_ro of $n_rw lines: $(cat "$TMP/err")"
+        runuser -u nobody -- "$BIN" query --id 1 --db "$ro/r.db" -k 1 >/dev/null 2>"$TMP/err" &&
+            ok || bad "read-only query: $(cat "$TMP/err")"
+        [ -z "$(ls "$ro" | grep -v '^r.db$')" ] && ok || bad "read-only reads left files: $(ls "$ro")"
+    else
+        echo "read-only check skipped: '$ro' is not readable by nobody"
+    fi
+fi
 finish
