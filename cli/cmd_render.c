@@ -418,6 +418,17 @@ int cmd_render(int argc, char **argv)
         a.w = 400;
         a.h = 320;
     }
+    if (a.out && a.sweep) {
+        /* The grid's width is known now: say so before drawing every tile
+         * (13 tiles of 8192 pixels used to be drawn, 3 GB, and then refused). */
+        long long pad = 8 * (a.w >= 300 ? 2 : 1), n = a.n_eps;
+        long long W = n * (long long)a.w + (n + 1) * pad;
+        if (W > FCT_IMAGE_MAX_SIDE)
+            return cli_usage_error("render",
+                                   "--sweep of %d thresholds %u pixels wide makes a grid %lld "
+                                   "pixels wide (at most %u): give a smaller --size",
+                                   a.n_eps, (unsigned)a.w, W, FCT_IMAGE_MAX_SIDE);
+    }
 
     int ret = CLI_FAIL;
     fct_mesh *m = NULL;

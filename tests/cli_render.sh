@@ -77,5 +77,12 @@ run 2 render "$TMP/cube.off" -o "$TMP/x.png" --eps 2
 run 2 render "$TMP/cube.off" -o "$TMP/x.png" --supersample 9
 run 0 render --help
 has "$(cat "$TMP/out")" "usage: facetdb render"
+# A --sweep grid too wide is refused before any tile is drawn (13 tiles of
+# 8192 x 8192 took 20 s and 3 GB, then failed).
+start=$(date +%s)
+run 2 render "$TMP/cube.off" -o "$TMP/wide.png" --size 8192x8192 --sweep \
+    --eps-list 1,0.99,0.98,0.97,0.96,0.95,0.94,0.93,0.92,0.91,0.9,0.8,0.7
+has "$err" "makes a grid 106720 pixels wide"
+[ $(( $(date +%s) - start )) -lt 5 ] && ok || bad "the refusal took $(( $(date +%s) - start )) s"
 
 finish
