@@ -92,6 +92,12 @@ done
 "$BIN" remove --db "$odb" "$odd/${names[3]}" >/dev/null && ok || bad "remove by odd path"
 n=$("$BIN" list --db "$odb" --json | grep -o '"id":' | wc -l)
 [ "$n" -eq 3 ] && ok || bad "after remove: $n models"
+# A deleted file by its relative path (there is no realpath any more).
+rm "$odd/${names[2]}"
+(cd "$odd/.." && "$BIN" remove --db "$odb" "$(basename "$odd")/${names[2]}") >/dev/null 2>"$TMP/err" &&
+  ok || bad "remove a deleted file by relative path: $(cat "$TMP/err")"
+n=$("$BIN" list --db "$odb" --json | grep -o '"id":' | wc -l)
+[ "$n" -eq 2 ] && ok || bad "after removing the deleted file: $n models"
 
 # A failing file is reported and the rest go on.
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' > "$col/broken.off"
