@@ -144,7 +144,8 @@ if [ "$(id -u)" = 0 ] && command -v runuser >/dev/null && id nobody >/dev/null 2
     if runuser -u nobody -- test -r "$ro/r.db" 2>/dev/null; then
         n_ro=$(runuser -u nobody -- "$BIN" list --db "$ro/r.db" 2>"$TMP/err" | wc -l)
         [ "$n_ro" = "$n_rw" ] && [ "$n_rw" -gt 1 ] && ok || bad "read-only list: $n_ro of $n_rw lines: $(cat "$TMP/err")"
-        runuser -u nobody -- "$BIN" query --id 1 --db "$ro/r.db" -k 1 >/dev/null 2>"$TMP/err" &&
+        some=$("$BIN" list --db "$db" | awk 'NR == 2 { print $1 }')
+        runuser -u nobody -- "$BIN" query --id "$some" --db "$ro/r.db" -k 1 >/dev/null 2>"$TMP/err" &&
             ok || bad "read-only query: $(cat "$TMP/err")"
         [ -z "$(ls "$ro" | grep -v '^r.db$')" ] && ok || bad "read-only reads left files: $(ls "$ro")"
     else
