@@ -46,7 +46,8 @@ int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 int cli_error_last(void);
 
 /* "facetdb <cmd>: <message>\n" and the command's usage on stderr; returns
- * CLI_USAGE. */
+ * CLI_USAGE.  fmt NULL: the usage only (after getopt's own message, which
+ * names the option and is prefixed "facetdb <cmd>: " by main). */
 int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Print the usage text of `cmd` to `fp`; returns 0, or CLI_USAGE if unknown. */

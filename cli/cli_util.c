@@ -28,12 +28,14 @@ int cli_error_last(void)
 
 int cli_usage_error(const char *cmd, const char *fmt, ...)
 {
-    va_list ap;
-    fprintf(stderr, "facetdb %s: ", cmd);
-    va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
-    va_end(ap);
-    fputc('\n', stderr);
+    if (fmt) { /* NULL: getopt has said what was wrong */
+        va_list ap;
+        fprintf(stderr, "facetdb %s: ", cmd);
+        va_start(ap, fmt);
+        vfprintf(stderr, fmt, ap);
+        va_end(ap);
+        fputc('\n', stderr);
+    }
     cli_print_usage(stderr, cmd);
     return CLI_USAGE;
 }

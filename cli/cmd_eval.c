@@ -349,7 +349,7 @@ int cmd_eval(int argc, char **argv)
         case 'm': matrix = optarg; break;
         case 'c': cla = optarg; break;
         case 'H': html = optarg; break;
-        default: return cli_usage_error("eval", "unknown option");
+        default: return cli_usage_error("eval", NULL);
         }
     }
     if (optind < argc) return cli_usage_error("eval", "unexpected argument '%s'", argv[optind]);

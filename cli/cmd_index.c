@@ -532,7 +532,7 @@ int cmd_index(int argc, char **argv)
             if (cli_parse_long(optarg, 0, 1000000000, &max_poly))
                 return cli_usage_error("index", "--max-polygons wants a number (0 = all)");
             break;
-        default: return cli_usage_error("index", "unknown option");
+        default: return cli_usage_error("index", NULL);
         }
     }
     if (!db_path) return cli_usage_error("index", "--db is required");

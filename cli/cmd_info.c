@@ -27,7 +27,7 @@ int cmd_info(int argc, char **argv)
         if (c == 'd') db_path = optarg;
         else if (c == 'J') json = 1;
         else if (c == 'C') check = 1;
-        else return cli_usage_error("info", "unknown option");
+        else return cli_usage_error("info", NULL);
     }
     if (!db_path) return cli_usage_error("info", "--db is required");
     fct_db *db = NULL;

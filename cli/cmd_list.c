@@ -24,7 +24,7 @@ int cmd_list(int argc, char **argv)
     while ((c = getopt_long(argc, argv, "d:J", longopts, NULL)) != -1) {
         if (c == 'd') db_path = optarg;
         else if (c == 'J') json = 1;
-        else return cli_usage_error("list", "unknown option");
+        else return cli_usage_error("list", NULL);
     }
     if (!db_path) return cli_usage_error("list", "--db is required");
     if (optind < argc) return cli_usage_error("list", "unexpected argument '%s'", argv[optind]);

@@ -152,7 +152,7 @@ int cmd_query(int argc, char **argv)
             else if (!strcmp(optarg, "kdtree")) iopts.method = FCT_INDEX_KDTREE;
             else return cli_usage_error("query", "--method is auto, exact or kdtree");
             break;
-        default: return cli_usage_error("query", "unknown option");
+        default: return cli_usage_error("query", NULL);
         }
     }
     const char *mesh_path = optind < argc ? argv[optind] : NULL;

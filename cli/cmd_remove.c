@@ -43,7 +43,7 @@ int cmd_remove(int argc, char **argv)
     optind = 1;
     while ((c = getopt_long(argc, argv, "d:", longopts, NULL)) != -1) {
         if (c == 'd') db_path = optarg;
-        else return cli_usage_error("remove", "unknown option");
+        else return cli_usage_error("remove", NULL);
     }
     if (!db_path) return cli_usage_error("remove", "--db is required");
     if (optind >= argc) return cli_usage_error("remove", "give ids or paths to remove");

@@ -115,7 +115,7 @@ int cmd_signature(int argc, char **argv)
             else if (strcmp(optarg, "csv"))
                 return cli_usage_error("signature", "--format is csv or json");
             break;
-        default: return cli_usage_error("signature", "unknown option");
+        default: return cli_usage_error("signature", NULL);
         }
     }
     out_ctx o = {stdout, json, 1, NULL, 0, NULL, 0, NULL};

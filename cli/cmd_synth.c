@@ -178,7 +178,7 @@ int cmd_synth(int argc, char **argv)
             free(list);
             break;
         }
-        default: return cli_usage_error("synth", "unknown option");
+        default: return cli_usage_error("synth", NULL);
         }
     }
     if (optind != argc - 1) return cli_usage_error("synth", "give one output folder");

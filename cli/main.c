@@ -136,5 +136,9 @@ static int run(int argc, char **argv)
             return CLI_OK;
         }
     }
+    /* getopt prefixes its messages with argv[0]: make that the command. */
+    static char prog[64];
+    snprintf(prog, sizeof prog, "facetdb %s", name);
+    argv[1] = prog;
     return c->fn(argc - 1, argv + 1);
 }
