@@ -3,12 +3,17 @@
  * Used for input polygon faces (mesh.c) and for the polygonization's output
  * polygons.  The input may be degenerate (collinear runs, repeated points,
  * boundaries touching themselves), so nothing here may fail or loop: every
- * step removes one ring vertex, preferring (1) zero-area ears, which never
- * change the covered area, (2) true ears (convex, no other vertex inside or
- * on the triangle), and only when neither exists (3) the convex-most vertex.
+ * step removes one ring vertex.  It takes, in this order, (1) the first true
+ * ear (convex, no other vertex inside or on the triangle) or zero-area spike
+ * or repeated point from the last clip on, (2) a straight corner in a
+ * collinear run (a zero-area ear: it never changes the covered area, but
+ * its triangle is a sliver; looked past within a budget of scan steps),
+ * and only when neither exists (3) the convex-most vertex.
  * Cost: O(n h) for bridging h < 64 holes, near O(n) beyond for spread-out
- * holes (cells, below); O(n^2) typical and O(n^3) worst for clipping, with a
- * cheap test for convex vertices. */
+ * holes (cells, below); clipping tests ears against a grid of the ring's
+ * points, so it is near O(n) where the ears stay small (from 4096 points
+ * the scan steps on after each clip to keep them small), O(n^2) at worst
+ * in ear tests, and O(n^3) for self-overlapping rings. */
 #include "engine_internal.h"
 
 #include <math.h>
@@ -526,6 +531,7 @@ int fcti_bridge_holes_oriented(uint32_t *ring, const double *pts, const uint32_t
  * ear's bounding box.  Either index only says which positions to try, the
  * test (blocks) decides, so the triangulation is the same. */
 #define GRID_MIN_RING 4096u
+#define ZIGZAG_MIN_RING 4096u /* from this ring length the scan steps on after a clip */
 static uint32_t grid_min_ring = GRID_MIN_RING;
 
 void fcti_earclip_grid_threshold(uint32_t ring_len)
@@ -628,6 +634,21 @@ static inline int blocks(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c,
     if (same_pos(pts, pq, ring[a]) || same_pos(pts, pq, ring[i]) || same_pos(pts, pq, ring[c]))
         return 0;
     return !(orient(pts, ring[r->pv[q]], pq, ring[r->nx[q]]) > 0);
+}
+
+/* Is corner i (between a and c, cr its orientation) a point on the straight
+ * segment from a to c, within a height of 1e-9 of the segment's length?
+ * Clipping it would give a sliver: the clipper takes such a corner only
+ * when no other ear is left (a collinear run of boundary points, common on
+ * flat and CAD-like models, then joins the polygon's other points instead).
+ * Spikes (a corner turning back) and repeated points are not straight:
+ * they are clipped at once, which removes them. */
+static int straight(const double *pts, uint32_t a, uint32_t i, uint32_t c, double cr)
+{
+    double ux = PX(i) - PX(a), uy = PY(i) - PY(a), vx = PX(c) - PX(i), vy = PY(c) - PY(i);
+    if (!(ux * vx + uy * vy > 0)) return 0;
+    double wx = PX(c) - PX(a), wy = PY(c) - PY(a), l2 = wx * wx + wy * wy; /* the longest side */
+    return cr * cr <= 1e-18 * l2 * l2;
 }
 
 /* Put ring positions 0 .. L-1 in cells; -1 (no grid: z order is used) when
@@ -767,9 +788,18 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
     }
 #define P(i) ring[i]
     uint32_t remaining = L, cur = 0, k = 0;
+    /* Looking past straight corners for a true ear costs scan steps; a ring
+     * of long collinear runs (a plate of many square holes: 240k points)
+     * would take O(n^2) of them, so they are budgeted, and once the budget
+     * is spent a straight corner is clipped where it is found. */
+    size_t budget = 8 * (size_t)L + 64;
     while (remaining > 3) {
-        uint32_t found = UINT32_MAX, avoided = UINT32_MAX, i = cur;
+        uint32_t found = UINT32_MAX, flat = UINT32_MAX, avoided = UINT32_MAX, i = cur;
         for (uint32_t step = 0; step < remaining; step++, i = nx[i]) {
+            if (flat != UINT32_MAX) {
+                if (!budget) break;
+                budget--;
+            }
             uint32_t a = pv[i], c = nx[i];
             double cr = orient(pts, P(a), P(i), P(c));
             if (cr == 0 || (cr > 0 && is_ear(&r, a, i, c))) {
@@ -777,10 +807,15 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
                     if (avoided == UINT32_MAX) avoided = i;
                     continue;
                 }
+                if (straight(pts, P(a), P(i), P(c), cr)) {
+                    if (flat == UINT32_MAX) flat = i;
+                    continue;
+                }
                 found = i;
                 break;
             }
         }
+        if (found == UINT32_MAX) found = flat;
         if (found == UINT32_MAX && avoided != UINT32_MAX) {
             found = avoided;
             if (o->repeated) o->repeated(o->ctx, P(pv[found]), P(nx[found]));
@@ -828,7 +863,15 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
             if (g->cnx[found] != UINT32_MAX) g->cpv[g->cnx[found]] = g->cpv[found];
         }
         remaining--;
-        cur = c;
+        /* From c each next ear shares the corner a: a fan.  On a long ring
+         * its triangles grow until one spans the polygon and every ear
+         * test looks at the whole ring (a convex 160000-gon took 14 s), so
+         * there the scan goes on from the corner after c, clipping every
+         * other corner in a round, each ear small (0.1 s).  Short rings
+         * keep the fan, which finds true ears past collinear runs sooner
+         * (the SHREC models' re-triangulations: 3452 slivers left, against
+         * 81216 stepping on). */
+        cur = L >= ZIGZAG_MIN_RING ? nx[c] : c;
     }
     tri[3 * k] = P(pv[cur]);
     tri[3 * k + 1] = P(cur);

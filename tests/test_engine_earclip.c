@@ -471,6 +471,81 @@ static void test_mesh_polygon_faces(void)
     fct_mesh_free(m);
 }
 
+/* Triangles of height <= 1e-12 of their longest side (as facetdb check
+ * counts degenerate faces) among nt triangles. */
+static int slivers(const double *pts, const uint32_t *tri, int nt)
+{
+    int n = 0;
+    for (int t = 0; t < nt; t++) {
+        const uint32_t *v = tri + 3 * t;
+        double l = 0;
+        for (int e = 0; e < 3; e++) {
+            double dx = pts[2 * v[(e + 1) % 3]] - pts[2 * v[e]];
+            double dy = pts[2 * v[(e + 1) % 3] + 1] - pts[2 * v[e] + 1];
+            if (dx * dx + dy * dy > l) l = dx * dx + dy * dy;
+        }
+        double a = area2(pts, v[0], v[1], v[2]);
+        n += a * a <= 1e-24 * l * l;
+    }
+    return n;
+}
+
+/* Collinear runs of boundary points (a flat face's boundary on a grid, the
+ * common case on CAD-like models) are joined to the polygon's other points,
+ * not cut off as zero-area ears: a square with k points on each side, the
+ * same with noise of 1e-15 across its sides (as vertex placement leaves
+ * them), an L with points along its edges, and a square hole in a square,
+ * both with points on their sides. */
+static void test_collinear_runs_no_slivers(void)
+{
+    for (int k = 1; k <= 40; k += 13)
+        for (int noisy = 0; noisy < 2; noisy++) {
+            memset(&P, 0, sizeof P);
+            begin_loop(&P);
+            uint64_t s = 5;
+            for (int side = 0; side < 4; side++)
+                for (int i = 0; i <= k; i++) {
+                    double t = (double)i / (k + 1), e = noisy ? 1e-15 * (fct_rand_unit(&s) - 0.5) : 0;
+                    double x = side == 0 ? t : side == 1 ? 1 + e : side == 2 ? 1 - t : e;
+                    double y = side == 0 ? e : side == 1 ? t : side == 2 ? 1 + e : 1 - t;
+                    add_pt(&P, x, y);
+                }
+            char what[64];
+            snprintf(what, sizeof what, "square, %d points a side%s", k, noisy ? ", noisy" : "");
+            check_clip(&P, 1, what);
+            uint32_t tri[3 * 512];
+            int nt = fcti_earclip(tri, P.pts, P.off, P.n_loops);
+            CHECK_MSG(slivers(P.pts, tri, nt) == 0, "%s: %d slivers", what, slivers(P.pts, tri, nt));
+        }
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    for (int i = 0; i < 20; i++) add_pt(&P, i, 0);
+    for (int i = 0; i < 10; i++) add_pt(&P, 20, i);
+    for (int i = 20; i > 10; i--) add_pt(&P, i, 10);
+    for (int i = 10; i < 20; i++) add_pt(&P, 10, i);
+    for (int i = 10; i > 0; i--) add_pt(&P, i, 20);
+    for (int i = 20; i > 0; i--) add_pt(&P, 0, i);
+    check_clip(&P, 1, "L with collinear edges");
+    uint32_t tri[3 * 512];
+    int nt = fcti_earclip(tri, P.pts, P.off, P.n_loops);
+    CHECK_MSG(slivers(P.pts, tri, nt) == 0, "L: %d slivers", slivers(P.pts, tri, nt));
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    for (int i = 0; i < 12; i++) add_pt(&P, i, 0);
+    for (int i = 0; i < 12; i++) add_pt(&P, 12, i);
+    for (int i = 12; i > 0; i--) add_pt(&P, i, 12);
+    for (int i = 12; i > 0; i--) add_pt(&P, 0, i);
+    begin_loop(&P); /* the hole, clockwise */
+    for (int i = 4; i < 8; i++) add_pt(&P, 4, i);
+    for (int i = 4; i < 8; i++) add_pt(&P, i, 8);
+    for (int i = 8; i > 4; i--) add_pt(&P, 8, i);
+    for (int i = 8; i > 4; i--) add_pt(&P, i, 4);
+    check_clip(&P, 1, "square hole, collinear sides");
+    nt = fcti_earclip(tri, P.pts, P.off, P.n_loops);
+    CHECK_MSG(slivers(P.pts, tri, nt) == 0, "square hole: %d slivers", slivers(P.pts, tri, nt));
+}
+
 FCT_TESTS(TEST(test_square_and_hole), TEST(test_many_holes), TEST(test_l_and_comb),
           TEST(test_collinear_repeated), TEST(test_pinched), TEST(test_self_intersecting_terminates),
-          TEST(test_random_holes), TEST(test_bridge_index), TEST(test_clip_grid_same), TEST(test_large_star), TEST(test_mesh_polygon_faces))
+          TEST(test_random_holes), TEST(test_bridge_index), TEST(test_clip_grid_same), TEST(test_large_star), TEST(test_mesh_polygon_faces),
+          TEST(test_collinear_runs_no_slivers))

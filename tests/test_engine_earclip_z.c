@@ -18,10 +18,23 @@ static int same(const double *p, uint32_t a, uint32_t b)
     return p[2 * a] == p[2 * b] && p[2 * a + 1] == p[2 * b + 1];
 }
 
+/* A straight corner: a, i, c distinct and in that order on a line, within
+ * a height of 1e-9 of |ac|. */
+static int straight(const double *p, uint32_t a, uint32_t i, uint32_t c, double cr)
+{
+    double ux = p[2 * i] - p[2 * a], uy = p[2 * i + 1] - p[2 * a + 1];
+    double vx = p[2 * c] - p[2 * i], vy = p[2 * c + 1] - p[2 * i + 1];
+    double wx = p[2 * c] - p[2 * a], wy = p[2 * c + 1] - p[2 * a + 1];
+    return ux * vx + uy * vy > 0 && cr * cr <= 1e-18 * (wx * wx + wy * wy) * (wx * wx + wy * wy);
+}
+
 /* The clipping rule of engine/earclip.c with a full scan per ear test:
- * first corner from `cur` that is zero-area or a convex ear no non-convex
- * ring point lies inside or on (points at a corner's position excepted);
- * none: the most convex corner.  Returns the triangle count. */
+ * first corner from `cur` (the last clip's successor; on rings of 4096 or
+ * more the corner after it) that is zero-area or a convex ear no non-convex
+ * ring point lies inside or on (points at a corner's position excepted) and
+ * not straight; else the first straight one of those (looking on past it
+ * within a budget of 8 L + 64 steps in all); none: the most convex corner.
+ * Returns the triangle count. */
 static int reference_clip(uint32_t *tri, const double *p, const uint32_t *off, uint32_t n_loops)
 {
     uint32_t cap = off[n_loops] + 2 * (n_loops - 1);
@@ -32,13 +45,20 @@ static int reference_clip(uint32_t *tri, const double *p, const uint32_t *off, u
         return len < 0 ? len : 0;
     }
     uint32_t L = (uint32_t)len, left = L, cur = 0;
+    size_t budget = 8 * (size_t)L + 64; /* steps spent looking past straight corners */
     for (uint32_t i = 0; i < L; i++) nx[i] = (i + 1) % L, pv[i] = (i + L - 1) % L;
     while (left > 3) {
-        uint32_t found = UINT32_MAX, i = cur;
+        uint32_t found = UINT32_MAX, flat = UINT32_MAX, i = cur;
         for (uint32_t s = 0; s < left && found == UINT32_MAX; s++, i = nx[i]) {
+            if (flat != UINT32_MAX) {
+                if (!budget) break;
+                budget--;
+            }
             uint32_t a = pv[i], c = nx[i];
             double cr = orient(p, ring[a], ring[i], ring[c]);
-            if (cr == 0) found = i;
+            int is_flat = straight(p, ring[a], ring[i], ring[c], cr);
+            if (cr == 0 && is_flat && flat == UINT32_MAX) flat = i;
+            if (cr == 0 && !is_flat) found = i;
             if (!(cr > 0)) continue;
             int ear = 1;
             for (uint32_t q = nx[c]; q != a && ear; q = nx[q]) {
@@ -49,8 +69,10 @@ static int reference_clip(uint32_t *tri, const double *p, const uint32_t *off, u
                     orient(p, ring[c], ring[a], pq) >= 0)
                     ear = 0;
             }
-            if (ear) found = i;
+            if (ear && !is_flat) found = i;
+            if (ear && is_flat && flat == UINT32_MAX) flat = i;
         }
+        if (found == UINT32_MAX) found = flat;
         if (found == UINT32_MAX) {
             double best = -INFINITY;
             i = cur;
@@ -62,7 +84,7 @@ static int reference_clip(uint32_t *tri, const double *p, const uint32_t *off, u
         uint32_t a = pv[found], c = nx[found];
         tri[3 * k] = ring[a], tri[3 * k + 1] = ring[found], tri[3 * k + 2] = ring[c];
         k++;
-        nx[a] = c, pv[c] = a, left--, cur = c;
+        nx[a] = c, pv[c] = a, left--, cur = L >= 4096 ? nx[c] : c; /* ZIGZAG_MIN_RING */
     }
     tri[3 * k] = ring[pv[cur]], tri[3 * k + 1] = ring[cur], tri[3 * k + 2] = ring[nx[cur]];
     free(ring);
@@ -107,6 +129,19 @@ static void test_snapped_circles(void)
         }
         char what[64];
         snprintf(what, sizeof what, "snapped circle n=%d grid=%g", n, grid);
+        compare(what);
+    }
+    /* Rings from 4096 on, where the scan steps on after each clip. */
+    for (int round = 0; round < 2; round++) {
+        int n = round ? 6000 : 4096;
+        start();
+        loop_begin();
+        for (int i = 0; i < n; i++) {
+            double a = 2 * M_PI * i / n, r = round ? 1 + 0.3 * sin(9 * a) : 1;
+            pt(floor(r * cos(a) * 4000) / 4000, floor(r * sin(a) * 4000) / 4000);
+        }
+        char what[64];
+        snprintf(what, sizeof what, "long ring n=%d", n);
         compare(what);
     }
 }
