@@ -554,6 +554,7 @@ typedef struct clip_ring {
     uint32_t *z, *nz, *pz; /* Morton codes and z order, or NULL */
     double minx, miny, inv;
     clip_grid *g;          /* the cell grid instead of z order, or NULL */
+    size_t work, work_max; /* ring points looked at by ear tests, and the cap on them */
 } clip_ring;
 
 static uint32_t spread16(uint32_t v)
@@ -689,11 +690,16 @@ static int grid_build(clip_grid *g, const double *pts, const uint32_t *ring, uin
 }
 
 /* Is the convex corner i (between a and c) an ear: no other remaining ring
- * position inside or on the triangle? */
-static int is_ear(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
+ * position inside or on the triangle?  Once the ear tests have looked at
+ * r->work_max ring points, every convex corner counts as one: only a ring
+ * that overlaps itself over and over gets there (a face walking the same
+ * four points 30000 times took 34 s), and its triangles cannot be right
+ * anyway; the clipping then ends in O(n). */
+static int is_ear(clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
 {
+    if (r->work > r->work_max) return 1;
     if (!r->z && !r->g) {
-        for (uint32_t q = r->nx[c]; q != a; q = r->nx[q])
+        for (uint32_t q = r->nx[c]; q != a; q = r->nx[q], r->work++)
             if (blocks(r, a, i, c, q)) return 0;
         return 1;
     }
@@ -714,14 +720,14 @@ static int is_ear(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
         uint32_t c1 = cell_coord(x1, g->x0, g->scale, g->cols);
         for (uint32_t k = r0; k <= r1; k++)
             for (uint32_t cc = c0; cc <= c1; cc++)
-                for (uint32_t q = g->head[k * g->cols + cc]; q != UINT32_MAX; q = g->cnx[q])
+                for (uint32_t q = g->head[k * g->cols + cc]; q != UINT32_MAX; q = g->cnx[q], r->work++)
                     if (q != a && q != i && q != c && IN_BOX(q) && blocks(r, a, i, c, q)) return 0;
         return 1;
     }
     uint32_t zlo = zcode(r, x0, y0), zhi = zcode(r, x1, y1);
-    for (uint32_t q = r->pz[i]; q != UINT32_MAX && r->z[q] >= zlo; q = r->pz[q])
+    for (uint32_t q = r->pz[i]; q != UINT32_MAX && r->z[q] >= zlo; q = r->pz[q], r->work++)
         if (q != a && q != c && IN_BOX(q) && blocks(r, a, i, c, q)) return 0;
-    for (uint32_t q = r->nz[i]; q != UINT32_MAX && r->z[q] <= zhi; q = r->nz[q])
+    for (uint32_t q = r->nz[i]; q != UINT32_MAX && r->z[q] <= zhi; q = r->nz[q], r->work++)
         if (q != a && q != c && IN_BOX(q) && blocks(r, a, i, c, q)) return 0;
 #undef IN_BOX
     return 1;
@@ -743,7 +749,7 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
     /* ring, nx, pv; for big rings also z, nz, pz and the sort's 2 cap uint64 */
     uint32_t *ring = fcti_malloc_array(cap ? cap : 1, (big ? 10 : 3) * sizeof(uint32_t));
     if (!ring) return FCT_ERR_NOMEM;
-    clip_ring r = {pts, ring, ring + cap, ring + 2 * cap, NULL, NULL, NULL, 0, 0, 0, NULL};
+    clip_ring r = {pts, ring, ring + cap, ring + 2 * cap, NULL, NULL, NULL, 0, 0, 0, NULL, 0, 0};
     uint32_t *nx = r.nx, *pv = r.pv;
     int len = fcti_bridge_holes_oriented(ring, pts, loop_offsets, n_loops, o && o->oriented);
     if (len < 0) {
@@ -755,6 +761,9 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
         return 0;
     }
     uint32_t L = (uint32_t)len;
+    /* A generous cap: the 240k-point ring of a 40000-hole plate looks at
+     * fewer than 4 points per ring point. */
+    r.work_max = 256 * (size_t)L + 4000000;
     for (uint32_t i = 0; i < L; i++) {
         nx[i] = (i + 1) % L;
         pv[i] = (i + L - 1) % L;

@@ -545,7 +545,18 @@ static void test_collinear_runs_no_slivers(void)
     CHECK_MSG(slivers(P.pts, tri, nt) == 0, "square hole: %d slivers", slivers(P.pts, tri, nt));
 }
 
+/* A ring walking the same square 2000 times (a garbage face seen in a
+ * review: 120000 corners took 34 s) still gives ring length - 2 triangles;
+ * the ear tests' work cap keeps it near linear (bench, not timed here). */
+static void test_ring_overlapping_itself(void)
+{
+    memset(&P, 0, sizeof P);
+    begin_loop(&P);
+    for (int k = 0; k < 2000; k++) add_pt(&P, 0, 0), add_pt(&P, 1, 0), add_pt(&P, 1, 1), add_pt(&P, 0, 1);
+    check_clip(&P, 0, "square walked 2000 times");
+}
+
 FCT_TESTS(TEST(test_square_and_hole), TEST(test_many_holes), TEST(test_l_and_comb),
           TEST(test_collinear_repeated), TEST(test_pinched), TEST(test_self_intersecting_terminates),
           TEST(test_random_holes), TEST(test_bridge_index), TEST(test_clip_grid_same), TEST(test_large_star), TEST(test_mesh_polygon_faces),
-          TEST(test_collinear_runs_no_slivers))
+          TEST(test_collinear_runs_no_slivers), TEST(test_ring_overlapping_itself))
