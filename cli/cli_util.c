@@ -68,6 +68,24 @@ int cli_parse_long(const char *s, long lo, long hi, long *out)
     return 0;
 }
 
+/* Length of the well-formed UTF-8 sequence at p (1-4), or 0 when it is not
+ * one (a stray continuation byte, an overlong form, a surrogate, beyond
+ * U+10FFFF, or cut short). */
+static int utf8_len(const unsigned char *p)
+{
+    unsigned c = p[0];
+    int n = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 0;
+    if (!n || c > 0xF4 || c == 0xC0 || c == 0xC1) return 0;
+    uint32_t cp = c & (0x7Fu >> n);
+    for (int i = 1; i < n; i++) {
+        if ((p[i] & 0xC0) != 0x80) return 0; /* also stops at the NUL */
+        cp = cp << 6 | (p[i] & 0x3Fu);
+    }
+    static const uint32_t min[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+    return n;
+}
+
 void cli_json_string(FILE *fp, const char *s)
 {
     if (!s) {
@@ -76,6 +94,18 @@ void cli_json_string(FILE *fp, const char *s)
     }
     fputc('"', fp);
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p >= 0x80) {
+            /* JSON is Unicode: a byte that is not UTF-8 (a Latin-1 file
+             * name) becomes U+FFFD rather than invalid output. */
+            int n = utf8_len(p);
+            if (!n) {
+                fputs("\\ufffd", fp);
+                continue;
+            }
+            fwrite(p, 1, (size_t)n, fp);
+            p += n - 1;
+            continue;
+        }
         switch (*p) {
         case '"': fputs("\\\"", fp); break;
         case '\\': fputs("\\\\", fp); break;

@@ -68,6 +68,12 @@ has "$out" '"border_loops": 1,'
 if command -v python3 >/dev/null; then
     run 0 check --json "$TMP/tet_in.off"
     if python3 -c 'import json,sys; d=json.load(sys.stdin); sys.exit(0 if d["triangles"]==4 and d["volume"]<0 else 1)' <"$TMP/out"; then ok; else bad "json does not parse or is wrong: $out"; fi
+    # A file name that is not UTF-8 still gives valid JSON (U+FFFD for each
+    # stray byte); the raw bytes used to be copied out.
+    odd=$(printf "$TMP/odd\\xff\\xfe.off")
+    cp "$TMP/cube.off" "$odd"
+    run 0 check --json "$odd"
+    if python3 -c 'import json,sys; d=json.loads(sys.stdin.buffer.read().decode("utf-8")); sys.exit(0 if d["mesh"].endswith("odd\ufffd\ufffd.off") else 1)' <"$TMP/out"; then ok; else bad "non-UTF-8 name: json not valid UTF-8 or wrong: $out"; fi
 fi
 
 # Standard input.
