@@ -220,7 +220,9 @@ int cmd_synth(int argc, char **argv)
     }
     if (fclose(csv) != 0 && rc == CLI_OK) rc = cli_error("cannot write labels.csv in '%s'", dir);
     free(path);
+    long n_cls = count < n_use ? count : n_use; /* model i is of class i % n_use */
     if (rc == CLI_OK)
-        printf("wrote %ld models in %d classes and labels.csv to %s\n", count, n_use, dir);
+        printf("wrote %ld model%s in %ld class%s and labels.csv to %s\n", count,
+               count == 1 ? "" : "s", n_cls, n_cls == 1 ? "" : "es", dir);
     return rc;
 }

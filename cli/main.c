@@ -56,6 +56,11 @@ static int cmd_help(int argc, char **argv)
         print_overview(stdout);
         return CLI_OK;
     }
+    if (!strcmp(argv[1], "help")) {
+        fputs("usage: facetdb help [COMMAND]\n\nWithout COMMAND, list the commands; with one, "
+              "describe it (as 'facetdb COMMAND --help').\n", stdout);
+        return CLI_OK;
+    }
     if (cli_print_usage(stdout, argv[1]) != 0)
         return cli_usage_error("help", "'%s' is not a facetdb command", argv[1]);
     return CLI_OK;
