@@ -136,8 +136,11 @@ echo "copies found first: $found/$total"
 
 # A database the user may read but not write (another user's file, a
 # read-only mount): list, info and query read it; they used to fail with
-# "needs recovery after a crashed writer".  Needs root to play another user.
-if [ "$(id -u)" = 0 ] && command -v runuser >/dev/null && id nobody >/dev/null 2>&1; then
+# "needs recovery after a crashed writer".  Needs root to play another user,
+# and the plain binary: under valgrind (FCT_SANITIZED) the wrapper's logs are
+# root's.
+if [ "$(id -u)" = 0 ] && [ -z "${FCT_SANITIZED:-}" ] && command -v runuser >/dev/null &&
+    id nobody >/dev/null 2>&1; then
     ro=$TMP/ro
     n_rw=$("$BIN" list --db "$db" | wc -l)
     mkdir -p "$ro" && cp "$db" "$ro/r.db" && chmod 755 "$ro" && chmod 644 "$ro/r.db"
