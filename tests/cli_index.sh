@@ -94,7 +94,8 @@ n=$("$BIN" list --db "$odb" --json | grep -o '"id":' | wc -l)
 [ "$n" -eq 3 ] && ok || bad "after remove: $n models"
 # A deleted file by its relative path (there is no realpath any more).
 rm "$odd/${names[2]}"
-(cd "$odd/.." && "$BIN" remove --db "$odb" "$(basename "$odd")/${names[2]}") >/dev/null 2>"$TMP/err" &&
+bin_abs=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
+(cd "$odd/.." && "$bin_abs" remove --db "$odb" "$(basename "$odd")/${names[2]}") >/dev/null 2>"$TMP/err" &&
   ok || bad "remove a deleted file by relative path: $(cat "$TMP/err")"
 n=$("$BIN" list --db "$odb" --json | grep -o '"id":' | wc -l)
 [ "$n" -eq 2 ] && ok || bad "after removing the deleted file: $n models"
