@@ -326,6 +326,12 @@ static int open_target(const char *path, char *tmp, char *dest, size_t cap, FILE
         if (n < 0 || (size_t)n >= cap) break;
         int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (fd < 0 && errno == EEXIST) continue;
+        if (fd < 0 && exists && (errno == EACCES || errno == EPERM)) {
+            /* A writable file in a folder we may not add to: in place. */
+            tmp[0] = '\0';
+            if ((*fp = fopen(path, "wb"))) return 0;
+            return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+        }
         int e = errno;
         if (fd >= 0 && exists) (void)fchmod(fd, st.st_mode & 07777); /* keep its mode */
         if (fd >= 0 && (*fp = fdopen(fd, "wb"))) return 0;
