@@ -159,6 +159,8 @@ int cmd_query(int argc, char **argv)
     if (!db_path) return cli_usage_error("query", "--db is required");
     if (json && html && !strcmp(html, "-"))
         return cli_usage_error("query", "--json and --html - would both write to stdout");
+    if (exact && iopts.method == FCT_INDEX_KDTREE) /* it used to scan silently */
+        return cli_usage_error("query", "--exact and --method kdtree contradict each other");
     if ((mesh_path != NULL) + (id != 0) + (stored_path != NULL) != 1 || optind + 1 < argc)
         return cli_usage_error("query", "give one MESH, --id or --path");
     fct_desc_kind kind;

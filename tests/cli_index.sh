@@ -24,6 +24,8 @@ top=$("$BIN" query --path "$col/box_000.off" --db "$db" -k 1 | awk 'NR == 2 { pr
 id=$("$BIN" list --db "$db" | awk -v p="$first" '$NF == p { print $1 }')
 top=$("$BIN" query --id "$id" --db "$db" -k 1 --json | grep -o '"path":"[^"]*"' | head -1)
 [ "$top" = "\"path\":\"$first\"" ] && ok || bad "query --id $id: '$top'"
+"$BIN" query --id "$id" --db "$db" --exact --method kdtree >/dev/null 2>&1
+[ $? = 2 ] && ok || bad "query --exact --method kdtree is a usage error"
 # --html -: the page alone on stdout (the list used to come first).
 first_line=$("$BIN" query --id "$id" --db "$db" -k 2 --html - | head -n 1)
 [ "$first_line" = "<!DOCTYPE html>" ] && ok || bad "query --html -: first line '$first_line'"
