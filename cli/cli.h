@@ -62,6 +62,13 @@ int cli_parse_long(const char *s, long lo, long hi, long *out);
 
 /* JSON helpers: a quoted, escaped string (NULL -> null) and a number (NaN
  * and infinities -> null, shortest round-trip form otherwise). */
+/* The absolute path under which index stored the file `arg` (malloc'ed;
+ * never NULL unless out of memory).  index stores realpath(); a file
+ * already deleted has none (and removing or querying a deleted model is
+ * common), so then its folder is resolved and its name appended; failing
+ * that, a copy of arg. */
+char *cli_stored_path(const char *arg);
+
 void cli_json_string(FILE *fp, const char *s);
 void cli_json_number(FILE *fp, double v);
 

@@ -171,3 +171,19 @@ int cli_cpu_count(void)
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n > 0 ? (int)n : 1;
 }
+
+char *cli_stored_path(const char *arg)
+{
+    char *abs = realpath(arg, NULL);
+    if (abs) return abs;
+    const char *slash = strrchr(arg, '/');
+    char *dir = slash ? strndup(arg, (size_t)(slash - arg) + (slash == arg)) : strdup(".");
+    char *rdir = dir ? realpath(dir, NULL) : NULL;
+    const char *base = slash ? slash + 1 : arg;
+    char *out = NULL;
+    if (rdir && (out = malloc(strlen(rdir) + strlen(base) + 2)))
+        sprintf(out, "%s%s%s", rdir, strcmp(rdir, "/") ? "/" : "", base);
+    free(dir);
+    free(rdir);
+    return out ? out : strdup(arg);
+}

@@ -191,7 +191,7 @@ int cmd_query(int argc, char **argv)
     }
     const float *q = NULL;
     if (stored_path) {
-        char *abs = realpath(stored_path, NULL);
+        char *abs = cli_stored_path(stored_path);
         fct_db_models *m = NULL;
         fct_db_filter f = {0, abs ? abs : stored_path, 0, 0};
         if (fct_db_models_get(&m, db, &f)) {

@@ -14,26 +14,6 @@ const char cmd_remove_usage[] =
     "in one transaction.  An argument that names an existing file, or is not a\n"
     "number, is taken as a path.\n";
 
-/* The absolute path under which index stored `arg` (malloc'ed; NULL when
- * out of memory).  index stores realpath(); a file already deleted has
- * none, and removing deleted files is what remove is most used for, so
- * then its folder is resolved and its name appended. */
-static char *stored_path(const char *arg)
-{
-    char *abs = realpath(arg, NULL);
-    if (abs) return abs;
-    const char *slash = strrchr(arg, '/');
-    char *dir = slash ? strndup(arg, (size_t)(slash - arg) + (slash == arg)) : strdup(".");
-    char *rdir = dir ? realpath(dir, NULL) : NULL;
-    const char *base = slash ? slash + 1 : arg;
-    char *out = NULL;
-    if (rdir && (out = malloc(strlen(rdir) + strlen(base) + 2)))
-        sprintf(out, "%s%s%s", rdir, strcmp(rdir, "/") ? "/" : "", base);
-    free(dir);
-    free(rdir);
-    return out ? out : strdup(arg);
-}
-
 int cmd_remove(int argc, char **argv)
 {
     static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
@@ -59,7 +39,7 @@ int cmd_remove(int argc, char **argv)
         struct stat sb;
         const char *arg = argv[i];
         if (stat(arg, &sb) == 0 || cli_parse_long(arg, 1, 0x7fffffffffffffffL, &id)) {
-            char *abs = stored_path(arg);
+            char *abs = cli_stored_path(arg);
             fct_db_models *m = NULL;
             fct_db_filter f = {0, abs ? abs : arg, 0, 0};
             int st = fct_db_models_get(&m, db, &f);

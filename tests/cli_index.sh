@@ -97,6 +97,8 @@ n=$("$BIN" list --db "$odb" --json | grep -o '"id":' | wc -l)
 # A deleted file by its relative path (there is no realpath any more).
 rm "$odd/${names[2]}"
 bin_abs=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
+(cd "$odd/.." && "$bin_abs" query --db "$odb" --path "$(basename "$odd")/${names[2]}" -k 1) >/dev/null 2>"$TMP/err" &&
+  ok || bad "query --path of a deleted file by relative path: $(cat "$TMP/err")"
 (cd "$odd/.." && "$bin_abs" remove --db "$odb" "$(basename "$odd")/${names[2]}") >/dev/null 2>"$TMP/err" &&
   ok || bad "remove a deleted file by relative path: $(cat "$TMP/err")"
 n=$("$BIN" list --db "$odb" --json | grep -o '"id":' | wc -l)
