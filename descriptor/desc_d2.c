@@ -13,7 +13,8 @@ uint32_t fcti_d2_dim(const fct_desc_params *p) { return p->d2_bins; }
 
 /* A uniform random point on the surface: pick a triangle by area (binary
  * search in the cumulative areas), then a uniform point inside it. */
-static void sample_point(const fct_mesh *m, const double *cdf, uint64_t *rng, double x[3])
+static void sample_point(const fct_mesh *m, const double *cdf, double sc, uint64_t *rng,
+                         double x[3])
 {
     uint32_t n = m->n_triangles;
     double u = fct_rand_unit(rng) * cdf[n - 1];
@@ -28,7 +29,7 @@ static void sample_point(const fct_mesh *m, const double *cdf, uint64_t *rng, do
                  *c = m->positions + 3u * t[2];
     double r1 = sqrt(fct_rand_unit(rng)), r2 = fct_rand_unit(rng);
     double wa = 1 - r1, wb = r1 * (1 - r2), wc = r1 * r2;
-    for (int k = 0; k < 3; k++) x[k] = wa * a[k] + wb * b[k] + wc * c[k];
+    for (int k = 0; k < 3; k++) x[k] = wa * (a[k] * sc) + wb * (b[k] * sc) + wc * (c[k] * sc);
 }
 
 int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *in)
@@ -46,9 +47,12 @@ int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *
         rc = fct_error_set(FCT_ERR_NOMEM, "d2: out of memory");
         goto done;
     }
+    /* In units of the mesh's scale: the distances are kept as floats, whose
+     * range ends at 3.4e38 (and 1.2e-38), far inside the engine's. */
+    const double sc = fcti_mesh_scale(m);
     double acc = 0;
     for (uint32_t t = 0; t < m->n_triangles; t++) {
-        acc += fcti_tri_area(m, t, NULL);
+        acc += fcti_tri_area(m, t, sc, NULL);
         cdf[t] = acc;
     }
     if (!(acc > 0) || !isfinite(acc)) {
@@ -65,7 +69,7 @@ int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *
         goto done;
     }
     uint64_t rng = p->seed;
-    for (uint32_t i = 0; i < np; i++) sample_point(m, cdf, &rng, pts + 3u * i);
+    for (uint32_t i = 0; i < np; i++) sample_point(m, cdf, sc, &rng, pts + 3u * i);
     double sum = 0;
     uint32_t k = 0;
     for (uint32_t i = 1; i < np && k < ns; i++)

@@ -22,8 +22,18 @@ int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input
  * and names, returns the number of blocks (bench_descriptor --tune). */
 uint32_t fcti_poly_blocks(uint32_t *len, const char **name, uint32_t cap);
 
-/* Area of triangle t of m; its centroid into centroid[3] when not NULL. */
-double fcti_tri_area(const fct_mesh *m, uint32_t t, double centroid[3]);
+/* Area of triangle t of m with its coordinates multiplied by sc (a power
+ * of two from fcti_mesh_scale, so the result is the true area times sc^2
+ * to the bit); its centroid, times sc, into centroid[3] when not NULL. */
+double fcti_tri_area(const fct_mesh *m, uint32_t t, double sc, double centroid[3]);
+
+/* A power of two 2^-k that brings m's largest |coordinate| into [0.5, 1)
+ * (1 for an all-zero mesh).  Products of four coordinates (second moments
+ * of area, squared cross products) overflow or underflow double within
+ * the range the engine accepts (FCT_COORD_MAX, FCT_EXTENT_MIN); taken in
+ * units of this scale they do not, and since scaling by a power of two is
+ * exact, every scale-free result keeps its bits.  O(vertices). */
+double fcti_mesh_scale(const fct_mesh *m);
 
 typedef struct fcti_area_idx {
     double a;   /* region area */

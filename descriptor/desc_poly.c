@@ -108,10 +108,13 @@ static void eig3(const double A_in[9], double ev[3], double V[9])
 
 static void surface_frame(const fct_mesh *m, frame *f)
 {
+    /* Second moments are fourth powers of the coordinates: summed in units
+     * of the mesh's scale, returned in the mesh's own. */
+    const double sc = fcti_mesh_scale(m);
     double A = 0, s[3] = {0, 0, 0}, S[9] = {0};
     for (uint32_t t = 0; t < m->n_triangles; t++) {
         double g[3];
-        double ar = fcti_tri_area(m, t, g);
+        double ar = fcti_tri_area(m, t, sc, g);
         A += ar;
         for (int k = 0; k < 3; k++) s[k] += ar * g[k];
         for (int i = 0; i < 3; i++)
@@ -125,8 +128,9 @@ static void surface_frame(const fct_mesh *m, frame *f)
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) S[3 * i + j] = S[3 * i + j] / A - f->c[i] * f->c[j];
     double var = S[0] + S[4] + S[8];
-    f->rms = var > 0 ? sqrt(var) : 1;
+    f->rms = var > 0 ? sqrt(var) / sc : 1;
     eig3(S, f->ev, f->axis);
+    for (int k = 0; k < 3; k++) f->c[k] /= sc, f->ev[k] /= sc * sc;
 }
 
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }

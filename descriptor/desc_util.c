@@ -4,11 +4,26 @@
 #include <math.h>
 #include <stdlib.h>
 
-double fcti_tri_area(const fct_mesh *m, uint32_t t, double centroid[3])
+double fcti_mesh_scale(const fct_mesh *m)
+{
+    double mx = 0;
+    for (size_t i = 0; i < 3 * (size_t)m->n_vertices; i++) {
+        double x = fabs(m->positions[i]);
+        mx = x > mx ? x : mx;
+    }
+    if (!(mx > 0) || !isfinite(mx)) return 1.0;
+    int e;
+    frexp(mx, &e);
+    return ldexp(1.0, -e);
+}
+
+double fcti_tri_area(const fct_mesh *m, uint32_t t, double sc, double centroid[3])
 {
     const uint32_t *v = m->triangles + 3u * t;
-    const double *a = m->positions + 3u * v[0], *b = m->positions + 3u * v[1],
-                 *c = m->positions + 3u * v[2];
+    const double *pa = m->positions + 3u * v[0], *pb = m->positions + 3u * v[1],
+                 *pc = m->positions + 3u * v[2];
+    double a[3] = {pa[0] * sc, pa[1] * sc, pa[2] * sc}, b[3] = {pb[0] * sc, pb[1] * sc, pb[2] * sc},
+           c[3] = {pc[0] * sc, pc[1] * sc, pc[2] * sc};
     double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
     double nx = e1[1] * e2[2] - e1[2] * e2[1], ny = e1[2] * e2[0] - e1[0] * e2[2],

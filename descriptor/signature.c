@@ -23,6 +23,15 @@ void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
     w[0] = n[1] * u[2] - n[2] * u[1];
     w[1] = n[2] * u[0] - n[0] * u[2];
     w[2] = n[0] * u[1] - n[1] * u[0];
+    /* The moments below are fourth powers of lengths: taken in units of a
+     * power of two near the polygon's size (exact, so the ratio that is the
+     * elongation keeps its bits) they neither overflow nor underflow. */
+    double sc = 1.0;
+    if (s->area > 0 && isfinite(s->area)) {
+        int e;
+        frexp(s->area, &e);
+        sc = ldexp(1.0, -(e / 2));
+    }
     double per = 0, A = 0, Sx = 0, Sy = 0, Sxx = 0, Syy = 0, Sxy = 0;
     uint32_t nv = 0;
     const double *o = v->centroid + 3u * r; /* local origin keeps the sums well conditioned */
@@ -32,8 +41,8 @@ void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
         for (uint32_t i = b; i < e; i++) {
             const double *p = v->vertices + 3u * v->loop_verts[i];
             const double *q = v->vertices + 3u * v->loop_verts[i + 1 < e ? i + 1 : b];
-            double dp[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
-            double dq[3] = {q[0] - o[0], q[1] - o[1], q[2] - o[2]};
+            double dp[3] = {(p[0] - o[0]) * sc, (p[1] - o[1]) * sc, (p[2] - o[2]) * sc};
+            double dq[3] = {(q[0] - o[0]) * sc, (q[1] - o[1]) * sc, (q[2] - o[2]) * sc};
             per += sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
                         (p[2] - q[2]) * (p[2] - q[2]));
             double x0 = dp[0] * u[0] + dp[1] * u[1] + dp[2] * u[2];

@@ -121,6 +121,16 @@ static int degenerate(const fct_mesh *m, uint32_t t)
     double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
     double w[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
     double x[3] = {r[0] - q[0], r[1] - q[1], r[2] - q[2]};
+    double e = fabs(u[0]) + fabs(u[1]) + fabs(u[2]) + fabs(w[0]) + fabs(w[1]) + fabs(w[2]);
+    if (!(e > 0)) return 1; /* all three corners equal */
+    if (!(e >= 1e-70 && e <= 1e70)) {
+        /* The test compares fourth powers of the edges: in units of a power
+         * of two near the triangle's size (exact) they stay in range. */
+        int k;
+        frexp(e, &k);
+        double sc = ldexp(1.0, -k);
+        for (int i = 0; i < 3; i++) u[i] *= sc, w[i] *= sc, x[i] *= sc;
+    }
     double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
     double c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
     double l = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];

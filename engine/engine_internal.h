@@ -192,6 +192,20 @@ int fcti_faces_color(fcti_faces *b, const uint8_t rgba[4]);
 int fcti_faces_finish(fcti_faces *b, fct_mesh *m);
 void fcti_faces_free(fcti_faces *b);
 
+/* Is x a coordinate facetdb computes with (finite, |x| <= FCT_COORD_MAX;
+ * false for NaN)? */
+static inline int fcti_coord_ok(double x)
+{
+    return fabs(x) <= FCT_COORD_MAX;
+}
+/* What is wrong with a coordinate that is not: "coordinate is not finite"
+ * or "coordinate 1e+300 is beyond +-1e+50", into buf (returned). */
+const char *fcti_coord_problem(double x, char *buf, size_t size);
+/* The extent half of fct_mesh_check_range, for the readers, which have
+ * checked each coordinate as they parsed it (one pass of min / max: 0.5 ms
+ * for 500k vertices). */
+int fcti_check_extent(const double *positions, uint32_t n);
+
 /* |v| without overflow or underflow in the squares.  Cross products of
  * coordinates beyond about 1e77 have squares beyond DBL_MAX, so a triangle
  * there would get an infinite area (and count as degenerate) though its

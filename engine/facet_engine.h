@@ -106,12 +106,37 @@ typedef struct fct_mesh {
 } fct_mesh;
 
 /*
+ * The coordinates facetdb computes with.  Within them every area, volume
+ * and descriptor is right wherever it is representable: products of up to
+ * three coordinates (volumes, 1e300 at most) stay finite, and where a
+ * computation takes fourth powers (squared cross products, second moments
+ * of area, the degeneracy test) it works in units of a power of two near
+ * the size at hand, which is exact, so scale-free results keep their bits
+ * (a mesh scaled by 2^320 or 2^-320 gets the descriptors of the original,
+ * bit for bit).  Readers and fct_mesh_new_copy refuse a coordinate that is
+ * not finite or has |x| > FCT_COORD_MAX, and a mesh whose vertices span
+ * more than 0 but less than FCT_EXTENT_MIN along every axis.  Real meshes
+ * lie far inside (a binary STL's floats cannot exceed 3.4e38).
+ */
+#define FCT_COORD_MAX 1e100
+#define FCT_EXTENT_MIN 1e-100
+
+/*
+ * Check that n vertices (3 * n doubles) are coordinates facetdb computes
+ * with (FCT_COORD_MAX, FCT_EXTENT_MIN).  Returns 0, or FCT_ERR_INVALID with
+ * a message naming the first vertex out of range, or the extent.  O(n),
+ * one sequential pass.
+ */
+int fct_mesh_check_range(const double *positions, uint32_t n);
+
+/*
  * Build a mesh by copying arrays.  `face_sizes` (n_faces entries) may be NULL
  * when every face is a triangle; `indices` then holds 3 * n_faces entries,
  * otherwise sum(face_sizes).  `colors` (4 * n_faces RGBA) may be NULL.
  * Polygons are split into triangles (ear clipping in the polygon's best-fit
  * projection, so non-convex faces stay inside their outline).  Fails with
- * FCT_ERR_INVALID naming the face when an index is out of range.  O(n).
+ * FCT_ERR_INVALID naming the face when an index is out of range, or the
+ * vertex when a coordinate is out of range (fct_mesh_check_range).  O(n).
  */
 int fct_mesh_new_copy(fct_mesh **out, uint32_t n_vertices, const double *positions,
                       uint32_t n_faces, const uint32_t *face_sizes, const uint32_t *indices,
@@ -144,7 +169,8 @@ void fct_mesh_bbox(const fct_mesh *m, double lo[3], double hi[3]);
  * meshes).  Either output may be NULL. */
 void fct_mesh_area_volume(const fct_mesh *m, double *area, double *volume);
 
-/* Apply x' = s * R x + t in place (R row-major 3x3; NULL R = identity). */
+/* Apply x' = s * R x + t in place (R row-major 3x3; NULL R = identity).
+ * Does not check the result: keep it inside FCT_COORD_MAX. */
 void fct_mesh_transform(fct_mesh *m, const double R[9], double s, const double t[3]);
 
 /* ------------------------------------------------------------------------ */
@@ -204,7 +230,8 @@ typedef struct fct_write_opts {
  * gives the same doubles (ASCII uses the shortest of 15, 16 or 17
  * significant digits that reads back exactly; binary PLY stores float64).
  * STL gets the triangulation; binary STL refuses coordinates beyond float
- * range (FCT_ERR_INVALID) and rounds the rest to float.  OBJ has no face
+ * range, and a mesh whose every coordinate is below FLT_MIN
+ * (FCT_ERR_INVALID), and rounds the rest to float.  OBJ has no face
  * colours.  A regular file is written beside its path and renamed over it
  * once complete, so on failure an existing file is left as it was (its
  * mode is kept; a symbolic link keeps pointing to the new file); a device,

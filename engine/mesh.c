@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <string.h>
+#include <stdio.h>
 #include <malloc.h>
 #include <stdint.h>
 #include <sys/mman.h>
@@ -126,8 +127,14 @@ double fcti_norm3_scaled(const double v[3])
     double m = a > b ? a : b;
     m = m > c ? m : c;
     if (m == 0 || isinf(m)) return m;
-    a /= m, b /= m, c /= m;
-    return m * sqrt(a * a + b * b + c * c);
+    /* By a power of two (exact): the same bits as the plain formula would
+     * give in range, so results do not depend on which side of it a
+     * mesh's scale puts a vector. */
+    int e;
+    frexp(m, &e);
+    double sc = ldexp(1.0, -e);
+    a *= sc, b *= sc, c *= sc;
+    return ldexp(sqrt(a * a + b * b + c * c), e);
 }
 
 int fcti_mesh_alloc(fct_mesh **out, uint32_t n_vertices)
@@ -404,13 +411,60 @@ int fcti_mesh_set_faces(fct_mesh *m, uint32_t n_faces, const uint32_t *face_size
     return fcti_mesh_take_faces(m, n_faces, sz, idx, col, name ? name : "mesh");
 }
 
+const char *fcti_coord_problem(double x, char *buf, size_t size)
+{
+    if (!isfinite(x))
+        snprintf(buf, size, "coordinate is not finite");
+    else
+        snprintf(buf, size, "coordinate %g is beyond +-%g, the range facetdb computes in", x,
+                 FCT_COORD_MAX);
+    return buf;
+}
+
+int fcti_check_extent(const double *positions, uint32_t n)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < 3 * (size_t)n; i += 3)
+        for (int k = 0; k < 3; k++) {
+            double x = positions[i + k];
+            lo[k] = x < lo[k] ? x : lo[k];
+            hi[k] = x > hi[k] ? x : hi[k];
+        }
+    double ext = 0.0;
+    for (int k = 0; n && k < 3; k++)
+        if (hi[k] - lo[k] > ext) ext = hi[k] - lo[k];
+    if (ext > 0 && ext < FCT_EXTENT_MIN)
+        return fct_error_set(FCT_ERR_INVALID,
+                             "the vertices span only %g, below %g, the smallest extent facetdb "
+                             "computes with (scale the mesh up)",
+                             ext, FCT_EXTENT_MIN);
+    return FCT_OK;
+}
+
+int fct_mesh_check_range(const double *positions, uint32_t n)
+{
+    if (n && !positions) return fct_error_set(FCT_ERR_INVALID, "no vertex positions");
+    int bad = 0;
+    for (size_t i = 0; i < 3 * (size_t)n; i++) bad |= !fcti_coord_ok(positions[i]);
+    if (bad) {
+        for (size_t i = 0; i < 3 * (size_t)n; i++)
+            if (!fcti_coord_ok(positions[i])) {
+                char why[128];
+                return fct_error_set(FCT_ERR_INVALID, "vertex %zu: %s", i / 3,
+                                     fcti_coord_problem(positions[i], why, sizeof why));
+            }
+    }
+    return fcti_check_extent(positions, n);
+}
+
 int fct_mesh_new_copy(fct_mesh **out, uint32_t n_vertices, const double *positions,
                       uint32_t n_faces, const uint32_t *face_sizes, const uint32_t *indices,
                       const uint8_t *colors)
 {
     fct_mesh *m = NULL;
-    int rc = fcti_mesh_alloc(&m, n_vertices);
+    int rc = fct_mesh_check_range(positions, n_vertices);
     if (rc) goto done;
+    if ((rc = fcti_mesh_alloc(&m, n_vertices))) goto done;
     memcpy(m->positions, positions, (size_t)n_vertices * 3 * sizeof(double));
     rc = fcti_mesh_set_faces(m, n_faces, face_sizes, indices, colors, NULL);
 done:

@@ -147,6 +147,9 @@ int fct_mesh_read_memory(fct_mesh **out, const void *data, size_t size, fct_form
     if (!rc && m->n_faces == 0) {
         rc = fct_error_set(FCT_ERR_EMPTY, "%u vertices but no faces", m->n_vertices);
     }
+    /* The readers refused each coordinate out of range; the extent is the
+     * whole mesh's. */
+    if (!rc) rc = fcti_check_extent(m->positions, m->n_vertices);
     if (rc) {
         fct_mesh_free(m);
         return fct_error_prefix(rc, prefix);

@@ -144,8 +144,10 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                     rc = fcti_text_error(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'v'");
                     goto done;
                 }
-                if (!isfinite(*d)) {
-                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "coordinate is not finite");
+                if (!fcti_coord_ok(*d)) {
+                    char why[128];
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "%s",
+                                         fcti_coord_problem(*d, why, sizeof why));
                     goto done;
                 }
                 t.p = q;

@@ -110,8 +110,10 @@ int fcti_read_off(fct_mesh **out, const char *data, size_t size)
                          v, (unsigned long long)nv);
                 goto done;
             }
-            if (!isfinite(pos[3 * (size_t)v + k])) {
-                rc = ERR(FCT_ERR_PARSE, &t, "vertex %u: coordinate is not finite", v);
+            if (!fcti_coord_ok(pos[3 * (size_t)v + k])) {
+                char why[128];
+                rc = ERR(FCT_ERR_PARSE, &t, "vertex %u: %s", v,
+                         fcti_coord_problem(pos[3 * (size_t)v + k], why, sizeof why));
                 goto done;
             }
             t.p = q;

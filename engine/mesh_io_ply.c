@@ -372,9 +372,11 @@ static int read_vertices(ply_reader *r, const ply_elem *el, double *pos)
             double *p = pos + 3 * v;
             for (int k = 0; k < 3; k++) {
                 p[k] = as_double(load(b + off[k], tsize[ty[k]], r->be), ty[k]);
-                if (!isfinite(p[k])) {
+                if (!fcti_coord_ok(p[k])) {
+                    char why[128];
                     r->off = (size_t)((const char *)b + off[k] - r->data);
-                    return berr(r, FCT_ERR_PARSE, "vertex %llu: coordinate is not finite", (unsigned long long)v);
+                    return berr(r, FCT_ERR_PARSE, "vertex %llu: %s", (unsigned long long)v,
+                                fcti_coord_problem(p[k], why, sizeof why));
                 }
             }
             if ((v & 0xffff) == 0) fcti_io_progress((const char *)b);
@@ -405,8 +407,11 @@ static int read_vertices(ply_reader *r, const ply_elem *el, double *pos)
             int64_t iv;
             if ((rc = read_value(r, pr->type, &d, &iv, 0, "vertex", v))) return rc;
             if (pr->role >= R_X && pr->role <= R_Z) {
-                if (!isfinite(d))
-                    return berr(r, FCT_ERR_PARSE, "vertex %llu: coordinate is not finite", (unsigned long long)v);
+                if (!fcti_coord_ok(d)) {
+                    char why[128];
+                    return berr(r, FCT_ERR_PARSE, "vertex %llu: %s", (unsigned long long)v,
+                                fcti_coord_problem(d, why, sizeof why));
+                }
                 pos[3 * v + (size_t)(pr->role - R_X)] = d;
             }
         }

@@ -355,8 +355,10 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
                     rc = fcti_text_error(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'vertex'");
                     goto done;
                 }
-                if (!isfinite(c[j])) {
-                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "coordinate is not finite");
+                if (!fcti_coord_ok(c[j])) {
+                    char why[128];
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "%s",
+                                         fcti_coord_problem(c[j], why, sizeof why));
                     goto done;
                 }
                 t.p = q;

@@ -258,15 +258,30 @@ static int stl_refused(const fct_mesh *m, fct_format fmt, const char *nm)
                          "faces (FCT_POLYMESH_NGONS)", nm);
 }
 
-/* Binary STL stores floats: refuse a coordinate beyond their range. */
+/* Binary STL stores floats: refuse a coordinate beyond their range, and a
+ * mesh so small that all of it would fall among float's subnormals (every
+ * coordinate below FLT_MIN, 2^-126: their fixed step of 2^-149 is then
+ * coarser than 24 bits of the largest one, and small meshes collapse).
+ * While the largest coordinate is a normal float, smaller ones lose only
+ * what float's precision at the mesh's size loses anyway. */
 static int float_refused(const fct_mesh *m, fct_format fmt, int binary, const char *nm)
 {
     if (fmt != FCT_FMT_STL || !binary) return 0;
-    for (size_t i = 0; i < 3 * (size_t)m->n_vertices; i++)
-        if (fabs(m->positions[i]) > 3.4028234663852886e38)
+    double mx = 0;
+    for (size_t i = 0; i < 3 * (size_t)m->n_vertices; i++) {
+        double x = fabs(m->positions[i]);
+        if (x > 3.4028234663852886e38)
             return fct_error_set(FCT_ERR_INVALID,
                                  "cannot write '%s': coordinate %g is beyond binary STL's float range",
                                  nm, m->positions[i]);
+        mx = x > mx ? x : mx;
+    }
+    if (mx > 0 && mx < 0x1p-126)
+        return fct_error_set(FCT_ERR_INVALID,
+                             "cannot write '%s': the coordinates (at most %g) are below the "
+                             "normal range of binary STL's floats (%g); scale the mesh up or "
+                             "write another format",
+                             nm, mx, 0x1p-126);
     return 0;
 }
 

@@ -227,14 +227,24 @@ static int three_point_normal(const fct_polygonization *p, uint32_t r, const dou
     const uint32_t *ids = p->loop_verts + p->loop_offsets[l0];
     const double *a = pos + 3 * (size_t)ids[0], *b = pos + 3 * (size_t)ids[1],
                  *e = pos + 3 * (size_t)ids[2];
-    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    double v[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]};
-    double q[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
     double T = 0.0;
     for (int k = 0; k < 3; k++) {
         double da = a[k] - c[k], db = b[k] - c[k], de = e[k] - c[k];
         T += da * da + db * db + de * de;
     }
+    /* D and T^2 are fourth powers of the size: in units of a power of two
+     * near it (exact, so x keeps its bits) they stay in range at every
+     * scale the readers accept (FCT_COORD_MAX, FCT_EXTENT_MIN). */
+    double sc = 1.0;
+    if (T > 0 && isfinite(T)) {
+        int ex;
+        frexp(T, &ex);
+        sc = ldexp(1.0, -(ex / 2));
+        T *= sc * sc;
+    }
+    double u[3] = {(b[0] - a[0]) * sc, (b[1] - a[1]) * sc, (b[2] - a[2]) * sc};
+    double v[3] = {(e[0] - a[0]) * sc, (e[1] - a[1]) * sc, (e[2] - a[2]) * sc};
+    double q[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
     double D = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]) / 3.0;
     if (!(T > 0) || !isfinite(T) || !isfinite(D) || !(D > 1e-6 * T * T)) return 0;
     double l = sqrt(3.0 * D);

@@ -59,11 +59,20 @@ check "stdin error names stdin and line" 'grep -q "cannot read .<stdin>.: line 4
 "$B" convert "$T" "$T/x.off" 2> "$T/err"; rc=$?
 check "directory refused" '[ $rc = 1 ] && grep -q "is a directory" "$T/err"'
 
+# Coordinates outside the range the engine computes in are refused where
+# they are, not turned into NaN areas later.
+printf 'OFF\n3 1 0\n0 0 0\n1e200 0 0\n0 1 0\n3 0 1 2\n' > "$T/far.off"
+"$B" check "$T/far.off" 2> "$T/err"; rc=$?
+check "coordinate beyond 1e100 refused" '[ $rc = 1 ] && grep -q "far.off.: line 4: vertex 1: coordinate 1e+200 is beyond" "$T/err"'
+printf 'OFF\n3 1 0\n0 0 0\n1e-120 0 0\n0 1e-120 0\n3 0 1 2\n' > "$T/speck.off"
+"$B" polygonize "$T/speck.off" 2> "$T/err"; rc=$?
+check "mesh below 1e-100 across refused" '[ $rc = 1 ] && grep -q "speck.off.: the vertices span only 1e-120" "$T/err"'
+
 # A failed write leaves an existing output as it was (the file used to be
 # truncated, then removed): the bytes go to a file beside it first.
 mkdir -p "$T/keep"
 echo precious > "$T/keep/k.stl"
-printf 'OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 1 0\n3 0 1 2\n' > "$T/keep/huge.off"
+printf 'OFF\n3 1 0\n0 0 0\n1e50 0 0\n0 1 0\n3 0 1 2\n' > "$T/keep/huge.off"
 "$B" convert "$T/keep/huge.off" "$T/keep/k.stl" --binary 2> "$T/err"; rc=$?
 check "refused write exits 1" '[ $rc = 1 ] && grep -q "beyond binary STL" "$T/err"'
 check "refused write keeps the old file" '[ "$(cat "$T/keep/k.stl")" = precious ]'

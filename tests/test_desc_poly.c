@@ -194,6 +194,69 @@ static void test_poly_invariance_real(void)
     }
 }
 
+/* Scale-free results keep their bits under scaling by a power of two (the
+ * scaling itself is exact), up to the ends of the coordinate range: at
+ * 2^150 the d2 distances overflowed their floats, at 2^320 d2 failed with
+ * "mesh has no area" and the elongations were NaN. */
+static void scaled_case(const fct_desc_params *prm, const fct_mesh *orig, const char *what)
+{
+    static float a[2048], b[2048];
+    static fct_sig_polygon sa[64], sb[64];
+    const fct_desc_kind kinds[3] = {FCT_DESC_POLY, FCT_DESC_D2, FCT_DESC_COMBO};
+    const double scales[4] = {0x1p150, 0x1p-150, 0x1p320, 0x1p-320};
+    for (int is = 0; is < 4; is++) {
+        fct_mesh *m = NULL;
+        CHECK_EQ_INT(fct_mesh_new_copy(&m, orig->n_vertices, orig->positions, orig->n_triangles, NULL,
+                                       orig->triangles, NULL),
+                     0);
+        if (!m) return;
+        fct_mesh_transform(m, NULL, scales[is], NULL);
+        for (int k = 0; k < 3; k++) {
+            int da = describe(a, kinds[k], prm, orig), db = describe(b, kinds[k], prm, m);
+            CHECK_MSG(da > 0 && da == db && !memcmp(a, b, sizeof(float) * (size_t)da),
+                      "%s %s at scale %a: %d / %d, %s", what, fct_desc_kind_name(kinds[k]),
+                      scales[is], da, db, da > 0 && db > 0 ? "vectors differ" : fct_last_error());
+        }
+        fct_halfedge *ha = NULL, *hb = NULL;
+        fct_polygonization *pa = polygonize(orig, &ha, 0.945), *pb = polygonize(m, &hb, 0.945);
+        CHECK(pa && pb);
+        if (pa && pb) {
+            uint32_t na = fct_desc_signature(sa, 64, pa), nb = fct_desc_signature(sb, 64, pb);
+            CHECK_EQ_INT(na, nb);
+            for (uint32_t i = 0; i < na && i < 64 && i < nb; i++)
+                CHECK_MSG(sa[i].region == sb[i].region && sa[i].compactness == sb[i].compactness &&
+                              sa[i].elongation == sb[i].elongation &&
+                              sa[i].area_share == sb[i].area_share,
+                          "%s signature %u at scale %a: elongation %.17g / %.17g", what, i,
+                          scales[is], sa[i].elongation, sb[i].elongation);
+        }
+        fct_poly_free(pa);
+        fct_poly_free(pb);
+        fct_halfedge_free(ha);
+        fct_halfedge_free(hb);
+        fct_mesh_free(m);
+    }
+}
+
+static void test_power_of_two_scales(void)
+{
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    if (getenv("FCT_SANITIZED")) p.d2_samples = 1u << 14;
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 3, 24, 6), 0);
+    if (m) scaled_case(&p, m, "cylinder");
+    fct_mesh_free(m);
+    m = NULL;
+    const char *dir = fct_t_shared_data();
+    if (!dir || getenv("FCT_SANITIZED")) return;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/cgal/camel.off", dir);
+    if (fct_mesh_read(&m, path, FCT_FMT_AUTO)) return;
+    scaled_case(&p, m, "camel");
+    fct_mesh_free(m);
+}
+
 static void test_poly_input_checks(void)
 {
     fct_desc_params p;
@@ -223,4 +286,5 @@ static void test_poly_input_checks(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_signature_box), TEST(test_signature_partial), TEST(test_poly_invariance), TEST(test_poly_invariance_real), TEST(test_poly_input_checks))
+FCT_TESTS(TEST(test_signature_box), TEST(test_signature_partial), TEST(test_poly_invariance), TEST(test_poly_invariance_real),
+          TEST(test_power_of_two_scales), TEST(test_poly_input_checks))

@@ -438,6 +438,28 @@ static void test_degenerate(void)
     CHECK_EQ_INT(r.degenerate_faces, 0);
     CHECK_EQ_INT(r.border_loops, 1);
     fct_mesh_free(m);
+    /* The same answers at the ends of the coordinate range, where the
+     * test's fourth powers of the edges leave double's range: once a whole
+     * sphere at 2^320 counted as degenerate. */
+    const double scales[2] = {0x1p320, 0x1p-320};
+    for (int i = 0; i < 2; i++) {
+        double p2[18], s2[9];
+        for (int k = 0; k < 18; k++) p2[k] = pos[k] * scales[i];
+        for (int k = 0; k < 9; k++) s2[k] = sl[k] * scales[i];
+        CHECK_EQ_INT(fct_mesh_new_copy(&m, 6, p2, 4, NULL, tri, NULL), 0);
+        CHECK_EQ_INT(run_check(m, &r), 0);
+        CHECK_EQ_INT(r.degenerate_faces, 3);
+        fct_mesh_free(m);
+        CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, s2, 1, NULL, tri, NULL), 0);
+        CHECK_EQ_INT(run_check(m, &r), 0);
+        CHECK_EQ_INT(r.degenerate_faces, 0);
+        fct_mesh_free(m);
+        CHECK_EQ_INT(fct_gen_sphere(&m, 1, 12, 24), 0);
+        fct_mesh_transform(m, NULL, scales[i], NULL);
+        CHECK_EQ_INT(run_check(m, &r), 0);
+        CHECK_EQ_INT(r.degenerate_faces, 0);
+        fct_mesh_free(m);
+    }
 }
 
 static void test_unused_vertices(void)

@@ -392,6 +392,104 @@ static void test_ply_errors(void)
     RD_FAIL(t, "b9like.ply", FCT_ERR_EMPTY, "no faces");
 }
 
+/* ---- the coordinate range --------------------------------------------------- */
+
+/* FCT_COORD_MAX and FCT_EXTENT_MIN in every reader: beyond them a cube's
+ * polygonization had NaN areas or no polygons and the descriptors failed
+ * ("d2: mesh has no area"); now the file is refused and the message says
+ * where and why. */
+static void test_coordinate_range(void)
+{
+    RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 1.5e100\n3 0 1 2\n", "big.off", FCT_ERR_PARSE,
+            "line 5: vertex 2: coordinate 1.5e+100 is beyond");
+    RD_FAIL("OFF\n3 1 0\n0 0 0\n-1e300 0 0\n0 1 0\n3 0 1 2\n", "neg.off", FCT_ERR_PARSE, "line 4");
+    fct_mesh *m = rd("OFF\n3 1 0\n0 0 0\n1e100 0 0\n0 -1e100 0\n3 0 1 2\n", "edge.off");
+    CHECK(m && m->positions[3] == 1e100);
+    fct_mesh_free(m);
+    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 -2e100\nf 1 2 3\n", "big.obj", FCT_ERR_PARSE, "line 3");
+    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 -2e100\nf 1 2 3\n", "big2.obj", FCT_ERR_PARSE, "beyond");
+    RD_FAIL("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e200 0 0\nvertex 0 1 0\n"
+            "endloop\nendfacet\nendsolid x\n",
+            "big.stl", FCT_ERR_PARSE, "line 5");
+    const char *hdr = "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+                      "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    char t[1024];
+    snprintf(t, sizeof t, "%s0 0 0\n1 0 0\n0 1e150 0\n3 0 1 2\n", hdr);
+    RD_FAIL(t, "big.ply", FCT_ERR_PARSE, "line 12");
+    /* binary PLY of doubles: the offset of the coordinate */
+    buf b;
+    b.n = 0;
+    puts_b(&b, "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\n"
+               "property double y\nproperty double z\nelement face 1\n"
+               "property list uchar int vertex_indices\nend_header\n");
+    size_t body = b.n;
+    double xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, -3e101};
+    for (int i = 0; i < 9; i++) put(&b, xyz + i, 8, 0);
+    unsigned char three = 3;
+    int32_t idx[3] = {0, 1, 2};
+    put(&b, &three, 1, 0);
+    for (int i = 0; i < 3; i++) put(&b, idx + i, 4, 0);
+    char want[64];
+    snprintf(want, sizeof want, "offset %zu", body + 64);
+    rd_fail(b.d, b.n, "big_bin.ply", FCT_ERR_PARSE, want);
+    rd_fail(b.d, b.n, "big_bin2.ply", FCT_ERR_PARSE, "beyond");
+    /* The extent: a mesh 1e-101 across is refused, one 1e-99 across and
+     * one with every vertex on one point (a degenerate mesh, not a tiny
+     * one) are read. */
+    RD_FAIL("OFF\n3 1 0\n1e-101 0 0\n0 1e-101 0\n0 0 0\n3 0 1 2\n", "tiny.off", FCT_ERR_INVALID,
+            "span only 1e-101");
+    m = rd("OFF\n3 1 0\n1e-99 0 0\n0 1e-99 0\n0 0 0\n3 0 1 2\n", "small.off");
+    CHECK(m != NULL);
+    fct_mesh_free(m);
+    m = rd("OFF\n3 1 0\n5 5 5\n5 5 5\n5 5 5\n3 0 1 2\n", "point.off");
+    CHECK(m != NULL);
+    fct_mesh_free(m);
+    /* The constructor and the check itself. */
+    double pos[9] = {0, 0, 0, 1, NAN, 0, 0, 1, 0};
+    uint32_t tri[3] = {0, 1, 2};
+    m = (fct_mesh *)1;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos, 1, NULL, tri, NULL), FCT_ERR_INVALID);
+    CHECK(m == NULL);
+    CHECK_STR_CONTAINS(fct_last_error(), "vertex 1: coordinate is not finite");
+    pos[4] = 2e100;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos, 1, NULL, tri, NULL), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "vertex 1: coordinate 2e+100 is beyond");
+    pos[4] = 0;
+    CHECK_EQ_INT(fct_mesh_check_range(pos, 3), 0);
+    for (int i = 0; i < 9; i++) pos[i] *= 1e-101;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos, 1, NULL, tri, NULL), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "span only");
+    CHECK_EQ_INT(fct_mesh_check_range(NULL, 0), 0);
+}
+
+/* Binary STL keeps floats: a mesh whose every coordinate is below their
+ * normal range would be written as collapsed triangles, so it is refused;
+ * a mesh of ordinary size with one tiny coordinate is written. */
+static void test_stl_float_range(void)
+{
+    double pos[9] = {0, 0, 0, 1e-40, 0, 0, 0, 1e-40, 0};
+    uint32_t tri[3] = {0, 1, 2};
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos, 1, NULL, tri, NULL), 0);
+    fct_write_opts o;
+    memset(&o, 0, sizeof o);
+    o.format = FCT_FMT_STL;
+    o.binary = 1;
+    FILE *fp = tmpfile();
+    CHECK(fp != NULL);
+    if (fp && m) {
+        CHECK_EQ_INT(fct_mesh_write_file(m, fp, "tiny.stl", &o), FCT_ERR_INVALID);
+        CHECK_STR_CONTAINS(fct_last_error(), "below the normal range");
+        m->positions[3] = 1;
+        CHECK_EQ_INT(fct_mesh_write_file(m, fp, "ok.stl", &o), 0);
+        o.binary = 0; /* text keeps every digit */
+        m->positions[3] = 1e-40;
+        CHECK_EQ_INT(fct_mesh_write_file(m, fp, "text.stl", &o), 0);
+    }
+    if (fp) fclose(fp);
+    fct_mesh_free(m);
+}
+
 /* ---- OBJ ------------------------------------------------------------------- */
 
 static void test_obj(void)
@@ -471,7 +569,9 @@ static void test_stl(void)
 /* A polygon mesh with awkward doubles: subnormals, huge, -0, many digits. */
 static fct_mesh *awkward_mesh(int colors)
 {
-    static const double special[] = {5e-324, -0.0, 1.7976931348623157e308, 0.1, 1.0 / 3, -2.5e-300,
+    /* 1e100 is FCT_COORD_MAX, the largest coordinate a reader accepts
+     * (DBL_MAX's digits are checked in test_format_double). */
+    static const double special[] = {5e-324, -0.0, 1e100, 0.1, 1.0 / 3, -2.5e-300,
                                      123456789.123456789, 1e22, 1e23, 2.2250738585072014e-308};
     enum { NV = 40 };
     double pos[3 * NV];
@@ -700,5 +800,6 @@ static void test_format_names(void)
 
 FCT_TESTS(TEST(test_parse_double_exact), TEST(test_format_double), TEST(test_off_variants), TEST(test_off_polygons_colors),
           TEST(test_off_errors), TEST(test_ply_binary), TEST(test_ply_ascii), TEST(test_ply_errors),
+          TEST(test_coordinate_range), TEST(test_stl_float_range),
           TEST(test_obj), TEST(test_stl), TEST(test_round_trips), TEST(test_truncated_everywhere),
           TEST(test_files_and_garbage), TEST(test_big_garbage_file), TEST(test_format_names))

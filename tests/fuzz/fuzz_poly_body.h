@@ -6,9 +6,9 @@
  * smoothing, take the report and both output meshes, and require every
  * output vertex and every report field that must be finite to be finite.
  *
- * Finiteness is required only when every input coordinate is within
- * FCT_FUZZ_COORD_MAX: beyond that, areas (squares) and volumes (cubes)
- * overflow double precision and an infinite report is the honest answer. */
+ * Every mesh that reads is inside the coordinate range (FCT_COORD_MAX,
+ * FCT_EXTENT_MIN: the readers refuse the rest), and inside it everything
+ * that must be finite is required finite. */
 #ifndef FCT_FUZZ_POLY_BODY_H
 #define FCT_FUZZ_POLY_BODY_H
 
@@ -19,7 +19,6 @@
 #include <string.h>
 
 #define FCT_FUZZ_POLY_MAX_SIZE 65536
-#define FCT_FUZZ_COORD_MAX 1e100
 
 /* Why the last fct_fuzz_poly_one returned 1 (for the corpus test). */
 static const char *fct_fuzz_poly_why = "";
@@ -115,9 +114,9 @@ static int fct_fuzz_poly_one(const uint8_t *data, size_t size)
         fct_fuzz_poly_why = "refused without a message naming the input, or with a mesh";
         return m != NULL || !strstr(fct_last_error(), "'fuzz'");
     }
-    int finite = 1;
-    for (size_t i = 0; i < 3 * (size_t)m->n_vertices; i++)
-        if (!(fabs(m->positions[i]) <= FCT_FUZZ_COORD_MAX)) finite = 0;
+    FUZZ_REQUIRE(fct_mesh_check_range(m->positions, m->n_vertices) == 0,
+                 "a mesh that read is outside the coordinate range");
+    const int finite = 1;
 
     FUZZ_REQUIRE(fct_halfedge_new(&he, m) == 0, "fct_halfedge_new failed on a mesh that read");
     fct_check_report c;
