@@ -31,7 +31,9 @@ const char cmd_index_usage[] =
     "\n"
     "  --db DB          the database file (required)\n"
     "  --labels CSV     'file,class' rows; file relative to the CSV's folder, or a\n"
-    "                   bare file name\n"
+    "                   bare file name.  An empty class, or two classes for one\n"
+    "                   file, is an error; files without a row are indexed\n"
+    "                   unlabelled (with a warning)\n"
     "  --jobs N         analysis threads (default: all cores)\n"
     "  --eps LIST       thresholds of the polygonizations (default 0.985,0.945,0.905);\n"
     "                   fixed by the first index of a database\n"
@@ -110,11 +112,17 @@ typedef struct label_row {
     char *abs;   /* resolved path of the file, or NULL */
     char *base;  /* last component of the file field */
     char *label;
+    char *field; /* the file as the row wrote it */
+    size_t line; /* in the CSV */
+    int used;    /* some file being indexed took its class */
 } label_row;
 
 typedef struct labels {
     label_row *r;
     size_t n;
+    size_t *by_abs, n_abs;   /* rows with a resolved path, by path then line */
+    size_t *by_base, n_base; /* the others (bare or missing files), by name then line */
+    size_t n_extra, extra_line; /* rows with columns after the class; the first */
 } labels;
 
 /* One CSV field (RFC 4180 quotes) starting at *p; advances past its
@@ -164,6 +172,43 @@ static char *csv_field(const char **p, const char *end, int *eol)
     return out;
 }
 
+/* qsort has no context argument: the rows being sorted. */
+static const label_row *sort_rows;
+
+static int cmp_by_abs(const void *a, const void *b)
+{
+    const label_row *x = &sort_rows[*(const size_t *)a], *y = &sort_rows[*(const size_t *)b];
+    int c = strcmp(x->abs, y->abs);
+    return c ? c : (x->line > y->line) - (x->line < y->line);
+}
+
+static int cmp_by_base(const void *a, const void *b)
+{
+    const label_row *x = &sort_rows[*(const size_t *)a], *y = &sort_rows[*(const size_t *)b];
+    int c = strcmp(x->base, y->base);
+    return c ? c : (x->line > y->line) - (x->line < y->line);
+}
+
+/* Sort the rows of one kind and refuse two rows that give one file two
+ * classes (the same class twice is only a repeat). */
+static int labels_sort(labels *L, const char *csv, int by_abs)
+{
+    size_t *ix = by_abs ? L->by_abs : L->by_base, n = by_abs ? L->n_abs : L->n_base;
+    sort_rows = L->r;
+    qsort(ix, n, sizeof *ix, by_abs ? cmp_by_abs : cmp_by_base);
+    for (size_t i = 1; i < n; i++) {
+        const label_row *a = &L->r[ix[i - 1]], *b = &L->r[ix[i]];
+        if (strcmp(by_abs ? a->abs : a->base, by_abs ? b->abs : b->base)) continue;
+        if (strcmp(a->label, b->label))
+            return fct_error_set(FCT_ERR_PARSE,
+                                 "cannot use '%s': line %zu gives '%s' the class '%s', line %zu "
+                                 "gave it '%s'",
+                                 csv, b->line, by_abs ? b->abs : b->base, b->label, a->line,
+                                 a->label);
+    }
+    return FCT_OK;
+}
+
 static int labels_load(labels *L, const char *csv)
 {
     void *data;
@@ -176,25 +221,26 @@ static int labels_load(labels *L, const char *csv)
     if (slash) *slash = '\0';
     const char *p = data, *end = p + size;
     size_t cap = 0, line = 0;
-    while (p < end) {
+    while (p < end && !st) {
         int eol = 0;
         line++;
         char *file = csv_field(&p, end, &eol);
         char *label = eol ? NULL : csv_field(&p, end, &eol);
-        while (!eol) { /* extra columns are ignored */
-            free(csv_field(&p, end, &eol));
+        if (!eol) {
+            if (!L->n_extra++) L->extra_line = line;
+            while (!eol) free(csv_field(&p, end, &eol));
         }
         if (!file || !*file || (line == 1 && label && !strcmp(file, "file"))) {
             free(file);
             free(label);
             continue;
         }
-        if (!label) {
+        if (!label || !*label) {
+            st = fct_error_set(FCT_ERR_PARSE, "cannot read '%s': line %zu: %s for '%s'", csv, line,
+                               label ? "empty class" : "no class column", file);
             free(file);
-            free(data);
-            free(dir);
-            return fct_error_set(FCT_ERR_PARSE, "cannot read '%s': line %zu: no class column",
-                                 csv, line);
+            free(label);
+            break;
         }
         if (L->n == cap) {
             cap = cap ? 2 * cap : 256;
@@ -208,9 +254,12 @@ static int labels_load(labels *L, const char *csv)
             L->r = nr;
         }
         label_row *r = &L->r[L->n++];
+        memset(r, 0, sizeof *r);
         char *b = strrchr(file, '/');
         r->base = strdup(b ? b + 1 : file);
         r->label = label;
+        r->line = line;
+        r->field = file;
         if (file[0] == '/') {
             r->abs = realpath(file, NULL);
         } else {
@@ -222,22 +271,61 @@ static int labels_load(labels *L, const char *csv)
                 free(full);
             }
         }
-        free(file);
+        if (!r->base) st = fct_error_set(FCT_ERR_NOMEM, "out of memory");
     }
     free(data);
     free(dir);
-    return st;
+    if (st) return st;
+    L->by_abs = malloc((L->n + 1) * sizeof *L->by_abs);
+    L->by_base = malloc((L->n + 1) * sizeof *L->by_base);
+    if (!L->by_abs || !L->by_base) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < L->n; i++) {
+        if (L->r[i].abs) L->by_abs[L->n_abs++] = i;
+        else L->by_base[L->n_base++] = i;
+    }
+    if ((st = labels_sort(L, csv, 1))) return st;
+    return labels_sort(L, csv, 0);
 }
 
-static const char *labels_find(const labels *L, const char *abs)
+/* The first of the rows whose key is `key` in ix (sorted), or NULL. */
+static label_row *labels_search(const labels *L, const size_t *ix, size_t n, const char *key,
+                                int by_abs)
 {
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        const label_row *r = &L->r[ix[mid]];
+        if (strcmp(by_abs ? r->abs : r->base, key) < 0) lo = mid + 1;
+        else hi = mid;
+    }
+    if (lo == n) return NULL;
+    label_row *r = &L->r[ix[lo]];
+    return strcmp(by_abs ? r->abs : r->base, key) ? NULL : r;
+}
+
+/* The row that labels the file at `abs`: the one naming that very file,
+ * else one naming a file of the same name that does not exist where the
+ * row says (a bare name).  O(log rows). */
+static label_row *labels_find(const labels *L, const char *abs)
+{
+    label_row *r = labels_search(L, L->by_abs, L->n_abs, abs, 1);
+    if (r) return r;
     const char *b = strrchr(abs, '/');
-    b = b ? b + 1 : abs;
-    for (size_t i = 0; i < L->n; i++)
-        if (L->r[i].abs && !strcmp(L->r[i].abs, abs)) return L->r[i].label;
-    for (size_t i = 0; i < L->n; i++)
-        if (!L->r[i].abs && L->r[i].base && !strcmp(L->r[i].base, b)) return L->r[i].label;
-    return NULL;
+    return labels_search(L, L->by_base, L->n_base, b ? b + 1 : abs, 0);
+}
+
+/* A row that repeats a used one (same file, same class) is used too. */
+static void labels_share_use(labels *L, int by_abs)
+{
+    const size_t *ix = by_abs ? L->by_abs : L->by_base;
+    size_t n = by_abs ? L->n_abs : L->n_base;
+    for (size_t i = 0, j; i < n; i = j) {
+        int used = 0;
+        const char *key = by_abs ? L->r[ix[i]].abs : L->r[ix[i]].base;
+        for (j = i; j < n && !strcmp(by_abs ? L->r[ix[j]].abs : L->r[ix[j]].base, key); j++)
+            used |= L->r[ix[j]].used;
+        for (size_t k = i; k < j; k++) L->r[ix[k]].used = used;
+    }
 }
 
 static void labels_free(labels *L)
@@ -246,8 +334,11 @@ static void labels_free(labels *L)
         free(L->r[i].abs);
         free(L->r[i].base);
         free(L->r[i].label);
+        free(L->r[i].field);
     }
     free(L->r);
+    free(L->by_abs);
+    free(L->by_base);
 }
 
 /* ---- the snapshot of what the database held at the start ---------------- */
@@ -339,6 +430,7 @@ typedef struct job {
     uint64_t hash;
     int64_t size;
     const char *label; /* borrowed from the labels or the snapshot */
+    const char *csv_label; /* the labels file's class for it, or NULL */
     char *error;
     pipeline_model m;
 } job;
@@ -347,7 +439,6 @@ typedef struct shared {
     job *jobs;
     size_t n;
     snapshot *snap;
-    const labels *labels;
     const fct_desc_params *params;
     pthread_mutex_t mu;
     pthread_cond_t ready, space;
@@ -363,7 +454,7 @@ static void run_job(shared *S, job *j)
 {
     void *data = NULL;
     size_t size = 0;
-    const char *csv_label = S->labels ? labels_find(S->labels, j->path) : NULL;
+    const char *csv_label = j->csv_label;
     if (pipeline_read_file(j->path, &data, &size)) goto fail;
     j->hash = fct_hash64(data, size);
     j->size = (int64_t)size;
@@ -628,7 +719,6 @@ int cmd_index(int argc, char **argv)
     S.jobs = calloc(S.n ? S.n : 1, sizeof *S.jobs);
     S.done = calloc(S.n ? S.n : 1, sizeof *S.done);
     S.snap = &snap;
-    S.labels = labels_path ? &L : NULL;
     S.params = &params;
     S.max_pending = (size_t)(4 * jobs + 4);
     pthread_mutex_init(&S.mu, NULL);
@@ -640,6 +730,36 @@ int cmd_index(int argc, char **argv)
         goto done;
     }
     for (size_t i = 0; i < S.n; i++) S.jobs[i].path = files.s[i];
+    if (labels_path) {
+        /* Classes are looked up here, once, so the workers need no lock and
+         * what the file did not cover can be said. */
+        size_t unlabelled = 0, first_unlabelled = 0, unused = 0;
+        const label_row *first_unused = NULL;
+        for (size_t i = 0; i < S.n; i++) {
+            label_row *r = labels_find(&L, S.jobs[i].path);
+            if (r) {
+                r->used = 1;
+                S.jobs[i].csv_label = r->label;
+            } else if (!unlabelled++) {
+                first_unlabelled = i;
+            }
+        }
+        labels_share_use(&L, 1);
+        labels_share_use(&L, 0);
+        for (size_t i = 0; i < L.n; i++)
+            if (!L.r[i].used && !unused++) first_unused = &L.r[i];
+        if (L.n_extra)
+            cli_error("warning: '%s': columns after the class are ignored (line %zu%s)",
+                      labels_path, L.extra_line, L.n_extra > 1 ? " and others" : "");
+        if (unlabelled)
+            cli_error("warning: %zu of %zu files have no class in '%s' (first: %s)", unlabelled,
+                      S.n, labels_path, S.jobs[first_unlabelled].path);
+        if (unused)
+            cli_error("warning: %zu row%s of '%s' name%s no file being indexed (first: line %zu, "
+                      "'%s')",
+                      unused, unused == 1 ? "" : "s", labels_path, unused == 1 ? "s" : "",
+                      first_unused->line, first_unused->field);
+    }
     if (jobs > (long)S.n) jobs = S.n ? (long)S.n : 1;
     threads = calloc(jobs > 0 ? (size_t)jobs : 1u, sizeof *threads);
     for (long i = 0; threads && i < jobs; i++)

@@ -139,6 +139,36 @@ out=$("$BIN" list --db "$TMP/future.db" 2>&1); rc=$?
 "$BIN" info --db "$db" --check | grep -q "integrity     ok" && ok || bad "integrity check"
 echo "copies found first: $found/$total"
 
+# labels.csv: a row with an empty class, or two rows giving one file two
+# classes, stop the index before anything is written; extra columns, files
+# without a row and rows without a file are warned about (they used to pass
+# in silence, the first row winning a conflict).
+lab=$TMP/lab
+mkdir -p "$lab"
+cp "$col/box_000.off" "$col/cone_001.off" "$col/sphere_002.off" "$lab/" 2>/dev/null ||
+    cp $(ls "$col"/*.off | head -3) "$lab/"
+set -- $(cd "$lab" && ls *.off)
+printf '%s,a\n%s,\n' "$1" "$2" > "$lab/empty.csv"
+"$BIN" index "$lab" --db "$TMP/lab.db" --labels "$lab/empty.csv" 2>"$TMP/err"; rc=$?
+[ $rc = 1 ] && grep -q "empty.csv': line 2: empty class for '$2'" "$TMP/err" && [ ! -e "$TMP/lab.db" ] &&
+    ok || bad "empty class: rc $rc, $(cat "$TMP/err")"
+printf '%s,a\n%s,b\n%s,c\n' "$1" "$2" "$1" > "$lab/conflict.csv"
+"$BIN" index "$lab" --db "$TMP/lab.db" --labels "$lab/conflict.csv" 2>"$TMP/err"; rc=$?
+[ $rc = 1 ] && grep -q "line 3 gives '$(realpath "$lab/$1")' the class 'c', line 1 gave it 'a'" "$TMP/err" &&
+    [ ! -e "$TMP/lab.db" ] && ok || bad "conflicting rows: rc $rc, $(cat "$TMP/err")"
+printf 'file,class\n%s,a,note\n%s,b\n%s,b\nmissing/x.off,c\n' "$1" "$2" "$2" > "$lab/loose.csv"
+out=$("$BIN" index "$lab" --db "$TMP/lab.db" --labels "$lab/loose.csv" 2>"$TMP/err"); rc=$?
+[ $rc = 0 ] && echo "$out" | grep -q "^3 added" && ok || bad "loose labels: rc $rc, $out $(cat "$TMP/err")"
+grep -q "columns after the class are ignored (line 2)" "$TMP/err" && ok || bad "extra column warning: $(cat "$TMP/err")"
+grep -q "1 of 3 files have no class in '$lab/loose.csv' (first: $(realpath "$lab/$3"))" "$TMP/err" &&
+    ok || bad "unlabelled warning: $(cat "$TMP/err")"
+grep -q "1 row of '$lab/loose.csv' names no file being indexed (first: line 5, 'missing/x.off')" "$TMP/err" &&
+    ok || bad "unused row warning: $(cat "$TMP/err")"
+[ "$(grep -c warning "$TMP/err")" = 3 ] && ok || bad "a repeated row is not unused: $(cat "$TMP/err")"
+n_a=$("$BIN" list --db "$TMP/lab.db" | awk '$2 == "a"' | wc -l)
+n_b=$("$BIN" list --db "$TMP/lab.db" | awk '$2 == "b"' | wc -l)
+[ "$n_a" = 1 ] && [ "$n_b" = 1 ] && ok || bad "labels stored: a $n_a, b $n_b"
+
 # A database the user may read but not write (another user's file, a
 # read-only mount): list, info and query read it; they used to fail with
 # "needs recovery after a crashed writer".  Needs root to play another user,
