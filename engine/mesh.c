@@ -265,6 +265,11 @@ static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint3
     int all_tri = 1;
     for (uint32_t f = 0; face_sizes && f < n_faces; f++) {
         uint32_t s = face_sizes[f];
+        if (s == 0) {
+            /* No file format can hold it (OBJ has no 'f' without vertices). */
+            rc = fct_error_set(FCT_ERR_INVALID, "%s%sface %u has no vertices", nm, sep, f);
+            goto done;
+        }
         if (s != 3) all_tri = 0;
         if (s > max_size) max_size = s;
         n_idx += s;

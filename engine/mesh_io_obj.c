@@ -156,6 +156,10 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
             skip_stmt(&t); /* w or vertex colours */
             continue;
         }
+        if (c0 == 'f' && (c1 == '\n' || c1 == '\r')) {
+            rc = fcti_text_error(FCT_ERR_PARSE, &t, "'f' with no vertices");
+            goto done;
+        }
         if (c0 == 'f' && blank1) {
             t.p += 2;
             size_t n = 0;
@@ -198,6 +202,10 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                     cap_fv = nc;
                 }
                 fv[n++] = (uint32_t)idx;
+            }
+            if (n == 0) {
+                rc = fcti_text_error(FCT_ERR_PARSE, &t, "'f' with no vertices");
+                goto done;
             }
             uint32_t *ix = fcti_faces_add_fast(&fb, (uint32_t)n);
             if (!ix) {

@@ -134,6 +134,10 @@ int fcti_read_off(fct_mesh **out, const char *data, size_t size)
             goto done;
         }
         t.p = q;
+        if (n == 0) {
+            rc = ERR(FCT_ERR_PARSE, &t, "face %u has no vertices", f);
+            goto done;
+        }
         if (n > (size_t)(t.end - t.p) / 2 + 1) {
             rc = ERR(FCT_ERR_LIMIT, &t, "face %u declares %llu vertices, more than the file holds",
                      f, (unsigned long long)n);

@@ -432,9 +432,10 @@ static int read_faces_binary_fast(ply_reader *r, const ply_elem *el, fcti_faces 
         int64_t n = 0, iv = 0;
         if ((size_t)(e - b) < cs) goto eof;
         as_int(load(b, cs, be), ct, &n);
-        if (n < 0) {
+        if (n <= 0) {
             r->off = (size_t)((const char *)b - r->data);
-            return berr(r, FCT_ERR_PARSE, "face %llu: negative list length", (unsigned long long)f);
+            return berr(r, FCT_ERR_PARSE, "face %llu: %s vertex list", (unsigned long long)f,
+                        n ? "negative length of its" : "empty");
         }
         b += cs;
         if ((uint64_t)n > (size_t)(e - b) / is) goto eof;
@@ -496,6 +497,7 @@ static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
                 continue;
             }
             got_idx = 1;
+            if (n == 0) return berr(r, FCT_ERR_PARSE, "face %llu: empty vertex list", (unsigned long long)f);
             uint32_t *ix = fcti_faces_add_fast(fb, (uint32_t)n);
             if (!ix) return FCT_ERR_NOMEM;
             if (r->h->format && !is_float_type(pr->type)) {

@@ -221,6 +221,26 @@ static void test_off_errors(void)
     RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "few.off", FCT_ERR_PARSE, "face 0");
     RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 x 2\n", "tok.off", FCT_ERR_PARSE, "line 6");
     RD_FAIL("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", "nofaces.off", FCT_ERR_EMPTY, "no faces");
+    /* A face of no vertices: no format can write it back (OBJ's bare 'f'
+     * was skipped by the OBJ reader, so a round trip lost it). */
+    RD_FAIL("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n", "zero.off", FCT_ERR_PARSE,
+            "line 7: face 1 has no vertices");
+    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf\n", "zero.obj", FCT_ERR_PARSE,
+            "line 5: 'f' with no vertices");
+    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf  \r\n", "zero2.obj", FCT_ERR_PARSE, "line 5");
+    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf", "zero3.obj", FCT_ERR_PARSE, "line 5");
+    RD_FAIL("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+            "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n",
+            "zero.ply", FCT_ERR_PARSE, "face 1: empty vertex list");
+    {
+        const double pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+        const uint32_t sizes[2] = {3, 0}, idx[3] = {0, 1, 2};
+        fct_mesh *m = NULL;
+        CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos, 2, sizes, idx, NULL), FCT_ERR_INVALID);
+        CHECK_STR_CONTAINS(fct_last_error(), "face 1 has no vertices");
+        CHECK(m == NULL);
+    }
     RD_FAIL("4OFF\n3 1 0\n", "four.off", FCT_ERR_UNSUPPORTED, "line 1");
     RD_FAIL("OFF\nx y z\n", "garb.off", FCT_ERR_PARSE, "line 2");
     RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n", "bigface.off", FCT_ERR_LIMIT, "line 6");
