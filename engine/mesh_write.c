@@ -285,21 +285,23 @@ static int float_refused(const fct_mesh *m, fct_format fmt, int binary, const ch
     return 0;
 }
 
-int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct_write_opts *opts)
+/* fct_mesh_write_file; `checked`: the caller has run the refusals. */
+static int write_stream(const fct_mesh *m, FILE *fp, const char *name, const fct_write_opts *opts,
+                        int checked)
 {
     const char *nm = name ? name : "<stream>";
     if (!m || !fp) return fct_error_set(FCT_ERR_INVALID, "cannot write '%s': no mesh or stream", nm);
     fct_format fmt = opts ? opts->format : FCT_FMT_AUTO;
     if (fmt == FCT_FMT_AUTO) fmt = fct_format_from_path(name);
     if (fmt == FCT_FMT_AUTO) fmt = FCT_FMT_OFF;
-    int rc = stl_refused(m, fmt, nm);
+    int rc = checked ? 0 : stl_refused(m, fmt, nm);
     if (rc) return rc;
     wctx w = {m, fp, (opts ? opts->colors : 1) && m->face_colors, 0};
     for (uint32_t f = 0; f < m->n_faces; f++) {
         uint32_t n = fct_mesh_face_size(m, f);
         if (n > w.max_face) w.max_face = n;
     }
-    if ((rc = float_refused(m, fmt, opts && opts->binary, nm))) return rc;
+    if (!checked && (rc = float_refused(m, fmt, opts && opts->binary, nm))) return rc;
     switch (fmt) {
     case FCT_FMT_OFF: write_off(&w); break;
     case FCT_FMT_OBJ: write_obj(&w); break;
@@ -310,6 +312,11 @@ int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct
     if (fflush(fp) != 0 || ferror(fp))
         return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", nm, strerror(errno ? errno : EIO));
     return FCT_OK;
+}
+
+int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct_write_opts *opts)
+{
+    return write_stream(m, fp, name, opts, 0);
 }
 
 /* Where the bytes go.  A regular file (or a new one) is written to a
@@ -381,7 +388,7 @@ int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *op
     if (rc) goto done;
     static const size_t bufsize = 1 << 20;
     if ((buf = malloc(bufsize))) setvbuf(fp, buf, _IOFBF, bufsize);
-    rc = fct_mesh_write_file(m, fp, path, &o);
+    rc = write_stream(m, fp, path, &o, 1);
     if (fclose(fp) != 0 && !rc) rc = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
     if (tmp[0] && !rc && rename(tmp, dest) != 0)
         rc = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
