@@ -355,8 +355,11 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     const uint32_t nt = p->n_triangles;
     const fct_poly_opts *o = &p->opts;
     /* eps = 1 means "exactly coplanar": the dot product of two unit normals
-     * of coplanar triangles computed in double lands within a few ulps of 1. */
-    const double thr = o->eps >= 1.0 ? 1.0 - 4.0 * DBL_EPSILON : o->eps;
+     * of coplanar triangles computed in double lands within a few ulps of 1.
+     * At the other end, eps = -1 means "any neighbour": every cosine is at
+     * least -1, but one of exactly opposite normals can land a few ulps below
+     * it (or its squared form above), so the threshold is put out of reach. */
+    const double thr = o->eps >= 1.0 ? 1.0 - 4.0 * DBL_EPSILON : o->eps <= -1.0 ? -2.0 : o->eps;
     double dmax = 0.0;
     if (o->dist > 0) {
         dmax = o->dist;

@@ -829,6 +829,42 @@ static void test_angle_threshold(void)
                 }
 }
 
+/* eps = -1 accepts every neighbour: each connected piece is one region.
+ * Exactly opposite normals (a two-sided "pillow", rotated many ways) have a
+ * cosine that rounds to a few ulps past -1; the squared test once refused
+ * them, and a closed SHREC model came out in 5 regions. */
+static void test_eps_minus_one(void)
+{
+    uint64_t rng = 5;
+    int split = 0;
+    for (int i = 0; i < 200; i++) {
+        double pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+        for (int k = 0; k < 9; k++) pos[k] += 0.5 * (fct_rand_unit(&rng) - 0.5);
+        double R[9], ax[3] = {fct_rand_unit(&rng) - 0.5, fct_rand_unit(&rng) - 0.5, 0.3};
+        fct_rotation_axis_angle(R, ax, 6.28 * fct_rand_unit(&rng));
+        const uint32_t tri[6] = {0, 1, 2, 0, 2, 1};
+        fct_mesh *m = NULL;
+        CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos, 2, NULL, tri, NULL), 0);
+        if (!m) continue;
+        fct_mesh_transform(m, R, 1.0 + 1000 * fct_rand_unit(&rng), NULL);
+        run r;
+        fct_poly_opts o = opts_eps(-1.0);
+        CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+        split += r.v.n_regions != 1;
+        run_free(&r);
+    }
+    CHECK_MSG(split == 0, "%d of 200 pillows split at eps -1", split);
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_gen_torus(&m, 2, 0.5, 24, 12), 0);
+    if (m) {
+        run r;
+        fct_poly_opts o = opts_eps(-1.0);
+        CHECK_EQ_INT(run_poly(&r, m, &o), 0);
+        CHECK_EQ_INT(r.v.n_regions, 1);
+        run_free(&r);
+    }
+}
+
 static void test_bad_arguments(void)
 {
     fct_mesh *m = NULL, *m2 = NULL;
@@ -937,5 +973,5 @@ FCT_TESTS(TEST(test_reentrant_and_deterministic), TEST(test_cube_interior_split)
           TEST(test_open_and_nonmanifold), TEST(test_degenerate_triangles),
           TEST(test_base_vs_mean_rule), TEST(test_lsq_flatter_than_average),
           TEST(test_distance_bound), TEST(test_smoothing_resists_noise),
-          TEST(test_bad_arguments), TEST(test_report_measures), TEST(test_extreme_scales),
+          TEST(test_eps_minus_one), TEST(test_bad_arguments), TEST(test_report_measures), TEST(test_extreme_scales),
           TEST(test_planes_are_tls), TEST(test_angle_threshold))
