@@ -31,17 +31,22 @@ const char cmd_polygonize_usage[] =
     "                         nearest to all those planes, pulled toward the average\n"
     "        --lsq-weight W   weight of that pull (default 0.1)\n"
     "        --smooth N       N rounds of normal filtering before growing (default 0)\n"
-    "    -o, --output OUT     write the polygon mesh (format by extension): one\n"
-    "                         n-gon per polygon, holes bridged to the outer loop\n"
+    "    -o, --output OUT     write the polygon mesh (format by extension, '-' for\n"
+    "                         OFF on stdout): one n-gon per polygon, holes bridged\n"
+    "                         to the outer loop (read back as triangles, a bridge\n"
+    "                         edge is used twice: --triangulate for a closed\n"
+    "                         triangle mesh; STL always gets triangles)\n"
     "        --triangulate    write ear-clipped triangles of the boundary vertices\n"
     "        --colors         give every polygon its own colour\n"
-    "        --binary         binary PLY output\n"
+    "        --binary         binary PLY or STL output\n"
     "        --labels FILE    write the region of every input face, one per line\n"
-    "                         (.seg form; -1 for faces dropped as degenerate)\n"
+    "                         (.seg form; -1 for faces dropped as degenerate; '-'\n"
+    "                         for stdout)\n"
     "        --float-bytes N  bytes per coordinate in C (default 4)\n"
     "        --int-bytes N    bytes per index in C (default 2)\n"
     "        --json           print the report as one JSON object\n"
     "\n"
+    "The report goes to stdout, or to stderr when -o - or --labels - takes stdout.\n"
     "Exit status: 0 ok, 1 when the mesh cannot be read, polygonized or written,\n"
     "2 on a usage error.\n";
 
@@ -92,105 +97,105 @@ static int write_labels(const char *path, const fct_mesh *m, const fct_poly_view
 static const char *rule_name(int r) { return r == FCT_GROW_MEAN ? "mean" : "base"; }
 static const char *place_name(int p) { return p == FCT_PLACE_LSQ ? "lsq" : "average"; }
 
-static void print_human(const char *path, const fct_poly_report *r, const fct_check_report *c,
-                        double t_read, double t_write)
+static void print_human(FILE *fp, const char *path, const fct_poly_report *r,
+                        const fct_check_report *c, double t_read, double t_write)
 {
-    printf("%-24s %s\n", "mesh", path);
-    printf("%-24s %.6g  (rule %s, place %s", "eps", r->eps, rule_name(r->rule),
+    fprintf(fp, "%-24s %s\n", "mesh", path);
+    fprintf(fp, "%-24s %.6g  (rule %s, place %s", "eps", r->eps, rule_name(r->rule),
            place_name(r->place));
-    if (r->place == FCT_PLACE_LSQ) printf(" weight %g", r->lsq_weight);
-    if (r->smooth_normals) printf(", smooth %d", r->smooth_normals);
-    if (r->dist > 0) printf(", dist %.6g", r->dist);
-    printf(")\n");
-    printf("%-24s %14s %14s %10s\n", "", "input", "output", "change");
-    printf("%-24s %14.6g %14.6g %9.3f%%\n", "area A", r->area_in, r->area_out, r->dA_pct);
+    if (r->place == FCT_PLACE_LSQ) fprintf(fp, " weight %g", r->lsq_weight);
+    if (r->smooth_normals) fprintf(fp, ", smooth %d", r->smooth_normals);
+    if (r->dist > 0) fprintf(fp, ", dist %.6g", r->dist);
+    fprintf(fp, ")\n");
+    fprintf(fp, "%-24s %14s %14s %10s\n", "", "input", "output", "change");
+    fprintf(fp, "%-24s %14.6g %14.6g %9.3f%%\n", "area A", r->area_in, r->area_out, r->dA_pct);
     if (isnan(r->volume_in))
-        printf("%-24s %14s %14s %10s\n", "volume V", "-", "-", "-");
+        fprintf(fp, "%-24s %14s %14s %10s\n", "volume V", "-", "-", "-");
     else
-        printf("%-24s %14.6g %14.6g %9.3f%%\n", "volume V", r->volume_in, r->volume_out, r->dV_pct);
-    printf("%-24s %14u %14u\n", "vertices #v", r->v_in, r->v_out);
-    printf("%-24s %14u %14u\n", "faces / polygons #P", r->f_in, r->n_polygons);
-    printf("%-24s %14llu %14u\n", "polygon space P_s", 3ull * r->f_in, r->polygon_space);
-    printf("%-24s %14s %14.4f\n", "compression C", "1", r->compression);
-    printf("%-24s %u loops, %u holes, %u closed regions\n", "boundaries", r->n_loops, r->n_holes,
+        fprintf(fp, "%-24s %14.6g %14.6g %9.3f%%\n", "volume V", r->volume_in, r->volume_out, r->dV_pct);
+    fprintf(fp, "%-24s %14u %14u\n", "vertices #v", r->v_in, r->v_out);
+    fprintf(fp, "%-24s %14u %14u\n", "faces / polygons #P", r->f_in, r->n_polygons);
+    fprintf(fp, "%-24s %14llu %14u\n", "polygon space P_s", 3ull * r->f_in, r->polygon_space);
+    fprintf(fp, "%-24s %14s %14.4f\n", "compression C", "1", r->compression);
+    fprintf(fp, "%-24s %u loops, %u holes, %u closed regions\n", "boundaries", r->n_loops, r->n_holes,
            r->n_closed_regions);
-    printf("%-24s #v %u, P_s %u (the paper walks one loop per polygon)\n", "outer loops only",
+    fprintf(fp, "%-24s #v %u, P_s %u (the paper walks one loop per polygon)\n", "outer loops only",
            r->v_out_outer, r->polygon_space_outer);
-    printf("%-24s max %.3g, mean %.3g\n", "plane distance", r->plane_dist_max,
+    fprintf(fp, "%-24s max %.3g, mean %.3g\n", "plane distance", r->plane_dist_max,
            r->plane_dist_mean);
-    printf("%-24s min %u, median %u, mean %.2f, max %u (triangles)\n", "region size",
+    fprintf(fp, "%-24s min %u, median %u, mean %.2f, max %u (triangles)\n", "region size",
            r->region_min, r->region_median, r->region_mean, r->region_max);
     if (c)
-        printf("%-24s %s, %u border edges, %u non-manifold edges, %u degenerate, %u duplicate, "
+        fprintf(fp, "%-24s %s, %u border edges, %u non-manifold edges, %u degenerate, %u duplicate, "
                "%u components\n",
                "mesh check", c->closed ? "closed" : "open", c->border_edges, c->nonmanifold_edges,
                c->degenerate_faces, c->duplicate_faces, c->components);
-    printf("%-24s read %.1f, grow %.1f, boundary %.1f, fit %.1f, place %.1f, write %.1f ms\n",
+    fprintf(fp, "%-24s read %.1f, grow %.1f, boundary %.1f, fit %.1f, place %.1f, write %.1f ms\n",
            "time", 1e3 * t_read, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
            1e3 * r->t_place, 1e3 * t_write);
 }
 
-static void jnum(const char *key, double v)
+static void jnum(FILE *fp, const char *key, double v)
 {
-    printf(", \"%s\": ", key);
-    cli_json_number(stdout, v);
+    fprintf(fp, ", \"%s\": ", key);
+    cli_json_number(fp, v);
 }
 
-static void print_json(const char *path, const fct_poly_report *r, const fct_check_report *c,
-                       double t_read, double t_write)
+static void print_json(FILE *fp, const char *path, const fct_poly_report *r,
+                       const fct_check_report *c, double t_read, double t_write)
 {
-    printf("{\"mesh\": ");
-    cli_json_string(stdout, path);
-    jnum("eps", r->eps);
-    printf(", \"rule\": \"%s\", \"place\": \"%s\"", rule_name(r->rule), place_name(r->place));
-    jnum("lsq_weight", r->lsq_weight);
-    jnum("smooth", r->smooth_normals);
-    jnum("dist", r->dist);
-    jnum("area_in", r->area_in);
-    jnum("area", r->area_out);
-    jnum("dA_pct", r->dA_pct);
-    jnum("volume_in", r->volume_in);
-    jnum("volume", r->volume_out);
-    jnum("dV_pct", r->dV_pct);
-    jnum("vertices_in", r->v_in);
-    jnum("faces_in", r->f_in);
-    jnum("vertices", r->v_out);
-    jnum("polygons", r->n_polygons);
-    jnum("polygon_space", r->polygon_space);
-    jnum("compression", r->compression);
-    jnum("polygon_space_outer", r->polygon_space_outer);
-    jnum("vertices_outer", r->v_out_outer);
-    jnum("regions", r->n_regions);
-    jnum("closed_regions", r->n_closed_regions);
-    jnum("loops", r->n_loops);
-    jnum("holes", r->n_holes);
-    jnum("plane_dist_max", r->plane_dist_max);
-    jnum("plane_dist_mean", r->plane_dist_mean);
-    jnum("region_min", r->region_min);
-    jnum("region_median", r->region_median);
-    jnum("region_mean", r->region_mean);
-    jnum("region_max", r->region_max);
+    fprintf(fp, "{\"mesh\": ");
+    cli_json_string(fp, path);
+    jnum(fp, "eps", r->eps);
+    fprintf(fp, ", \"rule\": \"%s\", \"place\": \"%s\"", rule_name(r->rule), place_name(r->place));
+    jnum(fp, "lsq_weight", r->lsq_weight);
+    jnum(fp, "smooth", r->smooth_normals);
+    jnum(fp, "dist", r->dist);
+    jnum(fp, "area_in", r->area_in);
+    jnum(fp, "area", r->area_out);
+    jnum(fp, "dA_pct", r->dA_pct);
+    jnum(fp, "volume_in", r->volume_in);
+    jnum(fp, "volume", r->volume_out);
+    jnum(fp, "dV_pct", r->dV_pct);
+    jnum(fp, "vertices_in", r->v_in);
+    jnum(fp, "faces_in", r->f_in);
+    jnum(fp, "vertices", r->v_out);
+    jnum(fp, "polygons", r->n_polygons);
+    jnum(fp, "polygon_space", r->polygon_space);
+    jnum(fp, "compression", r->compression);
+    jnum(fp, "polygon_space_outer", r->polygon_space_outer);
+    jnum(fp, "vertices_outer", r->v_out_outer);
+    jnum(fp, "regions", r->n_regions);
+    jnum(fp, "closed_regions", r->n_closed_regions);
+    jnum(fp, "loops", r->n_loops);
+    jnum(fp, "holes", r->n_holes);
+    jnum(fp, "plane_dist_max", r->plane_dist_max);
+    jnum(fp, "plane_dist_mean", r->plane_dist_mean);
+    jnum(fp, "region_min", r->region_min);
+    jnum(fp, "region_median", r->region_median);
+    jnum(fp, "region_mean", r->region_mean);
+    jnum(fp, "region_max", r->region_max);
     if (c) {
-        printf(", \"check\": {\"closed\": %s", c->closed ? "true" : "false");
-        jnum("edges", c->edges);
-        jnum("border_edges", c->border_edges);
-        jnum("border_loops", c->border_loops);
-        jnum("nonmanifold_edges", c->nonmanifold_edges);
-        jnum("nonmanifold_vertices", c->nonmanifold_vertices);
-        jnum("degenerate_faces", c->degenerate_faces);
-        jnum("duplicate_faces", c->duplicate_faces);
-        jnum("misoriented_edges", c->misoriented_edges);
-        jnum("components", c->components);
-        printf("}");
+        fprintf(fp, ", \"check\": {\"closed\": %s", c->closed ? "true" : "false");
+        jnum(fp, "edges", c->edges);
+        jnum(fp, "border_edges", c->border_edges);
+        jnum(fp, "border_loops", c->border_loops);
+        jnum(fp, "nonmanifold_edges", c->nonmanifold_edges);
+        jnum(fp, "nonmanifold_vertices", c->nonmanifold_vertices);
+        jnum(fp, "degenerate_faces", c->degenerate_faces);
+        jnum(fp, "duplicate_faces", c->duplicate_faces);
+        jnum(fp, "misoriented_edges", c->misoriented_edges);
+        jnum(fp, "components", c->components);
+        fprintf(fp, "}");
     }
-    printf(", \"time\": {\"read\": ");
-    cli_json_number(stdout, t_read);
-    jnum("grow", r->t_grow);
-    jnum("boundary", r->t_boundary);
-    jnum("fit", r->t_fit);
-    jnum("place", r->t_place);
-    jnum("write", t_write);
-    printf("}}\n");
+    fprintf(fp, ", \"time\": {\"read\": ");
+    cli_json_number(fp, t_read);
+    jnum(fp, "grow", r->t_grow);
+    jnum(fp, "boundary", r->t_boundary);
+    jnum(fp, "fit", r->t_fit);
+    jnum(fp, "place", r->t_place);
+    jnum(fp, "write", t_write);
+    fprintf(fp, "}}\n");
 }
 
 int cmd_polygonize(int argc, char **argv)
@@ -276,6 +281,14 @@ int cmd_polygonize(int argc, char **argv)
         return cli_usage_error("polygonize", optind >= argc ? "missing MESH" : "too many arguments");
     if ((tri || colors || binary) && !outpath)
         return cli_usage_error("polygonize", "--triangulate, --colors and --binary need -o");
+    if (o.dist_relative && !(o.dist > 0))
+        return cli_usage_error("polygonize", "--dist-relative needs --dist");
+    if (binary && fct_format_from_path(outpath) != FCT_FMT_PLY &&
+        fct_format_from_path(outpath) != FCT_FMT_STL)
+        return cli_usage_error("polygonize", "--binary is for PLY and STL output, not '%s'",
+                               outpath);
+    if (outpath && labels && !strcmp(outpath, "-") && !strcmp(labels, "-"))
+        return cli_usage_error("polygonize", "-o - and --labels - would both write to stdout");
     const char *path = argv[optind];
 
     int ret = CLI_FAIL;
@@ -303,10 +316,12 @@ int cmd_polygonize(int argc, char **argv)
     double t1 = fct_time_now();
     if (outpath) {
         fct_write_opts wo = {FCT_FMT_AUTO, binary, 0, colors};
-        /* Only STL needs the n-gons split into triangles. */
-        int mode = tri ? FCT_POLYMESH_TRIANGULATE
-                   : fct_format_from_path(outpath) == FCT_FMT_STL ? FCT_POLYMESH_BRIDGE
-                                                                  : FCT_POLYMESH_NGONS;
+        /* STL holds triangles only: it gets the ear-clipped polygons with
+         * their holes, closed where the input is (the bridged n-gons, split
+         * as an input face would be, used every bridge edge twice and
+         * came out non-manifold). */
+        int mode = tri || fct_format_from_path(outpath) == FCT_FMT_STL ? FCT_POLYMESH_TRIANGULATE
+                                                                       : FCT_POLYMESH_NGONS;
         if (fct_poly_to_mesh(&out, p, mode, colors) != 0 ||
             fct_mesh_write(out, outpath, &wo) != 0) {
             ret = cli_error_last();
@@ -319,13 +334,14 @@ int cmd_polygonize(int argc, char **argv)
         if (write_labels(labels, m, &v) != CLI_OK) goto done;
     }
     double t_write = fct_time_now() - t1;
-    /* Standard output holds the mesh or labels when asked for with "-". */
-    if ((!outpath || strcmp(outpath, "-")) && (!labels || strcmp(labels, "-"))) {
-        if (json)
-            print_json(path, &rep, have_chk ? &chk : NULL, t_read, t_write);
-        else
-            print_human(path, &rep, have_chk ? &chk : NULL, t_read, t_write);
-    }
+    /* Standard output holds the mesh or labels when asked for with "-";
+     * the report then goes to standard error (as check --orient -o -). */
+    FILE *rfp = (outpath && !strcmp(outpath, "-")) || (labels && !strcmp(labels, "-")) ? stderr
+                                                                                        : stdout;
+    if (json)
+        print_json(rfp, path, &rep, have_chk ? &chk : NULL, t_read, t_write);
+    else
+        print_human(rfp, path, &rep, have_chk ? &chk : NULL, t_read, t_write);
     ret = CLI_OK;
 done:
     fct_mesh_free(out);

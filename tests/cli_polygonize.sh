@@ -62,6 +62,32 @@ run 0 check --json "$TMP/ring-poly.stl"
 has "$out" '"faces": 24,'
 has "$out" '"area": 12(,|\.0*[0-9]?,)'
 
+# STL from a closed input is closed and manifold.  It used to be the bridged
+# n-gons split as input faces, whose bridge edges came out non-manifold
+# (synth seed 3's sphere_001: 8 such edges).
+"$BIN" synth "$TMP/syn" --count 14 --seed 3 >/dev/null
+for f in "$TMP"/syn/*.off; do
+    run 0 polygonize "$f" -o "$TMP/syn.stl" --binary
+    run 0 check --json "$TMP/syn.stl"
+    has "$out" '"closed": true'
+    has "$out" '"nonmanifold_edges": 0,'
+done
+
+# stdout: the mesh or the labels, not both; the report then goes to stderr.
+run 2 polygonize "$TMP/cube.off" -o - --labels -
+has "$err" 'both write to stdout'
+run 0 polygonize --json "$TMP/cube.off" -o -
+has "$out" '^OFF'
+has "$err" '"polygons": 6,'
+run 0 polygonize "$TMP/cube.off" --labels -
+has "$out" '^0$'
+has "$err" 'faces / polygons #P +12 +6'
+# Options that would be ignored are usage errors.
+run 2 polygonize "$TMP/cube.off" -o "$TMP/x.off" --binary
+has "$err" 'binary is for PLY and STL'
+run 2 polygonize "$TMP/cube.off" --dist-relative
+has "$err" 'dist-relative needs --dist'
+
 # Options.
 run 0 polygonize --rule mean --place lsq --lsq-weight 0.5 --smooth 2 --dist 0.1 --dist-relative \
     "$TMP/cube.off"
