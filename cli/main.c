@@ -40,6 +40,9 @@ int cli_print_usage(FILE *fp, const char *cmd)
     return 0;
 }
 
+static const char version_usage[] = "usage: facetdb version\n       facetdb --version\n\n"
+                                    "Print the version of facetdb.\n";
+
 static void print_overview(FILE *fp)
 {
     fprintf(fp, "usage: facetdb [--version] [--help] <command> [<args>]\n\n"
@@ -54,6 +57,10 @@ static int cmd_help(int argc, char **argv)
 {
     if (argc < 2) {
         print_overview(stdout);
+        return CLI_OK;
+    }
+    if (!strcmp(argv[1], "version")) {
+        fputs(version_usage, stdout);
         return CLI_OK;
     }
     if (!strcmp(argv[1], "help")) {
@@ -124,6 +131,10 @@ static int run(int argc, char **argv)
     }
     const char *name = argv[1];
     if (!strcmp(name, "--version") || !strcmp(name, "version")) {
+        if (argc > 2) {
+            fprintf(stderr, "facetdb version: too many arguments\n%s", version_usage);
+            return CLI_USAGE;
+        }
         printf("facetdb version %s\n", FCT_VERSION_STRING);
         return CLI_OK;
     }

@@ -138,6 +138,17 @@ run 2 check -o "$TMP/x.off" "$TMP/cube.off"
 run 2 check --orient -o
 run 0 help check
 has "$out" '--orient'
+# The top-level commands: help, version.
+run 0 --version
+has "$out" '^facetdb version [0-9]+\.[0-9]+'
+run 0 version
+run 0 help version
+has "$out" 'usage: facetdb version'
+run 2 --version extra
+run 0 help help
+run 2 help nosuchcommand
+run 2 nosuchcommand
+has "$err" "'nosuchcommand' is not a facetdb command"
 
 # A device is refused at once: /dev/zero used to be read until memory ran out.
 if [ -c /dev/zero ]; then
