@@ -156,7 +156,7 @@ int cmd_synth(int argc, char **argv)
         switch (c) {
         case 'n':
             if (cli_parse_long(optarg, 1, 1000000, &count))
-                return cli_usage_error("synth", "--count wants a positive number");
+                return cli_usage_error("synth", "--count wants a number from 1 to 1000000");
             break;
         case 's':
             if (cli_parse_long(optarg, 0, 0x7fffffffffffffffL, &seed))

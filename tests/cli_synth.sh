@@ -23,4 +23,6 @@ for f in "$TMP"/a/*.off; do
   "$BIN" check "$f" --json 2>/dev/null | grep -Eq '"closed": ?true' && ok || bad "$f is not closed"
 done
 "$BIN" synth "$TMP/e" --classes nosuch 2>/dev/null; [ $? -eq 2 ] && ok || bad "unknown class not a usage error"
+msg=$("$BIN" synth "$TMP/e" --count 1000001 2>&1 >/dev/null); rc=$?
+[ $rc -eq 2 ] && grep -q "count wants a number from 1 to 1000000" <<<"$msg" && ok || bad "--count range: $rc $msg"
 finish
