@@ -236,7 +236,7 @@ static int three_point_normal(const fct_polygonization *p, uint32_t r, const dou
      * near it (exact, so x keeps its bits) they stay in range at every
      * scale the readers accept (FCT_COORD_MAX, FCT_EXTENT_MIN). */
     double sc = 1.0;
-    if (T > 0 && isfinite(T)) {
+    if (T > 0 && isfinite(T) && !(T >= 1e-140 && T <= 1e140)) { /* rare: no cost in range */
         int ex;
         frexp(T, &ex);
         sc = ldexp(1.0, -(ex / 2));
