@@ -60,7 +60,9 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
         printf(" %8u %8u %8u %6.3f\n", r->v_out, r->n_polygons, r->polygon_space,
                r->compression);
     } else if (fmt == 1) {
-        printf("%s,%.3f,%.7g,%.2f,", obj, r->eps, r->area_out, r->dA_pct);
+        /* File names may hold commas, quotes and line breaks. */
+        cli_csv_field(stdout, obj);
+        printf(",%.3f,%.7g,%.2f,", r->eps, r->area_out, r->dA_pct);
         if (has_v) printf("%.7g,%.2f", r->volume_out, r->dV_pct);
         else printf(",");
         printf(",%u,%u,%u,%.3f\n", r->v_out, r->n_polygons, r->polygon_space, r->compression);

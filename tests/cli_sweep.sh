@@ -24,6 +24,19 @@ eq "$(wc -l <<<"$out" | tr -d ' ')" "3" "two rows"
 has "$out" '^prism,0\.500,'
 has "$out" '^prism,0\.200,'
 
+# The object field is quoted as RFC 4180 wants: a comma, a quote or a line
+# break in the file name split the row (11 fields, or two lines).
+odd=$'a,b "q"\nline 2'
+cp "$TMP/prism.off" "$TMP/$odd.off"
+run 0 sweep --eps 1,0.9 --format csv "$TMP/$odd.off"
+python3 -c '
+import csv, io, sys
+rows = list(csv.reader(io.StringIO(sys.stdin.read())))
+assert len(rows) == 3, rows
+assert all(len(r) == 10 for r in rows), rows
+assert [r[0] for r in rows[1:]] == [sys.argv[1]] * 2, rows
+' "$odd" <"$TMP/out" 2>"$TMP/py" && ok || bad "sweep csv of an odd file name: $(cat "$TMP/py")"
+
 run 0 sweep "$TMP/prism.off"
 has "$out" '^object +eps +A +%dA +V +%dV +#v +#P +P_s +C'
 has "$out" '^prism +0\.985 '
