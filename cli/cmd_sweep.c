@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char cmd_sweep_usage[] =
@@ -15,7 +16,8 @@ const char cmd_sweep_usage[] =
     "Polygonize MESH once per threshold and print one Table I row each: object,\n"
     "eps, area A, %dA, volume V, %dV, #v, #P, P_s and compression C (eq. 2 with\n"
     "4-byte floats and 2-byte integers).  %dA and %dV are signed (the paper\n"
-    "prints their magnitudes); V is empty/null when the mesh is not closed.\n"
+    "prints their magnitudes); V is empty/null when the mesh is not closed.  eps\n"
+    "has three decimals, more where it needs them to read back (0.9999).\n"
     "\n"
     "    --eps LIST     comma-separated thresholds (default 1,0.985,0.945,0.905)\n"
     "    --format F     table (default), csv (the columns of the paper's\n"
@@ -40,10 +42,26 @@ static void object_name(const char *path, char *buf, size_t cap)
     if (dot && dot != buf) *dot = '\0';
 }
 
+/* eps with the paper's three decimals, and as many more as it takes to read
+ * back the same double: 1 and 0.9999 both printed 1.000, 0.9855 0.986. */
+static void eps_text(char *buf, size_t cap, double eps)
+{
+    for (int prec = 3; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*f", prec, eps);
+        if (strtod(buf, NULL) == eps) return;
+    }
+    /* Tiny values, whose 17 decimals are zeros: the shortest %g. */
+    for (int prec = 1; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*g", prec, eps);
+        if (strtod(buf, NULL) == eps) return;
+    }
+}
+
 /* Percentages to two decimals without a "-0.00". */
 static double pct(double v) { return fabs(v) < 0.005 ? 0.0 : v; }
 
-static void row_out(int fmt, const char *obj, const fct_poly_report *in, int first)
+/* One row; eps_w is the width of the table's eps column. */
+static void row_out(int fmt, const char *obj, const fct_poly_report *in, int first, int eps_w)
 {
     fct_poly_report rr = *in, *r = &rr;
     if (fmt != 2) {
@@ -51,8 +69,10 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
         rr.dV_pct = pct(rr.dV_pct);
     }
     int has_v = !isnan(r->volume_out);
+    char e[40];
+    eps_text(e, sizeof e, r->eps);
     if (fmt == 0) {
-        printf("%-16s %6.3f %14.7g %8.2f ", obj, r->eps, r->area_out, r->dA_pct);
+        printf("%-16s %*s %14.7g %8.2f ", obj, eps_w, e, r->area_out, r->dA_pct);
         if (has_v)
             printf("%16.7g %8.2f", r->volume_out, r->dV_pct);
         else
@@ -62,7 +82,7 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
     } else if (fmt == 1) {
         /* File names may hold commas, quotes and line breaks. */
         cli_csv_field(stdout, obj);
-        printf(",%.3f,%.7g,%.2f,", r->eps, r->area_out, r->dA_pct);
+        printf(",%s,%.7g,%.2f,", e, r->area_out, r->dA_pct);
         if (has_v) printf("%.7g,%.2f", r->volume_out, r->dV_pct);
         else printf(",");
         printf(",%u,%u,%u,%.3f\n", r->v_out, r->n_polygons, r->polygon_space, r->compression);
@@ -154,9 +174,16 @@ int cmd_sweep(int argc, char **argv)
         ret = cli_error_last();
         goto done;
     }
+    /* The eps column is as wide as its longest threshold, so rows stay aligned. */
+    int eps_w = 6;
+    for (int i = 0; i < n_eps; i++) {
+        char e[40];
+        eps_text(e, sizeof e, eps[i]);
+        if ((int)strlen(e) > eps_w) eps_w = (int)strlen(e);
+    }
     if (fmt == 0)
-        printf("%-16s %6s %14s %8s %16s %8s %8s %8s %8s %6s\n", "object", "eps", "A", "%dA", "V",
-               "%dV", "#v", "#P", "P_s", "C");
+        printf("%-16s %*s %14s %8s %16s %8s %8s %8s %8s %6s\n", "object", eps_w, "eps", "A", "%dA",
+               "V", "%dV", "#v", "#P", "P_s", "C");
     else if (fmt == 1)
         printf("object,eps,area,dA_pct,volume,dV_pct,vertices,polygons,polygon_space,"
                "compression\n");
@@ -172,7 +199,7 @@ int cmd_sweep(int argc, char **argv)
             ret = cli_error_last();
             goto done;
         }
-        row_out(fmt, obj, &r, i == 0);
+        row_out(fmt, obj, &r, i == 0, eps_w);
         C[i] = r.compression;
         dA[i] = r.dA_pct;
         dV[i] = r.dV_pct;

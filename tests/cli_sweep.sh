@@ -37,6 +37,15 @@ assert all(len(r) == 10 for r in rows), rows
 assert [r[0] for r in rows[1:]] == [sys.argv[1]] * 2, rows
 ' "$odd" <"$TMP/out" 2>"$TMP/py" && ok || bad "sweep csv of an odd file name: $(cat "$TMP/py")"
 
+# eps prints as the shortest form (three decimals at least) that reads back:
+# with %.3f, 1 and 0.9999 were both 1.000 and 0.9855 was 0.986.
+run 0 sweep --eps 1,0.9999,0.9855,1e-30 --format csv "$TMP/prism.off"
+eq "$(tail -n +2 <<<"$out" | cut -d, -f2 | tr '\n' ' ')" "1.000 0.9999 0.9855 1e-30 " "csv eps column"
+run 0 sweep --eps 1,0.9999,0.9855,0.25 "$TMP/prism.off"
+eq "$(awk '{ print $2 }' <<<"$out" | tr '\n' ' ')" "eps 1.000 0.9999 0.9855 0.250 " "table eps column"
+# Every column is right-aligned on the header's: all lines are as long.
+eq "$(awk '{ print length($0) }' <<<"$out" | sort -u | wc -l | tr -d ' ')" 1 "table lines of one length"
+
 run 0 sweep "$TMP/prism.off"
 has "$out" '^object +eps +A +%dA +V +%dV +#v +#P +P_s +C'
 has "$out" '^prism +0\.985 '
