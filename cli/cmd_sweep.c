@@ -23,7 +23,9 @@ const char cmd_sweep_usage[] =
     "    --format F     table (default), csv (the columns of the paper's\n"
     "                   table1.csv) or json (an array of objects)\n"
     "    --plot OUT.svg compression, |%dA| and |%dV| against eps as an SVG\n"
-    "                   (the paper's Figs. 2-4; no volume panel for open meshes)\n"
+    "                   (the paper's Figs. 2-4; no volume panel for open meshes);\n"
+    "                   '-': the SVG on stdout instead of the rows (not with\n"
+    "                   --format)\n"
     "    --rule, --place, --smooth\n"
     "                   as for 'facetdb polygonize'\n"
     "\n"
@@ -60,9 +62,11 @@ static void eps_text(char *buf, size_t cap, double eps)
 /* Percentages to two decimals without a "-0.00". */
 static double pct(double v) { return fabs(v) < 0.005 ? 0.0 : v; }
 
-/* One row; eps_w is the width of the table's eps column. */
+/* One row (fmt 0 table, 1 csv, 2 json, -1 none); eps_w is the width of the
+ * table's eps column. */
 static void row_out(int fmt, const char *obj, const fct_poly_report *in, int first, int eps_w)
 {
+    if (fmt < 0) return;
     fct_poly_report rr = *in, *r = &rr;
     if (fmt != 2) {
         rr.dA_pct = pct(rr.dA_pct);
@@ -116,7 +120,7 @@ int cmd_sweep(int argc, char **argv)
                                        {"plot", required_argument, NULL, 'P'},
                                        {NULL, 0, NULL, 0}};
     double eps[MAX_EPS] = {1.0, 0.985, 0.945, 0.905};
-    int n_eps = 4, fmt = 0, c;
+    int n_eps = 4, fmt = 0, fmt_given = 0, c;
     const char *plot = NULL;
     double C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
     long n;
@@ -140,6 +144,7 @@ int cmd_sweep(int argc, char **argv)
             else if (!strcmp(optarg, "csv")) fmt = 1;
             else if (!strcmp(optarg, "json")) fmt = 2;
             else return cli_usage_error("sweep", "format '%s' is not table, csv or json", optarg);
+            fmt_given = 1;
             break;
         case 'r':
             if (!strcmp(optarg, "base")) o.rule = FCT_GROW_BASE;
@@ -163,6 +168,13 @@ int cmd_sweep(int argc, char **argv)
     }
     if (optind != argc - 1)
         return cli_usage_error("sweep", optind >= argc ? "missing MESH" : "too many arguments");
+    /* '-' was taken for a file name.  The SVG on stdout replaces the rows,
+     * as eval's --html - replaces its tables: two documents in one stream
+     * would be neither. */
+    int plot_stdout = plot && !strcmp(plot, "-");
+    if (plot_stdout && fmt_given)
+        return cli_usage_error("sweep", "--plot - and --format would both write to stdout");
+    if (plot_stdout) fmt = -1;
     const char *path = argv[optind];
     char obj[256];
     object_name(path, obj, sizeof obj);
@@ -187,7 +199,7 @@ int cmd_sweep(int argc, char **argv)
     else if (fmt == 1)
         printf("object,eps,area,dA_pct,volume,dV_pct,vertices,polygons,polygon_space,"
                "compression\n");
-    else
+    else if (fmt == 2)
         printf("[");
     for (int i = 0; i < n_eps; i++) {
         fct_polygonization *p = NULL;
@@ -208,15 +220,17 @@ int cmd_sweep(int argc, char **argv)
     }
     if (fmt == 2) printf("]\n");
     if (plot) {
-        FILE *fp = fopen(plot, "w");
+        FILE *fp = plot_stdout ? stdout : fopen(plot, "w");
         if (!fp) {
             ret = cli_error("cannot write '%s': %s", plot, strerror(errno));
             goto done;
         }
         int prc = fct_plot_sweep_svg(fp, obj, (uint32_t)n_eps, eps, C, dA, dV);
-        if (fclose(fp) != 0 && prc == 0) prc = FCT_ERR_IO;
+        if ((plot_stdout ? fflush(fp) : fclose(fp)) != 0 && prc == 0)
+            prc = fct_error_set(FCT_ERR_IO, "%s", strerror(errno));
         if (prc) {
-            ret = cli_error("cannot write '%s': %s", plot, fct_last_error());
+            if (plot_stdout) ret = cli_error("cannot write the plot to stdout: %s", fct_last_error());
+            else ret = cli_error("cannot write '%s': %s", plot, fct_last_error());
             goto done;
         }
     }

@@ -55,6 +55,23 @@ has "$out" '^\[\{"object": "prism", "eps": 1, "area": '
 has "$out" '"polygons": 10, "polygon_space": 48'
 has "$out" '\}\]$'
 
+# --plot - writes the SVG to stdout in place of the rows (it made a file
+# named '-'); with --format as well both would go there: a usage error.
+# From inside $TMP, so that a file named '-' is seen (and left nowhere else).
+BIN=$(realpath "$BIN")
+cd "$TMP" || exit 1
+run 0 sweep --plot - prism.off
+eq "$(head -n 1 "$TMP/out")" '<?xml version="1.0" encoding="UTF-8"?>' "sweep --plot -: the SVG first"
+eq "$(tail -n 1 "$TMP/out")" '</svg>' "sweep --plot -: the SVG last"
+hasnt "$out" '^object '
+run 0 sweep --plot "$TMP/p.svg" "$TMP/prism.off"
+has "$out" '^object '
+has "$(cat "$TMP/p.svg")" '^<svg '
+run 2 sweep --plot - --format csv "$TMP/prism.off"
+has "$err" "--plot - and --format would both write to stdout"
+eq "$out" "" "no output after the usage error"
+[ ! -e "$TMP/-" ] && ok || bad "sweep --plot - made a file named '-'"
+
 run 2 sweep
 run 2 sweep --eps 1,x "$TMP/prism.off"
 run 2 sweep --eps 3 "$TMP/prism.off"
