@@ -20,7 +20,9 @@ const char cmd_eval_usage[] =
     "Neighbour, First and Second Tier, E-measure (top 32), normalised DCG and mAP\n"
     "with the Princeton Shape Benchmark's definitions, averaged over queries\n"
     "(micro), over classes (macro) and per class.  Classes of one model are not\n"
-    "queries.\n"
+    "queries: their rows show '-' (null in JSON) and neither average counts them\n"
+    "(micro is the mean over the models of classes of two or more, the size of\n"
+    "its row and \"queries\" in JSON, macro the mean of those classes' means).\n"
     "  --kind K          descriptor kind, or 'all' (default) for every stored kind\n"
     "  --json            machine-readable output\n"
     "  --matrix FILE     write the N x N distance matrix (float32, psbTable's binary\n"
@@ -92,11 +94,36 @@ static void json_scores(const char *key, const fct_eval_scores *s)
     printf("}");
 }
 
+/* The queries of r (the models of classes of two or more, which the micro
+ * mean is over); *classes gets the number of those classes. */
+static uint32_t eval_queries(const fct_eval_result *r, uint32_t *classes)
+{
+    uint32_t q = 0, c2 = 0;
+    for (uint32_t c = 0; c < r->n_classes; c++)
+        if (r->class_size[c] > 1) q += r->class_size[c], c2++;
+    if (classes) *classes = c2;
+    return q;
+}
+
+/* A score to three decimals; '-' for NaN, the score of a class of one model,
+ * which was never a query (0.000 would read as a class that missed). */
+static void score_cell(char *buf, size_t cap, double v)
+{
+    if (isnan(v)) snprintf(buf, cap, "-");
+    else snprintf(buf, cap, "%.3f", v);
+}
+
 static void text_scores(const char *name, int size, const fct_eval_scores *s)
 {
     if (size >= 0) printf("%-14s %5d", name, size);
     else printf("%-14s %5s", name, "");
-    printf("  %.3f  %.3f  %.3f  %.3f  %.3f  %.3f\n", s->nn, s->ft, s->st, s->em, s->dcg, s->map);
+    const double v[6] = {s->nn, s->ft, s->st, s->em, s->dcg, s->map};
+    for (int k = 0; k < 6; k++) {
+        char b[32];
+        score_cell(b, sizeof b, v[k]);
+        printf("  %-*s", k < 5 ? 5 : 0, b); /* no blanks at the end of the line */
+    }
+    printf("\n");
 }
 
 /* The --html page: the per-class table and, for each class, its first model
@@ -130,9 +157,10 @@ static int eval_write_html(const char *page, uint32_t n, const char *const *path
         const fct_eval_scores *s = c < nc ? &res->per_class[c] : c == nc ? &res->micro : &res->macro;
         char(*b)[32] = cellbuf + (size_t)nrows * COLS;
         snprintf(b[0], 32, "%s", c < nc ? class_names[c] : c == nc ? "all (micro)" : "all (macro)");
-        snprintf(b[1], 32, "%u", c < nc ? res->class_size[c] : res->n_models);
+        snprintf(b[1], 32, "%u",
+                 c < nc ? res->class_size[c] : c == nc ? eval_queries(res, NULL) : res->n_models);
         const double v[6] = {s->nn, s->ft, s->st, s->em, s->dcg, s->map};
-        for (int k = 0; k < 6; k++) snprintf(b[2 + k], 32, "%.3f", v[k]);
+        for (int k = 0; k < 6; k++) score_cell(b[2 + k], 32, v[k]);
         for (int k = 0; k < COLS; k++) cells[(size_t)nrows * COLS + k] = b[k];
         nrows++;
     }
@@ -293,10 +321,12 @@ static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const 
         goto done;
     }
     const char *kn = fct_desc_kind_name(kind);
+    uint32_t scored, queries = eval_queries(r, &scored);
     if (json > 0) {
-        printf("%s{\"kind\":\"%s\",\"version\":%u,\"dim\":%u,\"models\":%u,\"classes\":%u,",
+        printf("%s{\"kind\":\"%s\",\"version\":%u,\"dim\":%u,\"models\":%u,\"queries\":%u,"
+               "\"classes\":%u,",
                first ? "" : ",", kn, (unsigned)v->version, (unsigned)v->dim, (unsigned)s.n,
-               (unsigned)s.n_classes);
+               (unsigned)queries, (unsigned)s.n_classes);
         json_scores("micro", &r->micro);
         printf(",");
         json_scores("macro", &r->macro);
@@ -311,11 +341,14 @@ static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const 
         printf("]}");
     } else if (json == 0) {
         if (!first) printf("\n");
-        printf("kind %s (version %u, dim %u): %u labelled models, %u classes\n", kn,
+        printf("kind %s (version %u, dim %u): %u labelled models, %u classes", kn,
                (unsigned)v->version, (unsigned)v->dim, (unsigned)s.n, (unsigned)s.n_classes);
+        if (scored < s.n_classes)
+            printf(" (%u of one model, not scored)", (unsigned)(s.n_classes - scored));
+        printf("\n");
         printf("%-14s %5s  %-5s  %-5s  %-5s  %-5s  %-5s  %-5s\n", "", "size", "NN", "FT", "ST",
                "E", "DCG", "mAP");
-        text_scores("micro", (int)s.n, &r->micro);
+        text_scores("micro", (int)queries, &r->micro);
         text_scores("macro", -1, &r->macro);
         for (uint32_t c = 0; c < s.n_classes; c++)
             text_scores(s.names[c], (int)r->class_size[c], &r->per_class[c]);

@@ -106,6 +106,10 @@ int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *label
         rc = fct_error_set(FCT_ERR_INVALID, "eval: no class holds two models");
         goto done;
     }
+    /* A class of one model has no query, so no score: NaN, not the 0 of a
+     * class that was asked and missed (and NaN in a mean would show). */
+    for (uint32_t c = 0; c < n_classes; c++)
+        if (r->class_size[c] < 2) r->per_class[c] = (fct_eval_scores){NAN, NAN, NAN, NAN, NAN, NAN};
     fct_eval_scores z = {0, 0, 0, 0, 0, 0};
     scores_add(&z, &r->micro, 1.0 / n_queries);
     r->micro = z;

@@ -153,9 +153,9 @@ typedef struct fct_eval_scores {
 typedef struct fct_eval_result {
     uint32_t n_models;
     uint32_t n_classes;
-    fct_eval_scores micro;        /* mean over queries */
-    fct_eval_scores macro;        /* mean over classes of the per-class means */
-    fct_eval_scores *per_class;   /* n_classes entries */
+    fct_eval_scores micro;        /* mean over queries (models of classes of two or more) */
+    fct_eval_scores macro;        /* mean over classes of two or more of the per-class means */
+    fct_eval_scores *per_class;   /* n_classes entries; all NaN for a class of one model */
     uint32_t *class_size;         /* n_classes entries */
     uint32_t *nearest;            /* n_models: index of each query's top match */
 } fct_eval_result;
@@ -163,7 +163,8 @@ typedef struct fct_eval_result {
 /* Leave-one-out evaluation of an n x n distance matrix (row = query; the
  * diagonal is ignored) with class ids labels[i] in [0, n_classes).  Ties in
  * distance are broken by index.  Classes of one model are skipped as
- * queries.  O(n^2 log n). */
+ * queries: their per_class scores are NaN and neither mean counts them.
+ * O(n^2 log n). */
 int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *labels, uint32_t n,
                  uint32_t n_classes);
 

@@ -121,6 +121,39 @@ run 2 eval --db "$TMP/d.db" --json --html -
 run 1 eval --db "$TMP/d.db" --kind poly --html "$TMP/no/such/dir/e.html"
 has "$err" "^facetdb: cannot write '$TMP/no/such/dir/e.html'"
 
+# A class of one model is not a query: its row is '-' (null in JSON), not
+# scores of 0, and neither average counts it (micro is over the other
+# models, macro over the other classes).  Three of the four cones become
+# boxes: cone has one model, box seven.
+sed -E 's/^(cone_0(10|17|24)\.off),cone$/\1,box/' "$TMP/m/labels.csv" >"$TMP/lone.csv"
+eq "$(grep -c ',cone$' "$TMP/lone.csv")" 1 "one cone left in the labels"
+run 0 index "$TMP/m" --db "$TMP/lone.db" --labels "$TMP/lone.csv" --jobs 2
+run 0 eval --db "$TMP/lone.db" --kind poly
+has "$out" "^kind poly .*: $N labelled models, $CLASSES classes \(1 of one model, not scored\)$"
+has "$out" '^cone +1  -  +-  +-  +-  +-  +-$'
+hasnt "$out" '^cone .*0\.000'
+has "$out" "^micro +$((N - 1))( +$num){6}$"
+has "$out" "^box +7( +$num){6}$"
+run 0 eval --db "$TMP/lone.db" --kind poly --json
+python3 -c '
+import json, sys
+k = json.load(sys.stdin)["kinds"][0]
+names = ("nn", "ft", "st", "e", "dcg", "map")
+cone = [p for p in k["per_class"] if p["class"] == "cone"]
+assert len(cone) == 1 and cone[0]["size"] == 1, cone
+assert all(cone[0]["scores"][m] is None for m in names), cone
+assert k["models"] == int(sys.argv[1]) and k["queries"] == int(sys.argv[1]) - 1, k
+rest = [p for p in k["per_class"] if p["size"] > 1]
+for m in names:
+    macro = sum(p["scores"][m] for p in rest) / len(rest)
+    micro = sum(p["size"] * p["scores"][m] for p in rest) / sum(p["size"] for p in rest)
+    assert abs(k["macro"][m] - macro) < 1e-9, (m, k["macro"][m], macro)
+    assert abs(k["micro"][m] - micro) < 1e-9, (m, k["micro"][m], micro)
+' $N <<<"$out" 2>"$TMP/py" && ok || bad "eval --json with a class of one model: $(cat "$TMP/py")"
+run 0 eval --db "$TMP/lone.db" --kind poly --html "$TMP/lone.html"
+has "$(cat "$TMP/lone.html")" '<tr><td>cone</td><td>1</td>(<td>-</td>){6}</tr>'
+has "$(cat "$TMP/lone.html")" "<tr><td>all \(micro\)</td><td>$((N - 1))</td>"
+
 # Usage errors exit 2, a missing database exits 1.
 run 2 eval
 has "$err" "--db is required"

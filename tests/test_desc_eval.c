@@ -67,6 +67,15 @@ static void test_ties_singletons_nan(void)
     CHECK_NEAR(r->micro.dcg, (dcg0 + 1 + 0.75) / 3, 1e-12);
     CHECK_NEAR(r->micro.map, ((1.0 / 3 + 0.5) / 2 + 1 + 0.5) / 3, 1e-12);
     CHECK_NEAR(r->macro.map, r->micro.map, 1e-12); /* only class 0 counts */
+    CHECK_NEAR(r->macro.nn, r->per_class[0].nn, 1e-12);
+    CHECK_NEAR(r->macro.dcg, r->per_class[0].dcg, 1e-12);
+    /* Classes 1 and 2 were never queried: not scored (NaN), not scored 0. */
+    for (int c = 1; c <= 2; c++) {
+        const fct_eval_scores *s = &r->per_class[c];
+        CHECK(isnan(s->nn) && isnan(s->ft) && isnan(s->st) && isnan(s->em) && isnan(s->dcg) &&
+              isnan(s->map));
+    }
+    CHECK(!isnan(r->per_class[0].nn));
     CHECK_EQ_INT(r->class_size[1], 1);
     CHECK_EQ_INT(r->nearest[0], 4);
     CHECK_EQ_INT(r->nearest[1], 4);
