@@ -52,6 +52,9 @@ static void query_scores(fct_eval_scores *q, const unsigned char *hit, uint32_t 
     q->nn = m > 0 && hit[0] ? 1 : 0;
     q->ft = (double)ft / rel;
     q->st = (double)st / rel;
+    /* Precision over what the first 32 retrieved really are: all m = n - 1
+     * others when there are fewer, as psbTable's calcEF (kPosition) does; a
+     * fixed 32 would cap P of a perfect ranking at m / 32. */
     uint32_t top = m < EM_TOP ? m : EM_TOP;
     double P = top ? (double)em / top : 0, R = (double)em / rel;
     q->em = em ? 2.0 / (1.0 / P + 1.0 / R) : 0;

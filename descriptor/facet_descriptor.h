@@ -145,7 +145,7 @@ typedef struct fct_eval_scores {
     double nn;   /* nearest neighbour: top match in the query's class */
     double ft;   /* first tier: hits in the top |C|-1, over |C|-1 */
     double st;   /* second tier: hits in the top 2(|C|-1), over |C|-1 */
-    double em;   /* E-measure over the top 32 */
+    double em;   /* E-measure over the top min(32, n - 1) (psbTable) */
     double dcg;  /* discounted cumulative gain, normalised by the ideal */
     double map;  /* mean average precision */
 } fct_eval_scores;

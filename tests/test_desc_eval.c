@@ -105,6 +105,38 @@ static void test_emeasure_top32(void)
     fct_eval_free(r);
 }
 
+/* Fewer than 33 models: the first 32 retrieved are the n - 1 others, and P
+ * divides by them (psbTable's kPosition = min(numModels - 1, 32)), not by 32.
+ * Ten models in two classes of five on a line, perfect rankings: rel = 4,
+ * hits in the top 9 = 4, P = 4/9, R = 1 -> E = 2/(9/4 + 1) = 8/13 (with a
+ * fixed 32: P = 4/32, E = 2/9).  At n = 33 the two agree: one class, P = R = 1. */
+static void test_emeasure_small_db(void)
+{
+    enum { N = 10, M = 33 };
+    float d[N * N];
+    uint32_t lab[N];
+    for (int i = 0; i < N; i++) {
+        lab[i] = i < 5 ? 0 : 1;
+        for (int j = 0; j < N; j++) d[i * N + j] = (float)abs(i - j) + ((i < 5) != (j < 5)) * 100;
+    }
+    fct_eval_result *r = NULL;
+    CHECK_EQ_INT(fct_eval_new(&r, d, lab, N, 2), 0);
+    if (!r) return;
+    CHECK_NEAR(r->micro.em, 8.0 / 13, 1e-12);
+    CHECK_NEAR(r->micro.ft, 1, 1e-12);
+    fct_eval_free(r);
+    static float d33[M * M];
+    uint32_t lab33[M];
+    for (int i = 0; i < M; i++) {
+        lab33[i] = 0;
+        for (int j = 0; j < M; j++) d33[i * M + j] = (float)abs(i - j);
+    }
+    CHECK_EQ_INT(fct_eval_new(&r, d33, lab33, M, 1), 0);
+    if (!r) return;
+    CHECK_NEAR(r->micro.em, 1, 1e-12);
+    fct_eval_free(r);
+}
+
 static void test_bad_input(void)
 {
     const float d[4] = {0, 1, 1, 0};
@@ -145,4 +177,4 @@ static void test_writers(void)
 }
 
 FCT_TESTS(TEST(test_four_models), TEST(test_ties_singletons_nan), TEST(test_emeasure_top32),
-          TEST(test_bad_input), TEST(test_writers))
+          TEST(test_emeasure_small_db), TEST(test_bad_input), TEST(test_writers))
