@@ -109,6 +109,11 @@ int cmd_signature(int argc, char **argv)
         case 'e':
             n_eps = cli_parse_doubles(optarg, eps, FCT_DESC_MAX_EPS);
             if (n_eps < 1) return cli_usage_error("signature", "--eps wants numbers like 0.985");
+            /* A usage error here, as in polygonize, sweep and render: the
+             * polygonizer's own refusal came back as a failure (exit 1). */
+            for (int i = 0; i < n_eps; i++)
+                if (eps[i] < -1 || eps[i] > 1)
+                    return cli_usage_error("signature", "eps %g is not in [-1, 1]", eps[i]);
             break;
         case 'f':
             if (!strcmp(optarg, "json")) json = 1;

@@ -80,6 +80,10 @@ PY
 # Errors and usage.
 run 2 signature
 run 2 signature "$TMP/cube.off" --format xml
+# eps out of range is a usage error as in polygonize, sweep and render (exit 1 before).
+run 2 signature "$TMP/cube.off" --eps 0.985,1.5
+has "$err" '^facetdb signature: eps 1\.5 is not in \[-1, 1\]$'
+eq "$out" "" "no output for an eps out of range"
 run 1 signature "$TMP/nope.off"
 has "$err" "^facetdb: cannot (open|read) '.*nope.off'"
 run 1 signature --db "$TMP/missing.db" --all
