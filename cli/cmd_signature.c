@@ -15,8 +15,10 @@ const char cmd_signature_usage[] =
     "order of area, with area share, perimeter, vertex count, holes, triangles,\n"
     "compactness (4 pi A / P^2), elongation, unit normal and centroid.\n"
     "\n"
-    "  --eps LIST      thresholds for MESH (default 0.985,0.945,0.905)\n"
-    "  --db DB         read the stored signatures instead (--all or --id ID)\n"
+    "  --eps LIST      thresholds for MESH (default 0.985,0.945,0.905); not with\n"
+    "                  --db, whose signatures are at the database's thresholds\n"
+    "  --db DB         read the stored signatures instead (--all or --id ID,\n"
+    "                  which need --db)\n"
     "  --format F      csv (default) or json\n";
 
 typedef struct out_ctx {
@@ -128,6 +130,11 @@ int cmd_signature(int argc, char **argv)
     if (db_path) {
         if (optind < argc || (!all && !id) || (all && id))
             return cli_usage_error("signature", "with --db give --all or --id ID");
+        /* The stored signatures are at the thresholds they were indexed at;
+         * --eps used to be dropped without a word. */
+        if (n_eps)
+            return cli_usage_error("signature", "--eps is for MESH; with --db the signatures "
+                                                "are at the database's thresholds");
         if (pipeline_open_db(&o.db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
         fct_db_models *known = NULL;
         if (!all) { /* an id not in the database is an error, not an empty list */
@@ -151,6 +158,7 @@ int cmd_signature(int argc, char **argv)
         free(o.cur_path);
     } else {
         if (optind != argc - 1) return cli_usage_error("signature", "give one MESH (or --db)");
+        if (all || id) return cli_usage_error("signature", "--all and --id need --db");
         fct_desc_params p;
         fct_desc_params_default(&p);
         if (n_eps) {

@@ -77,6 +77,17 @@ for s in stored:
     assert all(abs(float(s[k]) - float(f[k])) <= 1e-9 * max(1.0, abs(float(f[k]))) for k in num), (s, f)
 PY
 
+# Options the form does not take are usage errors, not ignored: --eps with
+# --db (the stored thresholds are the database's), --all / --id with MESH.
+run 2 signature --db "$TMP/s.db" --all --eps 0.9
+has "$err" "--eps is for MESH"
+eq "$out" "" "signature --db --eps: no output"
+run 2 signature --db "$TMP/s.db" --id "$id" --eps 0.9
+run 2 signature "$TMP/cube.off" --all
+has "$err" "--all and --id need --db"
+eq "$out" "" "signature MESH --all: no output"
+run 2 signature "$TMP/cube.off" --id 1
+
 # Errors and usage.
 run 2 signature
 run 2 signature "$TMP/cube.off" --format xml
