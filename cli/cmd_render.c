@@ -20,6 +20,9 @@ const char cmd_render_usage[] =
     "Polygonize MESH and draw it with a software rasterizer: every polygon in its\n"
     "own colour, flat-shaded, its boundary as dark lines.  PNG or SVG by the\n"
     "output's extension.  The same input and options give the same bytes.\n"
+    "--eps, --original, --side-by-side and --edges shape the single picture (-o\n"
+    "without --sweep), --eps-list the --sweep row and the page; an option that\n"
+    "no output of the run takes is a usage error.\n"
     "\n"
     "    -o, --output OUT     the picture (.png or .svg)\n"
     "    -e, --eps E          merge threshold on the cosine (default 0.985)\n"
@@ -31,8 +34,8 @@ const char cmd_render_usage[] =
     "                         face colours (a 'polygonize --colors' output)\n"
     "        --side-by-side   the input and its polygonization side by side (the\n"
     "                         picture is twice as wide)\n"
-    "        --edges          outline every input face (with --original; on a\n"
-    "                         polygon mesh this draws its polygons)\n"
+    "        --edges          outline every input face (with --original, PNG only;\n"
+    "                         on a polygon mesh this draws its polygons)\n"
     "        --sweep          one row: the model at eps 1.000, 0.985, 0.945 and\n"
     "                         0.905 with #P and C under each picture (Tables II-V)\n"
     "        --eps-list LIST  thresholds for --sweep and --html (comma-separated)\n"
@@ -55,7 +58,7 @@ typedef struct render_args {
     double eps_list[MAX_EPS];
     int n_eps;
     uint32_t w, h;
-    int size_given, original, side_by_side, sweep;
+    int size_given, eps_given, list_given, original, side_by_side, sweep;
     fct_render_opts ro;
 } render_args;
 
@@ -364,6 +367,7 @@ int cmd_render(int argc, char **argv)
             if (cli_parse_doubles(optarg, &d, 1) != 1 || d < -1 || d > 1)
                 return cli_usage_error("render", "eps '%s' is not a number in [-1, 1]", optarg);
             a.eps = d;
+            a.eps_given = 1;
             break;
         case OPT_VIEW:
             if (fct_view_parse(optarg, &a.ro.view) != 0)
@@ -388,6 +392,7 @@ int cmd_render(int argc, char **argv)
                 if (a.eps_list[i] < -1 || a.eps_list[i] > 1)
                     return cli_usage_error("render", "threshold %g is not in [-1, 1]",
                                            a.eps_list[i]);
+            a.list_given = 1;
             break;
         case OPT_HTML: a.html = optarg; break;
         case OPT_SS:
@@ -414,6 +419,17 @@ int cmd_render(int argc, char **argv)
         return cli_usage_error("render", "--original, --side-by-side and --sweep exclude each other");
     if (a.out && ends_with(a.out, ".svg") && (a.side_by_side || a.sweep))
         return cli_usage_error("render", "--side-by-side and --sweep write PNG only");
+    /* An option that shapes no picture of this run is a mistake to say, not
+     * to drop: each of these used to be ignored without a word. */
+    if (a.ro.face_edges && !a.original)
+        return cli_usage_error("render", "--edges outlines the input faces: it needs --original");
+    if (a.ro.face_edges && a.out && ends_with(a.out, ".svg"))
+        return cli_usage_error("render", "--edges draws into PNG only");
+    if (a.list_given && !a.sweep && !a.html)
+        return cli_usage_error("render", "--eps-list is for --sweep and --html");
+    if (!(a.out && !a.sweep) && (a.eps_given || a.original || a.side_by_side))
+        return cli_usage_error("render", "--eps, --original and --side-by-side are for the "
+                                         "single picture (-o without --sweep)");
     if ((a.sweep || a.html) && !a.size_given) {
         a.w = 400;
         a.h = 320;

@@ -75,6 +75,27 @@ run 2 render "$TMP/cube.off" -o "$TMP/x.svg" --sweep
 run 2 render "$TMP/cube.off" -o "$TMP/x.png" --original --sweep
 run 2 render "$TMP/cube.off" -o "$TMP/x.png" --eps 2
 run 2 render "$TMP/cube.off" -o "$TMP/x.png" --supersample 9
+# Options that no output of the run takes are usage errors naming them
+# (each was ignored): --edges without --original (or into an SVG), --eps-list
+# without --sweep or --html, --eps / --original / --side-by-side without a
+# single picture.  Nothing is written.
+run 2 render "$TMP/cube.off" -o "$TMP/u1.png" --edges
+has "$err" "--edges outlines the input faces: it needs --original"
+run 2 render "$TMP/cube.off" -o "$TMP/u2.svg" --original --edges
+has "$err" "--edges draws into PNG only"
+run 2 render "$TMP/cube.off" -o "$TMP/u3.png" --eps-list 1,0.9
+has "$err" "--eps-list is for --sweep and --html"
+run 2 render "$TMP/cube.off" --sweep -o "$TMP/u4.png" --eps 0.9
+has "$err" "--eps, --original and --side-by-side are for the single picture"
+run 2 render "$TMP/cube.off" --html "$TMP/u5.html" --side-by-side
+has "$err" "--eps, --original and --side-by-side are for the single picture"
+run 2 render "$TMP/cube.off" --html "$TMP/u6.html" --original --edges
+eq "$(ls "$TMP" | grep -c '^u[0-9]')" 0 "no file written on a usage error"
+# Their right uses still work: --eps-list with --html, --eps with -o beside --html.
+run 0 render "$TMP/cube.off" -o "$TMP/w.png" --eps 0.9 --html "$TMP/w.html" --eps-list 1,0.9 \
+    --size 64x48
+eq "$(grep -o '<img ' "$TMP/w.html" | wc -l | tr -d ' ')" "3" "page of two thresholds"
+
 run 0 render --help
 has "$(cat "$TMP/out")" "usage: facetdb render"
 # A --sweep grid too wide is refused before any tile is drawn (13 tiles of
