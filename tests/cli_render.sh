@@ -96,6 +96,15 @@ run 0 render "$TMP/cube.off" -o "$TMP/w.png" --eps 0.9 --html "$TMP/w.html" --ep
     --size 64x48
 eq "$(grep -o '<img ' "$TMP/w.html" | wc -l | tr -d ' ')" "3" "page of two thresholds"
 
+# Thresholds keep the digits that tell them apart (with %.3f, 1 and 0.9999
+# both read 1.000, 0.9855 read 0.986): the cards' labels and the table.
+run 0 render "$TMP/cube.off" --html "$TMP/e.html" --eps-list 1,0.9999,0.9855 --size 64x48
+page=$(cat "$TMP/e.html")
+for e in 1.000 0.9999 0.9855; do
+    eq "$(grep -Fc "eps ${e}<" <<<"$page")" 1 "card label eps $e"
+    eq "$(grep -Fc "<td>${e}</td>" <<<"$page")" 1 "table row eps $e"
+done
+
 run 0 render --help
 has "$(cat "$TMP/out")" "usage: facetdb render"
 # A --sweep grid too wide is refused before any tile is drawn (13 tiles of
