@@ -20,6 +20,9 @@ const char cmd_render_usage[] =
     "Polygonize MESH and draw it with a software rasterizer: every polygon in its\n"
     "own colour, flat-shaded, its boundary as dark lines.  PNG or SVG by the\n"
     "output's extension.  The same input and options give the same bytes.\n"
+    "--eps, --original, --side-by-side and --edges shape the single picture (-o\n"
+    "without --sweep), --eps-list the --sweep row and the page; an option that\n"
+    "no output of the run takes is a usage error.\n"
     "\n"
     "    -o, --output OUT     the picture (.png or .svg)\n"
     "    -e, --eps E          merge threshold on the cosine (default 0.985)\n"
@@ -31,8 +34,8 @@ const char cmd_render_usage[] =
     "                         face colours (a 'polygonize --colors' output)\n"
     "        --side-by-side   the input and its polygonization side by side (the\n"
     "                         picture is twice as wide)\n"
-    "        --edges          outline every input face (with --original; on a\n"
-    "                         polygon mesh this draws its polygons)\n"
+    "        --edges          outline every input face (with --original, PNG only;\n"
+    "                         on a polygon mesh this draws its polygons)\n"
     "        --sweep          one row: the model at eps 1.000, 0.985, 0.945 and\n"
     "                         0.905 with #P and C under each picture (Tables II-V)\n"
     "        --eps-list LIST  thresholds for --sweep and --html (comma-separated)\n"
@@ -55,7 +58,7 @@ typedef struct render_args {
     double eps_list[MAX_EPS];
     int n_eps;
     uint32_t w, h;
-    int size_given, original, side_by_side, sweep;
+    int size_given, eps_given, list_given, original, side_by_side, sweep;
     fct_render_opts ro;
 } render_args;
 
@@ -155,9 +158,26 @@ done:
     return ret;
 }
 
+/* eps with the paper's three decimals and more where it needs them to read
+ * back, so that 1 and 0.9999 do not both label a picture 1.000 (as sweep's
+ * eps_text; a shared one would belong in cli_util.c). */
+static void eps_text(char *buf, size_t cap, double eps)
+{
+    for (int prec = 3; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*f", prec, eps);
+        if (strtod(buf, NULL) == eps) return;
+    }
+    for (int prec = 1; prec <= 17; prec++) { /* tiny values: the shortest %g */
+        snprintf(buf, cap, "%.*g", prec, eps);
+        if (strtod(buf, NULL) == eps) return;
+    }
+}
+
 static void caption_for(char *buf, size_t cap, double eps, const fct_poly_report *r)
 {
-    snprintf(buf, cap, "eps=%.3f\n#P=%u C=%.2f", eps, r->n_polygons, r->compression);
+    char e[40];
+    eps_text(e, sizeof e, eps);
+    snprintf(buf, cap, "eps=%s\n#P=%u C=%.2f", e, r->n_polygons, r->compression);
 }
 
 /* The paper's table layout: one row of the model at each threshold. */
@@ -210,7 +230,7 @@ static void write_table(FILE *fp, const fct_poly_report *r, int n)
     for (int i = 0; i < n; i++) {
         char(*b)[32] = buf + 9 * (size_t)i;
         int closed = isfinite(r[i].volume_out);
-        snprintf(b[0], 32, "%.3f", r[i].eps);
+        eps_text(b[0], 32, r[i].eps);
         snprintf(b[1], 32, "%.6g", r[i].area_out);
         snprintf(b[2], 32, "%.2f", fabs(r[i].dA_pct) < 0.005 ? 0.0 : r[i].dA_pct);
         if (closed) {
@@ -236,7 +256,7 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
 {
     int ret = CLI_FAIL, n = a->n_eps;
     uint8_t *png[MAX_EPS + 1] = {NULL};
-    char notes[MAX_EPS + 1][96], labels[MAX_EPS + 1][32];
+    char notes[MAX_EPS + 1][96], labels[MAX_EPS + 1][48];
     fct_html_card cards[MAX_EPS + 1];
     double eps[MAX_EPS], C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
     fct_poly_report reps[MAX_EPS];
@@ -265,7 +285,9 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
         C[i] = run.rep.compression;
         dA[i] = run.rep.dA_pct;
         dV[i] = run.rep.dV_pct;
-        snprintf(labels[i + 1], sizeof labels[i + 1], "eps %.3f", eps[i]);
+        char e[40];
+        eps_text(e, sizeof e, eps[i]);
+        snprintf(labels[i + 1], sizeof labels[i + 1], "eps %s", e);
         /* No "-0.00%" for changes that round to zero. */
         double pa = fabs(dA[i]) < 0.005 ? 0.0 : dA[i], pv = fabs(dV[i]) < 0.005 ? 0.0 : dV[i];
         if (isfinite(dV[i]))
@@ -364,6 +386,7 @@ int cmd_render(int argc, char **argv)
             if (cli_parse_doubles(optarg, &d, 1) != 1 || d < -1 || d > 1)
                 return cli_usage_error("render", "eps '%s' is not a number in [-1, 1]", optarg);
             a.eps = d;
+            a.eps_given = 1;
             break;
         case OPT_VIEW:
             if (fct_view_parse(optarg, &a.ro.view) != 0)
@@ -388,6 +411,7 @@ int cmd_render(int argc, char **argv)
                 if (a.eps_list[i] < -1 || a.eps_list[i] > 1)
                     return cli_usage_error("render", "threshold %g is not in [-1, 1]",
                                            a.eps_list[i]);
+            a.list_given = 1;
             break;
         case OPT_HTML: a.html = optarg; break;
         case OPT_SS:
@@ -414,6 +438,17 @@ int cmd_render(int argc, char **argv)
         return cli_usage_error("render", "--original, --side-by-side and --sweep exclude each other");
     if (a.out && ends_with(a.out, ".svg") && (a.side_by_side || a.sweep))
         return cli_usage_error("render", "--side-by-side and --sweep write PNG only");
+    /* An option that shapes no picture of this run is a mistake to say, not
+     * to drop: each of these used to be ignored without a word. */
+    if (a.ro.face_edges && !a.original)
+        return cli_usage_error("render", "--edges outlines the input faces: it needs --original");
+    if (a.ro.face_edges && a.out && ends_with(a.out, ".svg"))
+        return cli_usage_error("render", "--edges draws into PNG only");
+    if (a.list_given && !a.sweep && !a.html)
+        return cli_usage_error("render", "--eps-list is for --sweep and --html");
+    if (!(a.out && !a.sweep) && (a.eps_given || a.original || a.side_by_side))
+        return cli_usage_error("render", "--eps, --original and --side-by-side are for the "
+                                         "single picture (-o without --sweep)");
     if ((a.sweep || a.html) && !a.size_given) {
         a.w = 400;
         a.h = 320;

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char cmd_sweep_usage[] =
@@ -15,13 +16,16 @@ const char cmd_sweep_usage[] =
     "Polygonize MESH once per threshold and print one Table I row each: object,\n"
     "eps, area A, %dA, volume V, %dV, #v, #P, P_s and compression C (eq. 2 with\n"
     "4-byte floats and 2-byte integers).  %dA and %dV are signed (the paper\n"
-    "prints their magnitudes); V is empty/null when the mesh is not closed.\n"
+    "prints their magnitudes); V is empty/null when the mesh is not closed.  eps\n"
+    "has three decimals, more where it needs them to read back (0.9999).\n"
     "\n"
     "    --eps LIST     comma-separated thresholds (default 1,0.985,0.945,0.905)\n"
     "    --format F     table (default), csv (the columns of the paper's\n"
     "                   table1.csv) or json (an array of objects)\n"
     "    --plot OUT.svg compression, |%dA| and |%dV| against eps as an SVG\n"
-    "                   (the paper's Figs. 2-4; no volume panel for open meshes)\n"
+    "                   (the paper's Figs. 2-4; no volume panel for open meshes);\n"
+    "                   '-': the SVG on stdout instead of the rows (not with\n"
+    "                   --format)\n"
     "    --rule, --place, --smooth\n"
     "                   as for 'facetdb polygonize'\n"
     "\n"
@@ -40,19 +44,39 @@ static void object_name(const char *path, char *buf, size_t cap)
     if (dot && dot != buf) *dot = '\0';
 }
 
+/* eps with the paper's three decimals, and as many more as it takes to read
+ * back the same double: 1 and 0.9999 both printed 1.000, 0.9855 0.986. */
+static void eps_text(char *buf, size_t cap, double eps)
+{
+    for (int prec = 3; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*f", prec, eps);
+        if (strtod(buf, NULL) == eps) return;
+    }
+    /* Tiny values, whose 17 decimals are zeros: the shortest %g. */
+    for (int prec = 1; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*g", prec, eps);
+        if (strtod(buf, NULL) == eps) return;
+    }
+}
+
 /* Percentages to two decimals without a "-0.00". */
 static double pct(double v) { return fabs(v) < 0.005 ? 0.0 : v; }
 
-static void row_out(int fmt, const char *obj, const fct_poly_report *in, int first)
+/* One row (fmt 0 table, 1 csv, 2 json, -1 none); eps_w is the width of the
+ * table's eps column. */
+static void row_out(int fmt, const char *obj, const fct_poly_report *in, int first, int eps_w)
 {
+    if (fmt < 0) return;
     fct_poly_report rr = *in, *r = &rr;
     if (fmt != 2) {
         rr.dA_pct = pct(rr.dA_pct);
         rr.dV_pct = pct(rr.dV_pct);
     }
     int has_v = !isnan(r->volume_out);
+    char e[40];
+    eps_text(e, sizeof e, r->eps);
     if (fmt == 0) {
-        printf("%-16s %6.3f %14.7g %8.2f ", obj, r->eps, r->area_out, r->dA_pct);
+        printf("%-16s %*s %14.7g %8.2f ", obj, eps_w, e, r->area_out, r->dA_pct);
         if (has_v)
             printf("%16.7g %8.2f", r->volume_out, r->dV_pct);
         else
@@ -60,7 +84,9 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
         printf(" %8u %8u %8u %6.3f\n", r->v_out, r->n_polygons, r->polygon_space,
                r->compression);
     } else if (fmt == 1) {
-        printf("%s,%.3f,%.7g,%.2f,", obj, r->eps, r->area_out, r->dA_pct);
+        /* File names may hold commas, quotes and line breaks. */
+        cli_csv_field(stdout, obj);
+        printf(",%s,%.7g,%.2f,", e, r->area_out, r->dA_pct);
         if (has_v) printf("%.7g,%.2f", r->volume_out, r->dV_pct);
         else printf(",");
         printf(",%u,%u,%u,%.3f\n", r->v_out, r->n_polygons, r->polygon_space, r->compression);
@@ -94,7 +120,7 @@ int cmd_sweep(int argc, char **argv)
                                        {"plot", required_argument, NULL, 'P'},
                                        {NULL, 0, NULL, 0}};
     double eps[MAX_EPS] = {1.0, 0.985, 0.945, 0.905};
-    int n_eps = 4, fmt = 0, c;
+    int n_eps = 4, fmt = 0, fmt_given = 0, c;
     const char *plot = NULL;
     double C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
     long n;
@@ -118,6 +144,7 @@ int cmd_sweep(int argc, char **argv)
             else if (!strcmp(optarg, "csv")) fmt = 1;
             else if (!strcmp(optarg, "json")) fmt = 2;
             else return cli_usage_error("sweep", "format '%s' is not table, csv or json", optarg);
+            fmt_given = 1;
             break;
         case 'r':
             if (!strcmp(optarg, "base")) o.rule = FCT_GROW_BASE;
@@ -141,6 +168,13 @@ int cmd_sweep(int argc, char **argv)
     }
     if (optind != argc - 1)
         return cli_usage_error("sweep", optind >= argc ? "missing MESH" : "too many arguments");
+    /* '-' was taken for a file name.  The SVG on stdout replaces the rows,
+     * as eval's --html - replaces its tables: two documents in one stream
+     * would be neither. */
+    int plot_stdout = plot && !strcmp(plot, "-");
+    if (plot_stdout && fmt_given)
+        return cli_usage_error("sweep", "--plot - and --format would both write to stdout");
+    if (plot_stdout) fmt = -1;
     const char *path = argv[optind];
     char obj[256];
     object_name(path, obj, sizeof obj);
@@ -152,13 +186,20 @@ int cmd_sweep(int argc, char **argv)
         ret = cli_error_last();
         goto done;
     }
+    /* The eps column is as wide as its longest threshold, so rows stay aligned. */
+    int eps_w = 6;
+    for (int i = 0; i < n_eps; i++) {
+        char e[40];
+        eps_text(e, sizeof e, eps[i]);
+        if ((int)strlen(e) > eps_w) eps_w = (int)strlen(e);
+    }
     if (fmt == 0)
-        printf("%-16s %6s %14s %8s %16s %8s %8s %8s %8s %6s\n", "object", "eps", "A", "%dA", "V",
-               "%dV", "#v", "#P", "P_s", "C");
+        printf("%-16s %*s %14s %8s %16s %8s %8s %8s %8s %6s\n", "object", eps_w, "eps", "A", "%dA",
+               "V", "%dV", "#v", "#P", "P_s", "C");
     else if (fmt == 1)
         printf("object,eps,area,dA_pct,volume,dV_pct,vertices,polygons,polygon_space,"
                "compression\n");
-    else
+    else if (fmt == 2)
         printf("[");
     for (int i = 0; i < n_eps; i++) {
         fct_polygonization *p = NULL;
@@ -170,7 +211,7 @@ int cmd_sweep(int argc, char **argv)
             ret = cli_error_last();
             goto done;
         }
-        row_out(fmt, obj, &r, i == 0);
+        row_out(fmt, obj, &r, i == 0, eps_w);
         C[i] = r.compression;
         dA[i] = r.dA_pct;
         dV[i] = r.dV_pct;
@@ -179,15 +220,17 @@ int cmd_sweep(int argc, char **argv)
     }
     if (fmt == 2) printf("]\n");
     if (plot) {
-        FILE *fp = fopen(plot, "w");
+        FILE *fp = plot_stdout ? stdout : fopen(plot, "w");
         if (!fp) {
             ret = cli_error("cannot write '%s': %s", plot, strerror(errno));
             goto done;
         }
         int prc = fct_plot_sweep_svg(fp, obj, (uint32_t)n_eps, eps, C, dA, dV);
-        if (fclose(fp) != 0 && prc == 0) prc = FCT_ERR_IO;
+        if ((plot_stdout ? fflush(fp) : fclose(fp)) != 0 && prc == 0)
+            prc = fct_error_set(FCT_ERR_IO, "%s", strerror(errno));
         if (prc) {
-            ret = cli_error("cannot write '%s': %s", plot, fct_last_error());
+            if (plot_stdout) ret = cli_error("cannot write the plot to stdout: %s", fct_last_error());
+            else ret = cli_error("cannot write '%s': %s", plot, fct_last_error());
             goto done;
         }
     }

@@ -52,6 +52,9 @@ static void query_scores(fct_eval_scores *q, const unsigned char *hit, uint32_t 
     q->nn = m > 0 && hit[0] ? 1 : 0;
     q->ft = (double)ft / rel;
     q->st = (double)st / rel;
+    /* Precision over what the first 32 retrieved really are: all m = n - 1
+     * others when there are fewer, as psbTable's calcEF (kPosition) does; a
+     * fixed 32 would cap P of a perfect ranking at m / 32. */
     uint32_t top = m < EM_TOP ? m : EM_TOP;
     double P = top ? (double)em / top : 0, R = (double)em / rel;
     q->em = em ? 2.0 / (1.0 / P + 1.0 / R) : 0;
@@ -106,6 +109,10 @@ int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *label
         rc = fct_error_set(FCT_ERR_INVALID, "eval: no class holds two models");
         goto done;
     }
+    /* A class of one model has no query, so no score: NaN, not the 0 of a
+     * class that was asked and missed (and NaN in a mean would show). */
+    for (uint32_t c = 0; c < n_classes; c++)
+        if (r->class_size[c] < 2) r->per_class[c] = (fct_eval_scores){NAN, NAN, NAN, NAN, NAN, NAN};
     fct_eval_scores z = {0, 0, 0, 0, 0, 0};
     scores_add(&z, &r->micro, 1.0 / n_queries);
     r->micro = z;

@@ -77,9 +77,24 @@ for s in stored:
     assert all(abs(float(s[k]) - float(f[k])) <= 1e-9 * max(1.0, abs(float(f[k]))) for k in num), (s, f)
 PY
 
+# Options the form does not take are usage errors, not ignored: --eps with
+# --db (the stored thresholds are the database's), --all / --id with MESH.
+run 2 signature --db "$TMP/s.db" --all --eps 0.9
+has "$err" "--eps is for MESH"
+eq "$out" "" "signature --db --eps: no output"
+run 2 signature --db "$TMP/s.db" --id "$id" --eps 0.9
+run 2 signature "$TMP/cube.off" --all
+has "$err" "--all and --id need --db"
+eq "$out" "" "signature MESH --all: no output"
+run 2 signature "$TMP/cube.off" --id 1
+
 # Errors and usage.
 run 2 signature
 run 2 signature "$TMP/cube.off" --format xml
+# eps out of range is a usage error as in polygonize, sweep and render (exit 1 before).
+run 2 signature "$TMP/cube.off" --eps 0.985,1.5
+has "$err" '^facetdb signature: eps 1\.5 is not in \[-1, 1\]$'
+eq "$out" "" "no output for an eps out of range"
 run 1 signature "$TMP/nope.off"
 has "$err" "^facetdb: cannot (open|read) '.*nope.off'"
 run 1 signature --db "$TMP/missing.db" --all
