@@ -39,6 +39,11 @@
 CLI_COMMANDS(CLI_DECLARE)
 #undef CLI_DECLARE
 
+/* eps as a label: the paper's three decimals, and as many more as it takes
+ * to read back the same double (1 and 0.9999 both printed 1.000, 0.9855
+ * 0.986); the shortest %g for tiny values.  buf holds cap bytes (40 do). */
+void cli_eps_text(char *buf, size_t cap, double eps);
+
 /* "facetdb: <message>\n" on stderr; returns CLI_FAIL. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

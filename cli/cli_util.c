@@ -20,6 +20,18 @@ int cli_error(const char *fmt, ...)
     return CLI_FAIL;
 }
 
+void cli_eps_text(char *buf, size_t cap, double eps)
+{
+    for (int prec = 3; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*f", prec, eps);
+        if (strtod(buf, NULL) == eps) return;
+    }
+    for (int prec = 1; prec <= 17; prec++) {
+        snprintf(buf, cap, "%.*g", prec, eps);
+        if (strtod(buf, NULL) == eps) return;
+    }
+}
+
 int cli_error_last(void)
 {
     const char *m = fct_last_error();

@@ -158,25 +158,10 @@ done:
     return ret;
 }
 
-/* eps with the paper's three decimals and more where it needs them to read
- * back, so that 1 and 0.9999 do not both label a picture 1.000 (as sweep's
- * eps_text; a shared one would belong in cli_util.c). */
-static void eps_text(char *buf, size_t cap, double eps)
-{
-    for (int prec = 3; prec <= 17; prec++) {
-        snprintf(buf, cap, "%.*f", prec, eps);
-        if (strtod(buf, NULL) == eps) return;
-    }
-    for (int prec = 1; prec <= 17; prec++) { /* tiny values: the shortest %g */
-        snprintf(buf, cap, "%.*g", prec, eps);
-        if (strtod(buf, NULL) == eps) return;
-    }
-}
-
 static void caption_for(char *buf, size_t cap, double eps, const fct_poly_report *r)
 {
     char e[40];
-    eps_text(e, sizeof e, eps);
+    cli_eps_text(e, sizeof e, eps);
     snprintf(buf, cap, "eps=%s\n#P=%u C=%.2f", e, r->n_polygons, r->compression);
 }
 
@@ -230,7 +215,7 @@ static void write_table(FILE *fp, const fct_poly_report *r, int n)
     for (int i = 0; i < n; i++) {
         char(*b)[32] = buf + 9 * (size_t)i;
         int closed = isfinite(r[i].volume_out);
-        eps_text(b[0], 32, r[i].eps);
+        cli_eps_text(b[0], 32, r[i].eps);
         snprintf(b[1], 32, "%.6g", r[i].area_out);
         snprintf(b[2], 32, "%.2f", fabs(r[i].dA_pct) < 0.005 ? 0.0 : r[i].dA_pct);
         if (closed) {
@@ -286,7 +271,7 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
         dA[i] = run.rep.dA_pct;
         dV[i] = run.rep.dV_pct;
         char e[40];
-        eps_text(e, sizeof e, eps[i]);
+        cli_eps_text(e, sizeof e, eps[i]);
         snprintf(labels[i + 1], sizeof labels[i + 1], "eps %s", e);
         /* No "-0.00%" for changes that round to zero. */
         double pa = fabs(dA[i]) < 0.005 ? 0.0 : dA[i], pv = fabs(dV[i]) < 0.005 ? 0.0 : dV[i];

@@ -44,21 +44,6 @@ static void object_name(const char *path, char *buf, size_t cap)
     if (dot && dot != buf) *dot = '\0';
 }
 
-/* eps with the paper's three decimals, and as many more as it takes to read
- * back the same double: 1 and 0.9999 both printed 1.000, 0.9855 0.986. */
-static void eps_text(char *buf, size_t cap, double eps)
-{
-    for (int prec = 3; prec <= 17; prec++) {
-        snprintf(buf, cap, "%.*f", prec, eps);
-        if (strtod(buf, NULL) == eps) return;
-    }
-    /* Tiny values, whose 17 decimals are zeros: the shortest %g. */
-    for (int prec = 1; prec <= 17; prec++) {
-        snprintf(buf, cap, "%.*g", prec, eps);
-        if (strtod(buf, NULL) == eps) return;
-    }
-}
-
 /* Percentages to two decimals without a "-0.00". */
 static double pct(double v) { return fabs(v) < 0.005 ? 0.0 : v; }
 
@@ -74,7 +59,7 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
     }
     int has_v = !isnan(r->volume_out);
     char e[40];
-    eps_text(e, sizeof e, r->eps);
+    cli_eps_text(e, sizeof e, r->eps);
     if (fmt == 0) {
         printf("%-16s %*s %14.7g %8.2f ", obj, eps_w, e, r->area_out, r->dA_pct);
         if (has_v)
@@ -190,7 +175,7 @@ int cmd_sweep(int argc, char **argv)
     int eps_w = 6;
     for (int i = 0; i < n_eps; i++) {
         char e[40];
-        eps_text(e, sizeof e, eps[i]);
+        cli_eps_text(e, sizeof e, eps[i]);
         if ((int)strlen(e) > eps_w) eps_w = (int)strlen(e);
     }
     if (fmt == 0)
