@@ -210,7 +210,7 @@ int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt)
         return rc;
     }
     fd = open(path, O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return fct_error_set(FCT_ERR_IO, "cannot read '%s': %s", path, strerror(errno));
+    if (fd < 0) return fct_error_set(FCT_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
     struct stat st;
     if (fstat(fd, &st) != 0) {
         int e = errno;

@@ -43,7 +43,7 @@ check "stdin to stdout" '"$B" convert - - --format obj < "$T/cube.off" | grep -c
 check "sniff without extension" 'cp "$T/c.ply" "$T/noext" && "$B" convert "$T/noext" "$T/n.off"'
 "$B" convert "$T/missing.off" "$T/x.off" 2> "$T/err"; rc=$?
 check "missing file exits 1" '[ $rc = 1 ]'
-check "missing file message" 'grep -q "^facetdb: cannot read .*missing.off" "$T/err"'
+check "missing file message" 'grep -q "^facetdb: cannot open .*missing.off.: No such file" "$T/err"'
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' > "$T/bad.off"
 "$B" convert "$T/bad.off" "$T/x.off" 2> "$T/err"; rc=$?
 check "bad index exits 1" '[ $rc = 1 ]'

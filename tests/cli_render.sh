@@ -61,7 +61,7 @@ if grep -Eq 'src="https?:|href="https?:' "$TMP/page.html"; then bad "page loads 
 
 # Failures and usage errors.
 run 1 render "$TMP/missing.off" -o "$TMP/x.png"
-has "$err" "^facetdb: cannot read '.*missing.off'"
+has "$err" "^facetdb: cannot open '.*missing.off': No such file"
 run 1 render "$TMP/cube.off" -o "$TMP/no-such-dir/x.png"
 has "$err" "cannot write"
 run 2 render "$TMP/cube.off"

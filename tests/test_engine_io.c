@@ -743,7 +743,7 @@ static void test_files_and_garbage(void)
 {
     fct_mesh *m = NULL;
     CHECK_EQ_INT(fct_mesh_read(&m, "/nonexistent/dir/x.off", FCT_FMT_AUTO), FCT_ERR_IO);
-    CHECK_STR_CONTAINS(fct_last_error(), "cannot read '/nonexistent/dir/x.off'");
+    CHECK_STR_CONTAINS(fct_last_error(), "cannot open '/nonexistent/dir/x.off'");
     char dir[4096];
     fct_t_tmp_path(dir, sizeof dir, "adir.off");
     mkdir(dir, 0755);
