@@ -470,39 +470,57 @@ static void insert_hit(fct_db_hit *hits, uint32_t *n, uint32_t k, fct_db_hit h)
     hits[i] = h;
 }
 
+/* The exact answer: every row, in id order. */
+static uint32_t scan_exact(const fct_db_vectors *v, const float *q, uint32_t k, fct_db_hit *hits)
+{
+    uint32_t n = 0;
+    for (size_t r = 0; r < v->n; r++) {
+        /* The partial sum only grows, so a row whose partial sum passes
+         * the k-th best so far cannot enter the list (ties included:
+         * an equal distance with a larger id would not either, as
+         * rows come in id order). */
+        float bound = n == k ? hits[k - 1].distance : INFINITY;
+        float d = l1_bounded(q, v->data + r * v->dim, v->dim, bound);
+        if (d > bound) continue;
+        fct_db_hit h = {v->ids[r], r, d};
+        insert_hit(hits, &n, k, h);
+    }
+    return n;
+}
+
 int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
                         fct_db_hit *hits)
 {
     const fct_db_vectors *v = ix->v;
     if (k > v->n) k = (uint32_t)v->n;
     if (k == 0) return 0;
-    uint32_t n = 0;
-    if (exact || ix->method != FCT_INDEX_KDTREE || !ix->fl || k > FLANN_MAX_K) {
-        for (size_t r = 0; r < v->n; r++) {
-            /* The partial sum only grows, so a row whose partial sum passes
-             * the k-th best so far cannot enter the list (ties included:
-             * an equal distance with a larger id would not either, as
-             * rows come in id order). */
-            float bound = n == k ? hits[k - 1].distance : INFINITY;
-            float d = l1_bounded(q, v->data + r * v->dim, v->dim, bound);
-            if (d > bound) continue;
-            fct_db_hit h = {v->ids[r], r, d};
-            insert_hit(hits, &n, k, h);
-        }
-        return (int)n;
-    }
+    if (exact || ix->method != FCT_INDEX_KDTREE || !ix->fl || k > FLANN_MAX_K)
+        return (int)scan_exact(v, q, k, hits);
     int idx[FLANN_MAX_K];
     float dist[FLANN_MAX_K];
+    /* FLANN writes only the neighbours it found and leaves the other slots
+     * as they were: its search heap holds as many branches as there are
+     * vectors, so a small forest drops branches and finds fewer than k.
+     * Unmarked, those slots were read as answers (a model twice, another
+     * missing). */
+    for (uint32_t i = 0; i < k; i++) idx[i] = -1;
     struct FLANNParameters fp = ix->fp;
     if (fl.find_nn_index(ix->fl, (float *)q, 1, idx, dist, (int)k, &fp) != 0)
         return fct_error_set(FCT_ERR_INDEX, "nearest-neighbour search failed");
     /* Recompute the distances ourselves so exact and approximate answers
      * agree to the bit, and order them by (distance, id). */
+    uint32_t n = 0;
     for (uint32_t i = 0; i < k; i++) {
         if (idx[i] < 0 || (size_t)idx[i] >= v->n) continue;
         size_t r = (size_t)idx[i];
+        int seen = 0;
+        for (uint32_t j = 0; j < n && !seen; j++) seen = hits[j].row == r;
+        if (seen) continue;
         fct_db_hit h = {v->ids[r], r, fcti_l1(q, v->data + r * v->dim, v->dim)};
         insert_hit(hits, &n, k, h);
     }
+    /* Short of k distinct models: asking FLANN again would drop the same
+     * branches, the scan cannot miss one. */
+    if (n < k) n = scan_exact(v, q, k, hits);
     return (int)n;
 }

@@ -482,4 +482,59 @@ static void test_index_recall(void)
     unlink(copy);
 }
 
-FCT_TESTS(TEST(test_hash), TEST(test_open_errors), TEST(test_roundtrip), TEST(test_index_recall))
+/* A kd-forest of few vectors: FLANN's search heap holds as many branches as
+ * there are vectors, so with 8 trees it drops some and finds fewer than k;
+ * the slots it did not fill used to be read as answers (garbage rows, the
+ * same model twice, another missing).  Every answer must list distinct
+ * models, min(k, n) of them. */
+static void test_index_distinct(void)
+{
+    static const uint32_t sizes[] = {2, 3, 14, 40, 120};
+    fct_index_opts o;
+    fct_index_opts_default(&o);
+    o.method = FCT_INDEX_KDTREE;
+    o.save = 0;
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+        char path[4200], name[64];
+        uint32_t n = sizes[si];
+        snprintf(name, sizeof name, "store_distinct_%u.db", n);
+        tmp_db(path, sizeof path, name);
+        fct_db *db = NULL;
+        fct_desc_kind kind;
+        CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
+        if (!db) return;
+        CHECK_EQ_INT(fill_random(db, n, 11 + n, &kind), 0);
+        fct_db_index *ix = NULL;
+        CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, &o, NULL, 0), 0);
+        if (!ix) {
+            fct_db_close(db);
+            return;
+        }
+        const fct_db_vectors *v = fct_db_index_vectors(ix);
+        fct_db_hit *hits = malloc((n + 1) * sizeof *hits);
+        int bad = 0;
+        for (uint32_t r = 0; r < n; r++) {
+            const uint32_t ks[] = {n + 1, n, n > 1 ? n - 1 : 1, n / 2 + 1};
+            for (size_t ki = 0; ki < sizeof ks / sizeof ks[0]; ki++) {
+                uint32_t k = ks[ki], want = k < n ? k : n;
+                int got = fct_db_index_search(ix, v->data + (size_t)r * v->dim, k, 0, hits);
+                int distinct = got == (int)want;
+                for (int i = 0; distinct && i < got; i++)
+                    for (int j = 0; j < i; j++)
+                        if (hits[i].id == hits[j].id || hits[i].row >= n) distinct = 0;
+                for (int i = 1; distinct && i < got; i++)
+                    if (hits[i - 1].distance > hits[i].distance) distinct = 0;
+                if (!distinct && bad++ < 3)
+                    CHECK_MSG(distinct, "%u vectors, row %u, k %u: %d answers, not %u distinct",
+                              n, r, k, got, want);
+            }
+        }
+        CHECK_EQ_INT(bad, 0);
+        free(hits);
+        fct_db_index_free(ix);
+        fct_db_close(db);
+    }
+}
+
+FCT_TESTS(TEST(test_hash), TEST(test_open_errors), TEST(test_roundtrip), TEST(test_index_recall),
+          TEST(test_index_distinct))
