@@ -235,13 +235,16 @@ int cmd_query(int argc, char **argv)
         goto done;
     }
     double ts = fct_time_now();
-    int n = fct_db_index_search(ix, q, (uint32_t)k, exact, hits);
+    fct_index_method used;
+    int n = fct_db_index_search_ex(ix, q, (uint32_t)k, exact, hits, &used);
     t_search = fct_time_now() - ts;
     if (n < 0) {
         cli_error_last();
         goto done;
     }
-    const char *method = exact || fct_db_index_method(ix) == FCT_INDEX_EXACT ? "exact" : "kd-forest";
+    /* What answered, not what the index was opened as: k > 250 and a
+     * forest that finds too few are answered by the scan. */
+    const char *method = used == FCT_INDEX_KDTREE ? "kd-forest" : "exact";
     /* With the page on stdout the page is all that goes there. */
     const int text = !json && !(html && !strcmp(html, "-"));
     if (json) {

@@ -488,10 +488,11 @@ static uint32_t scan_exact(const fct_db_vectors *v, const float *q, uint32_t k, 
     return n;
 }
 
-int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
-                        fct_db_hit *hits)
+int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, int exact,
+                           fct_db_hit *hits, fct_index_method *used)
 {
     const fct_db_vectors *v = ix->v;
+    if (used) *used = FCT_INDEX_EXACT;
     if (k > v->n) k = (uint32_t)v->n;
     if (k == 0) return 0;
     if (exact || ix->method != FCT_INDEX_KDTREE || !ix->fl || k > FLANN_MAX_K)
@@ -521,6 +522,13 @@ int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int 
     }
     /* Short of k distinct models: asking FLANN again would drop the same
      * branches, the scan cannot miss one. */
-    if (n < k) n = scan_exact(v, q, k, hits);
+    if (n < k) return (int)scan_exact(v, q, k, hits);
+    if (used) *used = FCT_INDEX_KDTREE;
     return (int)n;
+}
+
+int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
+                        fct_db_hit *hits)
+{
+    return fct_db_index_search_ex(ix, q, k, exact, hits, NULL);
 }

@@ -287,7 +287,8 @@ void fct_db_index_free(fct_db_index *ix);
 /* The vectors the index searches (borrowed). */
 const fct_db_vectors *fct_db_index_vectors(const fct_db_index *ix);
 
-/* Method actually in use (EXACT below the threshold). */
+/* Method the index was opened with (EXACT below the threshold); a search
+ * may still scan (see fct_db_index_search_ex). */
 fct_index_method fct_db_index_method(const fct_db_index *ix);
 
 typedef struct fct_db_hit {
@@ -304,6 +305,14 @@ typedef struct fct_db_hit {
  */
 int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
                         fct_db_hit *hits);
+
+/* fct_db_index_search, and the method that gave this answer to *used (may
+ * be NULL): FCT_INDEX_KDTREE only when FLANN's neighbours are the answer;
+ * FCT_INDEX_EXACT for the scan (an exact index, `exact`, k > 250, or FLANN
+ * finding fewer than min(k, n) distinct models), so that what a caller
+ * reports is what was done, whatever method the index was opened with. */
+int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, int exact,
+                           fct_db_hit *hits, fct_index_method *used);
 
 /* Path of the index file of `kind` for database path `db_path` into buf. */
 int fct_db_index_file(char *buf, size_t cap, const char *db_path, fct_desc_kind kind);

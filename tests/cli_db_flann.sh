@@ -67,4 +67,16 @@ cp "$TMP/before.flann" "$ix"
 [ "$ix" -nt "$db" ] && touch -d '-1 min' "$ix"
 kd_query "stale" "older than the database"
 
+# The method reported is the one that answered: k > 250 is answered by the
+# scan even with --method kdtree (the query used to say "kd-forest").
+big=$TMP/big
+"$BIN" synth "$big" --count 260 --seed 2 >/dev/null
+"$BIN" index "$big" --db "$TMP/big.db" --jobs 2 >/dev/null && ok || bad "index of 260 models"
+run 0 query "$big/box_000.off" --db "$TMP/big.db" -k 251 --method kdtree --json
+has "$out" '"method":"exact"'
+run 0 query "$big/box_000.off" --db "$TMP/big.db" -k 251 --method kdtree
+has "$out" '^251 nearest of 260 models by .poly. \(exact\)'
+run 0 query "$big/box_000.off" --db "$TMP/big.db" -k 5 --method kdtree --json
+has "$out" '"method":"kd-forest"'
+
 finish

@@ -400,8 +400,14 @@ static void test_index_recall(void)
     CHECK(a[0].id == v->ids[17] && a[0].distance == 0);
     /* k > 250 falls back to the exact scan and stays ordered. */
     fct_db_hit *big = malloc(300 * sizeof *big);
-    CHECK_EQ_INT(fct_db_index_search(ix, q, 300, 0, big), 300);
+    fct_index_method used = FCT_INDEX_AUTO;
+    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 300, 0, big, &used), 300);
+    CHECK_EQ_INT(used, FCT_INDEX_EXACT); /* and says so */
     for (int i = 1; i < 300; i++) CHECK(big[i - 1].distance <= big[i].distance);
+    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 10, 0, big, &used), 10);
+    CHECK_EQ_INT(used, FCT_INDEX_KDTREE);
+    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 10, 1, big, &used), 10);
+    CHECK_EQ_INT(used, FCT_INDEX_EXACT);
     free(big);
     free(q);
     fct_db_index_free(ix);
