@@ -68,20 +68,40 @@ int cmd_info(int argc, char **argv)
     }
     fct_desc_kind kinds[PIPELINE_MAX_KINDS];
     uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
+    /* A file present is not a file in use: a stale or damaged one is
+     * rebuilt by the next kd-tree query (info used to call it "present"). */
+    static const char *const state_word[] = {"missing", "current", "stale", "bad"};
+    fct_index_file_state state[PIPELINE_MAX_KINDS];
+    char why[PIPELINE_MAX_KINDS][256];
+    int64_t size[PIPELINE_MAX_KINDS];
     for (uint32_t k = 0; k < nk; k++) {
         char file[4200];
         struct stat sb;
-        if (fct_db_index_file(file, sizeof file, db_path, kinds[k])) continue;
-        int have = stat(file, &sb) == 0;
-        const char *name = fct_desc_kind_name(kinds[k]);
-        if (json) {
-            printf("%s\"%s\":", k ? "," : "", name);
-            if (have) printf("%lld", (long long)sb.st_size);
-            else printf("null");
-        } else {
-            printf("index %-7s %s\n", name,
-                   have ? "kd-forest file present" : "exact scan (no index file)");
+        size[k] = -1;
+        if (fct_db_index_file(file, sizeof file, db_path, kinds[k]) ||
+            fct_db_index_file_state(db, kinds[k], &state[k], why[k], sizeof why[k])) {
+            fct_db_close(db);
+            return cli_error_last();
         }
+        if (state[k] != FCT_INDEX_FILE_MISSING && stat(file, &sb) == 0) size[k] = sb.st_size;
+    }
+    for (uint32_t k = 0; json && k < nk; k++) {
+        printf("%s\"%s\":", k ? "," : "", fct_desc_kind_name(kinds[k]));
+        if (size[k] >= 0) printf("%lld", (long long)size[k]);
+        else printf("null");
+    }
+    if (json) printf("},\"index_state\":{");
+    for (uint32_t k = 0; k < nk; k++) {
+        const char *name = fct_desc_kind_name(kinds[k]);
+        if (json)
+            printf("%s\"%s\":\"%s\"", k ? "," : "", name, state_word[state[k]]);
+        else if (state[k] == FCT_INDEX_FILE_MISSING)
+            printf("index %-7s exact scan (no index file)\n", name);
+        else if (state[k] == FCT_INDEX_FILE_CURRENT)
+            printf("index %-7s kd-forest file present and current\n", name);
+        else
+            printf("index %-7s kd-forest file %s: the next kd-tree query rebuilds it\n", name,
+                   why[k]);
     }
     if (json) printf("}}\n");
     fct_db_commit(db);

@@ -320,6 +320,48 @@ done:
     return st;
 }
 
+/* Check the trailer of the open file fd against `want` (format, kind, uid,
+ * generation, count, dimension) and its payload against the trailer's size
+ * and checksum.  0 when all match; else 1 with the reason in why, or 2 when
+ * the file is sound but describes another state of this database (stale). */
+static int trailer_check(trailer *t, int fd, const trailer *want, char *why, size_t cap)
+{
+    struct stat sb;
+    unsigned char b[TRAILER_SIZE];
+    int ok;
+    if (fstat(fd, &sb) != 0 || sb.st_size < TRAILER_SIZE ||
+        pread(fd, b, TRAILER_SIZE, sb.st_size - TRAILER_SIZE) != TRAILER_SIZE ||
+        trailer_decode(t, b) != 0) {
+        snprintf(why, cap, "has no valid trailer (truncated or corrupt)");
+        return 1;
+    }
+    if (t->format != want->format) {
+        snprintf(why, cap, "has format %u, not %u", t->format, want->format);
+        return 1;
+    }
+    if (t->uid != want->uid) {
+        snprintf(why, cap, "belongs to another database");
+        return 1;
+    }
+    if (t->payload_size + TRAILER_SIZE != (uint64_t)sb.st_size) {
+        snprintf(why, cap, "has the wrong size (truncated or extended)");
+        return 1;
+    }
+    if (hash_fd(fd, t->payload_size, &ok) != t->payload_hash || !ok) {
+        snprintf(why, cap, "is corrupt (checksum mismatch)");
+        return 1;
+    }
+    if (t->generation != want->generation || t->n != want->n || t->dim != want->dim ||
+        t->kind != want->kind) {
+        snprintf(why, cap, "is stale (generation %lld, %llu vectors; the database is at %lld, "
+                           "%llu vectors)",
+                 (long long)t->generation, (unsigned long long)t->n,
+                 (long long)want->generation, (unsigned long long)want->n);
+        return 2;
+    }
+    return 0;
+}
+
 /* Verify the file against the vectors and load it.  Returns 0 when loaded;
  * otherwise 1 with the reason in why. */
 static int try_load(fct_db_index *ix, fct_db *db, const char *file, char *why, size_t cap)
@@ -329,46 +371,16 @@ static int try_load(fct_db_index *ix, fct_db *db, const char *file, char *why, s
         snprintf(why, cap, "%s", errno == ENOENT ? "is missing" : strerror(errno));
         return 1;
     }
-    int r = 1, ok;
-    struct stat sb;
-    unsigned char b[TRAILER_SIZE];
-    trailer t;
-    if (fstat(fd, &sb) != 0 || sb.st_size < TRAILER_SIZE ||
-        pread(fd, b, TRAILER_SIZE, sb.st_size - TRAILER_SIZE) != TRAILER_SIZE ||
-        trailer_decode(&t, b) != 0) {
-        snprintf(why, cap, "has no valid trailer (truncated or corrupt)");
-        goto done;
-    }
-    if (t.format != TRAILER_FORMAT) {
-        snprintf(why, cap, "has format %u, not %u", t.format, TRAILER_FORMAT);
-        goto done;
-    }
-    if (t.uid != db->uid) {
-        snprintf(why, cap, "belongs to another database");
-        goto done;
-    }
-    if (t.generation != ix->v->generation || t.n != ix->v->n || t.dim != ix->v->dim ||
-        t.kind != (uint32_t)ix->v->kind) {
-        snprintf(why, cap, "is stale (generation %lld, %llu vectors; the database is at %lld, "
-                           "%zu vectors)",
-                 (long long)t.generation, (unsigned long long)t.n,
-                 (long long)ix->v->generation, ix->v->n);
-        goto done;
-    }
+    int r = 1;
+    trailer t, want = {TRAILER_FORMAT, (uint32_t)ix->v->kind, db->uid, ix->v->generation,
+                       ix->v->n, ix->v->dim, 0, 0, 0, 0};
+    if (trailer_check(&t, fd, &want, why, cap)) goto done;
     if (t.trees != (uint32_t)ix->fp.trees) {
         snprintf(why, cap, "has %u trees, %d wanted", t.trees, ix->fp.trees);
         goto done;
     }
     if (t.data_hash != vectors_hash(ix->v)) {
         snprintf(why, cap, "was built from other vectors");
-        goto done;
-    }
-    if (t.payload_size + TRAILER_SIZE != (uint64_t)sb.st_size) {
-        snprintf(why, cap, "has the wrong size (truncated or extended)");
-        goto done;
-    }
-    if (hash_fd(fd, t.payload_size, &ok) != t.payload_hash || !ok) {
-        snprintf(why, cap, "is corrupt (checksum mismatch)");
         goto done;
     }
     /* Load the very file just verified, even if it is renamed over now. */
@@ -384,6 +396,39 @@ static int try_load(fct_db_index *ix, fct_db *db, const char *file, char *why, s
 done:
     close(fd);
     return r;
+}
+
+int fct_db_index_file_state(fct_db *db, fct_desc_kind kind, fct_index_file_state *state,
+                            char *why, size_t cap)
+{
+    char file[4200], buf[256];
+    *state = FCT_INDEX_FILE_MISSING;
+    if (!why || !cap) why = buf, cap = sizeof buf;
+    why[0] = '\0';
+    int st = fct_db_index_file(file, sizeof file, db->path, kind);
+    if (st) return st;
+    trailer t, want = {TRAILER_FORMAT, (uint32_t)kind, db->uid, 0, 0, 0, 0, 0, 0, 0};
+    fct_desc_params p;
+    int64_t n = 0;
+    if ((st = fct_db_params_get(db, &p)) == 0)
+        want.dim = fct_desc_dim(kind, &p);
+    else if (st != FCT_ERR_NOTFOUND) /* nothing indexed yet: no vectors */
+        return st;
+    if ((st = fct_db_generation(db, &want.generation)) ||
+        (st = fcti_vectors_count(db, kind, &n)))
+        return st;
+    want.n = (uint64_t)n;
+    int fd = open(file, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        if (errno == ENOENT) return 0;
+        snprintf(why, cap, "cannot be read: %s", strerror(errno));
+        *state = FCT_INDEX_FILE_BAD;
+        return 0;
+    }
+    int r = trailer_check(&t, fd, &want, why, cap);
+    close(fd);
+    *state = r == 0 ? FCT_INDEX_FILE_CURRENT : r == 2 ? FCT_INDEX_FILE_STALE : FCT_INDEX_FILE_BAD;
+    return 0;
 }
 
 static int dir_writable(const char *file)

@@ -56,6 +56,23 @@ static int index_labels(fct_db_vectors *v, char **row_label)
     return 0;
 }
 
+int fcti_vectors_count(fct_db *db, fct_desc_kind kind, int64_t *count)
+{
+    const char *name = fct_desc_kind_name(kind);
+    if (!name) return fct_error_set(FCT_ERR_INVALID, "unknown descriptor kind %d", (int)kind);
+    sqlite3_stmt *s = NULL;
+    *count = 0;
+    int rc = sqlite3_prepare_v2(db->h, "SELECT count(*) FROM descriptors WHERE kind = ?1", -1,
+                                &s, NULL);
+    if (rc == SQLITE_OK) {
+        sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
+        rc = sqlite3_step(s);
+        if (rc == SQLITE_ROW) *count = sqlite3_column_int64(s, 0), rc = SQLITE_OK;
+    }
+    sqlite3_finalize(s);
+    return rc == SQLITE_OK ? 0 : fcti_sql_fail(db, rc, "counting descriptors");
+}
+
 int fct_db_vectors_load(fct_db_vectors **out, fct_db *db, fct_desc_kind kind)
 {
     *out = NULL;
@@ -78,19 +95,7 @@ int fct_db_vectors_load(fct_db_vectors **out, fct_db *db, fct_desc_kind kind)
         own_read = 1;
     }
     if ((st = fct_db_generation(db, &v->generation))) goto done;
-    rc = sqlite3_prepare_v2(db->h, "SELECT count(*) FROM descriptors WHERE kind = ?1", -1, &s,
-                            NULL);
-    if (rc == SQLITE_OK) {
-        sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
-        rc = sqlite3_step(s);
-        if (rc == SQLITE_ROW) count = sqlite3_column_int64(s, 0), rc = SQLITE_OK;
-    }
-    sqlite3_finalize(s);
-    s = NULL;
-    if (rc != SQLITE_OK) {
-        st = fcti_sql_fail(db, rc, "counting descriptors");
-        goto done;
-    }
+    if ((st = fcti_vectors_count(db, kind, &count))) goto done;
     cap = (size_t)count ? (size_t)count : 1;
     v->data = malloc(cap * v->dim * sizeof(float) + 1);
     v->ids = malloc(cap * sizeof *v->ids);

@@ -314,6 +314,28 @@ int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int 
 int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, int exact,
                            fct_db_hit *hits, fct_index_method *used);
 
+typedef enum fct_index_file_state {
+    FCT_INDEX_FILE_MISSING = 0, /* no file: the next kd-tree search builds one */
+    FCT_INDEX_FILE_CURRENT = 1, /* describes the database as it is */
+    FCT_INDEX_FILE_STALE = 2,   /* sound, but of an older state: rebuilt when next opened */
+    FCT_INDEX_FILE_BAD = 3      /* truncated, corrupt, unreadable or another database's */
+} fct_index_file_state;
+
+/*
+ * What fct_db_index_open would find in the index file of `kind`, without
+ * loading vectors or FLANN: its trailer and payload checksum against this
+ * database's uid, generation, and count and dimension of `kind` vectors (in
+ * the open read transaction, if any).  The checksum of the vectors
+ * themselves is not compared (that needs every vector read), so a file
+ * said current can still be refused by the open, never the other way.
+ * Cost: reads the file once.  *state gets the verdict, why (cap bytes, may
+ * be NULL) the reason as in the open's notice ("is stale (generation 3, 60
+ * vectors; the database is at 4, 63 vectors)"), "" when current or missing.
+ * Returns 0 or a negative status (a database failure).
+ */
+int fct_db_index_file_state(fct_db *db, fct_desc_kind kind, fct_index_file_state *state,
+                            char *why, size_t cap);
+
 /* Path of the index file of `kind` for database path `db_path` into buf. */
 int fct_db_index_file(char *buf, size_t cap, const char *db_path, fct_desc_kind kind);
 

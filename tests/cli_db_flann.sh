@@ -61,8 +61,17 @@ cp "$db2.poly.flann" "$ix";                   kd_query "another database" "other
 cp "$ix" "$TMP/before.flann"
 "$BIN" synth "$TMP/more" --count 3 --seed 77 --classes torus >/dev/null
 "$BIN" index "$TMP/more" --db "$db" >/dev/null
+# info tells a stale file from a current one (it said "present" for both).
+run 0 info --db "$db"
+has "$out" '^index poly +kd-forest file is stale \(generation [0-9]+, 28 vectors; the database is at [0-9]+, 31 vectors\): the next kd-tree query rebuilds it$'
+run 0 info --db "$db" --json
+has "$out" '"index_state":\{"poly":"stale",'
 want=$("$BIN" query "$q" --db "$db" -k 5 --exact | awk 'NR > 1 && NR <= 6 { print $3 }' | tr '\n' ' ')
 kd_query "stale" "stale"
+run 0 info --db "$db"
+has "$out" '^index poly +kd-forest file present and current$'
+run 0 info --db "$db" --json
+has "$out" '"index_state":\{"poly":"current",'
 cp "$TMP/before.flann" "$ix"
 [ "$ix" -nt "$db" ] && touch -d '-1 min' "$ix"
 kd_query "stale" "older than the database"

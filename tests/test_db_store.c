@@ -464,11 +464,28 @@ static void test_index_recall(void)
         fct_db_index_free(ix);
     }
 
+    /* What info reports, without opening the index. */
+    fct_index_file_state fs = FCT_INDEX_FILE_BAD;
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+    CHECK_MSG(fs == FCT_INDEX_FILE_CURRENT && !notice[0], "state %d: %s", (int)fs, notice);
+
     /* Stale: the database changed after the file was written. */
     CHECK_EQ_INT(fct_db_remove(db, 5), 0);
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fs, FCT_INDEX_FILE_STALE);
+    CHECK_STR_CONTAINS(notice, "is stale");
     CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
     CHECK_STR_CONTAINS(notice, "stale");
     fct_db_index_free(ix);
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, NULL, 0), 0);
+    CHECK_EQ_INT(fs, FCT_INDEX_FILE_CURRENT);
+    CHECK_EQ_INT(truncate(file, size / 2), 0);
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fs, FCT_INDEX_FILE_BAD);
+    CHECK_STR_CONTAINS(notice, "truncated");
+    CHECK_EQ_INT(unlink(file), 0);
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fs, FCT_INDEX_FILE_MISSING);
     fct_db_close(db);
 
     /* From another database: same vectors, other uid. */
