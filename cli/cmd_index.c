@@ -425,7 +425,7 @@ typedef enum action { ACT_SKIP, ACT_LABEL, ACT_MOVE, ACT_PUT, ACT_FAIL } action;
 typedef struct job {
     const char *path;
     action act;
-    int existed;       /* the path was in the database (update, not add) */
+    int existed;       /* the path was in the database when written (update, not add) */
     int64_t id;        /* ACT_MOVE / ACT_LABEL: the stored model */
     uint64_t hash;
     int64_t size;
@@ -476,7 +476,6 @@ static void run_job(shared *S, job *j)
             return;
         }
     }
-    j->existed = e != NULL;
     j->label = csv_label ? csv_label : e ? e->label : NULL;
     int st = pipeline_analyse(&j->m, j->path, data, size, S->params, 0, 0);
     if (st) goto fail;
@@ -566,7 +565,10 @@ static int write_job(fct_db *db, job *j, uint32_t max_poly)
         e.model.hash = j->hash;
         e.model.size = j->size;
         e.model.added = (double)time(NULL);
-        return fct_db_put(db, &e, &j->id);
+        /* Added or updated is what the write found, not what the snapshot
+         * said: another index may have added or removed the path since
+         * (its adds were counted as ours). */
+        return fct_db_put_ex(db, &e, &j->id, &j->existed);
     }
     default: return 0;
     }

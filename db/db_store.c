@@ -141,14 +141,21 @@ static int put_vectors(fct_db *db, int64_t id, const fct_db_entry *e)
 
 int fct_db_put(fct_db *db, const fct_db_entry *e, int64_t *id_out)
 {
+    return fct_db_put_ex(db, e, id_out, NULL);
+}
+
+int fct_db_put_ex(fct_db *db, const fct_db_entry *e, int64_t *id_out, int *replaced)
+{
+    if (replaced) *replaced = 0;
     if (!e || !e->model.path) return fct_error_set(FCT_ERR_INVALID, "model without a path");
-    int own, st;
+    int own, st, found = 0;
     int64_t id = 0;
     if ((st = fcti_autotx_begin(db, &own))) return st;
     /* A savepoint makes the model atomic even inside a larger batch. */
     if ((st = fcti_exec(db, "SAVEPOINT put_model", "starting a model"))) goto done;
     sqlite3_stmt *s = NULL;
     if ((st = find_path(db, e->model.path, &id))) goto undo;
+    found = id != 0;
     if (id) {
         if ((st = delete_children(db, id))) goto undo;
         if ((st = fcti_stmt(db, FCTI_ST_MODEL_UPDATE, &s))) goto undo;
@@ -171,6 +178,7 @@ undo:
 done:
     st = fcti_autotx_end(db, own, st);
     if (!st && id_out) *id_out = id;
+    if (!st && replaced) *replaced = found;
     return st;
 }
 

@@ -163,6 +163,13 @@ typedef struct fct_db_entry {
  */
 int fct_db_put(fct_db *db, const fct_db_entry *e, int64_t *id);
 
+/* fct_db_put, and *replaced (may be NULL) set to 1 when a model with that
+ * path existed when the row was written (its rows were replaced under its
+ * id: an update), 0 when the model was added.  What a caller decided from an
+ * earlier read may be out of date by then: another process may have added
+ * or removed the path meanwhile. */
+int fct_db_put_ex(fct_db *db, const fct_db_entry *e, int64_t *id, int *replaced);
+
 /* Give model `id` a new path and name (a moved file).  FCT_ERR_NOTFOUND when
  * there is no such model. */
 int fct_db_move(fct_db *db, int64_t id, const char *path, const char *name);

@@ -111,6 +111,25 @@ n_files=$(ls "$TMP/a"/*.off | wc -l)
 [ "$n" -eq "$n_files" ] && ok || bad "two writers: $n models for $n_files files"
 echo "two writers: exit codes $r1 and $r2"
 
+# ---- counts of an index whose snapshot another index overtook -----------
+# The second index takes its snapshot (an empty database), then its one
+# worker waits on a FIFO named first; meanwhile another index adds every
+# model.  Its writes then replace rows that exist: updates, not adds (it
+# used to say "N added", counting what the first process had added).
+rm -f "$TMP/late.db"*
+mkfifo "$TMP/0late.off"
+"$BIN" index "$TMP/0late.off" "$TMP/a" --db "$TMP/late.db" --jobs 1 > "$TMP/late.out" 2> "$TMP/late.err" &
+p2=$!
+exec 3> "$TMP/0late.off" # returns once the worker opened the FIFO: after the snapshot
+"$BIN" index "$TMP/a" --db "$TMP/late.db" > "$TMP/first.out" 2>&1 && ok || bad "overtaking index: $(cat "$TMP/first.out")"
+write_cube "$TMP/cube.off"
+cat "$TMP/cube.off" >&3
+exec 3>&-
+wait "$p2" && ok || bad "overtaken index: $(cat "$TMP/late.err")"
+n_files=$(ls "$TMP/a"/*.off | wc -l)
+has "$(cat "$TMP/first.out")" "^$n_files added, 0 updated, 0 skipped, 0 failed"
+has "$(cat "$TMP/late.out")" "^1 added, $n_files updated, 0 skipped, 0 failed"
+
 # ---- two processes creating one new database at once (schema race) ------
 mkdir -p "$TMP/few"; cp "$TMP"/a/box_0[0-4]*.off "$TMP/few/" 2>/dev/null || cp "$TMP"/a/*.off "$TMP/few/"
 nbad=0

@@ -245,8 +245,10 @@ static void test_roundtrip(void)
     /* Replace by path keeps the id and leaves one copy of every row. */
     fake_init(&f[0], paths[0], NULL, 99, &p);
     int64_t id2 = 0;
-    CHECK_EQ_INT(fct_db_put(db, &f[0].e, &id2), 0);
+    int replaced = 0;
+    CHECK_EQ_INT(fct_db_put_ex(db, &f[0].e, &id2, &replaced), 0);
     CHECK_EQ_INT(id2, ids[0]);
+    CHECK_EQ_INT(replaced, 1);
     np = 0;
     CHECK_EQ_INT(fct_db_polygons_foreach(db, 0, count_polys, &np), 0);
     CHECK_EQ_INT(np, 6 * (int)n);
@@ -279,7 +281,8 @@ static void test_roundtrip(void)
     /* A rolled-back batch leaves nothing. */
     CHECK_EQ_INT(fct_db_begin(db), 0);
     fake_init(&f[4], "/tmp/rolled-back.off", NULL, 7, &p);
-    CHECK_EQ_INT(fct_db_put(db, &f[4].e, NULL), 0);
+    CHECK_EQ_INT(fct_db_put_ex(db, &f[4].e, NULL, &replaced), 0);
+    CHECK_EQ_INT(replaced, 0);
     CHECK_EQ_INT(fct_db_rollback(db), 0);
     fct_db_filter fr = {0, "/tmp/rolled-back.off", 0, 0};
     CHECK_EQ_INT(fct_db_models_get(&m, db, &fr), 0);
