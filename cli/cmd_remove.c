@@ -11,8 +11,32 @@ const char cmd_remove_usage[] =
     "usage: facetdb remove --db DB ID|PATH...\n"
     "\n"
     "Delete the models with these ids or paths, with their polygons and vectors,\n"
-    "in one transaction.  An argument that names an existing file, or is not a\n"
-    "number, is taken as a path.\n";
+    "in one transaction: when one of them names no model, nothing is removed\n"
+    "(exit 1).  A model named twice (by id or path) is removed once.  An argument\n"
+    "that names an existing file, or is not a number, is taken as a path.\n";
+
+/* The id of the model `arg` names (0 when none, with the message written);
+ * a negative status when the database fails. */
+static int resolve(fct_db *db, const char *db_path, const char *arg, int64_t *id)
+{
+    long n = 0;
+    struct stat sb;
+    int by_path = stat(arg, &sb) == 0 || cli_parse_long(arg, 1, 0x7fffffffffffffffL, &n);
+    char *abs = by_path ? cli_stored_path(arg) : NULL;
+    fct_db_models *m = NULL;
+    fct_db_filter f = {by_path ? 0 : n, by_path ? (abs ? abs : arg) : NULL, 0, 0};
+    int st = fct_db_models_get(&m, db, &f);
+    free(abs);
+    *id = !st && m->n ? m->items[0].id : 0;
+    fct_db_models_free(m);
+    if (st) return st;
+    if (*id) return 0;
+    if (by_path)
+        cli_error("database '%s' holds no model with path '%s'", db_path, arg);
+    else
+        cli_error("database '%s' has no model %ld", db_path, n);
+    return 0;
+}
 
 int cmd_remove(int argc, char **argv)
 {
@@ -28,42 +52,51 @@ int cmd_remove(int argc, char **argv)
     if (!db_path) return cli_usage_error("remove", "--db is required");
     if (optind >= argc) return cli_usage_error("remove", "give ids or paths to remove");
     fct_db *db = NULL;
+    int64_t *ids = NULL;
+    int rc = CLI_FAIL, n = 0, missing = 0;
     if (pipeline_open_db(&db, db_path, 0)) return CLI_FAIL;
+    /* Every argument is looked up under the write lock before anything is
+     * removed: one that names no model used to leave the others removed and
+     * committed, and a repeated one failed after its first removal. */
     if (fct_db_begin(db)) {
-        fct_db_close(db);
-        return cli_error_last();
+        cli_error_last();
+        goto done;
     }
-    int rc = CLI_OK, n = 0;
+    ids = malloc((size_t)(argc - optind) * sizeof *ids);
+    if (!ids) {
+        cli_error("out of memory");
+        goto done;
+    }
     for (int i = optind; i < argc; i++) {
-        long id = 0;
-        struct stat sb;
-        const char *arg = argv[i];
-        if (stat(arg, &sb) == 0 || cli_parse_long(arg, 1, 0x7fffffffffffffffL, &id)) {
-            char *abs = cli_stored_path(arg);
-            fct_db_models *m = NULL;
-            fct_db_filter f = {0, abs ? abs : arg, 0, 0};
-            int st = fct_db_models_get(&m, db, &f);
-            free(abs);
-            id = !st && m->n ? (long)m->items[0].id : 0;
-            fct_db_models_free(m);
-            if (st) {
-                rc = cli_error_last();
-                break;
-            }
-            if (!id) {
-                rc = cli_error("database '%s' holds no model with path '%s'", db_path, arg);
-                continue;
-            }
+        int64_t id;
+        if (resolve(db, db_path, argv[i], &id)) {
+            cli_error_last();
+            goto done;
         }
-        if (fct_db_remove(db, id)) {
-            rc = cli_error_last();
-            continue;
-        }
-        printf("removed model %ld\n", id);
-        n++;
+        int seen = !id;
+        for (int j = 0; j < n && !seen; j++) seen = ids[j] == id;
+        if (!id) missing++;
+        else if (!seen) ids[n++] = id;
     }
-    if (fct_db_commit(db)) rc = cli_error_last();
-    else printf("%d model%s removed\n", n, n == 1 ? "" : "s");
-    fct_db_close(db);
+    if (missing) {
+        cli_error("nothing removed: %d of %d argument%s name%s no model", missing, argc - optind,
+                  argc - optind == 1 ? "" : "s", argc - optind == 1 ? "s" : "");
+        goto done;
+    }
+    for (int i = 0; i < n; i++)
+        if (fct_db_remove(db, ids[i])) {
+            cli_error_last();
+            goto done;
+        }
+    if (fct_db_commit(db)) {
+        cli_error_last();
+        goto done;
+    }
+    for (int i = 0; i < n; i++) printf("removed model %lld\n", (long long)ids[i]);
+    printf("%d model%s removed\n", n, n == 1 ? "" : "s");
+    rc = CLI_OK;
+done:
+    free(ids);
+    fct_db_close(db); /* rolls back what was not committed */
     return rc;
 }

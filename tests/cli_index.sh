@@ -116,10 +116,24 @@ rm "$col/broken.off"
 out=$("$BIN" index "$col" --db "$db" --eps 0.99 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "other thresholds" && ok || bad "--eps change not refused: $out"
 
-# Remove by id.
-"$BIN" remove --db "$db" "$id" >/dev/null && ok || bad "remove $id"
+# Remove by id; a model named twice is removed once (the second used to
+# fail with "has no model N", exit 1).
+run 0 remove --db "$db" "$id" "$id" "$first"
+has "$out" "^1 model removed$"
+eq "$err" "" "remove of a repeated id: stderr"
 ! "$BIN" list --db "$db" | awk '{ print $1 }' | grep -qx "$id" && ok || bad "model $id still listed"
 ! "$BIN" remove --db "$db" 99999 >/dev/null 2>&1 && ok || bad "removing a missing id succeeded"
+# One missing id removes nothing (the others used to be removed and committed).
+id_a=$("$BIN" list --db "$db" | awk 'NR == 2 { print $1 }')
+id_b=$("$BIN" list --db "$db" | awk 'NR == 3 { print $1 }')
+n0=$("$BIN" list --db "$db" --json | grep -o '"id":' | wc -l)
+run 1 remove --db "$db" "$id_a" 99999 "$id_b" "$TMP/no such.off"
+has "$err" "has no model 99999$"
+has "$err" "holds no model with path '$TMP/no such.off'$"
+has "$err" "nothing removed: 2 of 4 arguments name no model$"
+eq "$out" "" "remove with a missing id: stdout"
+n1=$("$BIN" list --db "$db" --json | grep -o '"id":' | wc -l)
+eq "$n1" "$n0" "models after a refused remove"
 
 # A corrupt database file gives a clear error.
 head -c 20000 /dev/urandom > "$TMP/garbage.db"
