@@ -77,14 +77,16 @@ static int cmp_strp(const void *a, const void *b)
     return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* Recursive walk; symbolic links to folders are not followed (no cycles). */
-static void walk(const char *dir, strvec *out, int *n_errors)
+/* Recursive walk; symbolic links to folders are not followed (no cycles).
+ * -1 when `dir` itself cannot be read (counted in *n_errors like the
+ * folders below it that cannot). */
+static int walk(const char *dir, strvec *out, int *n_errors)
 {
     DIR *d = opendir(dir);
     if (!d) {
         cli_error("cannot read folder '%s': %s", dir, strerror(errno));
         (*n_errors)++;
-        return;
+        return -1;
     }
     struct dirent *de;
     while ((de = readdir(d))) {
@@ -104,6 +106,7 @@ static void walk(const char *dir, strvec *out, int *n_errors)
         free(p);
     }
     closedir(d);
+    return 0;
 }
 
 /* ---- labels.csv --------------------------------------------------------- */
@@ -574,6 +577,20 @@ static int write_job(fct_db *db, job *j, uint32_t max_poly)
     }
 }
 
+/* The closing line.  added + updated + skipped + failed = files; paths
+ * and folders that could not be read are counted apart (they used to be
+ * counted as failed files: "1 failed (0 files"). */
+static void print_summary(const size_t counts[], size_t updated, int unreadable, size_t n_files,
+                          double t0, long n_threads)
+{
+    size_t added = counts[ACT_PUT] - updated;
+    updated += counts[ACT_MOVE] + counts[ACT_LABEL];
+    printf("%zu added, %zu updated, %zu skipped, %zu failed", added, updated, counts[ACT_SKIP],
+           counts[ACT_FAIL]);
+    if (unreadable) printf(", %d path%s unreadable", unreadable, unreadable == 1 ? "" : "s");
+    printf(" (%zu files, %.2f s, %ld jobs)\n", n_files, fct_time_now() - t0, n_threads);
+}
+
 static const char *act_word(const job *j)
 {
     switch (j->act) {
@@ -649,13 +666,15 @@ int cmd_index(int argc, char **argv)
         cli_error_last();
         goto done;
     }
+    int paths_failed = 0;
     for (int i = optind; i < argc; i++) {
         struct stat sb;
         if (stat(argv[i], &sb) != 0) {
             cli_error("cannot open '%s': %s", argv[i], strerror(errno));
             walk_errors++;
+            paths_failed++;
         } else if (S_ISDIR(sb.st_mode)) {
-            walk(argv[i], &files, &walk_errors);
+            if (walk(argv[i], &files, &walk_errors)) paths_failed++;
         } else {
             strvec_push(&files, realpath(argv[i], NULL));
         }
@@ -670,6 +689,13 @@ int cmd_index(int argc, char **argv)
         files.s[u++] = files.s[i];
     }
     files.n = u;
+    if (files.n == 0 && paths_failed == argc - optind) {
+        /* Nothing found and nothing could be: creating (or opening) the
+         * database would only leave an empty file behind a typo. */
+        cli_error("nothing to index: database '%s' not opened", db_path);
+        print_summary(counts, 0, walk_errors, 0, t0, 0);
+        goto done;
+    }
 
     if ((st = fct_db_open(&db, db_path, FCT_DB_CREATE))) {
         cli_error_last();
@@ -850,11 +876,7 @@ stop:
                       fct_last_error());
         fct_db_index_free(ix);
     }
-    size_t added = counts[ACT_PUT] - updated;
-    updated += counts[ACT_MOVE] + counts[ACT_LABEL];
-    printf("%zu added, %zu updated, %zu skipped, %zu failed (%zu files, %.2f s, %ld jobs)\n",
-           added, updated, counts[ACT_SKIP], counts[ACT_FAIL] + (size_t)walk_errors, S.n,
-           fct_time_now() - t0, n_threads);
+    print_summary(counts, updated, walk_errors, S.n, t0, n_threads);
     rc = counts[ACT_FAIL] || walk_errors ? CLI_FAIL : CLI_OK;
 done:
     if (S.inited) {

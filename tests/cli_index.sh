@@ -112,6 +112,16 @@ echo "$out" | grep -q "0 added, 0 updated, 21 skipped, 1 failed" && ok || bad "b
 grep -q "broken.off" "$TMP/err" && ok || bad "broken file not named: $(cat "$TMP/err")"
 rm "$col/broken.off"
 
+# A path that does not exist, alone: no database is created (an empty one
+# used to be), and the summary does not count it as a failed file ("1
+# failed (0 files").  Beside a good file it is counted apart.
+run 1 index "$TMP/nonexist" --db "$TMP/none.db"
+has "$err" "cannot open '$TMP/nonexist'"
+has "$out" '^0 added, 0 updated, 0 skipped, 0 failed, 1 path unreadable \(0 files, '
+[ ! -e "$TMP/none.db" ] && ok || bad "index of a missing path created $(ls "$TMP"/none.db*)"
+run 1 index "$TMP/nonexist" "$col/box_000.off" --db "$TMP/none.db"
+has "$out" '^1 added, 0 updated, 0 skipped, 0 failed, 1 path unreadable \(1 files, '
+
 # Other thresholds are refused.
 out=$("$BIN" index "$col" --db "$db" --eps 0.99 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "other thresholds" && ok || bad "--eps change not refused: $out"
