@@ -633,9 +633,15 @@ int cmd_index(int argc, char **argv)
             if (n_eps < 1)
                 return cli_usage_error("index", "--eps wants up to %d numbers like 0.985,0.945",
                                        FCT_DESC_MAX_EPS);
-            for (int i = 0; i < n_eps; i++)
+            for (int i = 0; i < n_eps; i++) {
                 if (!(eps[i] > 0 && eps[i] <= 1))
                     return cli_usage_error("index", "--eps values must lie in (0, 1]");
+                /* A repeat stored every polygonization twice. */
+                for (int j = 0; j < i; j++)
+                    if (eps[j] == eps[i])
+                        return cli_usage_error("index", "--eps gives %g twice: list each "
+                                                        "threshold once", eps[i]);
+            }
             break;
         case 'v': verbose = 1; break;
         case 'P':

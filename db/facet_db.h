@@ -104,6 +104,7 @@ int fct_db_params_get(fct_db *db, fct_desc_params *p);
  * fail with FCT_ERR_MISMATCH and a message naming the difference (another
  * eps list, other descriptor parameters, or a descriptor version changed
  * since the vectors were written: the database must be re-indexed).
+ * FCT_ERR_INVALID when an eps value is repeated.
  */
 int fct_db_params_check_set(fct_db *db, const fct_desc_params *p);
 

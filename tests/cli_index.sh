@@ -122,6 +122,11 @@ has "$out" '^0 added, 0 updated, 0 skipped, 0 failed, 1 path unreadable \(0 file
 run 1 index "$TMP/nonexist" "$col/box_000.off" --db "$TMP/none.db"
 has "$out" '^1 added, 0 updated, 0 skipped, 0 failed, 1 path unreadable \(1 files, '
 
+# A repeated threshold is a usage error (it stored every polygonization twice).
+run 2 index "$col" --db "$TMP/rep.db" --eps 0.9,0.945,0.90
+has "$err" "--eps gives 0.9 twice: list each threshold once"
+[ ! -e "$TMP/rep.db" ] && ok || bad "--eps with a repeat created a database"
+
 # Other thresholds are refused.
 out=$("$BIN" index "$col" --db "$db" --eps 0.99 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "other thresholds" && ok || bad "--eps change not refused: $out"

@@ -173,6 +173,11 @@ static void test_roundtrip(void)
     if (!db) return;
     CHECK_EQ_INT(fct_db_params_get(db, &p), FCT_ERR_NOTFOUND);
     fct_desc_params_default(&p);
+    fct_desc_params rep = p;
+    rep.eps[1] = rep.eps[0]; /* a repeat would store each polygonization twice */
+    CHECK_EQ_INT(fct_db_params_check_set(db, &rep), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "given twice");
+    CHECK_EQ_INT(fct_db_params_get(db, &rep), FCT_ERR_NOTFOUND);
     CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
     CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
     fct_desc_params q = p;
