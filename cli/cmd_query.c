@@ -10,6 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Answers per query: the hits and their model rows are held in memory
+ * (the usage text below repeats the number). */
+#define QUERY_MAX_K 100000
+
 const char cmd_query_usage[] =
     "usage: facetdb query MESH --db DB [-k 10] [--json] [--exact] [--kind poly|d2|...]\n"
     "       facetdb query --id ID --db DB [...]\n"
@@ -20,7 +24,7 @@ const char cmd_query_usage[] =
     "the time taken.  --id and --path query with a stored model's own vector.\n"
     "\n"
     "  --db DB       the database (required)\n"
-    "  -k N          number of answers (default 10)\n"
+    "  -k N          number of answers, 1 to 100000 (default 10)\n"
     "  --kind NAME   descriptor kind (default poly)\n"
     "  --exact       linear scan instead of the approximate index\n"
     "  --method M    auto (default: exact below 2000 vectors), exact or kdtree\n"
@@ -134,8 +138,8 @@ int cmd_query(int argc, char **argv)
         switch (c) {
         case 'd': db_path = optarg; break;
         case 'k':
-            if (cli_parse_long(optarg, 1, 100000, &k))
-                return cli_usage_error("query", "-k wants a positive number");
+            if (cli_parse_long(optarg, 1, QUERY_MAX_K, &k))
+                return cli_usage_error("query", "-k wants a number from 1 to %d", QUERY_MAX_K);
             break;
         case 'i':
             if (cli_parse_long(optarg, 1, 0x7fffffffffffffffL, &id))

@@ -24,6 +24,12 @@ top=$("$BIN" query --path "$col/box_000.off" --db "$db" -k 1 | awk 'NR == 2 { pr
 id=$("$BIN" list --db "$db" | awk -v p="$first" '$NF == p { print $1 }')
 top=$("$BIN" query --id "$id" --db "$db" -k 1 --json | grep -o '"path":"[^"]*"' | head -1)
 [ "$top" = "\"path\":\"$first\"" ] && ok || bad "query --id $id: '$top'"
+# -k out of range says the range (it said "a positive number" for 100001).
+for k in 0 100001; do
+  run 2 query --id "$id" --db "$db" -k $k
+  has "$err" "-k wants a number from 1 to 100000$"
+done
+run 0 query --id "$id" --db "$db" -k 100000
 "$BIN" query --id "$id" --db "$db" --exact --method kdtree >/dev/null 2>&1
 [ $? = 2 ] && ok || bad "query --exact --method kdtree is a usage error"
 # --html -: the page alone on stdout (the list used to come first).
