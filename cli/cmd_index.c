@@ -77,14 +77,16 @@ static int cmp_strp(const void *a, const void *b)
     return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* Recursive walk; symbolic links to folders are not followed (no cycles). */
-static void walk(const char *dir, strvec *out, int *n_errors)
+/* Recursive walk; symbolic links to folders are not followed (no cycles).
+ * -1 when `dir` itself cannot be read (counted in *n_errors like the
+ * folders below it that cannot). */
+static int walk(const char *dir, strvec *out, int *n_errors)
 {
     DIR *d = opendir(dir);
     if (!d) {
         cli_error("cannot read folder '%s': %s", dir, strerror(errno));
         (*n_errors)++;
-        return;
+        return -1;
     }
     struct dirent *de;
     while ((de = readdir(d))) {
@@ -104,6 +106,7 @@ static void walk(const char *dir, strvec *out, int *n_errors)
         free(p);
     }
     closedir(d);
+    return 0;
 }
 
 /* ---- labels.csv --------------------------------------------------------- */
@@ -425,7 +428,7 @@ typedef enum action { ACT_SKIP, ACT_LABEL, ACT_MOVE, ACT_PUT, ACT_FAIL } action;
 typedef struct job {
     const char *path;
     action act;
-    int existed;       /* the path was in the database (update, not add) */
+    int existed;       /* the path was in the database when written (update, not add) */
     int64_t id;        /* ACT_MOVE / ACT_LABEL: the stored model */
     uint64_t hash;
     int64_t size;
@@ -476,7 +479,6 @@ static void run_job(shared *S, job *j)
             return;
         }
     }
-    j->existed = e != NULL;
     j->label = csv_label ? csv_label : e ? e->label : NULL;
     int st = pipeline_analyse(&j->m, j->path, data, size, S->params, 0, 0);
     if (st) goto fail;
@@ -566,10 +568,27 @@ static int write_job(fct_db *db, job *j, uint32_t max_poly)
         e.model.hash = j->hash;
         e.model.size = j->size;
         e.model.added = (double)time(NULL);
-        return fct_db_put(db, &e, &j->id);
+        /* Added or updated is what the write found, not what the snapshot
+         * said: another index may have added or removed the path since
+         * (its adds were counted as ours). */
+        return fct_db_put_ex(db, &e, &j->id, &j->existed);
     }
     default: return 0;
     }
+}
+
+/* The closing line.  added + updated + skipped + failed = files; paths
+ * and folders that could not be read are counted apart (they used to be
+ * counted as failed files: "1 failed (0 files"). */
+static void print_summary(const size_t counts[], size_t updated, int unreadable, size_t n_files,
+                          double t0, long n_threads)
+{
+    size_t added = counts[ACT_PUT] - updated;
+    updated += counts[ACT_MOVE] + counts[ACT_LABEL];
+    printf("%zu added, %zu updated, %zu skipped, %zu failed", added, updated, counts[ACT_SKIP],
+           counts[ACT_FAIL]);
+    if (unreadable) printf(", %d path%s unreadable", unreadable, unreadable == 1 ? "" : "s");
+    printf(" (%zu files, %.2f s, %ld jobs)\n", n_files, fct_time_now() - t0, n_threads);
 }
 
 static const char *act_word(const job *j)
@@ -614,9 +633,15 @@ int cmd_index(int argc, char **argv)
             if (n_eps < 1)
                 return cli_usage_error("index", "--eps wants up to %d numbers like 0.985,0.945",
                                        FCT_DESC_MAX_EPS);
-            for (int i = 0; i < n_eps; i++)
+            for (int i = 0; i < n_eps; i++) {
                 if (!(eps[i] > 0 && eps[i] <= 1))
                     return cli_usage_error("index", "--eps values must lie in (0, 1]");
+                /* A repeat stored every polygonization twice. */
+                for (int j = 0; j < i; j++)
+                    if (eps[j] == eps[i])
+                        return cli_usage_error("index", "--eps gives %g twice: list each "
+                                                        "threshold once", eps[i]);
+            }
             break;
         case 'v': verbose = 1; break;
         case 'P':
@@ -647,13 +672,15 @@ int cmd_index(int argc, char **argv)
         cli_error_last();
         goto done;
     }
+    int paths_failed = 0;
     for (int i = optind; i < argc; i++) {
         struct stat sb;
         if (stat(argv[i], &sb) != 0) {
             cli_error("cannot open '%s': %s", argv[i], strerror(errno));
             walk_errors++;
+            paths_failed++;
         } else if (S_ISDIR(sb.st_mode)) {
-            walk(argv[i], &files, &walk_errors);
+            if (walk(argv[i], &files, &walk_errors)) paths_failed++;
         } else {
             strvec_push(&files, realpath(argv[i], NULL));
         }
@@ -668,6 +695,13 @@ int cmd_index(int argc, char **argv)
         files.s[u++] = files.s[i];
     }
     files.n = u;
+    if (files.n == 0 && paths_failed == argc - optind) {
+        /* Nothing found and nothing could be: creating (or opening) the
+         * database would only leave an empty file behind a typo. */
+        cli_error("nothing to index: database '%s' not opened", db_path);
+        print_summary(counts, 0, walk_errors, 0, t0, 0);
+        goto done;
+    }
 
     if ((st = fct_db_open(&db, db_path, FCT_DB_CREATE))) {
         cli_error_last();
@@ -848,11 +882,7 @@ stop:
                       fct_last_error());
         fct_db_index_free(ix);
     }
-    size_t added = counts[ACT_PUT] - updated;
-    updated += counts[ACT_MOVE] + counts[ACT_LABEL];
-    printf("%zu added, %zu updated, %zu skipped, %zu failed (%zu files, %.2f s, %ld jobs)\n",
-           added, updated, counts[ACT_SKIP], counts[ACT_FAIL] + (size_t)walk_errors, S.n,
-           fct_time_now() - t0, n_threads);
+    print_summary(counts, updated, walk_errors, S.n, t0, n_threads);
     rc = counts[ACT_FAIL] || walk_errors ? CLI_FAIL : CLI_OK;
 done:
     if (S.inited) {

@@ -10,6 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Answers per query: the hits and their model rows are held in memory
+ * (the usage text below repeats the number). */
+#define QUERY_MAX_K 100000
+
 const char cmd_query_usage[] =
     "usage: facetdb query MESH --db DB [-k 10] [--json] [--exact] [--kind poly|d2|...]\n"
     "       facetdb query --id ID --db DB [...]\n"
@@ -20,7 +24,7 @@ const char cmd_query_usage[] =
     "the time taken.  --id and --path query with a stored model's own vector.\n"
     "\n"
     "  --db DB       the database (required)\n"
-    "  -k N          number of answers (default 10)\n"
+    "  -k N          number of answers, 1 to 100000 (default 10)\n"
     "  --kind NAME   descriptor kind (default poly)\n"
     "  --exact       linear scan instead of the approximate index\n"
     "  --method M    auto (default: exact below 2000 vectors), exact or kdtree\n"
@@ -134,8 +138,8 @@ int cmd_query(int argc, char **argv)
         switch (c) {
         case 'd': db_path = optarg; break;
         case 'k':
-            if (cli_parse_long(optarg, 1, 100000, &k))
-                return cli_usage_error("query", "-k wants a positive number");
+            if (cli_parse_long(optarg, 1, QUERY_MAX_K, &k))
+                return cli_usage_error("query", "-k wants a number from 1 to %d", QUERY_MAX_K);
             break;
         case 'i':
             if (cli_parse_long(optarg, 1, 0x7fffffffffffffffL, &id))
@@ -235,13 +239,16 @@ int cmd_query(int argc, char **argv)
         goto done;
     }
     double ts = fct_time_now();
-    int n = fct_db_index_search(ix, q, (uint32_t)k, exact, hits);
+    fct_index_method used;
+    int n = fct_db_index_search_ex(ix, q, (uint32_t)k, exact, hits, &used);
     t_search = fct_time_now() - ts;
     if (n < 0) {
         cli_error_last();
         goto done;
     }
-    const char *method = exact || fct_db_index_method(ix) == FCT_INDEX_EXACT ? "exact" : "kd-forest";
+    /* What answered, not what the index was opened as: k > 250 and a
+     * forest that finds too few are answered by the scan. */
+    const char *method = used == FCT_INDEX_KDTREE ? "kd-forest" : "exact";
     /* With the page on stdout the page is all that goes there. */
     const int text = !json && !(html && !strcmp(html, "-"));
     if (json) {

@@ -320,6 +320,48 @@ done:
     return st;
 }
 
+/* Check the trailer of the open file fd against `want` (format, kind, uid,
+ * generation, count, dimension) and its payload against the trailer's size
+ * and checksum.  0 when all match; else 1 with the reason in why, or 2 when
+ * the file is sound but describes another state of this database (stale). */
+static int trailer_check(trailer *t, int fd, const trailer *want, char *why, size_t cap)
+{
+    struct stat sb;
+    unsigned char b[TRAILER_SIZE];
+    int ok;
+    if (fstat(fd, &sb) != 0 || sb.st_size < TRAILER_SIZE ||
+        pread(fd, b, TRAILER_SIZE, sb.st_size - TRAILER_SIZE) != TRAILER_SIZE ||
+        trailer_decode(t, b) != 0) {
+        snprintf(why, cap, "has no valid trailer (truncated or corrupt)");
+        return 1;
+    }
+    if (t->format != want->format) {
+        snprintf(why, cap, "has format %u, not %u", t->format, want->format);
+        return 1;
+    }
+    if (t->uid != want->uid) {
+        snprintf(why, cap, "belongs to another database");
+        return 1;
+    }
+    if (t->payload_size + TRAILER_SIZE != (uint64_t)sb.st_size) {
+        snprintf(why, cap, "has the wrong size (truncated or extended)");
+        return 1;
+    }
+    if (hash_fd(fd, t->payload_size, &ok) != t->payload_hash || !ok) {
+        snprintf(why, cap, "is corrupt (checksum mismatch)");
+        return 1;
+    }
+    if (t->generation != want->generation || t->n != want->n || t->dim != want->dim ||
+        t->kind != want->kind) {
+        snprintf(why, cap, "is stale (generation %lld, %llu vectors; the database is at %lld, "
+                           "%llu vectors)",
+                 (long long)t->generation, (unsigned long long)t->n,
+                 (long long)want->generation, (unsigned long long)want->n);
+        return 2;
+    }
+    return 0;
+}
+
 /* Verify the file against the vectors and load it.  Returns 0 when loaded;
  * otherwise 1 with the reason in why. */
 static int try_load(fct_db_index *ix, fct_db *db, const char *file, char *why, size_t cap)
@@ -329,46 +371,16 @@ static int try_load(fct_db_index *ix, fct_db *db, const char *file, char *why, s
         snprintf(why, cap, "%s", errno == ENOENT ? "is missing" : strerror(errno));
         return 1;
     }
-    int r = 1, ok;
-    struct stat sb;
-    unsigned char b[TRAILER_SIZE];
-    trailer t;
-    if (fstat(fd, &sb) != 0 || sb.st_size < TRAILER_SIZE ||
-        pread(fd, b, TRAILER_SIZE, sb.st_size - TRAILER_SIZE) != TRAILER_SIZE ||
-        trailer_decode(&t, b) != 0) {
-        snprintf(why, cap, "has no valid trailer (truncated or corrupt)");
-        goto done;
-    }
-    if (t.format != TRAILER_FORMAT) {
-        snprintf(why, cap, "has format %u, not %u", t.format, TRAILER_FORMAT);
-        goto done;
-    }
-    if (t.uid != db->uid) {
-        snprintf(why, cap, "belongs to another database");
-        goto done;
-    }
-    if (t.generation != ix->v->generation || t.n != ix->v->n || t.dim != ix->v->dim ||
-        t.kind != (uint32_t)ix->v->kind) {
-        snprintf(why, cap, "is stale (generation %lld, %llu vectors; the database is at %lld, "
-                           "%zu vectors)",
-                 (long long)t.generation, (unsigned long long)t.n,
-                 (long long)ix->v->generation, ix->v->n);
-        goto done;
-    }
+    int r = 1;
+    trailer t, want = {TRAILER_FORMAT, (uint32_t)ix->v->kind, db->uid, ix->v->generation,
+                       ix->v->n, ix->v->dim, 0, 0, 0, 0};
+    if (trailer_check(&t, fd, &want, why, cap)) goto done;
     if (t.trees != (uint32_t)ix->fp.trees) {
         snprintf(why, cap, "has %u trees, %d wanted", t.trees, ix->fp.trees);
         goto done;
     }
     if (t.data_hash != vectors_hash(ix->v)) {
         snprintf(why, cap, "was built from other vectors");
-        goto done;
-    }
-    if (t.payload_size + TRAILER_SIZE != (uint64_t)sb.st_size) {
-        snprintf(why, cap, "has the wrong size (truncated or extended)");
-        goto done;
-    }
-    if (hash_fd(fd, t.payload_size, &ok) != t.payload_hash || !ok) {
-        snprintf(why, cap, "is corrupt (checksum mismatch)");
         goto done;
     }
     /* Load the very file just verified, even if it is renamed over now. */
@@ -384,6 +396,39 @@ static int try_load(fct_db_index *ix, fct_db *db, const char *file, char *why, s
 done:
     close(fd);
     return r;
+}
+
+int fct_db_index_file_state(fct_db *db, fct_desc_kind kind, fct_index_file_state *state,
+                            char *why, size_t cap)
+{
+    char file[4200], buf[256];
+    *state = FCT_INDEX_FILE_MISSING;
+    if (!why || !cap) why = buf, cap = sizeof buf;
+    why[0] = '\0';
+    int st = fct_db_index_file(file, sizeof file, db->path, kind);
+    if (st) return st;
+    trailer t, want = {TRAILER_FORMAT, (uint32_t)kind, db->uid, 0, 0, 0, 0, 0, 0, 0};
+    fct_desc_params p;
+    int64_t n = 0;
+    if ((st = fct_db_params_get(db, &p)) == 0)
+        want.dim = fct_desc_dim(kind, &p);
+    else if (st != FCT_ERR_NOTFOUND) /* nothing indexed yet: no vectors */
+        return st;
+    if ((st = fct_db_generation(db, &want.generation)) ||
+        (st = fcti_vectors_count(db, kind, &n)))
+        return st;
+    want.n = (uint64_t)n;
+    int fd = open(file, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        if (errno == ENOENT) return 0;
+        snprintf(why, cap, "cannot be read: %s", strerror(errno));
+        *state = FCT_INDEX_FILE_BAD;
+        return 0;
+    }
+    int r = trailer_check(&t, fd, &want, why, cap);
+    close(fd);
+    *state = r == 0 ? FCT_INDEX_FILE_CURRENT : r == 2 ? FCT_INDEX_FILE_STALE : FCT_INDEX_FILE_BAD;
+    return 0;
 }
 
 static int dir_writable(const char *file)
@@ -470,39 +515,65 @@ static void insert_hit(fct_db_hit *hits, uint32_t *n, uint32_t k, fct_db_hit h)
     hits[i] = h;
 }
 
-int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
-                        fct_db_hit *hits)
+/* The exact answer: every row, in id order. */
+static uint32_t scan_exact(const fct_db_vectors *v, const float *q, uint32_t k, fct_db_hit *hits)
+{
+    uint32_t n = 0;
+    for (size_t r = 0; r < v->n; r++) {
+        /* The partial sum only grows, so a row whose partial sum passes
+         * the k-th best so far cannot enter the list (ties included:
+         * an equal distance with a larger id would not either, as
+         * rows come in id order). */
+        float bound = n == k ? hits[k - 1].distance : INFINITY;
+        float d = l1_bounded(q, v->data + r * v->dim, v->dim, bound);
+        if (d > bound) continue;
+        fct_db_hit h = {v->ids[r], r, d};
+        insert_hit(hits, &n, k, h);
+    }
+    return n;
+}
+
+int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, int exact,
+                           fct_db_hit *hits, fct_index_method *used)
 {
     const fct_db_vectors *v = ix->v;
+    if (used) *used = FCT_INDEX_EXACT;
     if (k > v->n) k = (uint32_t)v->n;
     if (k == 0) return 0;
-    uint32_t n = 0;
-    if (exact || ix->method != FCT_INDEX_KDTREE || !ix->fl || k > FLANN_MAX_K) {
-        for (size_t r = 0; r < v->n; r++) {
-            /* The partial sum only grows, so a row whose partial sum passes
-             * the k-th best so far cannot enter the list (ties included:
-             * an equal distance with a larger id would not either, as
-             * rows come in id order). */
-            float bound = n == k ? hits[k - 1].distance : INFINITY;
-            float d = l1_bounded(q, v->data + r * v->dim, v->dim, bound);
-            if (d > bound) continue;
-            fct_db_hit h = {v->ids[r], r, d};
-            insert_hit(hits, &n, k, h);
-        }
-        return (int)n;
-    }
+    if (exact || ix->method != FCT_INDEX_KDTREE || !ix->fl || k > FLANN_MAX_K)
+        return (int)scan_exact(v, q, k, hits);
     int idx[FLANN_MAX_K];
     float dist[FLANN_MAX_K];
+    /* FLANN writes only the neighbours it found and leaves the other slots
+     * as they were: its search heap holds as many branches as there are
+     * vectors, so a small forest drops branches and finds fewer than k.
+     * Unmarked, those slots were read as answers (a model twice, another
+     * missing). */
+    for (uint32_t i = 0; i < k; i++) idx[i] = -1;
     struct FLANNParameters fp = ix->fp;
     if (fl.find_nn_index(ix->fl, (float *)q, 1, idx, dist, (int)k, &fp) != 0)
         return fct_error_set(FCT_ERR_INDEX, "nearest-neighbour search failed");
     /* Recompute the distances ourselves so exact and approximate answers
      * agree to the bit, and order them by (distance, id). */
+    uint32_t n = 0;
     for (uint32_t i = 0; i < k; i++) {
         if (idx[i] < 0 || (size_t)idx[i] >= v->n) continue;
         size_t r = (size_t)idx[i];
+        int seen = 0;
+        for (uint32_t j = 0; j < n && !seen; j++) seen = hits[j].row == r;
+        if (seen) continue;
         fct_db_hit h = {v->ids[r], r, fcti_l1(q, v->data + r * v->dim, v->dim)};
         insert_hit(hits, &n, k, h);
     }
+    /* Short of k distinct models: asking FLANN again would drop the same
+     * branches, the scan cannot miss one. */
+    if (n < k) return (int)scan_exact(v, q, k, hits);
+    if (used) *used = FCT_INDEX_KDTREE;
     return (int)n;
+}
+
+int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
+                        fct_db_hit *hits)
+{
+    return fct_db_index_search_ex(ix, q, k, exact, hits, NULL);
 }

@@ -104,6 +104,7 @@ int fct_db_params_get(fct_db *db, fct_desc_params *p);
  * fail with FCT_ERR_MISMATCH and a message naming the difference (another
  * eps list, other descriptor parameters, or a descriptor version changed
  * since the vectors were written: the database must be re-indexed).
+ * FCT_ERR_INVALID when an eps value is repeated.
  */
 int fct_db_params_check_set(fct_db *db, const fct_desc_params *p);
 
@@ -162,6 +163,13 @@ typedef struct fct_db_entry {
  * all.  The new id goes to *id (may be NULL).
  */
 int fct_db_put(fct_db *db, const fct_db_entry *e, int64_t *id);
+
+/* fct_db_put, and *replaced (may be NULL) set to 1 when a model with that
+ * path existed when the row was written (its rows were replaced under its
+ * id: an update), 0 when the model was added.  What a caller decided from an
+ * earlier read may be out of date by then: another process may have added
+ * or removed the path meanwhile. */
+int fct_db_put_ex(fct_db *db, const fct_db_entry *e, int64_t *id, int *replaced);
 
 /* Give model `id` a new path and name (a moved file).  FCT_ERR_NOTFOUND when
  * there is no such model. */
@@ -287,7 +295,8 @@ void fct_db_index_free(fct_db_index *ix);
 /* The vectors the index searches (borrowed). */
 const fct_db_vectors *fct_db_index_vectors(const fct_db_index *ix);
 
-/* Method actually in use (EXACT below the threshold). */
+/* Method the index was opened with (EXACT below the threshold); a search
+ * may still scan (see fct_db_index_search_ex). */
 fct_index_method fct_db_index_method(const fct_db_index *ix);
 
 typedef struct fct_db_hit {
@@ -304,6 +313,36 @@ typedef struct fct_db_hit {
  */
 int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
                         fct_db_hit *hits);
+
+/* fct_db_index_search, and the method that gave this answer to *used (may
+ * be NULL): FCT_INDEX_KDTREE only when FLANN's neighbours are the answer;
+ * FCT_INDEX_EXACT for the scan (an exact index, `exact`, k > 250, or FLANN
+ * finding fewer than min(k, n) distinct models), so that what a caller
+ * reports is what was done, whatever method the index was opened with. */
+int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, int exact,
+                           fct_db_hit *hits, fct_index_method *used);
+
+typedef enum fct_index_file_state {
+    FCT_INDEX_FILE_MISSING = 0, /* no file: the next kd-tree search builds one */
+    FCT_INDEX_FILE_CURRENT = 1, /* describes the database as it is */
+    FCT_INDEX_FILE_STALE = 2,   /* sound, but of an older state: rebuilt when next opened */
+    FCT_INDEX_FILE_BAD = 3      /* truncated, corrupt, unreadable or another database's */
+} fct_index_file_state;
+
+/*
+ * What fct_db_index_open would find in the index file of `kind`, without
+ * loading vectors or FLANN: its trailer and payload checksum against this
+ * database's uid, generation, and count and dimension of `kind` vectors (in
+ * the open read transaction, if any).  The checksum of the vectors
+ * themselves is not compared (that needs every vector read), so a file
+ * said current can still be refused by the open, never the other way.
+ * Cost: reads the file once.  *state gets the verdict, why (cap bytes, may
+ * be NULL) the reason as in the open's notice ("is stale (generation 3, 60
+ * vectors; the database is at 4, 63 vectors)"), "" when current or missing.
+ * Returns 0 or a negative status (a database failure).
+ */
+int fct_db_index_file_state(fct_db *db, fct_desc_kind kind, fct_index_file_state *state,
+                            char *why, size_t cap);
 
 /* Path of the index file of `kind` for database path `db_path` into buf. */
 int fct_db_index_file(char *buf, size_t cap, const char *db_path, fct_desc_kind kind);

@@ -61,10 +61,31 @@ cp "$db2.poly.flann" "$ix";                   kd_query "another database" "other
 cp "$ix" "$TMP/before.flann"
 "$BIN" synth "$TMP/more" --count 3 --seed 77 --classes torus >/dev/null
 "$BIN" index "$TMP/more" --db "$db" >/dev/null
+# info tells a stale file from a current one (it said "present" for both).
+run 0 info --db "$db"
+has "$out" '^index poly +kd-forest file is stale \(generation [0-9]+, 28 vectors; the database is at [0-9]+, 31 vectors\): the next kd-tree query rebuilds it$'
+run 0 info --db "$db" --json
+has "$out" '"index_state":\{"poly":"stale",'
 want=$("$BIN" query "$q" --db "$db" -k 5 --exact | awk 'NR > 1 && NR <= 6 { print $3 }' | tr '\n' ' ')
 kd_query "stale" "stale"
+run 0 info --db "$db"
+has "$out" '^index poly +kd-forest file present and current$'
+run 0 info --db "$db" --json
+has "$out" '"index_state":\{"poly":"current",'
 cp "$TMP/before.flann" "$ix"
 [ "$ix" -nt "$db" ] && touch -d '-1 min' "$ix"
 kd_query "stale" "older than the database"
+
+# The method reported is the one that answered: k > 250 is answered by the
+# scan even with --method kdtree (the query used to say "kd-forest").
+big=$TMP/big
+"$BIN" synth "$big" --count 260 --seed 2 >/dev/null
+"$BIN" index "$big" --db "$TMP/big.db" --jobs 2 >/dev/null && ok || bad "index of 260 models"
+run 0 query "$big/box_000.off" --db "$TMP/big.db" -k 251 --method kdtree --json
+has "$out" '"method":"exact"'
+run 0 query "$big/box_000.off" --db "$TMP/big.db" -k 251 --method kdtree
+has "$out" '^251 nearest of 260 models by .poly. \(exact\)'
+run 0 query "$big/box_000.off" --db "$TMP/big.db" -k 5 --method kdtree --json
+has "$out" '"method":"kd-forest"'
 
 finish

@@ -24,6 +24,12 @@ top=$("$BIN" query --path "$col/box_000.off" --db "$db" -k 1 | awk 'NR == 2 { pr
 id=$("$BIN" list --db "$db" | awk -v p="$first" '$NF == p { print $1 }')
 top=$("$BIN" query --id "$id" --db "$db" -k 1 --json | grep -o '"path":"[^"]*"' | head -1)
 [ "$top" = "\"path\":\"$first\"" ] && ok || bad "query --id $id: '$top'"
+# -k out of range says the range (it said "a positive number" for 100001).
+for k in 0 100001; do
+  run 2 query --id "$id" --db "$db" -k $k
+  has "$err" "-k wants a number from 1 to 100000$"
+done
+run 0 query --id "$id" --db "$db" -k 100000
 "$BIN" query --id "$id" --db "$db" --exact --method kdtree >/dev/null 2>&1
 [ $? = 2 ] && ok || bad "query --exact --method kdtree is a usage error"
 # --html -: the page alone on stdout (the list used to come first).
@@ -112,14 +118,43 @@ echo "$out" | grep -q "0 added, 0 updated, 21 skipped, 1 failed" && ok || bad "b
 grep -q "broken.off" "$TMP/err" && ok || bad "broken file not named: $(cat "$TMP/err")"
 rm "$col/broken.off"
 
+# A path that does not exist, alone: no database is created (an empty one
+# used to be), and the summary does not count it as a failed file ("1
+# failed (0 files").  Beside a good file it is counted apart.
+run 1 index "$TMP/nonexist" --db "$TMP/none.db"
+has "$err" "cannot open '$TMP/nonexist'"
+has "$out" '^0 added, 0 updated, 0 skipped, 0 failed, 1 path unreadable \(0 files, '
+[ ! -e "$TMP/none.db" ] && ok || bad "index of a missing path created $(ls "$TMP"/none.db*)"
+run 1 index "$TMP/nonexist" "$col/box_000.off" --db "$TMP/none.db"
+has "$out" '^1 added, 0 updated, 0 skipped, 0 failed, 1 path unreadable \(1 files, '
+
+# A repeated threshold is a usage error (it stored every polygonization twice).
+run 2 index "$col" --db "$TMP/rep.db" --eps 0.9,0.945,0.90
+has "$err" "--eps gives 0.9 twice: list each threshold once"
+[ ! -e "$TMP/rep.db" ] && ok || bad "--eps with a repeat created a database"
+
 # Other thresholds are refused.
 out=$("$BIN" index "$col" --db "$db" --eps 0.99 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "other thresholds" && ok || bad "--eps change not refused: $out"
 
-# Remove by id.
-"$BIN" remove --db "$db" "$id" >/dev/null && ok || bad "remove $id"
+# Remove by id; a model named twice is removed once (the second used to
+# fail with "has no model N", exit 1).
+run 0 remove --db "$db" "$id" "$id" "$first"
+has "$out" "^1 model removed$"
+eq "$err" "" "remove of a repeated id: stderr"
 ! "$BIN" list --db "$db" | awk '{ print $1 }' | grep -qx "$id" && ok || bad "model $id still listed"
 ! "$BIN" remove --db "$db" 99999 >/dev/null 2>&1 && ok || bad "removing a missing id succeeded"
+# One missing id removes nothing (the others used to be removed and committed).
+id_a=$("$BIN" list --db "$db" | awk 'NR == 2 { print $1 }')
+id_b=$("$BIN" list --db "$db" | awk 'NR == 3 { print $1 }')
+n0=$("$BIN" list --db "$db" --json | grep -o '"id":' | wc -l)
+run 1 remove --db "$db" "$id_a" 99999 "$id_b" "$TMP/no such.off"
+has "$err" "has no model 99999$"
+has "$err" "holds no model with path '$TMP/no such.off'$"
+has "$err" "nothing removed: 2 of 4 arguments name no model$"
+eq "$out" "" "remove with a missing id: stdout"
+n1=$("$BIN" list --db "$db" --json | grep -o '"id":' | wc -l)
+eq "$n1" "$n0" "models after a refused remove"
 
 # A corrupt database file gives a clear error.
 head -c 20000 /dev/urandom > "$TMP/garbage.db"

@@ -173,6 +173,11 @@ static void test_roundtrip(void)
     if (!db) return;
     CHECK_EQ_INT(fct_db_params_get(db, &p), FCT_ERR_NOTFOUND);
     fct_desc_params_default(&p);
+    fct_desc_params rep = p;
+    rep.eps[1] = rep.eps[0]; /* a repeat would store each polygonization twice */
+    CHECK_EQ_INT(fct_db_params_check_set(db, &rep), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "given twice");
+    CHECK_EQ_INT(fct_db_params_get(db, &rep), FCT_ERR_NOTFOUND);
     CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
     CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
     fct_desc_params q = p;
@@ -245,8 +250,10 @@ static void test_roundtrip(void)
     /* Replace by path keeps the id and leaves one copy of every row. */
     fake_init(&f[0], paths[0], NULL, 99, &p);
     int64_t id2 = 0;
-    CHECK_EQ_INT(fct_db_put(db, &f[0].e, &id2), 0);
+    int replaced = 0;
+    CHECK_EQ_INT(fct_db_put_ex(db, &f[0].e, &id2, &replaced), 0);
     CHECK_EQ_INT(id2, ids[0]);
+    CHECK_EQ_INT(replaced, 1);
     np = 0;
     CHECK_EQ_INT(fct_db_polygons_foreach(db, 0, count_polys, &np), 0);
     CHECK_EQ_INT(np, 6 * (int)n);
@@ -279,7 +286,8 @@ static void test_roundtrip(void)
     /* A rolled-back batch leaves nothing. */
     CHECK_EQ_INT(fct_db_begin(db), 0);
     fake_init(&f[4], "/tmp/rolled-back.off", NULL, 7, &p);
-    CHECK_EQ_INT(fct_db_put(db, &f[4].e, NULL), 0);
+    CHECK_EQ_INT(fct_db_put_ex(db, &f[4].e, NULL, &replaced), 0);
+    CHECK_EQ_INT(replaced, 0);
     CHECK_EQ_INT(fct_db_rollback(db), 0);
     fct_db_filter fr = {0, "/tmp/rolled-back.off", 0, 0};
     CHECK_EQ_INT(fct_db_models_get(&m, db, &fr), 0);
@@ -400,8 +408,14 @@ static void test_index_recall(void)
     CHECK(a[0].id == v->ids[17] && a[0].distance == 0);
     /* k > 250 falls back to the exact scan and stays ordered. */
     fct_db_hit *big = malloc(300 * sizeof *big);
-    CHECK_EQ_INT(fct_db_index_search(ix, q, 300, 0, big), 300);
+    fct_index_method used = FCT_INDEX_AUTO;
+    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 300, 0, big, &used), 300);
+    CHECK_EQ_INT(used, FCT_INDEX_EXACT); /* and says so */
     for (int i = 1; i < 300; i++) CHECK(big[i - 1].distance <= big[i].distance);
+    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 10, 0, big, &used), 10);
+    CHECK_EQ_INT(used, FCT_INDEX_KDTREE);
+    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 10, 1, big, &used), 10);
+    CHECK_EQ_INT(used, FCT_INDEX_EXACT);
     free(big);
     free(q);
     fct_db_index_free(ix);
@@ -458,11 +472,28 @@ static void test_index_recall(void)
         fct_db_index_free(ix);
     }
 
+    /* What info reports, without opening the index. */
+    fct_index_file_state fs = FCT_INDEX_FILE_BAD;
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+    CHECK_MSG(fs == FCT_INDEX_FILE_CURRENT && !notice[0], "state %d: %s", (int)fs, notice);
+
     /* Stale: the database changed after the file was written. */
     CHECK_EQ_INT(fct_db_remove(db, 5), 0);
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fs, FCT_INDEX_FILE_STALE);
+    CHECK_STR_CONTAINS(notice, "is stale");
     CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
     CHECK_STR_CONTAINS(notice, "stale");
     fct_db_index_free(ix);
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, NULL, 0), 0);
+    CHECK_EQ_INT(fs, FCT_INDEX_FILE_CURRENT);
+    CHECK_EQ_INT(truncate(file, size / 2), 0);
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fs, FCT_INDEX_FILE_BAD);
+    CHECK_STR_CONTAINS(notice, "truncated");
+    CHECK_EQ_INT(unlink(file), 0);
+    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fs, FCT_INDEX_FILE_MISSING);
     fct_db_close(db);
 
     /* From another database: same vectors, other uid. */
@@ -482,4 +513,59 @@ static void test_index_recall(void)
     unlink(copy);
 }
 
-FCT_TESTS(TEST(test_hash), TEST(test_open_errors), TEST(test_roundtrip), TEST(test_index_recall))
+/* A kd-forest of few vectors: FLANN's search heap holds as many branches as
+ * there are vectors, so with 8 trees it drops some and finds fewer than k;
+ * the slots it did not fill used to be read as answers (garbage rows, the
+ * same model twice, another missing).  Every answer must list distinct
+ * models, min(k, n) of them. */
+static void test_index_distinct(void)
+{
+    static const uint32_t sizes[] = {2, 3, 14, 40, 120};
+    fct_index_opts o;
+    fct_index_opts_default(&o);
+    o.method = FCT_INDEX_KDTREE;
+    o.save = 0;
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
+        char path[4200], name[64];
+        uint32_t n = sizes[si];
+        snprintf(name, sizeof name, "store_distinct_%u.db", n);
+        tmp_db(path, sizeof path, name);
+        fct_db *db = NULL;
+        fct_desc_kind kind;
+        CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
+        if (!db) return;
+        CHECK_EQ_INT(fill_random(db, n, 11 + n, &kind), 0);
+        fct_db_index *ix = NULL;
+        CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, &o, NULL, 0), 0);
+        if (!ix) {
+            fct_db_close(db);
+            return;
+        }
+        const fct_db_vectors *v = fct_db_index_vectors(ix);
+        fct_db_hit *hits = malloc((n + 1) * sizeof *hits);
+        int bad = 0;
+        for (uint32_t r = 0; r < n; r++) {
+            const uint32_t ks[] = {n + 1, n, n > 1 ? n - 1 : 1, n / 2 + 1};
+            for (size_t ki = 0; ki < sizeof ks / sizeof ks[0]; ki++) {
+                uint32_t k = ks[ki], want = k < n ? k : n;
+                int got = fct_db_index_search(ix, v->data + (size_t)r * v->dim, k, 0, hits);
+                int distinct = got == (int)want;
+                for (int i = 0; distinct && i < got; i++)
+                    for (int j = 0; j < i; j++)
+                        if (hits[i].id == hits[j].id || hits[i].row >= n) distinct = 0;
+                for (int i = 1; distinct && i < got; i++)
+                    if (hits[i - 1].distance > hits[i].distance) distinct = 0;
+                if (!distinct && bad++ < 3)
+                    CHECK_MSG(distinct, "%u vectors, row %u, k %u: %d answers, not %u distinct",
+                              n, r, k, got, want);
+            }
+        }
+        CHECK_EQ_INT(bad, 0);
+        free(hits);
+        fct_db_index_free(ix);
+        fct_db_close(db);
+    }
+}
+
+FCT_TESTS(TEST(test_hash), TEST(test_open_errors), TEST(test_roundtrip), TEST(test_index_recall),
+          TEST(test_index_distinct))
