@@ -51,9 +51,14 @@ int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 int cli_error_last(void);
 
 /* "facetdb <cmd>: <message>\n" and the command's usage on stderr; returns
- * CLI_USAGE.  fmt NULL: the usage only (after getopt's own message, which
- * names the option and is prefixed "facetdb <cmd>: " by main). */
+ * CLI_USAGE.  fmt NULL: the usage only. */
 int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* The usage error for what getopt_long returned as c ('?' or ':', with
+ * opterr 0 and a ':' leading the short options): "unknown option '--x'",
+ * "option '-k' needs a value" or "option '--json' takes no value", then the
+ * usage.  One wording for every command.  Returns CLI_USAGE. */
+int cli_option_error(const char *cmd, int c, char **argv);
 
 /* Print the usage text of `cmd` to `fp`; returns 0, or CLI_USAGE if unknown. */
 int cli_print_usage(FILE *fp, const char *cmd);

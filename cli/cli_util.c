@@ -3,6 +3,7 @@
 #include "facet_engine.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -36,6 +37,21 @@ int cli_error_last(void)
 {
     const char *m = fct_last_error();
     return cli_error("%s", m && *m ? m : "unknown error");
+}
+
+int cli_option_error(const char *cmd, int c, char **argv)
+{
+    const char *arg = optind > 0 ? argv[optind - 1] : "";
+    int is_long = !strncmp(arg, "--", 2);
+    const char *eq = is_long ? strchr(arg, '=') : NULL;
+    if (c == ':') {
+        if (!is_long && optopt) return cli_usage_error(cmd, "option '-%c' needs a value", optopt);
+        return cli_usage_error(cmd, "option '%s' needs a value", arg);
+    }
+    if (is_long && eq && optopt) /* a known flag given "=value" */
+        return cli_usage_error(cmd, "option '%.*s' takes no value", (int)(eq - arg), arg);
+    if (!is_long && optopt) return cli_usage_error(cmd, "unknown option '-%c'", optopt);
+    return cli_usage_error(cmd, "unknown option '%s'", arg);
 }
 
 int cli_usage_error(const char *cmd, const char *fmt, ...)

@@ -101,8 +101,7 @@ int cmd_check(int argc, char **argv)
         case 'j': json = 1; break;
         case 'r': orient = 1; break;
         case 'o': outpath = optarg; break;
-        case ':': return cli_usage_error("check", "option '%s' needs a value", argv[optind - 1]);
-        default: return cli_usage_error("check", "unknown option '%s'", argv[optind - 1]);
+        default: return cli_option_error("check", c, argv);
         }
     }
     if (optind != argc - 1)

@@ -46,7 +46,7 @@ int cmd_convert(int argc, char **argv)
     int c;
     optind = 1;
     opterr = 0;
-    while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
         switch (c) {
         case 'f':
             if (parse_format(optarg, &wo.format))
@@ -60,8 +60,7 @@ int cmd_convert(int argc, char **argv)
         case 'B': wo.binary = wo.big_endian = 1; break;
         case 'C': wo.colors = 0; break;
         case 'h': fputs(cmd_convert_usage, stdout); return CLI_OK;
-        default:
-            return cli_usage_error("convert", "unknown option '%s'", argv[optind - 1]);
+        default: return cli_option_error("convert", c, argv);
         }
     }
     if (argc - optind != 2)

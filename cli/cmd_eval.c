@@ -375,7 +375,8 @@ int cmd_eval(int argc, char **argv)
                *html = NULL;
     int json = 0, c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "d:k:J", longopts, NULL)) != -1) {
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":d:k:J", longopts, NULL)) != -1) {
         switch (c) {
         case 'd': db_path = optarg; break;
         case 'k': kind_name = optarg; break;
@@ -383,7 +384,7 @@ int cmd_eval(int argc, char **argv)
         case 'm': matrix = optarg; break;
         case 'c': cla = optarg; break;
         case 'H': html = optarg; break;
-        default: return cli_usage_error("eval", NULL);
+        default: return cli_option_error("eval", c, argv);
         }
     }
     if (optind < argc) return cli_usage_error("eval", "unexpected argument '%s'", argv[optind]);

@@ -616,7 +616,8 @@ int cmd_index(int argc, char **argv)
     int n_eps = 0, verbose = 0, c;
     long jobs = cli_cpu_count(), batch = 16, max_poly = -1;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "d:l:j:e:b:v", longopts, NULL)) != -1) {
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":d:l:j:e:b:v", longopts, NULL)) != -1) {
         switch (c) {
         case 'd': db_path = optarg; break;
         case 'l': labels_path = optarg; break;
@@ -648,7 +649,7 @@ int cmd_index(int argc, char **argv)
             if (cli_parse_long(optarg, 0, 1000000000, &max_poly))
                 return cli_usage_error("index", "--max-polygons wants a number (0 = all)");
             break;
-        default: return cli_usage_error("index", NULL);
+        default: return cli_option_error("index", c, argv);
         }
     }
     if (!db_path) return cli_usage_error("index", "--db is required");

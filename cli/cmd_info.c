@@ -23,11 +23,12 @@ int cmd_info(int argc, char **argv)
     const char *db_path = NULL;
     int json = 0, check = 0, c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "d:J", longopts, NULL)) != -1) {
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":d:J", longopts, NULL)) != -1) {
         if (c == 'd') db_path = optarg;
         else if (c == 'J') json = 1;
         else if (c == 'C') check = 1;
-        else return cli_usage_error("info", NULL);
+        else return cli_option_error("info", c, argv);
     }
     if (!db_path) return cli_usage_error("info", "--db is required");
     fct_db *db = NULL;

@@ -21,10 +21,11 @@ int cmd_list(int argc, char **argv)
     const char *db_path = NULL;
     int json = 0, c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "d:J", longopts, NULL)) != -1) {
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":d:J", longopts, NULL)) != -1) {
         if (c == 'd') db_path = optarg;
         else if (c == 'J') json = 1;
-        else return cli_usage_error("list", NULL);
+        else return cli_option_error("list", c, argv);
     }
     if (!db_path) return cli_usage_error("list", "--db is required");
     if (optind < argc) return cli_usage_error("list", "unexpected argument '%s'", argv[optind]);

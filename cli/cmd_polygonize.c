@@ -272,9 +272,7 @@ int cmd_polygonize(int argc, char **argv)
             else o.int_bytes = (int)n;
             break;
         case OPT_JSON: json = 1; break;
-        case ':':
-            return cli_usage_error("polygonize", "option '%s' needs a value", argv[optind - 1]);
-        default: return cli_usage_error("polygonize", "unknown option '%s'", argv[optind - 1]);
+        default: return cli_option_error("polygonize", c, argv);
         }
     }
     if (optind != argc - 1)

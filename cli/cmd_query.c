@@ -134,7 +134,8 @@ int cmd_query(int argc, char **argv)
     fct_index_opts iopts;
     fct_index_opts_default(&iopts);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "d:k:i:p:K:xJ", longopts, NULL)) != -1) {
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":d:k:i:p:K:xJ", longopts, NULL)) != -1) {
         switch (c) {
         case 'd': db_path = optarg; break;
         case 'k':
@@ -156,7 +157,7 @@ int cmd_query(int argc, char **argv)
             else if (!strcmp(optarg, "kdtree")) iopts.method = FCT_INDEX_KDTREE;
             else return cli_usage_error("query", "--method is auto, exact or kdtree");
             break;
-        default: return cli_usage_error("query", NULL);
+        default: return cli_option_error("query", c, argv);
         }
     }
     const char *mesh_path = optind < argc ? argv[optind] : NULL;

@@ -45,9 +45,10 @@ int cmd_remove(int argc, char **argv)
     const char *db_path = NULL;
     int c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "d:", longopts, NULL)) != -1) {
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":d:", longopts, NULL)) != -1) {
         if (c == 'd') db_path = optarg;
-        else return cli_usage_error("remove", NULL);
+        else return cli_option_error("remove", c, argv);
     }
     if (!db_path) return cli_usage_error("remove", "--db is required");
     if (optind >= argc) return cli_usage_error("remove", "give ids or paths to remove");

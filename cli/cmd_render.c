@@ -409,8 +409,7 @@ int cmd_render(int argc, char **argv)
                 return cli_usage_error("render", "line width '%s' is not in 0..50", optarg);
             a.ro.line_width = d;
             break;
-        case ':': return cli_usage_error("render", "option '%s' needs a value", argv[optind - 1]);
-        default: return cli_usage_error("render", "unknown option '%s'", argv[optind - 1]);
+        default: return cli_option_error("render", c, argv);
         }
     }
     if (optind != argc - 1)

@@ -100,7 +100,8 @@ int cmd_signature(int argc, char **argv)
     long id = 0;
     double eps[FCT_DESC_MAX_EPS];
     optind = 1;
-    while ((c = getopt_long(argc, argv, "d:ai:e:f:", longopts, NULL)) != -1) {
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":d:ai:e:f:", longopts, NULL)) != -1) {
         switch (c) {
         case 'd': db_path = optarg; break;
         case 'a': all = 1; break;
@@ -122,7 +123,7 @@ int cmd_signature(int argc, char **argv)
             else if (strcmp(optarg, "csv"))
                 return cli_usage_error("signature", "--format is csv or json");
             break;
-        default: return cli_usage_error("signature", NULL);
+        default: return cli_option_error("signature", c, argv);
         }
     }
     out_ctx o = {stdout, json, 1, NULL, 0, NULL, 0, NULL};

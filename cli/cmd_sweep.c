@@ -147,8 +147,7 @@ int cmd_sweep(int argc, char **argv)
             o.smooth_normals = (int)n;
             break;
         case 'P': plot = optarg; break;
-        case ':': return cli_usage_error("sweep", "option '%s' needs a value", argv[optind - 1]);
-        default: return cli_usage_error("sweep", "unknown option '%s'", argv[optind - 1]);
+        default: return cli_option_error("sweep", c, argv);
         }
     }
     if (optind != argc - 1)

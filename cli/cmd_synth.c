@@ -152,7 +152,8 @@ int cmd_synth(int argc, char **argv)
     int use[N_CLASSES], n_use = 0, c;
     for (size_t i = 0; i < N_CLASSES; i++) use[i] = 1;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "n:s:c:", longopts, NULL)) != -1) {
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":n:s:c:", longopts, NULL)) != -1) {
         switch (c) {
         case 'n':
             if (cli_parse_long(optarg, 1, 1000000, &count))
@@ -178,7 +179,7 @@ int cmd_synth(int argc, char **argv)
             free(list);
             break;
         }
-        default: return cli_usage_error("synth", NULL);
+        default: return cli_option_error("synth", c, argv);
         }
     }
     if (optind != argc - 1) return cli_usage_error("synth", "give one output folder");

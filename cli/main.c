@@ -152,7 +152,9 @@ static int run(int argc, char **argv)
             return CLI_OK;
         }
     }
-    /* getopt prefixes its messages with argv[0]: make that the command. */
+    /* Commands parse with opterr 0 and word their own option errors
+     * (cli_option_error); argv[0] is still the command, for anything that
+     * prints it. */
     static char prog[64];
     snprintf(prog, sizeof prog, "facetdb %s", name);
     argv[1] = prog;

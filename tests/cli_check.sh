@@ -149,6 +149,19 @@ run 0 help help
 run 2 help nosuchcommand
 run 2 nosuchcommand
 has "$err" "'nosuchcommand' is not a facetdb command"
+# One wording of option errors in every command (half of them printed
+# getopt's 'unrecognized option' / 'invalid option -- ' instead).
+for cmd in check convert polygonize sweep render synth index query signature list info remove eval; do
+    run 2 $cmd --bogus
+    has "$err" "^facetdb $cmd: unknown option '--bogus'"
+    hasnt "$err" 'unrecognized|invalid option'
+done
+run 2 index -Z
+has "$err" "^facetdb index: unknown option '-Z'"
+run 2 query --db
+has "$err" "^facetdb query: option '--db' needs a value"
+run 2 list --json=1 --db x.db
+has "$err" "^facetdb list: option '--json' takes no value"
 
 # A device is refused at once: /dev/zero used to be read until memory ran out.
 if [ -c /dev/zero ]; then
