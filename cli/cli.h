@@ -44,6 +44,13 @@ CLI_COMMANDS(CLI_DECLARE)
  * 0.986); the shortest %g for tiny values.  buf holds cap bytes (40 do). */
 void cli_eps_text(char *buf, size_t cap, double eps);
 
+/* s for a human table: itself when it holds no control character, double
+ * quote or backslash, else quoted as git quotes paths ("a\nb", octal for
+ * other bytes below 0x20 and 0x7f) into buf (cap bytes; cut short if it
+ * does not fit), so a name with a newline cannot break a row.  NULL gives
+ * "-".  Returns s or buf. */
+const char *cli_quoted(char *buf, size_t cap, const char *s);
+
 /* "facetdb: <message>\n" on stderr; returns CLI_FAIL. */
 int cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

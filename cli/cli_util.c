@@ -33,6 +33,26 @@ void cli_eps_text(char *buf, size_t cap, double eps)
     }
 }
 
+const char *cli_quoted(char *buf, size_t cap, const char *s)
+{
+    if (!s) return "-";
+    const unsigned char *p = (const unsigned char *)s;
+    int plain = 1;
+    for (; *p && plain; p++) plain = *p >= 0x20 && *p != 0x7f && *p != '"' && *p != '\\';
+    if (plain || cap < 3) return s;
+    size_t n = 0;
+    buf[n++] = '"';
+    for (p = (const unsigned char *)s; *p && n + 6 < cap; p++) {
+        const char *esc = *p == '\n' ? "\\n" : *p == '\t' ? "\\t" : *p == '"' ? "\\\"" : *p == '\\' ? "\\\\" : NULL;
+        if (esc) n += (size_t)snprintf(buf + n, cap - n, "%s", esc);
+        else if (*p < 0x20 || *p == 0x7f) n += (size_t)snprintf(buf + n, cap - n, "\\%03o", *p);
+        else buf[n++] = (char)*p;
+    }
+    buf[n++] = '"';
+    buf[n] = '\0';
+    return buf;
+}
+
 int cli_error_last(void)
 {
     const char *m = fct_last_error();

@@ -854,7 +854,8 @@ int cmd_index(int argc, char **argv)
                 job *j = &S.jobs[batch_jobs[b]];
                 counts[j->act]++;
                 if (j->act == ACT_PUT && j->existed) updated++;
-                if (verbose) printf("%s %s\n", act_word(j), j->path);
+                char q[8192];
+                if (verbose) printf("%s %s\n", act_word(j), cli_quoted(q, sizeof q, j->path));
             }
             if (verbose) fflush(stdout);
             in_batch = 0;

@@ -63,8 +63,10 @@ int cmd_list(int argc, char **argv)
             cli_json_number(stdout, x->added);
             putchar('}');
         } else {
+            char qp[8192], ql[512];
             printf("%6lld  %-12s  %8u  %8u  %12.6g  %s\n", (long long)x->id,
-                   x->label ? x->label : "-", x->n_vertices, x->n_faces, x->area, x->path);
+                   cli_quoted(ql, sizeof ql, x->label), x->n_vertices, x->n_faces, x->area,
+                   cli_quoted(qp, sizeof qp, x->path));
         }
     }
     if (json) printf("]\n");

@@ -282,8 +282,10 @@ int cmd_query(int argc, char **argv)
             cli_json_string(stdout, x ? x->label : NULL);
             printf("}");
         } else if (text) {
+            char qp[8192], ql[512];
             printf("%4d  %10.6g  %6lld  %-12s  %s\n", i + 1, hits[i].distance,
-                   (long long)hits[i].id, x && x->label ? x->label : "-", x ? x->path : "?");
+                   (long long)hits[i].id, cli_quoted(ql, sizeof ql, x ? x->label : NULL),
+                   x ? cli_quoted(qp, sizeof qp, x->path) : "?");
         }
         fct_db_models_free(m);
     }

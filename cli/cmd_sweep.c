@@ -61,7 +61,9 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
     char e[40];
     cli_eps_text(e, sizeof e, r->eps);
     if (fmt == 0) {
-        printf("%-16s %*s %14.7g %8.2f ", obj, eps_w, e, r->area_out, r->dA_pct);
+        char q[1024];
+        printf("%-16s %*s %14.7g %8.2f ", cli_quoted(q, sizeof q, obj), eps_w, e, r->area_out,
+               r->dA_pct);
         if (has_v)
             printf("%16.7g %8.2f", r->volume_out, r->dV_pct);
         else

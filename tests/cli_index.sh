@@ -97,6 +97,13 @@ for i in 0 1 2 3; do
   "$BIN" list --db "$odb" --json | grep -qF "\"path\":\"$j\"" && ok || bad "path '${names[$i]}' did not round-trip"
   "$BIN" query --path "$odd/${names[$i]}" --db "$odb" -k 1 >/dev/null && ok || bad "query --path '${names[$i]}'"
 done
+# In the text table a newline or a quote in a name is quoted as git quotes
+# paths, one row per model (the newline used to split its row in two).
+rows=$("$BIN" list --db "$odb" | wc -l)
+[ "$rows" -eq 5 ] && ok || bad "list: $rows lines for 4 models"
+"$BIN" list --db "$odb" | grep -qF '"'"$(realpath "$odd")"'/new\nline.off"' && ok || bad "newline not quoted in list"
+"$BIN" list --db "$odb" | grep -qF 'it'"'"'s a \"quoted\" name.off"' && ok || bad "quote not escaped in list"
+"$BIN" list --db "$odb" | grep -qF "$(realpath "$odd")/two  spaces.OFF" && ok || bad "plain name quoted"
 "$BIN" remove --db "$odb" "$odd/${names[3]}" >/dev/null && ok || bad "remove by odd path"
 n=$("$BIN" list --db "$odb" --json | grep -o '"id":' | wc -l)
 [ "$n" -eq 3 ] && ok || bad "after remove: $n models"
