@@ -251,7 +251,11 @@ static void params_init(struct FLANNParameters *fp, const fct_index_opts *o)
     fp->algorithm = FLANN_INDEX_KDTREE;
     fp->trees = (int)o->trees;
     fp->checks = o->checks;
-    fp->random_seed = 20070101; /* deterministic forests */
+    /* Seeds FLANN's rand() (split dimensions), but not the forest: Debian's
+     * FLANN 1.9.2 shuffles the points of each tree with std::random_device
+     * (kdtree_index.h), so two builds of one index differ slightly
+     * (docs/database.md, "Determinism"). */
+    fp->random_seed = 20070101;
     fp->log_level = FLANN_LOG_NONE;
     fp->cores = 1;
 }
