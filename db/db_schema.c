@@ -580,12 +580,11 @@ int fct_db_params_check_set(fct_db *db, const fct_desc_params *p)
 {
     char want[1024], have[1024], kinds[1024], have_kinds[1024];
     int found = 0, st;
-    /* Levels are told apart by eps: a repeat would store every
-     * polygonization twice. */
-    for (uint32_t i = 0; i < p->n_eps; i++)
-        for (uint32_t j = 0; j < i; j++)
-            if (p->eps[i] == p->eps[j])
-                return fct_error_set(FCT_ERR_INVALID, "threshold %g is given twice", p->eps[i]);
+    /* What is stored must read back (fct_db_params_get parses it): a rule
+     * of 5 or a NaN eps was stored and left the database unsearchable.
+     * Levels are told apart by eps, so a repeat is refused too (it would
+     * store every polygonization twice). */
+    if ((st = fct_desc_params_check(p))) return st;
     if ((st = fct_desc_params_format(p, want, sizeof want))) return st;
     if (kinds_text(p, kinds, sizeof kinds))
         return fct_error_set(FCT_ERR_LIMIT, "too many descriptor kinds");

@@ -31,6 +31,38 @@ static int fmt_double(char *buf, size_t cap, double v)
     return snprintf(buf, cap, "%.17g", v);
 }
 
+int fct_desc_params_check(const fct_desc_params *p)
+{
+    if (!p) return fct_error_set(FCT_ERR_INVALID, "descriptor parameters: none given");
+    if (p->n_eps < 1 || p->n_eps > FCT_DESC_MAX_EPS)
+        return fct_error_set(FCT_ERR_INVALID, "descriptor parameters: %u thresholds, not 1 to %d",
+                             (unsigned)p->n_eps, FCT_DESC_MAX_EPS);
+    for (uint32_t i = 0; i < p->n_eps; i++) {
+        if (!(p->eps[i] >= -1 && p->eps[i] <= 1))
+            return fct_error_set(FCT_ERR_INVALID, "descriptor parameters: eps %g is not in [-1, 1]",
+                                 p->eps[i]);
+        for (uint32_t j = 0; j < i; j++)
+            if (p->eps[j] == p->eps[i])
+                return fct_error_set(FCT_ERR_INVALID, "descriptor parameters: eps %g given twice",
+                                     p->eps[i]);
+    }
+    if (p->d2_samples < 2 || p->d2_samples > (1u << 26))
+        return fct_error_set(FCT_ERR_INVALID, "descriptor parameters: d2_samples %u not in 2..%u",
+                             (unsigned)p->d2_samples, 1u << 26);
+    if (p->d2_bins < 2 || p->d2_bins > 4096)
+        return fct_error_set(FCT_ERR_INVALID, "descriptor parameters: d2_bins %u not in 2..4096",
+                             (unsigned)p->d2_bins);
+    if (!(p->d2_weight >= 0) || !isfinite(p->d2_weight))
+        return fct_error_set(FCT_ERR_INVALID, "descriptor parameters: d2_weight %g is not >= 0",
+                             p->d2_weight);
+    if (p->smooth > 1000 || p->taubin > 1000 || p->rule > 1)
+        return fct_error_set(FCT_ERR_INVALID,
+                             "descriptor parameters: smooth %u, taubin %u, rule %u (at most 1000, "
+                             "1000, 1)",
+                             (unsigned)p->smooth, (unsigned)p->taubin, (unsigned)p->rule);
+    return FCT_OK;
+}
+
 int fct_desc_params_format(const fct_desc_params *p, char *buf, size_t cap)
 {
     char tmp[512];
@@ -146,6 +178,8 @@ int fct_desc_params_parse(fct_desc_params *p, const char *text)
                                  (int)klen, s, (int)vlen, v);
         s += len + (semi ? 1 : 0);
     }
+    if (fct_desc_params_check(&q)) /* what the fields cannot say alone: a repeated eps */
+        return fct_error_set(FCT_ERR_PARSE, "%s", fct_last_error());
     *p = q;
     return FCT_OK;
 }
@@ -189,6 +223,9 @@ uint32_t fct_desc_version(fct_desc_kind k)
 
 uint32_t fct_desc_dim(fct_desc_kind k, const fct_desc_params *p)
 {
+    /* Checked, the sizes are small: no sum can wrap (it could with any
+     * d2_bins, and a wrapped dimension let compute write past cap). */
+    if (fct_desc_params_check(p)) return 0;
     switch (k) {
     case FCT_DESC_POLY: return fcti_poly_dim(p);
     case FCT_DESC_D2: return fcti_d2_dim(p);
@@ -211,12 +248,13 @@ int fct_desc_compute(float *out, uint32_t cap, fct_desc_kind k, const fct_desc_p
 {
     if (!params || !in || !in->mesh)
         return fct_error_set(FCT_ERR_INVALID, "descriptor: no mesh");
+    int rc = fct_desc_params_check(params);
+    if (rc) return rc;
     uint32_t dim = fct_desc_dim(k, params);
     if (dim == 0) return fct_error_set(FCT_ERR_INVALID, "descriptor: unknown kind %d", (int)k);
     if (cap < dim)
         return fct_error_set(FCT_ERR_LIMIT, "descriptor '%s' needs %u floats, have %u",
                              fct_desc_kind_name(k), (unsigned)dim, (unsigned)cap);
-    int rc = FCT_OK;
     if (k == FCT_DESC_POLY || k == FCT_DESC_COMBO) rc = fcti_poly_compute(out, params, in);
     if (rc == FCT_OK && k == FCT_DESC_D2) rc = fcti_d2_compute(out, params, in);
     if (rc == FCT_OK && k == FCT_DESC_COMBO) {

@@ -285,6 +285,19 @@ int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input
         return fct_error_set(FCT_ERR_INVALID,
                              "poly descriptor: %u polygonizations given, parameters expect %u",
                              (unsigned)in->n_poly, (unsigned)p->n_eps);
+    for (uint32_t e = 0; !own && e < p->n_eps; e++) {
+        fct_poly_opts r;
+        if (!in->poly[e] || fct_poly_mesh(in->poly[e]) != in->mesh)
+            return fct_error_set(FCT_ERR_INVALID,
+                                 "poly descriptor: polygonization %u is %s", (unsigned)e,
+                                 in->poly[e] ? "of another mesh" : "missing");
+        fct_poly_opts_get(in->poly[e], &r);
+        if (r.eps != p->eps[e])
+            return fct_error_set(FCT_ERR_INVALID,
+                                 "poly descriptor: polygonization %u is at eps %g, parameters "
+                                 "expect %g",
+                                 (unsigned)e, r.eps, p->eps[e]);
+    }
     fct_polygonization *mine = NULL;
     fct_mesh *own_mesh = NULL;
     fct_halfedge *own_he = NULL;

@@ -87,6 +87,13 @@ typedef struct fct_desc_params {
  * the measurements). */
 void fct_desc_params_default(fct_desc_params *p);
 
+/* Check every field of p against the ranges its text form accepts: 1 to
+ * FCT_DESC_MAX_EPS thresholds, each finite, in [-1, 1] and given once;
+ * d2_samples 2 .. 2^26; d2_bins 2 .. 4096; d2_weight finite and >= 0;
+ * smooth and taubin <= 1000; rule 0 or 1.  Returns 0 or FCT_ERR_INVALID
+ * naming the field.  fct_desc_compute and fct_db_params_check_set call it. */
+int fct_desc_params_check(const fct_desc_params *p);
+
 /* Canonical text form ("eps=0.985,0.945,0.905;d2_samples=...;...") written
  * to `buf` (cap bytes, NUL-terminated); returns FCT_ERR_LIMIT if too small. */
 int fct_desc_params_format(const fct_desc_params *p, char *buf, size_t cap);
@@ -103,7 +110,8 @@ int fct_desc_kind_parse(const char *name, fct_desc_kind *out);
 /* Version of the kind's encoding: bumped whenever vectors change. */
 uint32_t fct_desc_version(fct_desc_kind k);
 
-/* Length of the kind's vectors under `p`. */
+/* Length of the kind's vectors under `p`; 0 for an unknown kind or
+ * parameters fct_desc_params_check refuses. */
 uint32_t fct_desc_dim(fct_desc_kind k, const fct_desc_params *p);
 
 /* What a descriptor is computed from.  poly[i] is the polygonization at
@@ -129,8 +137,10 @@ enum {
 unsigned fct_desc_reads(fct_desc_kind k, const fct_desc_params *p);
 
 /* Compute the kind's vector into out[0 .. cap) and return its dimension, or
- * a negative status (FCT_ERR_LIMIT when cap < dim, FCT_ERR_INVALID when the
- * input does not match params).  Deterministic for the same input. */
+ * a negative status (FCT_ERR_LIMIT when cap < dim, FCT_ERR_INVALID when
+ * params fail fct_desc_params_check or the input does not match them: a
+ * polygonization of another mesh, or at another eps than params->eps[i]).
+ * Deterministic for the same input. */
 int fct_desc_compute(float *out, uint32_t cap, fct_desc_kind k, const fct_desc_params *params,
                      const fct_desc_input *in);
 

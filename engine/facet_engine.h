@@ -454,6 +454,11 @@ typedef struct fct_poly_report {
     uint32_t v_out_outer;         /* distinct vertices on outer loops */
 } fct_poly_report;
 
+/* The mesh `p` was built from (borrowed; what fct_poly_new was given), and
+ * the options it was built with, into *o.  O(1). */
+const fct_mesh *fct_poly_mesh(const fct_polygonization *p);
+void fct_poly_opts_get(const fct_polygonization *p, fct_poly_opts *o);
+
 /* The paper's measures and ours for `p`.  Area of the result is the sum of
  * the polygons' vector areas (holes subtracted); volume by the divergence
  * theorem over the polygons (docs/polygonization.md). */

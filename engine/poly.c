@@ -141,6 +141,10 @@ done:
     return rc;
 }
 
+const fct_mesh *fct_poly_mesh(const fct_polygonization *p) { return p ? p->mesh : NULL; }
+
+void fct_poly_opts_get(const fct_polygonization *p, fct_poly_opts *o) { *o = p->opts; }
+
 void fct_poly_view_get(const fct_polygonization *p, fct_poly_view *v)
 {
     memset(v, 0, sizeof *v);

@@ -177,6 +177,16 @@ static void test_roundtrip(void)
     rep.eps[1] = rep.eps[0]; /* a repeat would store each polygonization twice */
     CHECK_EQ_INT(fct_db_params_check_set(db, &rep), FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "given twice");
+    /* Parameters that would not read back are not stored: rule 5 and NaN
+     * thresholds were, and left the database unsearchable. */
+    fct_desc_params_default(&rep);
+    rep.rule = 5;
+    CHECK_EQ_INT(fct_db_params_check_set(db, &rep), FCT_ERR_INVALID);
+    fct_desc_params_default(&rep);
+    rep.eps[1] = rep.eps[2] = NAN;
+    CHECK_EQ_INT(fct_db_params_check_set(db, &rep), FCT_ERR_INVALID);
+    fct_desc_params got;
+    CHECK_EQ_INT(fct_db_params_get(db, &got), FCT_ERR_NOTFOUND);
     CHECK_EQ_INT(fct_db_params_get(db, &rep), FCT_ERR_NOTFOUND);
     CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
     CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);

@@ -277,6 +277,50 @@ static void test_poly_input_checks(void)
     int dim = fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &in);
     CHECK_EQ_INT(dim, (int)fct_desc_dim(FCT_DESC_POLY, &p));
     CHECK(fct_desc_compute(out, 5, FCT_DESC_POLY, &p, &in) == FCT_ERR_LIMIT);
+    /* A polygonization at another eps, or of another mesh, is refused (it
+     * used to give a vector). */
+    p.eps[0] = 0.5;
+    CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &in), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "at eps 0.985, parameters expect 0.5");
+    p.eps[0] = 0.985;
+    fct_mesh *m2 = NULL;
+    CHECK_EQ_INT(fct_gen_box(&m2, 1, 1, 1, 2), 0);
+    fct_desc_input other = {m2, NULL, 1, arr};
+    CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &other), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "of another mesh");
+    fct_mesh_free(m2);
+    /* Parameters out of range are refused before anything is written.  A
+     * d2_bins that wrapped the combo dimension to 10 once let the poly
+     * blocks write 282 floats into a 10-float buffer (ASan); 40 thresholds
+     * read past eps[8]. */
+    fct_desc_params bad;
+    fct_desc_params_default(&bad);
+    bad.d2_bins = 0u - 282u + 10u;
+    CHECK_EQ_INT(fct_desc_dim(FCT_DESC_COMBO, &bad), 0);
+    float *small = malloc(10 * sizeof *small);
+    CHECK_EQ_INT(fct_desc_compute(small, 10, FCT_DESC_COMBO, &bad, &(fct_desc_input){m, NULL, 0, NULL}), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "d2_bins");
+    free(small);
+    fct_desc_params_default(&bad);
+    bad.n_eps = 40;
+    CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_POLY, &bad, &in), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "40 thresholds");
+    fct_desc_params_default(&bad);
+    bad.d2_bins = 0;
+    CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_D2, &bad, &in), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "d2_bins 0");
+    fct_desc_params_default(&bad);
+    bad.rule = 5;
+    CHECK_EQ_INT(fct_desc_params_check(&bad), FCT_ERR_INVALID);
+    bad.rule = 1;
+    bad.eps[1] = bad.eps[2] = NAN;
+    CHECK_EQ_INT(fct_desc_params_check(&bad), FCT_ERR_INVALID);
+    bad.eps[1] = 0.945, bad.eps[2] = 0.945;
+    CHECK_EQ_INT(fct_desc_params_check(&bad), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "given twice");
+    CHECK(fct_desc_params_parse(&bad, "eps=0.9,0.9") == FCT_ERR_PARSE);
+    fct_desc_params_default(&bad);
+    CHECK_EQ_INT(fct_desc_params_check(&bad), 0);
     fct_desc_params_default(&p); /* own polygonizations: poly[] not needed, he optional */
     fct_desc_input bare = {m, NULL, 0, NULL};
     CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &bare),
