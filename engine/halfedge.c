@@ -290,8 +290,8 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
     fct_halfedge *he = NULL;
     uint32_t *start = NULL;
     uint64_t *bucket = NULL;
+    if (out) *out = NULL;
     if (!out || !m) return fct_error_set(FCT_ERR_INVALID, "halfedge: NULL argument");
-    *out = NULL;
     const uint32_t nv = m->n_vertices;
     const size_t nh = 3 * (size_t)m->n_triangles;
     const uint32_t *tri = m->triangles;

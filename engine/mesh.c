@@ -410,7 +410,7 @@ int fcti_mesh_set_faces(fct_mesh *m, uint32_t n_faces, const uint32_t *face_size
         free(col);
         return FCT_ERR_NOMEM;
     }
-    memcpy(idx, indices, n_idx * sizeof(uint32_t));
+    if (n_idx) memcpy(idx, indices, n_idx * sizeof(uint32_t)); /* indices may be NULL when 0 */
     if (sz) memcpy(sz, face_sizes, (size_t)n_faces * sizeof(uint32_t));
     if (col) memcpy(col, colors, (size_t)n_faces * 4);
     return fcti_mesh_take_faces(m, n_faces, sz, idx, col, name ? name : "mesh");
@@ -470,7 +470,7 @@ int fct_mesh_new_copy(fct_mesh **out, uint32_t n_vertices, const double *positio
     int rc = fct_mesh_check_range(positions, n_vertices);
     if (rc) goto done;
     if ((rc = fcti_mesh_alloc(&m, n_vertices))) goto done;
-    memcpy(m->positions, positions, (size_t)n_vertices * 3 * sizeof(double));
+    if (n_vertices) memcpy(m->positions, positions, (size_t)n_vertices * 3 * sizeof(double));
     rc = fcti_mesh_set_faces(m, n_faces, face_sizes, indices, colors, NULL);
 done:
     if (rc) {

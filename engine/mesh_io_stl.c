@@ -251,8 +251,8 @@ static int read_binary(fct_mesh **out, const char *data, size_t size)
     uint32_t n;
     memcpy(&n, data + 80, 4);
     if (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__) n = __builtin_bswap32(n);
-    if ((uint64_t)n * 50 + 84 != size)
-        return fct_error_set(FCT_ERR_PARSE,
+    if ((uint64_t)n * 50 + 84 != size) /* more than the file holds is a limit, as in OFF and PLY */
+        return fct_error_set((uint64_t)n * 50 + 84 > size ? FCT_ERR_LIMIT : FCT_ERR_PARSE,
                              "offset 80: binary STL declares %u triangles (%llu bytes) but the "
                              "file has %zu bytes",
                              n, (unsigned long long)n * 50 + 84, size);

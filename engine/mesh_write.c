@@ -377,8 +377,15 @@ int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *op
     if (o.format == FCT_FMT_AUTO) o.format = fct_format_from_path(path);
     if (o.format == FCT_FMT_AUTO) o.format = FCT_FMT_OFF;
     if (!strcmp(path, "-")) return fct_mesh_write_file(m, stdout, "<stdout>", &o);
-    /* What would be refused is refused before anything is opened. */
-    if (m && (stl_refused(m, o.format, path) || float_refused(m, o.format, o.binary, path)))
+    /* What would be refused is refused before anything is opened: a
+     * multiply linked file is written in place, and an unknown format or a
+     * missing mesh found after opening it had already emptied it. */
+    if (!m) return fct_error_set(FCT_ERR_INVALID, "cannot write '%s': no mesh", path);
+    if (o.format != FCT_FMT_OFF && o.format != FCT_FMT_PLY && o.format != FCT_FMT_OBJ &&
+        o.format != FCT_FMT_STL)
+        return fct_error_set(FCT_ERR_INVALID, "cannot write '%s': unknown format %d", path,
+                             (int)o.format);
+    if (stl_refused(m, o.format, path) || float_refused(m, o.format, o.binary, path))
         return FCT_ERR_INVALID;
     size_t cap = strlen(path) + PATH_MAX + 64;
     char *tmp = malloc(cap), *dest = malloc(cap), *buf = NULL;

@@ -510,6 +510,52 @@ static void test_stl_float_range(void)
     fct_mesh_free(m);
 }
 
+/* Contracts an API review found broken (each failed before its fix). */
+static void test_api_contracts(void)
+{
+    fct_mesh *m = rd("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "tri.off");
+    char a[4096], b[4096];
+    fct_t_tmp_path(a, sizeof a, "linked_a.off");
+    fct_t_tmp_path(b, sizeof b, "linked_b.off");
+    unlink(a);
+    unlink(b);
+    CHECK_EQ_INT(fct_mesh_write(m, a, NULL), 0);
+    CHECK_EQ_INT(link(a, b), 0);
+    struct stat s0, s1;
+    CHECK_EQ_INT(stat(a, &s0), 0);
+    /* A multiply linked file is written in place: a failure known before
+     * writing (unknown format, no mesh) used to empty it first. */
+    fct_write_opts o = {(fct_format)99, 0, 0, 1};
+    CHECK_EQ_INT(fct_mesh_write(m, a, &o), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "unknown format");
+    CHECK_EQ_INT(fct_mesh_write(NULL, a, NULL), FCT_ERR_INVALID);
+    CHECK_EQ_INT(stat(a, &s1), 0);
+    CHECK_EQ_INT(s1.st_size, s0.st_size);
+    unlink(a);
+    unlink(b);
+    /* Constructors clear *out on every failure. */
+    fct_halfedge *he = (fct_halfedge *)1;
+    CHECK_EQ_INT(fct_halfedge_new(&he, NULL), FCT_ERR_INVALID);
+    CHECK(he == NULL);
+    /* Empty inputs with NULL arrays (memcpy of NULL was undefined: UBSan). */
+    fct_mesh *e = NULL;
+    fct_mesh_new_copy(&e, 0, NULL, 0, NULL, NULL, NULL);
+    fct_mesh_free(e);
+    e = NULL;
+    if (m) fct_mesh_new_copy(&e, 3, m->positions, 0, NULL, NULL, NULL);
+    fct_mesh_free(e);
+    fct_mesh_free(m);
+    /* A binary STL declaring more triangles than it holds: a limit, as in
+     * OFF and PLY (it was a parse error). */
+    unsigned char stl[134];
+    memset(stl, 0, sizeof stl);
+    uint32_t n = 1000;
+    memcpy(stl + 80, &n, 4);
+    rd_fail(stl, sizeof stl, "short.stl", 0, "declares 1000 triangles");
+    fct_mesh *x = NULL;
+    CHECK_EQ_INT(fct_mesh_read_memory(&x, stl, sizeof stl, FCT_FMT_STL, "short.stl"), FCT_ERR_LIMIT);
+}
+
 /* ---- OBJ ------------------------------------------------------------------- */
 
 static void test_obj(void)
@@ -574,7 +620,7 @@ static void test_stl(void)
     CHECK_EQ_INT(fct_mesh_read_memory(&m, b, sizeof b, FCT_FMT_AUTO, "lies.off"), 0);
     fct_mesh_free(m);
     m = NULL;
-    rd_fail(b, sizeof b - 1, "cut.stl", FCT_ERR_PARSE, "offset 80");
+    rd_fail(b, sizeof b - 1, "cut.stl", FCT_ERR_LIMIT, "offset 80");
     float nanv = NAN;
     memcpy(b + 84 + 50 + 12 + 16, &nanv, 4);
     rd_fail(b, sizeof b, "nan.stl", FCT_ERR_PARSE, "offset 158");
@@ -820,6 +866,6 @@ static void test_format_names(void)
 
 FCT_TESTS(TEST(test_parse_double_exact), TEST(test_format_double), TEST(test_off_variants), TEST(test_off_polygons_colors),
           TEST(test_off_errors), TEST(test_ply_binary), TEST(test_ply_ascii), TEST(test_ply_errors),
-          TEST(test_coordinate_range), TEST(test_stl_float_range),
+          TEST(test_coordinate_range), TEST(test_stl_float_range), TEST(test_api_contracts),
           TEST(test_obj), TEST(test_stl), TEST(test_round_trips), TEST(test_truncated_everywhere),
           TEST(test_files_and_garbage), TEST(test_big_garbage_file), TEST(test_format_names))
