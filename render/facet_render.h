@@ -55,10 +55,14 @@ static inline uint8_t *fct_image_px(const fct_image *img, uint32_t x, uint32_t y
     return img->rgb + 3 * ((size_t)y * img->width + x);
 }
 
-/* Fill the rectangle [x, x+w) x [y, y+h) (clipped) with `rgb`. */
+/* Fill the rectangle [x, x+w) x [y, y+h), clipped to the image, with `rgb`.
+ * Any ints: the ends are computed without overflow (x + w may pass
+ * INT_MAX), and w <= 0 or h <= 0 fills nothing. */
 void fct_image_fill_rect(fct_image *img, int x, int y, int w, int h, const uint8_t rgb[3]);
 
-/* Copy `src` into `dst` with its top-left corner at (x, y) (clipped). */
+/* Copy `src` into `dst` with its top-left corner at (x, y), clipped to dst.
+ * Any int offset is valid (clipped without overflow; one far off the picture
+ * copies nothing).  `src` may be `dst`: the copy reads the picture as it was. */
 void fct_image_blit(fct_image *dst, const fct_image *src, int x, int y);
 
 /* Write an 8-bit RGB PNG file ("-" = standard output). */

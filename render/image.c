@@ -38,13 +38,15 @@ void fct_image_free(fct_image *img)
 
 void fct_image_fill_rect(fct_image *img, int x, int y, int w, int h, const uint8_t rgb[3])
 {
-    int x0 = x < 0 ? 0 : x, y0 = y < 0 ? 0 : y;
-    int x1 = x + w, y1 = y + h;
-    if (x1 > (int)img->width) x1 = (int)img->width;
-    if (y1 > (int)img->height) y1 = (int)img->height;
-    for (int j = y0; j < y1; j++) {
+    /* In 64 bits x + w cannot overflow for any ints, so a rectangle reaching
+     * past INT_MAX is still clipped, not wrapped. */
+    int64_t x0 = x < 0 ? 0 : x, y0 = y < 0 ? 0 : y;
+    int64_t x1 = (int64_t)x + w, y1 = (int64_t)y + h;
+    if (x1 > img->width) x1 = img->width;
+    if (y1 > img->height) y1 = img->height;
+    for (int64_t j = y0; j < y1; j++) {
         uint8_t *p = fct_image_px(img, (uint32_t)x0, (uint32_t)j);
-        for (int i = x0; i < x1; i++, p += 3) {
+        for (int64_t i = x0; i < x1; i++, p += 3) {
             p[0] = rgb[0];
             p[1] = rgb[1];
             p[2] = rgb[2];
@@ -54,14 +56,23 @@ void fct_image_fill_rect(fct_image *img, int x, int y, int w, int h, const uint8
 
 void fct_image_blit(fct_image *dst, const fct_image *src, int x, int y)
 {
-    int sx0 = x < 0 ? -x : 0, sy0 = y < 0 ? -y : 0;
-    int sx1 = (int)src->width, sy1 = (int)src->height;
-    if (x + sx1 > (int)dst->width) sx1 = (int)dst->width - x;
-    if (y + sy1 > (int)dst->height) sy1 = (int)dst->height - y;
-    if (sx1 <= sx0) return;
-    for (int j = sy0; j < sy1; j++)
-        memcpy(fct_image_px(dst, (uint32_t)(x + sx0), (uint32_t)(y + j)),
-               fct_image_px(src, (uint32_t)sx0, (uint32_t)j), 3 * (size_t)(sx1 - sx0));
+    /* The destination rectangle [x, x + src->width) x [y, y + src->height)
+     * clipped to dst, in 64 bits: -INT_MIN and INT_MAX + width do not fit
+     * an int. */
+    int64_t dx0 = x < 0 ? 0 : x, dy0 = y < 0 ? 0 : y;
+    int64_t dx1 = (int64_t)x + src->width, dy1 = (int64_t)y + src->height;
+    if (dx1 > dst->width) dx1 = dst->width;
+    if (dy1 > dst->height) dy1 = dst->height;
+    if (dx1 <= dx0 || dy1 <= dy0) return;
+    size_t row = 3 * (size_t)(dx1 - dx0);
+    /* src may be dst: memmove for overlap within a row, and bottom-up when
+     * moving down so no source row is overwritten before it is read. */
+    int up = src->rgb == dst->rgb && y > 0;
+    for (int64_t k = 0; k < dy1 - dy0; k++) {
+        int64_t j = up ? dy1 - 1 - k : dy0 + k;
+        memmove(fct_image_px(dst, (uint32_t)dx0, (uint32_t)j),
+                fct_image_px(src, (uint32_t)(dx0 - x), (uint32_t)(j - y)), row);
+    }
 }
 
 /* ---- PNG writing ---------------------------------------------------------- */
