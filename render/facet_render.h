@@ -82,11 +82,13 @@ int fct_image_read_png(fct_image **out, const char *path);
 
 /* Width and height in pixels of `text` drawn at integer `scale` (>= 1):
  * every glyph cell is 6 x 8 units (5 x 7 ink, one unit of spacing); '\n'
- * starts a new line.  Either output may be NULL. */
+ * starts a new line.  A size over INT_MAX is given as INT_MAX (computed
+ * without overflow for any scale and length).  Either output may be NULL. */
 void fct_text_size(const char *text, int scale, int *w, int *h);
 
 /* Draw `text` with its top-left corner at (x, y) in colour `rgb`, clipped to
- * the image.  Characters outside printable ASCII are drawn as '?'. */
+ * the image (any int x, y and scale; positions are computed without
+ * overflow).  Characters outside printable ASCII are drawn as '?'. */
 void fct_text_draw(fct_image *img, int x, int y, const char *text, int scale,
                    const uint8_t rgb[3]);
 
@@ -193,7 +195,10 @@ int fct_render_file_png(const char *path, double eps, uint32_t width, uint32_t h
  * cells as large as the largest picture, `pad` pixels between cells,
  * captions at integer `text_scale` (>= 1).  `captions` and any entry of it
  * may be NULL; `title` may be NULL.  Background from `bg` (NULL = white).
- * The result is a new image.
+ * The result is a new image.  On failure *out is NULL: FCT_ERR_INVALID when
+ * n is 0 or a picture is NULL, FCT_ERR_LIMIT when the grid would be over
+ * FCT_IMAGE_MAX_SIDE on a side, as a large `pad` or `text_scale` (with a
+ * caption or title to draw) makes it.
  */
 int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *const *captions,
                    uint32_t n, uint32_t cols, int pad, int text_scale, const char *title,

@@ -1,6 +1,7 @@
 /* A 5x7 bitmap font for captions, and grids of captioned pictures. */
 #include "facet_render.h"
 
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -104,10 +105,22 @@ static const uint8_t glyphs[95][7] = {
     {0x00, 0x00, 0x08, 0x15, 0x02, 0x00, 0x00}, /* ~ */
 };
 
+/* Pixels of n glyph cells of `unit` units each, less the one unit of
+ * spacing after the last, at `scale` >= 1; 0 for no cell, INT_MAX when
+ * larger.  The product is taken in 64 bits only once both factors are at
+ * most INT_MAX, so it cannot overflow either. */
+static int cells_px(size_t n, int unit, int scale)
+{
+    if (n == 0) return 0;
+    if (n > (size_t)INT_MAX / (size_t)unit) return INT_MAX;
+    int64_t px = ((int64_t)n * unit - 1) * scale;
+    return px > INT_MAX ? INT_MAX : (int)px;
+}
+
 void fct_text_size(const char *text, int scale, int *w, int *h)
 {
     if (scale < 1) scale = 1;
-    int cols = 0, maxc = 0, lines = 1;
+    size_t cols = 0, maxc = 0, lines = 1;
     for (const char *p = text ? text : ""; *p; p++) {
         if (*p == '\n') {
             lines++;
@@ -116,28 +129,44 @@ void fct_text_size(const char *text, int scale, int *w, int *h)
         }
         if (++cols > maxc) maxc = cols;
     }
-    if (w) *w = maxc ? (maxc * 6 - 1) * scale : 0;
-    if (h) *h = (lines * 8 - 1) * scale;
+    if (w) *w = cells_px(maxc, 6, scale);
+    if (h) *h = cells_px(lines, 8, scale);
 }
 
 void fct_text_draw(fct_image *img, int x, int y, const char *text, int scale,
                    const uint8_t rgb[3])
 {
     if (scale < 1) scale = 1;
-    int cx = x, cy = y;
+    /* Positions in 64 bits: x + 6 * scale per glyph passes INT_MAX for large
+     * scales.  Glyphs right of the picture are skipped up to the next line,
+     * lines below it end the drawing, so cx and cy stay within a glyph of the
+     * picture and never overflow either. */
+    const int64_t W = img->width, H = img->height, s = scale;
+    int64_t cx = x, cy = y;
     for (const unsigned char *p = (const unsigned char *)(text ? text : ""); *p; p++) {
         if (*p == '\n') {
             cx = x;
-            cy += 8 * scale;
+            cy += 8 * s;
+            if (cy >= H) return;
             continue;
         }
+        if (cx >= W || cy + 7 * s <= 0) continue;
         unsigned c = (*p >= 32 && *p < 127) ? *p : '?';
         const uint8_t *g = glyphs[c - 32];
         for (int r = 0; r < 7; r++)
-            for (int k = 0; k < 5; k++)
-                if (g[r] & (0x10 >> k))
-                    fct_image_fill_rect(img, cx + k * scale, cy + r * scale, scale, scale, rgb);
-        cx += 6 * scale;
+            for (int k = 0; k < 5; k++) {
+                if (!(g[r] & (0x10 >> k))) continue;
+                /* This ink unit clipped to the picture: then it fits ints. */
+                int64_t x0 = cx + k * s, y0 = cy + r * s, x1 = x0 + s, y1 = y0 + s;
+                if (x0 < 0) x0 = 0;
+                if (y0 < 0) y0 = 0;
+                if (x1 > W) x1 = W;
+                if (y1 > H) y1 = H;
+                if (x0 < x1 && y0 < y1)
+                    fct_image_fill_rect(img, (int)x0, (int)y0, (int)(x1 - x0), (int)(y1 - y0),
+                                        rgb);
+            }
+        cx += 6 * s;
     }
 }
 
@@ -165,11 +194,21 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
     }
     int title_h = 0;
     if (title && *title) fct_text_size(title, text_scale, NULL, &title_h);
-    int gap = 4 * text_scale; /* between a picture and its caption */
-    int cell_h = (int)ch + (caption_h ? gap + caption_h : 0);
-    uint32_t rows = (n + cols - 1) / cols;
-    int64_t W = (int64_t)cols * cw + (int64_t)(cols + 1) * pad;
-    int64_t H = (int64_t)rows * cell_h + (int64_t)(rows + 1) * pad + (title_h ? title_h + pad : 0);
+    /* Sizes in 64 bits (4 * text_scale alone can pass INT_MAX; the text
+     * heights are saturated at INT_MAX).  The padding, a cell's height and
+     * the title's are each at most a side of the picture, so refusing them
+     * first bounds every product below by 2^32 x 2^14: W and H are exact. */
+    int64_t gap = 4 * (int64_t)text_scale; /* between a picture and its caption */
+    int64_t cell_h = (int64_t)ch + (caption_h ? gap + caption_h : 0);
+    if (pad > (int)FCT_IMAGE_MAX_SIDE)
+        return fct_error_set(FCT_ERR_LIMIT, "grid: padding of %d pixels is over the %u-pixel limit", pad,
+                             FCT_IMAGE_MAX_SIDE);
+    if (cell_h > FCT_IMAGE_MAX_SIDE || title_h > (int)FCT_IMAGE_MAX_SIDE)
+        return fct_error_set(FCT_ERR_LIMIT, "grid: text at scale %d is over the %u-pixel limit",
+                             text_scale, FCT_IMAGE_MAX_SIDE);
+    uint32_t rows = n / cols + (n % cols != 0);
+    int64_t W = (int64_t)cols * cw + ((int64_t)cols + 1) * pad;
+    int64_t H = (int64_t)rows * cell_h + ((int64_t)rows + 1) * pad + (title_h ? title_h + pad : 0);
     if (W > FCT_IMAGE_MAX_SIDE || H > FCT_IMAGE_MAX_SIDE)
         return fct_error_set(FCT_ERR_LIMIT, "grid: %lldx%lld pixels is too large", (long long)W,
                              (long long)H);
@@ -185,12 +224,12 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
     }
     for (uint32_t i = 0; i < n; i++) {
         int c = (int)(i % cols), r = (int)(i / cols);
-        int x = pad + c * (int)(cw + (uint32_t)pad), y = top + r * (cell_h + pad);
+        int x = pad + c * (int)(cw + (uint32_t)pad), y = top + r * ((int)cell_h + pad);
         fct_image_blit(g, imgs[i], x + (int)(cw - imgs[i]->width) / 2, y);
         if (captions && captions[i]) {
             /* Each line centred under the picture. */
             char line[256];
-            int ly = y + (int)ch + gap;
+            int ly = y + (int)ch + (int)gap;
             for (const char *p = captions[i]; *p;) {
                 size_t k = strcspn(p, "\n");
                 size_t nk = k < sizeof line - 1 ? k : sizeof line - 1;

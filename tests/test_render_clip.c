@@ -1,6 +1,7 @@
 /* Clipping at the ends of the int range: every int offset or size is handled
  * as the header says (no overflow, no stray write), checked pixel by pixel
- * against a 64-bit reference.  The suite's ASan+UBSan pass runs these too. */
+ * against a 64-bit reference; text sizes saturate and the grid refuses what
+ * is too large.  The suite's ASan+UBSan pass runs these too. */
 #include "facet_render.h"
 #include "fct_test.h"
 
@@ -136,4 +137,165 @@ static void test_blit_onto_itself(void)
     fct_image_free(ref);
 }
 
-FCT_TESTS(TEST(test_fill_rect_extremes), TEST(test_blit_extremes), TEST(test_blit_onto_itself))
+static void test_text_size_saturates(void)
+{
+    int w = 0, h = 0;
+    /* The reviewer's case: 11 x 2^28 and 15 x 2^28 are over INT_MAX. */
+    fct_text_size("AB\nC", 1 << 28, &w, &h);
+    CHECK_EQ_INT(w, INT_MAX);
+    CHECK_EQ_INT(h, INT_MAX);
+    fct_text_size("", INT_MAX, &w, &h);
+    CHECK_EQ_INT(w, 0);
+    CHECK_EQ_INT(h, INT_MAX);
+    /* Exact up to INT_MAX: 5 x 429496729 = 2147483645; 7 x 306783378 =
+     * 2147483646. */
+    fct_text_size("A", INT_MAX / 5, &w, &h);
+    CHECK_EQ_INT(w, 2147483645);
+    CHECK_EQ_INT(h, INT_MAX);
+    fct_text_size("A", INT_MAX / 7, &w, &h);
+    CHECK_EQ_INT(h, 2147483646);
+    fct_text_size("AB", INT_MAX / 11 + 1, &w, NULL);
+    CHECK_EQ_INT(w, INT_MAX);
+    fct_text_size("AB\nC", 3, &w, &h); /* ordinary sizes unchanged */
+    CHECK_EQ_INT(w, 33);
+    CHECK_EQ_INT(h, 45);
+}
+
+/* glyph[c][r][k]: ink of unit (k, r) of character c, read from a drawing
+ * at scale 1 (tested in test_render_png). */
+static uint8_t glyph[128][7][5];
+
+static void read_glyphs(void)
+{
+    fct_image *cell = NULL;
+    if (fct_image_new(&cell, 6, 8, bg)) return;
+    for (int c = 32; c < 127; c++) {
+        char s[2] = {(char)c, 0};
+        fct_image_fill_rect(cell, 0, 0, 6, 8, bg);
+        fct_text_draw(cell, 0, 0, s, 1, red);
+        for (int r = 0; r < 7; r++)
+            for (int k = 0; k < 5; k++)
+                glyph[c][r][k] = fct_image_px(cell, (uint32_t)k, (uint32_t)r)[0] == 255;
+    }
+    fct_image_free(cell);
+}
+
+/* Count the pixels of img (drawn over bg) that differ from `text` (printable
+ * ASCII and '\n') drawn at (x, y) and scale s, worked out in 64 bits. */
+static int text_errors(const fct_image *img, int x, int y, const char *text, int s)
+{
+    int bad = 0;
+    for (uint32_t j = 0; j < img->height; j++)
+        for (uint32_t i = 0; i < img->width; i++) {
+            int ink = 0;
+            int64_t line = 0, col = 0;
+            for (const char *p = text; *p; p++) {
+                if (*p == '\n') {
+                    line++;
+                    col = 0;
+                    continue;
+                }
+                int64_t di = (int64_t)i - ((int64_t)x + 6 * (int64_t)s * col);
+                int64_t dj = (int64_t)j - ((int64_t)y + 8 * (int64_t)s * line);
+                col++;
+                if (di < 0 || dj < 0 || di >= 5 * (int64_t)s || dj >= 7 * (int64_t)s) continue;
+                ink |= glyph[(unsigned char)*p][dj / s][di / s];
+            }
+            bad += memcmp(fct_image_px(img, i, j), ink ? red : bg, 3) != 0;
+        }
+    return bad;
+}
+
+static void test_text_draw_extremes(void)
+{
+    read_glyphs();
+    static const struct {
+        int x, y, scale;
+        const char *text;
+    } cases[] = {
+        /* The picture lies in the top-left unit of 'A', which has no ink;
+         * 4 x 2^30 wrapped to 0 used to paint it all. */
+        {0, 0, 1 << 30, "A"},
+        {0, -(1 << 30), 1 << 30, "A"}, /* row 1, column 0: all ink */
+        {INT_MAX, INT_MAX, INT_MAX, "AB\nC\nWWWW\n##"},
+        {INT_MIN, INT_MIN, INT_MAX, "AB\nC\nWWWW\n##"},
+        {INT_MIN, 0, INT_MAX, "AB\nC"}, /* column 1 of 'A' at x = -1 */
+        {0, INT_MIN, INT_MAX, "AB\nC\nWWWW"},
+        {INT_MAX, 0, INT_MAX, "AB"},
+        {-3, -10, INT_MAX / 2, "M\nW"},
+        {INT_MIN, 0, 1, "########\nI"},
+        {0, -8, 1, "########\nI"},
+        {-9, 5, 2, "xy#\n\nQ"},
+        {14, 14, 1, "WW\nWW"},
+        {INT_MAX - 3, INT_MIN + 2, 3, "AB"},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        fct_image *img = NULL;
+        CHECK_EQ_INT(fct_image_new(&img, 20, 20, bg), 0);
+        if (!img) continue;
+        fct_text_draw(img, cases[c].x, cases[c].y, cases[c].text, cases[c].scale, red);
+        CHECK_MSG(text_errors(img, cases[c].x, cases[c].y, cases[c].text, cases[c].scale) == 0,
+                  "'%s' at (%d, %d) scale %d", cases[c].text, cases[c].x, cases[c].y,
+                  cases[c].scale);
+        fct_image_free(img);
+    }
+    /* The reviewer's call, and a reference check of the reference. */
+    fct_image *img = NULL;
+    CHECK_EQ_INT(fct_image_new(&img, 20, 20, bg), 0);
+    if (img) {
+        fct_text_draw(img, 0, 0, "A", INT_MAX / 2, red);
+        CHECK(text_errors(img, 0, 0, "A", INT_MAX / 2) == 0);
+        fct_text_draw(img, 0, -(1 << 30), "A", 1 << 30, red);
+        CHECK(fct_image_px(img, 19, 19)[0] == 255 && fct_image_px(img, 0, 0)[0] == 255);
+        fct_image_free(img);
+    }
+}
+
+static void test_grid_refuses_cleanly(void)
+{
+    fct_image *p = NULL;
+    CHECK_EQ_INT(fct_image_new(&p, 20, 20, bg), 0);
+    if (!p) return;
+    const fct_image *ims[1] = {p};
+    const char *caps[1] = {"cap"};
+    fct_image *g = (fct_image *)1;
+    /* The reviewer's case: 4 x 2^29 and 7 x 2^29 pass INT_MAX. */
+    CHECK_EQ_INT(fct_image_grid(&g, ims, caps, 1, 0, 2, 1 << 29, "t", NULL), FCT_ERR_LIMIT);
+    CHECK(g == NULL);
+    CHECK_STR_CONTAINS(fct_last_error(), "text at scale 536870912");
+    g = (fct_image *)1;
+    CHECK_EQ_INT(fct_image_grid(&g, ims, caps, 1, 0, 2, 1 << 29, NULL, NULL), FCT_ERR_LIMIT);
+    CHECK(g == NULL);
+    g = (fct_image *)1;
+    CHECK_EQ_INT(fct_image_grid(&g, ims, NULL, 1, 0, 2, INT_MAX, "t", NULL), FCT_ERR_LIMIT);
+    CHECK(g == NULL);
+    g = (fct_image *)1;
+    CHECK_EQ_INT(fct_image_grid(&g, ims, caps, 1, 0, INT_MAX, INT_MAX, "t", NULL), FCT_ERR_LIMIT);
+    CHECK(g == NULL);
+    g = (fct_image *)1;
+    CHECK_EQ_INT(fct_image_grid(&g, ims, NULL, 1, 0, INT_MAX, 1, NULL, NULL), FCT_ERR_LIMIT);
+    CHECK(g == NULL);
+    CHECK_STR_CONTAINS(fct_last_error(), "padding of 2147483647 pixels");
+    /* Just too large still gives the size. */
+    CHECK_EQ_INT(fct_image_grid(&g, ims, NULL, 1, 0, 8183, 1, NULL, NULL), FCT_ERR_LIMIT);
+    CHECK_STR_CONTAINS(fct_last_error(), "16386x16386 pixels");
+    /* text_scale is unused without text: any value works. */
+    CHECK_EQ_INT(fct_image_grid(&g, ims, NULL, 1, 0, 2, INT_MAX, NULL, NULL), 0);
+    if (g) {
+        CHECK_EQ_INT(g->width, 24);
+        CHECK_EQ_INT(g->height, 24);
+        fct_image_free(g);
+    }
+    /* The largest scale that fits: 20 + 4 s + 7 s <= 16384 at s = 1487. */
+    CHECK_EQ_INT(fct_image_grid(&g, ims, caps, 1, 0, 0, 1487, NULL, NULL), 0);
+    if (g) {
+        CHECK_EQ_INT(g->height, 20 + 11 * 1487);
+        fct_image_free(g);
+    }
+    CHECK_EQ_INT(fct_image_grid(&g, ims, caps, 1, 0, 0, 1488, NULL, NULL), FCT_ERR_LIMIT);
+    fct_image_free(p);
+}
+
+FCT_TESTS(TEST(test_fill_rect_extremes), TEST(test_blit_extremes), TEST(test_blit_onto_itself),
+          TEST(test_text_size_saturates), TEST(test_text_draw_extremes),
+          TEST(test_grid_refuses_cleanly))
