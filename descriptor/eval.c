@@ -166,11 +166,13 @@ int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uin
         uint32_t cnt = 0;
         for (uint32_t i = 0; i < n; i++) cnt += labels[i] == c;
         fputc('\n', fp);
-        if (class_names && class_names[c]) {
-            /* names may not hold blanks in the format */
+        if (class_names && class_names[c] && *class_names[c]) {
+            /* The format splits lines at blanks, so a name may hold none. */
             for (const char *s = class_names[c]; *s; s++)
-                fputc(*s == ' ' || *s == '\t' || *s == '\n' ? '_' : *s, fp);
+                fputc(strchr(" \t\n\r\v\f", *s) ? '_' : *s, fp);
         } else {
+            /* NULL or "": an empty name would leave " 0 count", a line
+             * with the name missing. */
             fprintf(fp, "class%u", (unsigned)c);
         }
         fprintf(fp, " 0 %u\n", (unsigned)cnt);

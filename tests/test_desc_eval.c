@@ -172,6 +172,18 @@ static void test_writers(void)
     got = fp ? fread(text, 1, sizeof text - 1, fp) : 0;
     if (fp) fclose(fp);
     CHECK_STR_CONTAINS(text, "PSB 1\n2 3\n\nflat_thing 0 1\n8\n\nCup 0 2\n7\n9\n");
+    /* An empty name is written as class<c>, as a NULL one is: "" used to
+     * leave the line " 0 1" with no name.  Every blank becomes '_'. */
+    const uint32_t lab4[4] = {0, 1, 2, 3};
+    const char *odd[4] = {"", NULL, "a\rb\vc\fd", " "};
+    CHECK_EQ_INT(fct_eval_write_cla(cla, lab4, 4, 4, odd, NULL), 0);
+    memset(text, 0, sizeof text);
+    fp = fopen(cla, "r");
+    got = fp ? fread(text, 1, sizeof text - 1, fp) : 0;
+    if (fp) fclose(fp);
+    CHECK_MSG(!strcmp(text, "PSB 1\n4 4\n\nclass0 0 1\n0\n\nclass1 0 1\n1\n\n"
+                            "a_b_c_d 0 1\n2\n\n_ 0 1\n3\n"),
+              "got '%s'", text);
     CHECK(fct_eval_write_matrix("/nonexistent/dir/x.bin", d, 3) == FCT_ERR_IO);
     CHECK_STR_CONTAINS(fct_last_error(), "/nonexistent/dir/x.bin");
 }
