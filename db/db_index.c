@@ -548,12 +548,15 @@ int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, i
         return (int)scan_exact(v, q, k, hits);
     int idx[FLANN_MAX_K];
     float dist[FLANN_MAX_K];
-    /* FLANN writes only the neighbours it found and leaves the other slots
-     * as they were: its search heap holds as many branches as there are
-     * vectors, so a small forest drops branches and finds fewer than k.
-     * Unmarked, those slots were read as answers (a model twice, another
-     * missing). */
-    for (uint32_t i = 0; i < k; i++) idx[i] = -1;
+    /* FLANN may find fewer than k: its search heap holds as many branches
+     * as there are vectors, so a small forest drops branches.  Its C API
+     * then fills the unfound index slots from an uninitialised buffer of
+     * its own (NNIndex::knnSearch's size_t copy; valgrind: "depends on
+     * uninitialised value"), which were read as answers: a model twice,
+     * another missing.  The distances are written for found neighbours
+     * only, so a slot whose distance keeps our mark (L1 is never negative)
+     * was not found, and its index is never looked at. */
+    for (uint32_t i = 0; i < k; i++) dist[i] = -1.0f;
     struct FLANNParameters fp = ix->fp;
     if (fl.find_nn_index(ix->fl, (float *)q, 1, idx, dist, (int)k, &fp) != 0)
         return fct_error_set(FCT_ERR_INDEX, "nearest-neighbour search failed");
@@ -561,7 +564,7 @@ int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, i
      * agree to the bit, and order them by (distance, id). */
     uint32_t n = 0;
     for (uint32_t i = 0; i < k; i++) {
-        if (idx[i] < 0 || (size_t)idx[i] >= v->n) continue;
+        if (!(dist[i] >= 0.0f) || idx[i] < 0 || (size_t)idx[i] >= v->n) continue;
         size_t r = (size_t)idx[i];
         int seen = 0;
         for (uint32_t j = 0; j < n && !seen; j++) seen = hits[j].row == r;
