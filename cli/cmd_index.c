@@ -686,7 +686,7 @@ int cmd_index(int argc, char **argv)
             strvec_push(&files, realpath(argv[i], NULL));
         }
     }
-    qsort(files.s, files.n, sizeof *files.s, cmp_strp);
+    if (files.n) qsort(files.s, files.n, sizeof *files.s, cmp_strp); /* files.s NULL when 0 */
     size_t u = 0;
     for (size_t i = 0; i < files.n; i++) {
         if (u && !strcmp(files.s[u - 1], files.s[i])) {
