@@ -76,7 +76,7 @@ int cli_option_error(const char *cmd, int c, char **argv)
 
 int cli_usage_error(const char *cmd, const char *fmt, ...)
 {
-    if (fmt) { /* NULL: getopt has said what was wrong */
+    if (fmt) { /* NULL: the usage alone */
         va_list ap;
         fprintf(stderr, "facetdb %s: ", cmd);
         va_start(ap, fmt);
