@@ -27,11 +27,7 @@ void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
      * power of two near the polygon's size (exact, so the ratio that is the
      * elongation keeps its bits) they neither overflow nor underflow. */
     double sc = 1.0;
-    if (s->area > 0 && isfinite(s->area)) {
-        int e;
-        frexp(s->area, &e);
-        sc = ldexp(1.0, -(e / 2));
-    }
+    if (s->area > 0 && isfinite(s->area)) sc = fcti_desc_pow2_scale(s->area, 2);
     double per = 0, A = 0, Sx = 0, Sy = 0, Sxx = 0, Syy = 0, Sxy = 0;
     uint32_t nv = 0;
     const double *o = v->centroid + 3u * r; /* local origin keeps the sums well conditioned */

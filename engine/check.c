@@ -126,9 +126,7 @@ static int degenerate(const fct_mesh *m, uint32_t t)
     if (!(e >= 1e-70 && e <= 1e70)) {
         /* The test compares fourth powers of the edges: in units of a power
          * of two near the triangle's size (exact) they stay in range. */
-        int k;
-        frexp(e, &k);
-        double sc = ldexp(1.0, -k);
+        double sc = fcti_pow2_scale(e, 1);
         for (int i = 0; i < 3; i++) u[i] *= sc, w[i] *= sc, x[i] *= sc;
     }
     double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};

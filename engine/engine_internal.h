@@ -206,6 +206,21 @@ const char *fcti_coord_problem(double x, char *buf, size_t size);
  * for 500k vertices). */
 int fcti_check_extent(const double *positions, uint32_t n);
 
+/* A power of two to multiply by (exactly) so that x comes near 1: 2^-k with
+ * x = f 2^k, f in [0.5, 1); root 2 when x is a square, for the scale of its
+ * root (x 2^-2k near 1).  For x > 0 finite.  k stays within double's normal
+ * exponents, so the scale is always finite (a subnormal x gets 2^1021:
+ * still exact, still near enough).  The one place this is worked out for
+ * the engine's fourth-power computations (norm, degeneracy, planes). */
+static inline double fcti_pow2_scale(double x, int root)
+{
+    int e;
+    frexp(x, &e);
+    e /= root;
+    e = e < -1021 ? -1021 : e > 1021 ? 1021 : e;
+    return ldexp(1.0, -e);
+}
+
 /* |v| without overflow or underflow in the squares.  Cross products of
  * coordinates beyond about 1e77 have squares beyond DBL_MAX, so a triangle
  * there would get an infinite area (and count as degenerate) though its

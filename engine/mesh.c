@@ -130,11 +130,9 @@ double fcti_norm3_scaled(const double v[3])
     /* By a power of two (exact): the same bits as the plain formula would
      * give in range, so results do not depend on which side of it a
      * mesh's scale puts a vector. */
-    int e;
-    frexp(m, &e);
-    double sc = ldexp(1.0, -e);
+    double sc = fcti_pow2_scale(m, 1);
     a *= sc, b *= sc, c *= sc;
-    return ldexp(sqrt(a * a + b * b + c * c), e);
+    return sqrt(a * a + b * b + c * c) / sc;
 }
 
 int fcti_mesh_alloc(fct_mesh **out, uint32_t n_vertices)

@@ -237,9 +237,7 @@ static int three_point_normal(const fct_polygonization *p, uint32_t r, const dou
      * scale the readers accept (FCT_COORD_MAX, FCT_EXTENT_MIN). */
     double sc = 1.0;
     if (T > 0 && isfinite(T) && !(T >= 1e-140 && T <= 1e140)) { /* rare: no cost in range */
-        int ex;
-        frexp(T, &ex);
-        sc = ldexp(1.0, -(ex / 2));
+        sc = fcti_pow2_scale(T, 2);
         T *= sc * sc;
     }
     double u[3] = {(b[0] - a[0]) * sc, (b[1] - a[1]) * sc, (b[2] - a[2]) * sc};

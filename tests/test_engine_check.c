@@ -438,6 +438,20 @@ static void test_degenerate(void)
     CHECK_EQ_INT(r.degenerate_faces, 0);
     CHECK_EQ_INT(r.border_loops, 1);
     fct_mesh_free(m);
+    /* A sliver whose cross product is subnormal (1e-310) has that as its
+     * doubled area, not infinity: the rescaling once multiplied by 2^1029,
+     * which overflows. */
+    {
+        static const double sp[] = {0, 0, 0, 1, 0, 0, 0.5, 1e-310, 0, 0, 1, 0};
+        static const uint32_t st[] = {0, 1, 2, 0, 3, 1};
+        CHECK_EQ_INT(fct_mesh_new_copy(&m, 4, sp, 2, NULL, st, NULL), 0);
+        double a = 0;
+        if (m) fct_mesh_area_volume(m, &a, NULL);
+        CHECK_NEAR(a, 0.5, 1e-15);
+        CHECK_EQ_INT(run_check(m, &r), 0);
+        CHECK(isfinite(r.area));
+        fct_mesh_free(m);
+    }
     /* The same answers at the ends of the coordinate range, where the
      * test's fourth powers of the edges leave double's range: once a whole
      * sphere at 2^320 counted as degenerate. */
