@@ -497,7 +497,17 @@ int fcti_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *fo
     int rc = sqlite3_step(s);
     if (rc == SQLITE_ROW) {
         const char *v = (const char *)sqlite3_column_text(s, 0);
-        snprintf(buf, cap, "%s", v ? v : "");
+        int n = sqlite3_column_bytes(s, 0);
+        /* A value cut to fit would be read as another value (a shorter
+         * number, a params text missing its end): refuse it instead. */
+        if ((size_t)n >= cap) {
+            sqlite3_reset(s);
+            return fct_error_set(FCT_ERR_LIMIT,
+                                 "database '%s': setting '%s' is %d bytes long, more than the "
+                                 "%zu this build reads",
+                                 db->path, key, n, cap ? cap - 1 : 0);
+        }
+        memcpy(buf, v ? v : "", v ? (size_t)n + 1 : 1);
         *found = 1;
         rc = SQLITE_DONE;
     }
@@ -510,7 +520,16 @@ int fcti_setting_get_i64(fct_db *db, const char *key, int64_t *out, int *found)
     char buf[64];
     int st = fcti_setting_get(db, key, buf, sizeof buf, found);
     if (st) return st;
-    *out = *found ? strtoll(buf, NULL, 10) : 0;
+    *out = 0;
+    if (!*found) return 0;
+    char *end = NULL;
+    errno = 0;
+    long long v = strtoll(buf, &end, 10);
+    if (end == buf || *end || errno)
+        return fct_error_set(FCT_ERR_DB,
+                             "database '%s': setting '%s' is '%s', not an integer (corrupt?)",
+                             db->path, key, buf);
+    *out = v;
     return 0;
 }
 

@@ -109,7 +109,8 @@ int fct_db_params_get(fct_db *db, fct_desc_params *p);
 int fct_db_params_check_set(fct_db *db, const fct_desc_params *p);
 
 /* Free-form settings (key/value text), e.g. "max_polygons".  get sets
- * *found (0 when the key is absent, buf then ""). */
+ * *found (0 when the key is absent, buf then ""); a value of cap bytes or
+ * more is FCT_ERR_LIMIT (buf then "", never a cut value). */
 int fct_db_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found);
 int fct_db_setting_set(fct_db *db, const char *key, const char *value);
 

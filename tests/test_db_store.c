@@ -303,7 +303,40 @@ static void test_roundtrip(void)
     CHECK_EQ_INT(fct_db_models_get(&m, db, &fr), 0);
     CHECK_EQ_INT(m->n, 0);
     fct_db_models_free(m);
+
+    /* Settings read back whole or not at all: a value cut to the buffer
+     * would be read as another value. */
+    char sb[8];
+    int found = -1;
+    CHECK_EQ_INT(fct_db_setting_set(db, "max_polygons", "1234567"), 0);
+    CHECK_EQ_INT(fct_db_setting_get(db, "max_polygons", sb, sizeof sb, &found), 0);
+    CHECK(found == 1 && !strcmp(sb, "1234567"));
+    CHECK_EQ_INT(fct_db_setting_set(db, "max_polygons", "12345678"), 0);
+    CHECK_EQ_INT(fct_db_setting_get(db, "max_polygons", sb, sizeof sb, &found), FCT_ERR_LIMIT);
+    CHECK(sb[0] == '\0');
+    CHECK_STR_CONTAINS(fct_last_error(), "'max_polygons' is 8 bytes long");
+    CHECK_EQ_INT(fct_db_setting_get(db, "no such key", sb, sizeof sb, &found), 0);
+    CHECK(found == 0 && sb[0] == '\0');
     fct_db_close(db);
+
+    /* A damaged generation counter is named, not read as 0. */
+    sqlite3 *h = NULL;
+    CHECK_EQ_INT(sqlite3_open(path, &h), SQLITE_OK);
+    CHECK_EQ_INT(sqlite3_exec(h, "UPDATE settings SET value = '12x' WHERE key = 'generation'",
+                              NULL, NULL, NULL),
+                 SQLITE_OK);
+    CHECK_EQ_INT(sqlite3_changes(h), 1);
+    sqlite3_close(h);
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), 0);
+    CHECK_EQ_INT(fct_db_generation(db, &g0), FCT_ERR_DB);
+    CHECK_STR_CONTAINS(fct_last_error(), "'generation' is '12x', not an integer");
+    fct_db_close(db);
+    CHECK_EQ_INT(sqlite3_open(path, &h), SQLITE_OK);
+    char sql[96];
+    snprintf(sql, sizeof sql, "UPDATE settings SET value = '%lld' WHERE key = 'generation'",
+             (long long)(g1 + 2));
+    CHECK_EQ_INT(sqlite3_exec(h, sql, NULL, NULL, NULL), SQLITE_OK);
+    sqlite3_close(h);
 
     /* Reopen read-only: everything is still there. */
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), 0);
