@@ -71,7 +71,9 @@ int cli_option_error(const char *cmd, int c, char **argv);
 int cli_print_usage(FILE *fp, const char *cmd);
 
 /* Parse "0.985,0.945" into out[0..cap); returns the count, or -1 when the
- * text is not a list of finite numbers or holds more than cap. */
+ * text is not a list of finite numbers or holds more than cap.  A value too
+ * small for a double reads as the nearest one (1e-400 as 0); too large is
+ * refused. */
 int cli_parse_doubles(const char *s, double *out, int cap);
 
 /* Parse a whole decimal number in [lo, hi]; returns 0 on success, -1 otherwise. */

@@ -96,6 +96,11 @@ has "$out" 'rule mean, place lsq weight 0.5, smooth 2, dist'
 # Errors: usage (2) and failures (1).
 run 2 polygonize
 run 2 polygonize -e 2 "$TMP/cube.off"
+run 2 polygonize -e 1e400 "$TMP/cube.off"
+has "$err" "eps '1e400' is not a number in \\[-1, 1\\]"
+# Too small for a double is the nearest double, as in awk or Python: 0.
+run 0 polygonize --json -e -1e-400 "$TMP/cube.off"
+has "$out" '"eps": 0,'
 run 2 polygonize --rule median "$TMP/cube.off"
 run 2 polygonize --place nearest "$TMP/cube.off"
 run 2 polygonize --triangulate "$TMP/cube.off"
