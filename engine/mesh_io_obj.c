@@ -165,7 +165,9 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
             size_t n = 0;
             while (!at_stmt_end(&t)) {
                 int64_t v;
-                const char *q = fcti_parse_i64(t.p, t.end, &v);
+                const char *tok = t.p, *q = fcti_parse_i64(t.p, t.end, &v);
+                /* The index as written: a 20-digit one saturates v. */
+                int tok_len = q ? (int)(q - tok < 40 ? q - tok : 40) : 0;
                 if (!q) {
                     rc = fcti_text_error(FCT_ERR_PARSE, &t, "expected a vertex index in 'f'");
                     goto done;
@@ -183,8 +185,9 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                 }
                 int64_t idx = v < 0 ? (int64_t)nv + v : v - 1;
                 if (idx < 0 || idx > (int64_t)UINT32_MAX - 1) {
-                    rc = fcti_text_error(FCT_ERR_INVALID, &t, "vertex index %lld out of range (%zu vertices so far)",
-                              (long long)v, nv);
+                    rc = fcti_text_error(FCT_ERR_INVALID, &t,
+                                         "vertex index %.*s%s out of range (%zu vertices so far)",
+                                         tok_len, tok, q - tok > 40 ? "..." : "", nv);
                     goto done;
                 }
                 if ((uint64_t)idx >= nv && !bad_line) {

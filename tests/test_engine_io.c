@@ -577,6 +577,11 @@ static void test_obj(void)
     fct_mesh_free(m);
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "idx.obj", FCT_ERR_INVALID, "line 4");
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", "neg.obj", FCT_ERR_INVALID, "line 4");
+    /* An index too long for 64 bits is named as written, not saturated. */
+    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n", "sat.obj",
+            FCT_ERR_INVALID, "index 99999999999999999999 out of range");
+    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -99999999999999999999/1\n", "sat2.obj",
+            FCT_ERR_INVALID, "index -99999999999999999999 out of range");
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "zero.obj", FCT_ERR_PARSE, "line 4");
     RD_FAIL("v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n", "inf.obj", FCT_ERR_PARSE, "line 2");
     RD_FAIL("v 0 0\nf 1 2 3\n", "short.obj", FCT_ERR_PARSE, "line 1");
