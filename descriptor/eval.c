@@ -152,6 +152,30 @@ int fct_eval_write_matrix(const char *path, const float *dist, uint32_t n)
     return FCT_OK;
 }
 
+/* Class c's name as the file holds it: blanks as '_' (the format splits
+ * lines at blanks), NULL or "" as class<c>.  Caller frees. */
+static char *cla_name(const char *const *class_names, uint32_t c)
+{
+    const char *s = class_names ? class_names[c] : NULL;
+    char *out;
+    if (s && *s) {
+        if (!(out = strdup(s))) return NULL;
+        for (char *q = out; *q; q++)
+            if (strchr(" \t\n\r\v\f", *q)) *q = '_';
+    } else {
+        if (!(out = malloc(16))) return NULL;
+        snprintf(out, 16, "class%u", (unsigned)c);
+    }
+    return out;
+}
+
+static int name_taken(char *const *names, uint32_t n, const char *s)
+{
+    for (uint32_t i = 0; i < n; i++)
+        if (names[i] && !strcmp(names[i], s)) return 1;
+    return 0;
+}
+
 int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uint32_t n_classes,
                        const char *const *class_names, const uint32_t *ids)
 {
@@ -159,28 +183,61 @@ int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uin
         if (labels[i] >= n_classes)
             return fct_error_set(FCT_ERR_INVALID, "cla: model %u has class %u of %u",
                                  (unsigned)i, (unsigned)labels[i], (unsigned)n_classes);
-    FILE *fp = fopen(path, "w");
-    if (!fp) return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    /* Names must stay apart once written: "a b" and "a_b", or an unnamed
+     * class 1 and one named class1, would read back as one name.  A later
+     * class that meets an earlier name (as written, or as given) gets
+     * _<c> until it is unique: O(classes^2) compares, classes are few. */
+    int st = FCT_OK;
+    FILE *fp = NULL;
+    char **names = calloc(n_classes ? n_classes : 1, sizeof *names);
+    char **given = calloc(n_classes ? n_classes : 1, sizeof *given);
+    if (!names || !given) {
+        st = fct_error_set(FCT_ERR_NOMEM, "out of memory writing '%s'", path);
+        goto done;
+    }
+    for (uint32_t c = 0; c < n_classes; c++)
+        if (!(given[c] = cla_name(class_names, c))) {
+            st = fct_error_set(FCT_ERR_NOMEM, "out of memory writing '%s'", path);
+            goto done;
+        }
+    for (uint32_t c = 0; c < n_classes; c++) {
+        char *nm = strdup(given[c]);
+        while (nm && (name_taken(names, c, nm) || (strcmp(nm, given[c]) &&
+                                                   name_taken(given, n_classes, nm)))) {
+            size_t len = strlen(nm) + 16;
+            char *longer = malloc(len);
+            if (longer) snprintf(longer, len, "%s_%u", nm, (unsigned)c);
+            free(nm);
+            nm = longer;
+        }
+        if (!(names[c] = nm)) {
+            st = fct_error_set(FCT_ERR_NOMEM, "out of memory writing '%s'", path);
+            goto done;
+        }
+    }
+    if (!(fp = fopen(path, "w"))) {
+        st = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+        goto done;
+    }
     fprintf(fp, "PSB 1\n%u %u\n", (unsigned)n_classes, (unsigned)n);
     for (uint32_t c = 0; c < n_classes; c++) {
         uint32_t cnt = 0;
         for (uint32_t i = 0; i < n; i++) cnt += labels[i] == c;
-        fputc('\n', fp);
-        if (class_names && class_names[c] && *class_names[c]) {
-            /* The format splits lines at blanks, so a name may hold none. */
-            for (const char *s = class_names[c]; *s; s++)
-                fputc(strchr(" \t\n\r\v\f", *s) ? '_' : *s, fp);
-        } else {
-            /* NULL or "": an empty name would leave " 0 count", a line
-             * with the name missing. */
-            fprintf(fp, "class%u", (unsigned)c);
-        }
-        fprintf(fp, " 0 %u\n", (unsigned)cnt);
+        fprintf(fp, "\n%s 0 %u\n", names[c], (unsigned)cnt);
         for (uint32_t i = 0; i < n; i++)
             if (labels[i] == c) fprintf(fp, "%u\n", (unsigned)(ids ? ids[i] : i));
     }
     int bad = ferror(fp);
     if (fclose(fp) != 0) bad = 1;
-    if (bad) return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
-    return FCT_OK;
+    fp = NULL;
+    if (bad) st = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+done:
+    if (fp) fclose(fp);
+    for (uint32_t c = 0; c < n_classes; c++) {
+        if (names) free(names[c]);
+        if (given) free(given[c]);
+    }
+    free(names);
+    free(given);
+    return st;
 }

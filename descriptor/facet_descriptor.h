@@ -190,7 +190,9 @@ int fct_eval_write_matrix(const char *path, const float *dist, uint32_t n);
  * and the ids of its models, one a line.  labels[i] in [0, n_classes) is
  * model i's class; class_names[c] is class c's name, written with every
  * blank (space, tab, newline, CR, VT, FF) as '_'; NULL or "" entries, or a
- * NULL array, give "class<c>"; ids may be NULL (model i has id i). */
+ * NULL array, give "class<c>"; ids may be NULL (model i has id i).  Names
+ * that would read back alike ("a b" and "a_b", an unnamed class 1 and one
+ * named "class1") stay apart: the later class gets "_<c>" appended. */
 int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uint32_t n_classes,
                        const char *const *class_names, const uint32_t *ids);
 

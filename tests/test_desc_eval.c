@@ -184,6 +184,19 @@ static void test_writers(void)
     CHECK_MSG(!strcmp(text, "PSB 1\n4 4\n\nclass0 0 1\n0\n\nclass1 0 1\n1\n\n"
                             "a_b_c_d 0 1\n2\n\n_ 0 1\n3\n"),
               "got '%s'", text);
+    /* Names that would read back alike stay apart: blanks made '_', an
+     * unnamed class next to one named like its fallback, plain repeats, and
+     * a suffix that a later class already holds. */
+    const uint32_t lab6[6] = {0, 1, 2, 3, 4, 5};
+    const char *clash[6] = {"a b", "a_b", NULL, "class2", "a_b_1", "class2"};
+    CHECK_EQ_INT(fct_eval_write_cla(cla, lab6, 6, 6, clash, NULL), 0);
+    memset(text, 0, sizeof text);
+    fp = fopen(cla, "r");
+    got = fp ? fread(text, 1, sizeof text - 1, fp) : 0;
+    if (fp) fclose(fp);
+    CHECK_MSG(!strcmp(text, "PSB 1\n6 6\n\na_b 0 1\n0\n\na_b_1_1 0 1\n1\n\nclass2 0 1\n2\n\n"
+                            "class2_3 0 1\n3\n\na_b_1 0 1\n4\n\nclass2_5 0 1\n5\n"),
+              "got '%s'", text);
     CHECK(fct_eval_write_matrix("/nonexistent/dir/x.bin", d, 3) == FCT_ERR_IO);
     CHECK_STR_CONTAINS(fct_last_error(), "/nonexistent/dir/x.bin");
 }
