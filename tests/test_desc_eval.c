@@ -150,6 +150,15 @@ static void test_bad_input(void)
     fct_eval_free(NULL);
 }
 
+/* The whole of a small text file, NUL-terminated ("" when unreadable). */
+static void read_text(const char *path, char *text, size_t cap)
+{
+    FILE *fp = fopen(path, "r");
+    size_t got = fp ? fread(text, 1, cap - 1, fp) : 0;
+    if (fp) fclose(fp);
+    text[got] = '\0';
+}
+
 static void test_writers(void)
 {
     char path[4096], cla[4096];
@@ -167,20 +176,15 @@ static void test_writers(void)
     const uint32_t lab[3] = {1, 0, 1}, ids[3] = {7, 8, 9};
     const char *names[2] = {"flat thing", "Cup"};
     CHECK_EQ_INT(fct_eval_write_cla(cla, lab, 3, 2, names, ids), 0);
-    char text[256] = {0};
-    fp = fopen(cla, "r");
-    got = fp ? fread(text, 1, sizeof text - 1, fp) : 0;
-    if (fp) fclose(fp);
+    char text[256];
+    read_text(cla, text, sizeof text);
     CHECK_STR_CONTAINS(text, "PSB 1\n2 3\n\nflat_thing 0 1\n8\n\nCup 0 2\n7\n9\n");
     /* An empty name is written as class<c>, as a NULL one is: "" used to
      * leave the line " 0 1" with no name.  Every blank becomes '_'. */
     const uint32_t lab4[4] = {0, 1, 2, 3};
     const char *odd[4] = {"", NULL, "a\rb\vc\fd", " "};
     CHECK_EQ_INT(fct_eval_write_cla(cla, lab4, 4, 4, odd, NULL), 0);
-    memset(text, 0, sizeof text);
-    fp = fopen(cla, "r");
-    got = fp ? fread(text, 1, sizeof text - 1, fp) : 0;
-    if (fp) fclose(fp);
+    read_text(cla, text, sizeof text);
     CHECK_MSG(!strcmp(text, "PSB 1\n4 4\n\nclass0 0 1\n0\n\nclass1 0 1\n1\n\n"
                             "a_b_c_d 0 1\n2\n\n_ 0 1\n3\n"),
               "got '%s'", text);
@@ -190,10 +194,7 @@ static void test_writers(void)
     const uint32_t lab6[6] = {0, 1, 2, 3, 4, 5};
     const char *clash[6] = {"a b", "a_b", NULL, "class2", "a_b_1", "class2"};
     CHECK_EQ_INT(fct_eval_write_cla(cla, lab6, 6, 6, clash, NULL), 0);
-    memset(text, 0, sizeof text);
-    fp = fopen(cla, "r");
-    got = fp ? fread(text, 1, sizeof text - 1, fp) : 0;
-    if (fp) fclose(fp);
+    read_text(cla, text, sizeof text);
     CHECK_MSG(!strcmp(text, "PSB 1\n6 6\n\na_b 0 1\n0\n\na_b_1_1 0 1\n1\n\nclass2 0 1\n2\n\n"
                             "class2_3 0 1\n3\n\na_b_1 0 1\n4\n\nclass2_5 0 1\n5\n"),
               "got '%s'", text);
