@@ -18,6 +18,7 @@
 #include "perturb.c"
 
 #include <getopt.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -240,10 +241,22 @@ static int cmp_double(const void *x, const void *y)
     return a < c ? -1 : a > c;
 }
 
+/* A score of no models (a class of one has no other member to retrieve:
+ * NaN, as facetdb eval shows '-') prints as '-'. */
+static void print_score(double v)
+{
+    if (isnan(v))
+        printf("  %5s", "-");
+    else
+        printf("  %5.3f", v);
+}
+
 static void print_scores(const char *name, uint32_t dim, const char *avg, const fct_eval_scores *s)
 {
-    printf("%-6s %4u %-5s  %.3f  %.3f  %.3f  %.3f  %.3f  %.3f\n", name, (unsigned)dim, avg, s->nn,
-           s->ft, s->st, s->em, s->dcg, s->map);
+    printf("%-6s %4u %-5s", name, (unsigned)dim, avg);
+    const double v[6] = {s->nn, s->ft, s->st, s->em, s->dcg, s->map};
+    for (int i = 0; i < 6; i++) print_score(v[i]);
+    putchar('\n');
 }
 
 int main(int argc, char **argv)
