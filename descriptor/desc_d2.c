@@ -24,9 +24,9 @@ static void sample_point(const fct_mesh *m, const double *cdf, double sc, uint64
         if (cdf[mid] > u) hi = mid;
         else lo = mid + 1;
     }
-    const uint32_t *t = m->triangles + 3u * lo;
-    const double *a = m->positions + 3u * t[0], *b = m->positions + 3u * t[1],
-                 *c = m->positions + 3u * t[2];
+    const uint32_t *t = m->triangles + 3 * (size_t)lo;
+    const double *a = m->positions + 3 * (size_t)t[0], *b = m->positions + 3 * (size_t)t[1],
+                 *c = m->positions + 3 * (size_t)t[2];
     double r1 = sqrt(fct_rand_unit(rng)), r2 = fct_rand_unit(rng);
     double wa = 1 - r1, wb = r1 * (1 - r2), wc = r1 * r2;
     for (int k = 0; k < 3; k++) x[k] = wa * (a[k] * sc) + wb * (b[k] * sc) + wc * (c[k] * sc);
@@ -69,12 +69,12 @@ int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *
         goto done;
     }
     uint64_t rng = p->seed;
-    for (uint32_t i = 0; i < np; i++) sample_point(m, cdf, sc, &rng, pts + 3u * i);
+    for (uint32_t i = 0; i < np; i++) sample_point(m, cdf, sc, &rng, pts + 3 * (size_t)i);
     double sum = 0;
     uint32_t k = 0;
     for (uint32_t i = 1; i < np && k < ns; i++)
         for (uint32_t j = 0; j < i && k < ns; j++) {
-            const double *x = pts + 3u * i, *y = pts + 3u * j;
+            const double *x = pts + 3 * (size_t)i, *y = pts + 3 * (size_t)j;
             double dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
             d[k] = (float)sqrt(dx * dx + dy * dy + dz * dz);
             sum += d[k++];

@@ -164,7 +164,7 @@ static int poly_blocks(float *out, const fct_polygonization *poly, const frame *
         while (ki < ncum && cum_k[ki] == i + 1) blk[B_CUM][ki++] = acc;
         if (!(share > 0)) continue;
         fcti_hist_add(blk[B_LOGA], block_len[B_LOGA], LOGA_LO, 0, log(share), share);
-        const double *n = v.normal + 3u * r;
+        const double *n = v.normal + 3 * (size_t)r;
         uint32_t na = block_len[B_AXIS] / 3;
         for (int k = 0; k < 3; k++)
             fcti_hist_add(blk[B_AXIS] + k * na, na, 0, 1, fabs(dot3(n, f->axis + 3 * k)), share);
@@ -182,10 +182,10 @@ static int poly_blocks(float *out, const fct_polygonization *poly, const frame *
     uint32_t M = R < TOP_M ? R : TOP_M;
     for (uint32_t i = 0; i < M; i++) {
         uint32_t ri = ord[i].r;
-        const double *ni = v.normal + 3u * ri, *ci = v.centroid + 3u * ri;
+        const double *ni = v.normal + 3 * (size_t)ri, *ci = v.centroid + 3 * (size_t)ri;
         for (uint32_t j = i + 1; j < M; j++) {
             uint32_t rj = ord[j].r;
-            const double *nj = v.normal + 3u * rj, *cj = v.centroid + 3u * rj;
+            const double *nj = v.normal + 3 * (size_t)rj, *cj = v.centroid + 3 * (size_t)rj;
             double w = ord[i].a / total * (ord[j].a / total);
             double d = dot3(ni, nj);
             d = d > 1 ? 1 : d < -1 ? -1 : d;
@@ -225,22 +225,22 @@ static int taubin_copy(fct_mesh **out, const fct_mesh *m, uint32_t rounds)
         double f = it % 2 ? -0.53 : 0.5;
         memset(acc, 0, sizeof(double) * 4 * nv);
         for (uint32_t t = 0; t < nt; t++) {
-            const uint32_t *v = m->triangles + 3u * t;
+            const uint32_t *v = m->triangles + 3 * (size_t)t;
             for (int k = 0; k < 3; k++) {
                 uint32_t a = v[k], b = v[(k + 1) % 3];
                 for (int d = 0; d < 3; d++) {
-                    acc[4u * a + d] += pos[3u * b + d];
-                    acc[4u * b + d] += pos[3u * a + d];
+                    acc[4 * (size_t)a + d] += pos[3 * (size_t)b + d];
+                    acc[4 * (size_t)b + d] += pos[3 * (size_t)a + d];
                 }
-                acc[4u * a + 3] += 1;
-                acc[4u * b + 3] += 1;
+                acc[4 * (size_t)a + 3] += 1;
+                acc[4 * (size_t)b + 3] += 1;
             }
         }
         for (uint32_t a = 0; a < nv; a++) {
-            double w = acc[4u * a + 3];
+            double w = acc[4 * (size_t)a + 3];
             if (!(w > 0)) continue;
             for (int d = 0; d < 3; d++)
-                pos[3u * a + d] += f * (acc[4u * a + d] / w - pos[3u * a + d]);
+                pos[3 * (size_t)a + d] += f * (acc[4 * (size_t)a + d] / w - pos[3 * (size_t)a + d]);
         }
     }
     rc = fct_mesh_new_copy(out, nv, pos, nt, NULL, m->triangles, NULL);

@@ -26,9 +26,9 @@ double fcti_desc_pow2_scale(double x, int root)
 
 double fcti_tri_area(const fct_mesh *m, uint32_t t, double sc, double centroid[3])
 {
-    const uint32_t *v = m->triangles + 3u * t;
-    const double *pa = m->positions + 3u * v[0], *pb = m->positions + 3u * v[1],
-                 *pc = m->positions + 3u * v[2];
+    const uint32_t *v = m->triangles + 3 * (size_t)t;
+    const double *pa = m->positions + 3 * (size_t)v[0], *pb = m->positions + 3 * (size_t)v[1],
+                 *pc = m->positions + 3 * (size_t)v[2];
     double a[3] = {pa[0] * sc, pa[1] * sc, pa[2] * sc}, b[3] = {pb[0] * sc, pb[1] * sc, pb[2] * sc},
            c[3] = {pc[0] * sc, pc[1] * sc, pc[2] * sc};
     double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};

@@ -10,7 +10,7 @@
  * summed (Green's theorem; holes run the other way and subtract). */
 void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
 {
-    const double *n = v->normal + 3u * r;
+    const double *n = v->normal + 3 * (size_t)r;
     /* In-plane basis u, w with u _|_ n. */
     double u[3], w[3];
     if (fabs(n[0]) < 0.6) {
@@ -30,13 +30,14 @@ void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
     if (s->area > 0 && isfinite(s->area)) sc = fcti_desc_pow2_scale(s->area, 2);
     double per = 0, A = 0, Sx = 0, Sy = 0, Sxx = 0, Syy = 0, Sxy = 0;
     uint32_t nv = 0;
-    const double *o = v->centroid + 3u * r; /* local origin keeps the sums well conditioned */
+    /* A local origin keeps the sums well conditioned. */
+    const double *o = v->centroid + 3 * (size_t)r;
     for (uint32_t l = v->region_loops[r]; l < v->region_loops[r + 1]; l++) {
         uint32_t b = v->loop_offsets[l], e = v->loop_offsets[l + 1];
         nv += e - b;
         for (uint32_t i = b; i < e; i++) {
-            const double *p = v->vertices + 3u * v->loop_verts[i];
-            const double *q = v->vertices + 3u * v->loop_verts[i + 1 < e ? i + 1 : b];
+            const double *p = v->vertices + 3 * (size_t)v->loop_verts[i];
+            const double *q = v->vertices + 3 * (size_t)v->loop_verts[i + 1 < e ? i + 1 : b];
             double dp[3] = {(p[0] - o[0]) * sc, (p[1] - o[1]) * sc, (p[2] - o[2]) * sc};
             double dq[3] = {(q[0] - o[0]) * sc, (q[1] - o[1]) * sc, (q[2] - o[2]) * sc};
             per += sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
@@ -90,8 +91,8 @@ uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygo
         uint32_t nl = v.region_loops[r + 1] - v.region_loops[r];
         s->n_holes = nl > 1 ? nl - 1 : 0;
         for (int k = 0; k < 3; k++) {
-            s->normal[k] = v.normal[3u * r + k];
-            s->centroid[k] = v.centroid[3u * r + k];
+            s->normal[k] = v.normal[3 * (size_t)r + k];
+            s->centroid[k] = v.centroid[3 * (size_t)r + k];
         }
         fcti_region_shape(&v, r, s);
     }
