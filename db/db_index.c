@@ -327,7 +327,8 @@ done:
 /* Check the trailer of the open file fd against `want` (format, kind, uid,
  * generation, count, dimension) and its payload against the trailer's size
  * and checksum.  0 when all match; else 1 with the reason in why, or 2 when
- * the file is sound but describes another state of this database (stale). */
+ * the trailer is sound but describes another state of this database (stale;
+ * its payload is then not read). */
 static int trailer_check(trailer *t, int fd, const trailer *want, char *why, size_t cap)
 {
     struct stat sb;
@@ -351,10 +352,8 @@ static int trailer_check(trailer *t, int fd, const trailer *want, char *why, siz
         snprintf(why, cap, "has the wrong size (truncated or extended)");
         return 1;
     }
-    if (hash_fd(fd, t->payload_size, &ok) != t->payload_hash || !ok) {
-        snprintf(why, cap, "is corrupt (checksum mismatch)");
-        return 1;
-    }
+    /* Stale before the checksum: a file of another state is rebuilt
+     * whatever its bytes hold, so reading it all to say so is waste. */
     if (t->generation != want->generation || t->n != want->n || t->dim != want->dim ||
         t->kind != want->kind) {
         snprintf(why, cap, "is stale (generation %lld, %llu vectors; the database is at %lld, "
@@ -362,6 +361,10 @@ static int trailer_check(trailer *t, int fd, const trailer *want, char *why, siz
                  (long long)t->generation, (unsigned long long)t->n,
                  (long long)want->generation, (unsigned long long)want->n);
         return 2;
+    }
+    if (hash_fd(fd, t->payload_size, &ok) != t->payload_hash || !ok) {
+        snprintf(why, cap, "is corrupt (checksum mismatch)");
+        return 1;
     }
     return 0;
 }

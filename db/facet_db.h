@@ -326,7 +326,7 @@ int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, i
 typedef enum fct_index_file_state {
     FCT_INDEX_FILE_MISSING = 0, /* no file: the next kd-tree search builds one */
     FCT_INDEX_FILE_CURRENT = 1, /* describes the database as it is */
-    FCT_INDEX_FILE_STALE = 2,   /* sound, but of an older state: rebuilt when next opened */
+    FCT_INDEX_FILE_STALE = 2,   /* its trailer is of another state: rebuilt when next opened */
     FCT_INDEX_FILE_BAD = 3      /* truncated, corrupt, unreadable or another database's */
 } fct_index_file_state;
 
@@ -337,7 +337,8 @@ typedef enum fct_index_file_state {
  * the open read transaction, if any).  The checksum of the vectors
  * themselves is not compared (that needs every vector read), so a file
  * said current can still be refused by the open, never the other way.
- * Cost: reads the file once.  *state gets the verdict, why (cap bytes, may
+ * Cost: reads a current file once, a stale one's trailer only (its payload
+ * is never used, so it is not checksummed).  *state gets the verdict, why (cap bytes, may
  * be NULL) the reason as in the open's notice ("is stale (generation 3, 60
  * vectors; the database is at 4, 63 vectors)"), "" when current or missing.
  * Returns 0 or a negative status (a database failure).

@@ -525,6 +525,21 @@ static void test_index_recall(void)
     CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
     CHECK_EQ_INT(fs, FCT_INDEX_FILE_STALE);
     CHECK_STR_CONTAINS(notice, "is stale");
+    /* A stale file's payload is not read: a flipped byte in it leaves the
+     * verdict stale (it is rebuilt either way). */
+    {
+        FILE *fp = fopen(file, "r+b");
+        CHECK(fp != NULL);
+        if (fp) {
+            fseek(fp, 100, SEEK_SET);
+            int ch = fgetc(fp);
+            fseek(fp, 100, SEEK_SET);
+            fputc(ch ^ 0x55, fp);
+            fclose(fp);
+        }
+        CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
+        CHECK_EQ_INT(fs, FCT_INDEX_FILE_STALE);
+    }
     CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
     CHECK_STR_CONTAINS(notice, "stale");
     fct_db_index_free(ix);
