@@ -38,6 +38,7 @@ struct fct_db {
     int dirty;         /* the open transaction changed descriptor rows */
     uint64_t uid;      /* random id written at creation (settings 'uid') */
     int busy_ms;
+    int lock_fd;       /* flock()ed descriptor of the file, or -1 (fct_db_open) */
     sqlite3_stmt *st[FCTI_ST_COUNT];
 };
 

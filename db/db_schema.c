@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -238,6 +239,45 @@ static int wal_pending(const char *path)
     return pending;
 }
 
+/* Readers that cannot write the file read it as immutable: no locks, no
+ * -shm, so SQLite cannot tell them when a writer checkpoints into the main
+ * file under them (torn pages read as "corrupt", or worse as other rows).
+ * facetdb's own processes therefore also hold an flock() on the file for as
+ * long as it is open: writers shared (SQLite orders them among themselves),
+ * immutable readers exclusive.  flock() and SQLite's fcntl() locks do not
+ * interact on Linux; the descriptor is closed only after SQLite's (closing
+ * any descriptor of a file drops the process's fcntl locks on it).  Waits
+ * up to the busy timeout.  Other programs writing the file take no part. */
+static int take_flock(fct_db *db, int exclusive)
+{
+    int fd = open(db->path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return fct_error_set(FCT_ERR_IO, "cannot open database '%s': %s", db->path,
+                             strerror(errno));
+    double t0 = fct_time_now();
+    while (flock(fd, (exclusive ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0) {
+        if ((errno != EWOULDBLOCK && errno != EINTR) ||
+            fct_time_now() - t0 > db->busy_ms / 1000.0) {
+            int e = errno;
+            close(fd);
+            if (e != EWOULDBLOCK && e != EINTR)
+                return fct_error_set(FCT_ERR_IO, "cannot lock database '%s': %s", db->path,
+                                     strerror(e));
+            return fct_error_set(
+                FCT_ERR_BUSY,
+                exclusive ? "database '%s' is being written by another process (waited %d ms): "
+                            "a reader that cannot write the file must wait for writers to end"
+                          : "database '%s' is being read by a process that cannot write it "
+                            "(waited %d ms): writers wait for such readers to end",
+                db->path, db->busy_ms);
+        }
+        struct timespec ts = {0, 5000000};
+        nanosleep(&ts, NULL);
+    }
+    db->lock_fd = fd;
+    return 0;
+}
+
 /* "file:PATH?immutable=1" with PATH percent-encoded; NULL when out of
  * memory. */
 static char *immutable_uri(const char *path)
@@ -273,6 +313,7 @@ int fct_db_open(fct_db **out, const char *path, unsigned flags)
     db->path = strdup(path);
     db->flags = flags;
     db->busy_ms = 10000;
+    db->lock_fd = -1;
     int st = 0;
     char *uri = NULL; /* set when the file is read as immutable (below) */
     if (!db->path) {
@@ -294,6 +335,9 @@ reopen:;
     }
     sqlite3_extended_result_codes(db->h, 0);
     sqlite3_busy_timeout(db->h, db->busy_ms);
+    /* Before the first read, which creates the write-ahead log (the open
+     * itself has created a new file, so there is one to lock). */
+    if (!(flags & FCT_DB_READONLY) && db->lock_fd < 0 && (st = take_flock(db, 0))) goto done;
     /* Version and table count from one snapshot: read apart, a schema
      * another process commits in between would look foreign. */
     if ((st = fcti_scalar(db,
@@ -324,6 +368,9 @@ reopen:;
              * mount): a reader cannot create the shared-memory file WAL
              * needs.  With no log pending the main file holds every
              * commit, and is read as immutable (no locks, no -shm). */
+            if ((st = take_flock(db, 1))) goto done;
+            /* Under the lock no facetdb writer is at work: a log now is a
+             * crashed writer's (below). */
             if (!wal_pending(path)) {
                 st = (uri = immutable_uri(path)) ? 0 : fct_error_set(FCT_ERR_NOMEM, "out of memory");
                 if (st) goto done;
@@ -396,6 +443,7 @@ void fct_db_close(fct_db *db)
     if (db->tx && db->h) sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);
     for (int i = 0; i < FCTI_ST_COUNT; i++) sqlite3_finalize(db->st[i]);
     if (db->h) sqlite3_close_v2(db->h);
+    if (db->lock_fd >= 0) close(db->lock_fd); /* after SQLite's: see take_flock */
     free(db->path);
     free(db);
 }

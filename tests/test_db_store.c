@@ -6,7 +6,9 @@
 #include "fct_test.h"
 
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 static const char *tmp_db(char *buf, size_t cap, const char *name)
@@ -625,5 +627,81 @@ static void test_index_distinct(void)
     }
 }
 
+/* ---- readers without write access ------------------------------------------- */
+
+/* In a child as user nobody (who cannot write the folder, so reads the file
+ * as immutable): open, count the models, tell the parent through `ready`,
+ * hold the database `hold_ms`, close.  Exit status: 0, or 1 + what failed. */
+static int nobody_reader(const char *path, int ready, int hold_ms, int64_t want)
+{
+    if (setgid(65534) != 0 || setuid(65534) != 0) return 10;
+    fct_db *db = NULL;
+    if (fct_db_open(&db, path, FCT_DB_READONLY)) {
+        fprintf(stderr, "nobody: %s\n", fct_last_error());
+        return 2;
+    }
+    fct_db_info info;
+    int bad = fct_db_info_get(db, &info) != 0 || info.n_models != want;
+    if (ready >= 0 && write(ready, "r", 1) != 1) bad = 1;
+    struct timespec ts = {hold_ms / 1000, (hold_ms % 1000) * 1000000L};
+    nanosleep(&ts, NULL);
+    fct_db_close(db);
+    return bad ? 3 : 0;
+}
+
+/* A reader that cannot write the file reads it without SQLite's locks; a
+ * writer checkpointing under it made it report the database as corrupt.
+ * The writer must now wait for that reader to end, and the reader sees
+ * what was committed before it and, next time, after. */
+static void test_reader_without_write_access(void)
+{
+    if (geteuid() != 0) {
+        printf("skip   test_reader_without_write_access: needs root to run a child as nobody\n");
+        return;
+    }
+    char dir[] = "/tmp/fct_ro_XXXXXX", path[64];
+    CHECK(mkdtemp(dir) != NULL);
+    CHECK_EQ_INT(chmod(dir, 0755), 0); /* nobody may read, not write */
+    snprintf(path, sizeof path, "%s/ro.db", dir);
+    fct_db *db = NULL;
+    fct_desc_kind kind;
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
+    CHECK_EQ_INT(fill_random(db, 40, 3, &kind), 0);
+    fct_db_close(db);
+
+    int fds[2];
+    CHECK_EQ_INT(pipe(fds), 0);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+        close(fds[0]);
+        _exit(nobody_reader(path, fds[1], 600, 40));
+    }
+    close(fds[1]);
+    char c = 0;
+    CHECK_EQ_INT(read(fds[0], &c, 1), 1); /* the reader has the database open */
+    close(fds[0]);
+    double t0 = fct_time_now();
+    CHECK_EQ_INT(fct_db_open(&db, path, 0), 0);
+    double waited = fct_time_now() - t0;
+    CHECK_MSG(waited > 0.3, "the writer waited %.3f s, not for the reader's 0.6 s", waited);
+    CHECK_EQ_INT(fct_db_remove(db, 1), 0);
+    fct_db_close(db);
+    int status = -1;
+    CHECK_EQ_INT(waitpid(pid, &status, 0), pid);
+    CHECK_MSG(WIFEXITED(status) && WEXITSTATUS(status) == 0, "reader status %d", status);
+
+    /* The next reader sees the removal. */
+    fflush(NULL);
+    pid = fork();
+    if (pid == 0) _exit(nobody_reader(path, -1, 0, 39));
+    CHECK_EQ_INT(waitpid(pid, &status, 0), pid);
+    CHECK_MSG(WIFEXITED(status) && WEXITSTATUS(status) == 0, "second reader status %d", status);
+
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    CHECK_EQ_INT(system(cmd), 0);
+}
+
 FCT_TESTS(TEST(test_hash), TEST(test_open_errors), TEST(test_roundtrip), TEST(test_index_recall),
-          TEST(test_index_distinct))
+          TEST(test_index_distinct), TEST(test_reader_without_write_access))
