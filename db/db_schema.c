@@ -342,7 +342,9 @@ reopen:;
      * another process commits in between would look foreign. */
     if ((st = fcti_scalar(db,
                           "SELECT (SELECT user_version FROM pragma_user_version) * 4294967296 + "
-                          "(SELECT count(*) FROM sqlite_master)",
+                          "(SELECT count(*) FROM sqlite_master) * 8 + "
+                          "(SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
+                          "('settings', 'models', 'polygonizations', 'polygons', 'descriptors'))",
                           &vv, "reading the schema version"))) {
         /* A writer killed mid-transaction leaves a hot journal (or a WAL
          * needing recovery) that a read-only connection may not replay:
@@ -384,8 +386,26 @@ reopen:;
         }
         goto done;
     }
-    v = (int)(vv >> 32);
-    n_tables = vv & 0xffffffff;
+    /* user_version may be negative (another program's): split by
+     * division, not by a shift of a negative number. */
+    int64_t low = vv & 0xffffffff;
+    v = (int)((vv - low) / 4294967296);
+    n_tables = low >> 3;
+    int own_tables = (int)(low & 7);
+    if (v < 0) {
+        st = fct_error_set(FCT_ERR_DB,
+                           "database '%s' has schema version %d, which no facetdb writes: not a "
+                           "facetdb database, or corrupt",
+                           path, v);
+        goto done;
+    }
+    if (v >= 1 && v <= FCT_DB_SCHEMA_VERSION && own_tables != 5) {
+        st = fct_error_set(FCT_ERR_DB,
+                           "database '%s' says schema version %d but lacks facetdb's tables: not "
+                           "a facetdb database, or corrupt",
+                           path, v);
+        goto done;
+    }
     if (v > FCT_DB_SCHEMA_VERSION) {
         st = fct_error_set(FCT_ERR_VERSION,
                            "database '%s' has schema version %d, newer than this facetdb "

@@ -76,6 +76,36 @@ static void test_open_errors(void)
     CHECK_STR_CONTAINS(fct_last_error(), "schema version 99");
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_VERSION);
 
+    /* Versions no facetdb writes: negative (migrations[-1] was read), or
+     * ours without our tables (a raw "no such table: settings"). */
+    static const struct {
+        const char *name, *sql, *expect;
+    } odd[] = {
+        {"store_negver.db", "CREATE TABLE t(x); PRAGMA user_version = -1", "schema version -1"},
+        {"store_minver.db", "PRAGMA user_version = -2147483648", "schema version -2147483648"},
+        {"store_v1_empty.db", "PRAGMA user_version = 1", "lacks facetdb's tables"},
+        {"store_v1_foreign.db", "CREATE TABLE x(a); PRAGMA user_version = 1",
+         "lacks facetdb's tables"},
+    };
+    for (size_t i = 0; i < sizeof odd / sizeof odd[0]; i++) {
+        tmp_db(path, sizeof path, odd[i].name);
+        sqlite3_open(path, &h);
+        CHECK_EQ_INT(sqlite3_exec(h, odd[i].sql, NULL, NULL, NULL), SQLITE_OK);
+        sqlite3_close(h);
+        for (int ro = 0; ro < 2; ro++) {
+            CHECK_EQ_INT(fct_db_open(&db, path, ro ? FCT_DB_READONLY : FCT_DB_CREATE), FCT_ERR_DB);
+            CHECK_MSG(strstr(fct_last_error(), odd[i].expect), "%s: %s", odd[i].name,
+                      fct_last_error());
+        }
+        sqlite3_open(path, &h); /* left as it was: no schema written */
+        sqlite3_stmt *q = NULL;
+        sqlite3_prepare_v2(h, "SELECT count(*) FROM sqlite_master WHERE name = 'settings'", -1, &q,
+                           NULL);
+        CHECK(q && sqlite3_step(q) == SQLITE_ROW && sqlite3_column_int(q, 0) == 0);
+        sqlite3_finalize(q);
+        sqlite3_close(h);
+    }
+
     /* A writer killed inside its first transaction (index killed while it
      * sets up a new database) leaves a hot rollback journal.  A read-only
      * open used to fail with "read-only"; it replays the journal and sees
