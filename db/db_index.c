@@ -348,14 +348,19 @@ static int trailer_check(trailer *t, int fd, const trailer *want, char *why, siz
         snprintf(why, cap, "belongs to another database");
         return 1;
     }
+    if (t->kind != want->kind) { /* a copy or rename, never out of date */
+        const char *k = fct_desc_kind_name((fct_desc_kind)t->kind);
+        snprintf(why, cap, "is the index of kind %s, not %s", k ? k : "unknown",
+                 fct_desc_kind_name((fct_desc_kind)want->kind));
+        return 1;
+    }
     if (t->payload_size + TRAILER_SIZE != (uint64_t)sb.st_size) {
         snprintf(why, cap, "has the wrong size (truncated or extended)");
         return 1;
     }
     /* Stale before the checksum: a file of another state is rebuilt
      * whatever its bytes hold, so reading it all to say so is waste. */
-    if (t->generation != want->generation || t->n != want->n || t->dim != want->dim ||
-        t->kind != want->kind) {
+    if (t->generation != want->generation || t->n != want->n || t->dim != want->dim) {
         snprintf(why, cap, "is stale (generation %lld, %llu vectors; the database is at %lld, "
                            "%llu vectors)",
                  (long long)t->generation, (unsigned long long)t->n,

@@ -56,6 +56,14 @@ db2=$TMP/other.db
 "$BIN" index "$col" --db "$db2" >/dev/null
 "$BIN" query "$q" --db "$db2" -k 5 --method kdtree >/dev/null 2>&1
 cp "$db2.poly.flann" "$ix";                   kd_query "another database" "other database"
+# Another kind's file of this database: bad, not "stale" with equal numbers.
+"$BIN" query "$q" --db "$db" -k 5 --method kdtree --kind d2 >/dev/null 2>&1
+cp "$db.d2.flann" "$ix"
+run 0 info --db "$db"
+has "$out" '^index poly +kd-forest file is the index of kind d2, not poly: the next kd-tree query rebuilds it$'
+run 0 info --db "$db" --json
+has "$out" '"index_state":\{"poly":"bad",'
+kd_query "is the index of kind d2, not poly" "another kind"
 
 # Stale: the database changed after the file was written.
 cp "$ix" "$TMP/before.flann"
