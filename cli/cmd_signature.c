@@ -24,6 +24,7 @@ const char cmd_signature_usage[] =
 typedef struct out_ctx {
     FILE *fp;
     int json, first;
+    int opened;        /* the JSON array's '[' is out */
     const char *model; /* name printed in the model column */
     int64_t id;        /* 0 for a file */
     fct_db *db;
@@ -33,9 +34,10 @@ typedef struct out_ctx {
 
 static void print_header(out_ctx *o)
 {
-    if (o->json)
+    if (o->json) {
         fputc('[', o->fp);
-    else
+        o->opened = 1;
+    } else
         fprintf(o->fp, "model,id,eps,rank,area,area_share,perimeter,n_vertices,n_holes,"
                        "n_triangles,compactness,elongation,nx,ny,nz,cx,cy,cz\n");
 }
@@ -126,7 +128,7 @@ int cmd_signature(int argc, char **argv)
         default: return cli_option_error("signature", c, argv);
         }
     }
-    out_ctx o = {stdout, json, 1, NULL, 0, NULL, 0, NULL};
+    out_ctx o = {.fp = stdout, .json = json, .first = 1};
     int rc = CLI_FAIL;
     if (db_path) {
         if (optind < argc || (!all && !id) || (all && id))
@@ -179,6 +181,9 @@ int cmd_signature(int argc, char **argv)
         }
         pipeline_model_release(&m);
     }
-    if (json && rc == CLI_OK) printf("]\n");
+    /* Closed on a failure too, once opened: stdout stays one JSON value
+     * (the polygons read before the error), the exit status and stderr say
+     * it is not all. */
+    if (json && o.opened) printf("]\n");
     return rc;
 }

@@ -77,6 +77,24 @@ for s in stored:
     assert all(abs(float(s[k]) - float(f[k])) <= 1e-9 * max(1.0, abs(float(f[k]))) for k in num), (s, f)
 PY
 
+# A database that fails part way: stdout is still one JSON value (the array
+# was left open), the exit status and stderr say it is not all.
+cp "$TMP/s.db" "$TMP/bad.db"
+python3 - "$TMP/bad.db" <<'PY' && ok || bad "could not damage the polygons table"
+import sqlite3, sys
+c = sqlite3.connect(sys.argv[1])
+page = c.execute("PRAGMA page_size").fetchone()[0]
+root = c.execute("SELECT rootpage FROM sqlite_master WHERE name = 'polygons'").fetchone()[0]
+c.close()
+with open(sys.argv[1], "r+b") as f:
+    f.seek((root - 1) * page)
+    f.write(b"\x5a" * page)
+PY
+run 1 signature --db "$TMP/bad.db" --all --format json
+has "$err" "is not a facetdb database or is corrupt"
+python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$TMP/out" && ok \
+  || bad "signature --format json on a damaged database: not JSON: $(head -c 200 "$TMP/out")"
+
 # Options the form does not take are usage errors, not ignored: --eps with
 # --db (the stored thresholds are the database's), --all / --id with MESH.
 run 2 signature --db "$TMP/s.db" --all --eps 0.9
