@@ -420,6 +420,10 @@ reopen:;
                            path);
         goto done;
     }
+    if (v == 0 && !(flags & FCT_DB_CREATE)) { /* before WAL: it would write the file */
+        st = fct_error_set(FCT_ERR_DB, "database '%s' is empty (not indexed yet)", path);
+        goto done;
+    }
     if (!(flags & FCT_DB_READONLY)) {
         /* WAL lets queries read while index writes; it must be switched on
          * outside a transaction, and sticks to the file. */
@@ -434,10 +438,9 @@ reopen:;
     if ((st = fcti_exec(db, "PRAGMA mmap_size = 1073741824", "mapping the file"))) goto done;
     if (v < FCT_DB_SCHEMA_VERSION) {
         if (flags & FCT_DB_READONLY) {
-            st = fct_error_set(v == 0 ? FCT_ERR_DB : FCT_ERR_VERSION,
-                               v == 0 ? "database '%s' is empty (not indexed yet)"
-                                      : "database '%s' has an old schema: open it once for "
-                                        "writing (facetdb index) to upgrade it",
+            st = fct_error_set(FCT_ERR_VERSION,
+                               "database '%s' has an old schema: open it once for writing "
+                               "(facetdb index) to upgrade it",
                                path);
             goto done;
         }

@@ -51,13 +51,14 @@ enum {
  * Open (or with FCT_DB_CREATE create) the database at `path`.  Fails with
  * FCT_ERR_NOTFOUND when the file is missing and CREATE is not given,
  * FCT_ERR_DB when it is not a facetdb database (garbage, another
- * application's SQLite file), FCT_ERR_VERSION when its schema is newer than
- * this build's, FCT_ERR_BUSY when a lock is held past the busy timeout.
- * READONLY works where the file or its folder cannot be written (another
- * user's database, a read-only mount): through the writer's shared-memory
- * file while one is at work, else, with no write-ahead log pending, by
- * reading the file as immutable (a checkpoint by a writer starting
- * meanwhile can then fail the read, never the database).  Free with
+ * application's SQLite file), or is empty (no schema yet) and CREATE is not
+ * given (the file is then left as it is), FCT_ERR_VERSION when its schema
+ * is newer than this build's, FCT_ERR_BUSY when a lock is held past the
+ * busy timeout.  READONLY works where the file or its folder cannot be
+ * written (another user's database, a read-only mount): through the
+ * writer's shared-memory file while one is at work, else, with no
+ * write-ahead log pending, by reading the file as immutable, under an
+ * flock() that facetdb's writers wait for (and it for them).  Free with
  * fct_db_close.
  */
 int fct_db_open(fct_db **out, const char *path, unsigned flags);

@@ -55,6 +55,21 @@ static void test_open_errors(void)
     CHECK_STR_CONTAINS(fct_last_error(), "not a facetdb database or is corrupt");
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_DB);
 
+    /* An empty file is a database only for a caller that may create one
+     * (index); remove used to write the schema into it before failing. */
+    tmp_db(path, sizeof path, "store_empty.db");
+    fp = fopen(path, "wb");
+    fclose(fp);
+    for (int ro = 0; ro < 2; ro++) {
+        CHECK_EQ_INT(fct_db_open(&db, path, ro ? FCT_DB_READONLY : 0), FCT_ERR_DB);
+        CHECK_STR_CONTAINS(fct_last_error(), "is empty (not indexed yet)");
+    }
+    struct stat sb;
+    CHECK(stat(path, &sb) == 0 && sb.st_size == 0);
+    CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
+    fct_db_close(db);
+    db = NULL;
+
     /* Another application's SQLite file. */
     tmp_db(path, sizeof path, "store_foreign.db");
     sqlite3 *h;
