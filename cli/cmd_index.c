@@ -879,9 +879,12 @@ stop:
     uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
     for (uint32_t k = 0; k < nk; k++) {
         fct_db_index *ix = NULL;
-        if (fct_db_index_open(&ix, db, kinds[k], NULL, NULL, 0))
+        char notice[4600];
+        if (fct_db_index_open(&ix, db, kinds[k], NULL, notice, sizeof notice))
             cli_error("cannot build the '%s' index: %s", fct_desc_kind_name(kinds[k]),
                       fct_last_error());
+        else if (strstr(notice, "rebuilt in memory")) /* the save failed (a full disk) */
+            cli_error("warning: %s: queries will rebuild it", notice);
         fct_db_index_free(ix);
     }
     print_summary(counts, updated, walk_errors, S.n, t0, n_threads);
