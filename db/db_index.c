@@ -15,11 +15,13 @@
 
 #include <flann/flann.h>
 
+#include <dirent.h>
 #include <dlfcn.h>
 #include <errno.h>
 #include <math.h>
 #include <fcntl.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -288,8 +290,41 @@ static uint64_t hash_fd(int fd, uint64_t size, int *ok)
 
 /* Write FLANN's file to a temporary name, append the trailer, fsync and
  * rename over the final name: readers see the old file or the new one. */
+/* Remove "<file>.tmp.<pid>" left by processes killed while saving (each
+ * as large as the index) whose pid no longer runs.  A pid reused since is
+ * taken as running: the file stays, never a live writer's.  One directory
+ * scan per save, which rebuilds the whole forest anyway. */
+static void sweep_dead_tmp(const char *file)
+{
+    const char *slash = strrchr(file, '/');
+    char dir[4200];
+    const char *base = slash ? slash + 1 : file;
+    if (slash)
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - file + (slash == file)), file);
+    else
+        snprintf(dir, sizeof dir, ".");
+    size_t nb = strlen(base);
+    DIR *d = opendir(dir);
+    if (!d) return;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        const char *n = e->d_name;
+        if (strncmp(n, base, nb) || strncmp(n + nb, ".tmp.", 5)) continue;
+        char *end;
+        errno = 0;
+        long pid = strtol(n + nb + 5, &end, 10);
+        if (*end || errno || pid <= 0 || pid == (long)getpid()) continue;
+        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
+        char path[4600];
+        snprintf(path, sizeof path, "%s/%s", dir, n);
+        unlink(path);
+    }
+    closedir(d);
+}
+
 static int save(fct_db_index *ix, fct_db *db, const char *file)
 {
+    sweep_dead_tmp(file);
     char tmp[4400];
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", file, (long)getpid());
     int st = 0, fd = -1;

@@ -51,6 +51,16 @@ kd_query "corrupt" "bit-flipped"
 rm -f "$ix";                                  kd_query "is missing" "deleted"
 head -c "$size" /dev/urandom > "$ix";         kd_query "trailer" "garbage"
 
+# Temporary files of killed saves are swept at the next save when their
+# process is gone; a running process's is left alone.
+dead=$(sh -c 'echo $$')
+echo partial > "$ix.tmp.$dead"
+echo partial > "$ix.tmp.$$"
+rm -f "$ix";                                  kd_query "is missing" "deleted, with old temporaries"
+[ ! -e "$ix.tmp.$dead" ] && ok || bad "a dead process's temporary index file was kept"
+[ -e "$ix.tmp.$$" ] && ok || bad "a running process's temporary index file was removed"
+rm -f "$ix.tmp.$$"
+
 # Another database over the same files: its index file is not ours.
 db2=$TMP/other.db
 "$BIN" index "$col" --db "$db2" >/dev/null
