@@ -72,6 +72,10 @@ int cmd_info(int argc, char **argv)
     /* A file present is not a file in use: a stale or damaged one is
      * rebuilt by the next kd-tree query (info used to call it "present"). */
     static const char *const state_word[] = {"missing", "current", "stale", "bad"};
+    /* Each model has a vector of every kind: below this a query scans. */
+    fct_index_opts io;
+    fct_index_opts_default(&io);
+    const uint32_t exact_below = io.exact_below;
     fct_index_file_state state[PIPELINE_MAX_KINDS];
     char why[PIPELINE_MAX_KINDS][256];
     int64_t size[PIPELINE_MAX_KINDS];
@@ -96,8 +100,11 @@ int cmd_info(int argc, char **argv)
         const char *name = fct_desc_kind_name(kinds[k]);
         if (json)
             printf("%s\"%s\":\"%s\"", k ? "," : "", name, state_word[state[k]]);
+        else if (state[k] == FCT_INDEX_FILE_MISSING && in.n_models < exact_below)
+            printf("index %-7s exact scan (fewer than %u models; no index file)\n", name,
+                   exact_below);
         else if (state[k] == FCT_INDEX_FILE_MISSING)
-            printf("index %-7s exact scan (no index file)\n", name);
+            printf("index %-7s kd-forest file missing: the next query builds it\n", name);
         else if (state[k] == FCT_INDEX_FILE_CURRENT)
             printf("index %-7s kd-forest file present and current\n", name);
         else

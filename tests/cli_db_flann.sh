@@ -34,6 +34,9 @@ grep -q "cannot load FLANN ('/nonexistent/libflann.so'.*libflann1.9" "$TMP/err" 
 got=$(FACETDB_FLANN=/nonexistent/libflann.so "$BIN" query "$q" --db "$db" -k 5 --exact \
   | awk 'NR > 1 && NR <= 6 { print $3 }' | tr '\n' ' ')
 [ "$got" = "$want" ] && ok || bad "exact query without FLANN: '$got', want '$want'"
+# No file yet: a collection this small is scanned, and info says why.
+run 0 info --db "$db"
+has "$out" '^index poly +exact scan \(fewer than 2000 models; no index file\)$'
 kd_query "is missing" "first use"
 kd_query none "second use"
 cp "$ix" "$TMP/good.flann"
