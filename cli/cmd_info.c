@@ -34,12 +34,21 @@ int cmd_info(int argc, char **argv)
     fct_db *db = NULL;
     fct_db_info in;
     if (pipeline_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
-    if (fct_db_begin_read(db) || fct_db_info_get(db, &in)) {
+    /* The check first: on a damaged file the summary below fails, and the
+     * check is what tells where the damage is. */
+    int ok = 1;
+    if (fct_db_begin_read(db)) {
         fct_db_close(db);
         return cli_error_last();
     }
-    int ok = !check || fct_db_check(db) == 0;
-    if (!ok) cli_error_last();
+    if (check && fct_db_check(db) != 0) {
+        ok = 0;
+        cli_error_last();
+    }
+    if (fct_db_info_get(db, &in)) {
+        fct_db_close(db);
+        return ok ? cli_error_last() : CLI_FAIL;
+    }
     if (json) {
         printf("{\"path\":");
         cli_json_string(stdout, db_path);

@@ -25,9 +25,13 @@ int fcti_sql_fail(fct_db *db, int rc, const char *what)
                              "database '%s' is locked by another process (waited %d ms): %s",
                              path, db ? db->busy_ms : 0, what);
     case SQLITE_NOTADB:
-    case SQLITE_CORRUPT:
         return fct_error_set(FCT_ERR_DB, "database '%s' is not a facetdb database or is corrupt",
                              path);
+    case SQLITE_CORRUPT: /* the header was sound: damage further in */
+        return fct_error_set(FCT_ERR_DB,
+                             "database '%s' is corrupt (%s: %s); 'facetdb info --check' lists "
+                             "the damage",
+                             path, what, text);
     case SQLITE_NOMEM: return fct_error_set(FCT_ERR_NOMEM, "database '%s': out of memory", path);
     case SQLITE_READONLY:
         return fct_error_set(FCT_ERR_DB, "database '%s' is read-only: %s", path, what);

@@ -91,9 +91,13 @@ with open(sys.argv[1], "r+b") as f:
     f.write(b"\x5a" * page)
 PY
 run 1 signature --db "$TMP/bad.db" --all --format json
-has "$err" "is not a facetdb database or is corrupt"
+has "$err" "is corrupt \(reading polygons: database disk image is malformed\); .facetdb info --check. lists the damage"
 python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$TMP/out" && ok \
   || bad "signature --format json on a damaged database: not JSON: $(head -c 200 "$TMP/out")"
+# The check the message points to reports the damage (info's summary used
+# to fail before the check ran).
+run 1 info --db "$TMP/bad.db" --check
+has "$err" "failed its integrity check"
 
 # Options the form does not take are usage errors, not ignored: --eps with
 # --db (the stored thresholds are the database's), --all / --id with MESH.
