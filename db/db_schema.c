@@ -37,8 +37,16 @@ int fcti_sql_fail(fct_db *db, int rc, const char *what)
         return fct_error_set(FCT_ERR_DB, "database '%s' is read-only: %s", path, what);
     case SQLITE_FULL: return fct_error_set(FCT_ERR_IO, "database '%s': disk full: %s", path, what);
     case SQLITE_IOERR:
-    case SQLITE_CANTOPEN:
+    case SQLITE_CANTOPEN: {
+        /* "disk I/O error" alone hides a full disk or a lost mount. */
+        int e = db && db->h ? sqlite3_system_errno(db->h) : 0;
+        if (e == ENOSPC)
+            return fct_error_set(FCT_ERR_IO, "database '%s': disk full: %s", path, what);
+        if (e)
+            return fct_error_set(FCT_ERR_IO, "database '%s': %s: %s (%s)", path, what, text,
+                                 strerror(e));
         return fct_error_set(FCT_ERR_IO, "database '%s': %s: %s", path, what, text);
+    }
     default: return fct_error_set(FCT_ERR_DB, "database '%s': %s: %s", path, what, text);
     }
 }
@@ -203,7 +211,8 @@ static int exec_retry_busy(fct_db *db, const char *sql, const char *what)
 
 static int migrate(fct_db *db, int from)
 {
-    int st = fcti_exec(db, "BEGIN IMMEDIATE", "starting the schema upgrade");
+    int st = fcti_exec(db, "BEGIN IMMEDIATE",
+                       from == 0 ? "creating the schema" : "starting the schema upgrade");
     if (st) return st;
     /* Re-read under the write lock: another process may have migrated. */
     int v = from;
