@@ -22,7 +22,8 @@
 
 const char cmd_index_usage[] =
     "usage: facetdb index DIR|FILE... --db DB [--labels labels.csv] [--jobs N]\n"
-    "                     [--eps 0.985,0.945,0.905] [--verbose]\n"
+    "                     [--eps 0.985,0.945,0.905] [--batch N] [--max-polygons N]\n"
+    "                     [--verbose]\n"
     "\n"
     "Add every mesh file (.off .ply .obj .stl, any case) under the folders, and the\n"
     "files named, to the shape database DB (created when missing).  Files are known\n"

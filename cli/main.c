@@ -37,6 +37,10 @@ int cli_print_usage(FILE *fp, const char *cmd)
     const cli_command *c = find_command(cmd);
     if (!c) return CLI_USAGE;
     fputs(c->usage, fp);
+    /* Every command keeps git's convention; those with more to say about
+     * it (check, polygonize, sweep, render) say it in their own text. */
+    if (!strstr(c->usage, "Exit status"))
+        fputs("\nExit status: 0 ok, 1 failure, 2 usage error.\n", fp);
     return 0;
 }
 

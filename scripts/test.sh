@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh Debian machine: install what is missing,
 # build (warnings as errors) and run every test with CTest; run each reader's
-# libFuzzer target for 30 s; run the suite under valgrind (no memory error,
+# libFuzzer target and the read-polygonize one for 30 s; run the suite under valgrind (no memory error,
 # no leak); then run the whole suite again under AddressSanitizer +
 # UndefinedBehaviorSanitizer (its CTest summary closes the output).
 #   FCT_NO_SANITIZE=1  skip the sanitizer pass

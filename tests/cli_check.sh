@@ -158,6 +158,11 @@ for cmd in check convert polygonize sweep render synth index query signature lis
 done
 run 2 index -Z
 has "$err" "^facetdb index: unknown option '-Z'"
+# Every command's help states its exit statuses (only four did).
+for cmd in check convert polygonize sweep render synth index query signature list info remove eval; do
+    run 0 help $cmd
+    has "$out" '^Exit status: 0 '
+done
 run 2 query --db
 has "$err" "^facetdb query: option '--db' needs a value"
 run 2 list --json=1 --db x.db
