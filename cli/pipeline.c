@@ -106,6 +106,7 @@ int pipeline_analyse(pipeline_model *m, const char *name, void *data, size_t siz
         if (!m->sig[l]) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
         lv->n_polygons = fct_desc_signature(m->sig[l], n, m->poly[l]);
         lv->polygons = m->sig[l];
+        if (n && !lv->n_polygons) return fct_error_prefix(FCT_ERR_NOMEM, name); /* not "none" */
         if (free_poly) {
             fct_poly_free(m->poly[l]);
             m->poly[l] = NULL;

@@ -97,7 +97,8 @@ static float l1_bounded(const float *a, const float *b, uint32_t dim, float boun
 }
 #endif
 
-float fcti_l1(const float *a, const float *b, uint32_t dim)
+/* L1 distance of two float vectors (the metric every kind uses). */
+static float l1_dist(const float *a, const float *b, uint32_t dim)
 {
     return l1_bounded(a, b, dim, INFINITY);
 }
@@ -171,6 +172,7 @@ int fct_db_index_file(char *buf, size_t cap, const char *db_path, fct_desc_kind 
 {
     const char *name = fct_desc_kind_name(kind);
     if (!name) return fct_error_set(FCT_ERR_INVALID, "unknown descriptor kind %d", (int)kind);
+    if (!db_path || !*db_path) return fct_error_set(FCT_ERR_INVALID, "no database path given");
     int n = snprintf(buf, cap, "%s.%s.flann", db_path, name);
     if (n < 0 || (size_t)n >= cap) return fct_error_set(FCT_ERR_LIMIT, "path too long");
     return 0;
@@ -612,7 +614,7 @@ int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, i
         int seen = 0;
         for (uint32_t j = 0; j < n && !seen; j++) seen = hits[j].row == r;
         if (seen) continue;
-        fct_db_hit h = {v->ids[r], r, fcti_l1(q, v->data + r * v->dim, v->dim)};
+        fct_db_hit h = {v->ids[r], r, l1_dist(q, v->data + r * v->dim, v->dim)};
         insert_hit(hits, &n, k, h);
     }
     /* Short of k distinct models: asking FLANN again would drop the same

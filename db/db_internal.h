@@ -72,7 +72,5 @@ int fcti_autotx_end(fct_db *db, int own, int status);
 /* Number of stored vectors of `kind` (in the open transaction, if any). */
 int fcti_vectors_count(fct_db *db, fct_desc_kind kind, int64_t *count);
 
-/* L1 distance of two float vectors (the metric every kind uses). */
-float fcti_l1(const float *a, const float *b, uint32_t dim);
 
 #endif

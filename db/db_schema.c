@@ -631,12 +631,17 @@ int fcti_setting_set(fct_db *db, const char *key, const char *value)
 
 int fct_db_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found)
 {
+    int dummy;
     if (cap) buf[0] = '\0';
-    return fcti_setting_get(db, key, buf, cap, found);
+    if (!key) return fct_error_set(FCT_ERR_INVALID, "database '%s': no setting key", db->path);
+    return fcti_setting_get(db, key, buf, cap, found ? found : &dummy);
 }
 
 int fct_db_setting_set(fct_db *db, const char *key, const char *value)
 {
+    if (!key || !value)
+        return fct_error_set(FCT_ERR_INVALID, "database '%s': a setting needs a key and a value",
+                             db->path);
     int own, st;
     if ((st = fcti_autotx_begin(db, &own))) return st;
     st = fcti_setting_set(db, key, value);

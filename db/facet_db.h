@@ -110,8 +110,9 @@ int fct_db_params_get(fct_db *db, fct_desc_params *p);
 int fct_db_params_check_set(fct_db *db, const fct_desc_params *p);
 
 /* Free-form settings (key/value text), e.g. "max_polygons".  get sets
- * *found (0 when the key is absent, buf then ""); a value of cap bytes or
- * more is FCT_ERR_LIMIT (buf then "", never a cut value). */
+ * *found (0 when the key is absent, buf then ""; found may be NULL); a
+ * value of cap bytes or more is FCT_ERR_LIMIT (buf then "", never a cut
+ * value).  A NULL key, or a NULL value to set, is FCT_ERR_INVALID. */
 int fct_db_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found);
 int fct_db_setting_set(fct_db *db, const char *key, const char *value);
 
@@ -229,6 +230,11 @@ typedef struct fct_db_info {
     char params_text[512];
     int64_t file_bytes; /* database file (+ WAL) */
 } fct_db_info;
+
+/* Fill *out (caller's struct) from one read of the database (in the open
+ * read transaction, if any).  Cost: five count(*) queries, two of them over
+ * every polygon and vector row (linear in the database), and a stat of
+ * the file and its WAL.  Neither argument may be NULL. */
 int fct_db_info_get(fct_db *db, fct_db_info *out);
 
 /* ------------------------------------------------------------------------ */
@@ -274,6 +280,8 @@ typedef struct fct_index_opts {
     int save;             /* write a rebuilt index file next to the database (1) */
 } fct_index_opts;
 
+/* Set *o (not NULL) to the defaults in the comments above: AUTO, exact
+ * below 2000 vectors, 8 trees, the tuned checks, save on. */
 void fct_index_opts_default(fct_index_opts *o);
 
 typedef struct fct_db_index fct_db_index;
@@ -286,7 +294,8 @@ typedef struct fct_db_index fct_db_index;
  * stale, truncated, corrupt or other-database file is rebuilt (and saved
  * atomically when opts->save and the file's folder is writable) and a
  * one-line reason is written to notice (cap bytes; "" when the file was
- * used as is).  notice may be NULL.  `opts` may be NULL (defaults).
+ * used as is).  notice may be NULL.  `opts` may be NULL (defaults).  The
+ * caller owns *out (fct_db_index_free), which keeps no pointer to `db`.
  */
 int fct_db_index_open(fct_db_index **out, fct_db *db, fct_desc_kind kind,
                       const fct_index_opts *opts, char *notice, size_t notice_cap);

@@ -281,10 +281,14 @@ int fcti_poly_own(const fct_desc_params *p)
 int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input *in)
 {
     int own = fcti_poly_own(p);
-    if (!own && (in->n_poly != p->n_eps || (p->n_eps && !in->poly)))
+    if (!own && in->n_poly != p->n_eps)
         return fct_error_set(FCT_ERR_INVALID,
                              "poly descriptor: %u polygonizations given, parameters expect %u",
                              (unsigned)in->n_poly, (unsigned)p->n_eps);
+    if (!own && p->n_eps && !in->poly)
+        return fct_error_set(FCT_ERR_INVALID,
+                             "poly descriptor: %u polygonizations declared but no array given",
+                             (unsigned)in->n_poly);
     for (uint32_t e = 0; !own && e < p->n_eps; e++) {
         fct_poly_opts r;
         if (!in->poly[e] || fct_poly_mesh(in->poly[e]) != in->mesh)

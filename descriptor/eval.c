@@ -142,6 +142,7 @@ void fct_eval_free(fct_eval_result *r)
 
 int fct_eval_write_matrix(const char *path, const float *dist, uint32_t n)
 {
+    if (!path || !*path) return fct_error_set(FCT_ERR_INVALID, "matrix: no path given");
     FILE *fp = fopen(path, "wb");
     if (!fp) return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
     size_t nn = (size_t)n * n;
@@ -179,6 +180,7 @@ static int name_taken(char *const *names, uint32_t n, const char *s)
 int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uint32_t n_classes,
                        const char *const *class_names, const uint32_t *ids)
 {
+    if (!path || !*path) return fct_error_set(FCT_ERR_INVALID, "cla: no path given");
     for (uint32_t i = 0; i < n; i++)
         if (labels[i] >= n_classes)
             return fct_error_set(FCT_ERR_INVALID, "cla: model %u has class %u of %u",

@@ -44,7 +44,10 @@ typedef struct fct_sig_polygon {
 /* Write the polygons of `p` into out[0 .. min(cap, #regions)) in decreasing
  * order of area (ties by region id, so the order is deterministic) and return
  * the number of regions (which may exceed cap: call with cap 0 to size).
- * O(R log R + n). */
+ * O(R log R + n), with a scratch block of min(cap, R) entries: when that
+ * cannot be allocated it returns 0 with an FCT_ERR_NOMEM message, which a
+ * caller tells from "no regions" by the count at cap 0 (never 0 then).
+ * `p` must not be NULL; `out` may be NULL when cap is 0. */
 uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygonization *p);
 
 /* ------------------------------------------------------------------------ */
@@ -174,7 +177,8 @@ typedef struct fct_eval_result {
  * diagonal is ignored) with class ids labels[i] in [0, n_classes).  Ties in
  * distance are broken by index.  Classes of one model are skipped as
  * queries: their per_class scores are NaN and neither mean counts them.
- * O(n^2 log n). */
+ * The caller owns *out and its arrays (one fct_eval_free); *out is NULL on
+ * failure.  O(n^2 log n). */
 int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *labels, uint32_t n,
                  uint32_t n_classes);
 

@@ -78,7 +78,10 @@ uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygo
     if (cap == 0 || R == 0) return R;
     double total;
     fcti_area_idx *key = fcti_regions_by_area(&v, &total, cap);
-    if (!key) return 0;
+    if (!key) { /* 0 with regions present says it (see the header) */
+        fct_error_set(FCT_ERR_NOMEM, "signature: out of memory sorting %u regions", R);
+        return 0;
+    }
     uint32_t n = R < cap ? R : cap;
     for (uint32_t i = 0; i < n; i++) {
         uint32_t r = key[i].r;

@@ -69,15 +69,6 @@ int fcti_read_ply(fct_mesh **out, const char *data, size_t size);
 int fcti_read_obj(fct_mesh **out, const char *data, size_t size);
 int fcti_read_stl(fct_mesh **out, const char *data, size_t size);
 
-/* Triangulate one polygon face (vertex ids v[0..n), positions pos) into
- * tri (room for 3 (n - 2) ids), skipping triangles that repeat a vertex id;
- * returns the number written.  Uses a fan for convex faces and ear clipping
- * in the Newell-normal projection otherwise.  `scratch` must hold
- * fcti_face_scratch_size(n) bytes. */
-size_t fcti_face_scratch_size(uint32_t n);
-uint32_t fcti_triangulate_polygon(const uint32_t *v, uint32_t n, const double *pos,
-                                  uint32_t *tri, void *scratch);
-
 /* Readers call this now and then with their parse position: when the input
  * is a file mapped by fct_mesh_read, pages already parsed are dropped from
  * memory so peak RSS stays near the size of the mesh, not mesh + file.

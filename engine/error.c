@@ -22,6 +22,7 @@ int fct_error_set(int status, const char *fmt, ...)
 
 int fct_error_prefix(int status, const char *prefix)
 {
+    if (!prefix || !*prefix) return status; /* nothing to add */
     char tmp[sizeof fct_msg];
     size_t n = strlen(prefix);
     if (n > sizeof tmp - 3) n = sizeof tmp - 3;

@@ -65,7 +65,8 @@ int fct_error_set(int status, const char *fmt, ...)
     ;
 
 /* Prefix the current message with "prefix: " (keeps the status).  Returns
- * `status`.  Lets a caller add context (a file name) to a lower error. */
+ * `status`.  Lets a caller add context (a file name) to a lower error.
+ * A NULL or empty prefix leaves the message as it is. */
 int fct_error_prefix(int status, const char *prefix);
 
 /* Clear this thread's message. */
@@ -199,12 +200,13 @@ const char *fct_format_name(fct_format f);
  * Read a mesh file.  `path` "-" reads standard input.  `fmt` FCT_FMT_AUTO
  * picks the format by extension and falls back to sniffing the content when
  * the extension is missing or disagrees with it.  STL vertices are welded by
- * exact position.  On error *out is NULL and the message names the file, the
- * line (text) or byte offset (binary) and the problem: "cannot read 'PATH':
- * line N: ...".  Counts are checked against the bytes left before anything
- * is allocated (FCT_ERR_LIMIT).  A file with no faces fails with
- * FCT_ERR_EMPTY ("N vertices but no faces"); a missing file or a directory
- * with FCT_ERR_IO.  Regular files are memory-mapped and pages already parsed
+ * exact position.  The caller owns *out (fct_mesh_free).  On error *out is
+ * NULL and the message names the file, the line (text) or byte offset
+ * (binary) and the problem: "cannot read 'PATH': line N: ...".  Counts are
+ * checked against the bytes left before anything is allocated
+ * (FCT_ERR_LIMIT).  A file with no faces fails with FCT_ERR_EMPTY ("N
+ * vertices but no faces"); a missing file or a directory with FCT_ERR_IO
+ * ("cannot open 'PATH': No such file or directory").  Regular files are memory-mapped and pages already parsed
  * are released as reading goes.  O(file size); what each reader accepts is
  * in docs/formats.md.
  */
@@ -477,12 +479,17 @@ enum {
  * quadratically with a polygon's size.  NGONS skips that: its mesh has the
  * faces of BRIDGE but no triangles (n_triangles 0 unless every face is a
  * triangle), which is all the OFF, OBJ and PLY writers read, and is O(P_s)
- * plus the bridging of holes.  *out is NULL on failure. */
+ * plus the bridging of holes.  The caller owns *out (fct_mesh_free); it is
+ * NULL on failure. */
 int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int colors);
 
 /* ------------------------------------------------------------------------ */
 /* Generated meshes (tests, samples, benchmarks)                             */
 /* ------------------------------------------------------------------------ */
+
+/* Each fct_gen_* makes a new mesh the caller owns (fct_mesh_free), or
+ * returns FCT_ERR_INVALID (counts out of range), FCT_ERR_LIMIT or
+ * FCT_ERR_NOMEM.  `out` must not be NULL. */
 
 /* Axis-aligned box [-sx/2,sx/2] x ... centred at the origin, each side split
  * into an n x n grid of quads, two triangles each: 12 n^2 triangles, closed

@@ -162,7 +162,8 @@ void fct_mesh_free(fct_mesh *m)
     free(m);
 }
 
-size_t fcti_face_scratch_size(uint32_t n)
+/* Bytes of scratch triangulate_polygon needs for a face of n vertices. */
+static size_t face_scratch_size(uint32_t n)
 {
     return (size_t)n * 2 * sizeof(double) + 2 * sizeof(uint32_t);
 }
@@ -183,8 +184,13 @@ static uint32_t fan(const uint32_t *v, uint32_t n, uint32_t *tri)
     return k;
 }
 
-uint32_t fcti_triangulate_polygon(const uint32_t *v, uint32_t n, const double *pos,
-                                  uint32_t *tri, void *scratch)
+/* Triangulate one polygon face (vertex ids v[0..n), positions pos) into
+ * tri (room for 3 (n - 2) ids), skipping triangles that repeat a vertex id;
+ * returns the number written.  Uses a fan for convex faces and ear clipping
+ * in the Newell-normal projection otherwise.  `scratch` must hold
+ * face_scratch_size(n) bytes. */
+static uint32_t triangulate_polygon(const uint32_t *v, uint32_t n, const double *pos,
+                                    uint32_t *tri, void *scratch)
 {
     if (n < 3) return 0;
     if (n == 3) return fan(v, n, tri);
@@ -351,7 +357,7 @@ static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint3
     m->face_offsets = fcti_malloc_array((size_t)n_faces + 1, sizeof(uint32_t));
     m->triangles = fcti_malloc_array(n_tri, 3 * sizeof(uint32_t));
     m->tri_face = fcti_malloc_array(n_tri, sizeof(uint32_t));
-    scratch = malloc(fcti_face_scratch_size(max_size));
+    scratch = malloc(face_scratch_size(max_size));
     if (!m->face_offsets || !m->triangles || !m->tri_face || !scratch) {
         rc = fct_error_set(FCT_ERR_NOMEM, "out of memory");
         goto done;
@@ -360,7 +366,7 @@ static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint3
     for (uint32_t f = 0; f < n_faces; f++) {
         uint32_t s = face_sizes[f];
         m->face_offsets[f] = off;
-        uint32_t nt = fcti_triangulate_polygon(indices + off, s, m->positions,
+        uint32_t nt = triangulate_polygon(indices + off, s, m->positions,
                                                m->triangles + 3 * (size_t)k, scratch);
         if (nt == 0) m->n_dropped_faces++;
         for (uint32_t i = 0; i < nt; i++) m->tri_face[k + i] = f;

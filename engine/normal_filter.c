@@ -13,7 +13,8 @@
 #include <math.h>
 #include <string.h>
 
-double fcti_tri_cross(const fct_mesh *m, uint32_t t, double c[3])
+/* Triangle t's cross product into c; returns its length (twice the area). */
+static double tri_cross(const fct_mesh *m, uint32_t t, double c[3])
 {
     fcti_tri_cross_raw(m, t, c);
     return fcti_norm3(c);
@@ -24,7 +25,7 @@ uint32_t fcti_face_normals(const fct_mesh *m, double *n)
     uint32_t degenerate = 0;
     for (uint32_t t = 0; t < m->n_triangles; t++) {
         double c[3];
-        double len = fcti_tri_cross(m, t, c);
+        double len = tri_cross(m, t, c);
         double *o = n + 3 * (size_t)t;
         if (len > 0 && isfinite(len)) {
             o[0] = c[0] / len;
@@ -55,7 +56,7 @@ void fcti_filter_normals(const fct_mesh *m, const uint32_t *twins, double *n, do
             const double *nt0 = n + 3 * (size_t)t;
             double *o = tmp + 3 * (size_t)t;
             double c[3];
-            double a = 0.5 * fcti_tri_cross(m, t, c);
+            double a = 0.5 * tri_cross(m, t, c);
             if (!(a > 0) || !isfinite(a)) {
                 o[0] = nt0[0];
                 o[1] = nt0[1];
@@ -69,7 +70,7 @@ void fcti_filter_normals(const fct_mesh *m, const uint32_t *twins, double *n, do
                 uint32_t j = fct_he_face(tw);
                 const double *nj = n + 3 * (size_t)j;
                 double cj[3];
-                double aj = 0.5 * fcti_tri_cross(m, j, cj);
+                double aj = 0.5 * tri_cross(m, j, cj);
                 if (!(aj > 0) || !isfinite(aj)) continue;
                 double w = aj * sim_weight(nt0, nj);
                 s[0] += w * nj[0];

@@ -73,9 +73,6 @@ static inline void fcti_tri_cross_raw(const fct_mesh *m, uint32_t t, double c[3]
     c[2] = u[0] * w[1] - u[1] * w[0];
 }
 
-/* The same into c; returns its length (twice the area). */
-double fcti_tri_cross(const fct_mesh *m, uint32_t t, double c[3]);
-
 /* Unit face normals of m's triangles into n (3 per triangle); a triangle of
  * zero (or non-finite) area gets (0,0,0).  Returns the number of degenerate
  * triangles. */
@@ -121,10 +118,6 @@ int fcti_fit_planes(fct_polygonization *p);
  * also the output polygons' vector areas. */
 int fcti_place_vertices(fct_polygonization *p);
 
-/* Eigen-decomposition of the symmetric 3x3 matrix A (row-major; only the
- * upper triangle is read) by cyclic Jacobi rotations: eigenvalues ascending
- * in w[0..2], unit eigenvectors as the columns of V (row-major). */
-void fcti_sym3_eigen(const double A[9], double w[3], double V[9]);
 
 /* Vector area (half the sum of p_i x p_{i+1}) of the closed loop of `n`
  * points given by vertex ids `ids` into `pos` (3 doubles per vertex),

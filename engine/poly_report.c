@@ -47,6 +47,7 @@ static int region_stats(const fct_polygonization *p, fct_poly_report *rep)
 
 int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep)
 {
+    if (!rep) return fct_error_set(FCT_ERR_INVALID, "report: no output struct");
     memset(rep, 0, sizeof *rep);
     if (!p) return fct_error_set(FCT_ERR_INVALID, "report: no polygonization");
     const fct_poly_opts *o = &p->opts;

@@ -73,7 +73,9 @@ int fct_image_write_png(const fct_image *img, const char *path);
 int fct_image_png_memory(const fct_image *img, uint8_t **buf, size_t *len);
 
 /* Decode an 8-bit or 16-bit PNG (grey, RGB, with or without alpha, palette;
- * alpha is composited over white) into a new RGB image. */
+ * alpha is composited over white) into a new RGB image, which the caller
+ * frees with fct_image_free.  *out is NULL on failure; a NULL path is
+ * FCT_ERR_INVALID. */
 int fct_image_read_png(fct_image **out, const char *path);
 
 /* ------------------------------------------------------------------------ */
@@ -195,8 +197,8 @@ int fct_render_file_png(const char *path, double eps, uint32_t width, uint32_t h
  * cells as large as the largest picture, `pad` pixels between cells,
  * captions at integer `text_scale` (>= 1).  `captions` and any entry of it
  * may be NULL; `title` may be NULL.  Background from `bg` (NULL = white).
- * The result is a new image.  On failure *out is NULL: FCT_ERR_INVALID when
- * n is 0 or a picture is NULL, FCT_ERR_LIMIT when the grid would be over
+ * The result is a new image (fct_image_free).  On failure *out is NULL:
+ * FCT_ERR_INVALID when n is 0, imgs is NULL or a picture is NULL, FCT_ERR_LIMIT when the grid would be over
  * FCT_IMAGE_MAX_SIDE on a side, as a large `pad` or `text_scale` (with a
  * caption or title to draw) makes it.
  */

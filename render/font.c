@@ -175,7 +175,7 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
                    const uint8_t bg[3])
 {
     *out = NULL;
-    if (n == 0) return fct_error_set(FCT_ERR_INVALID, "grid: no pictures");
+    if (n == 0 || !imgs) return fct_error_set(FCT_ERR_INVALID, "grid: no pictures");
     if (cols == 0 || cols > n) cols = n;
     if (pad < 0) pad = 0;
     if (text_scale < 1) text_scale = 1;

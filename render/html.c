@@ -222,6 +222,10 @@ int fct_html_eval_write(FILE *fp, const char *title, uint32_t n_cols,
                         const char *const *cells, const fct_html_row *rows, uint32_t n_rows)
 {
     if (n_rows && !rows) return fct_error_set(FCT_ERR_INVALID, "html: no rows");
+    /* Checked before the page starts, as results_write checks its cards. */
+    for (uint32_t r = 0; r < n_rows; r++)
+        if (rows[r].n_results && !rows[r].results)
+            return fct_error_set(FCT_ERR_INVALID, "html: row %u has no result cards", r);
     fct_html_begin(fp, title ? title : "facetdb eval", "leave-one-out retrieval by class");
     if (n_cols) {
         fct_html_heading(fp, "Scores per class");

@@ -195,6 +195,7 @@ int fct_image_png_memory(const fct_image *img, uint8_t **buf, size_t *len)
 int fct_image_read_png(fct_image **out, const char *path)
 {
     *out = NULL;
+    if (!path || !*path) return fct_error_set(FCT_ERR_INVALID, "png: no path given");
     FILE *fp = fopen(path, "rb");
     if (!fp) return fct_error_set(FCT_ERR_IO, "cannot read '%s': %s", path, strerror(errno));
     char msg[128] = "";

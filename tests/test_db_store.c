@@ -364,6 +364,13 @@ static void test_roundtrip(void)
     CHECK_STR_CONTAINS(fct_last_error(), "'max_polygons' is 8 bytes long");
     CHECK_EQ_INT(fct_db_setting_get(db, "no such key", sb, sizeof sb, &found), 0);
     CHECK(found == 0 && sb[0] == '\0');
+    CHECK_EQ_INT(fct_db_setting_set(db, "max_polygons", "64"), 0);
+    CHECK_EQ_INT(fct_db_setting_get(db, "max_polygons", sb, sizeof sb, NULL), 0); /* found NULL */
+    CHECK(!strcmp(sb, "64"));
+    /* A NULL key was stored as a row (SQLite's PRIMARY KEY takes NULL). */
+    CHECK_EQ_INT(fct_db_setting_set(db, NULL, "v"), FCT_ERR_INVALID);
+    CHECK_EQ_INT(fct_db_setting_set(db, "k", NULL), FCT_ERR_INVALID);
+    CHECK_EQ_INT(fct_db_setting_get(db, NULL, sb, sizeof sb, &found), FCT_ERR_INVALID);
     fct_db_close(db);
 
     /* A damaged generation counter is named, not read as 0. */

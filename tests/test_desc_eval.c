@@ -147,6 +147,10 @@ static void test_bad_input(void)
     CHECK(r == NULL);
     CHECK(fct_eval_new(&r, d, lab, 2, 2) == FCT_ERR_INVALID); /* no class of two */
     CHECK_STR_CONTAINS(fct_last_error(), "two");
+    /* No path is refused, not passed to fopen (it printed '(null)'). */
+    CHECK_EQ_INT(fct_eval_write_matrix(NULL, d, 2), FCT_ERR_INVALID);
+    CHECK_EQ_INT(fct_eval_write_cla(NULL, lab, 2, 2, NULL, NULL), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "no path");
     fct_eval_free(NULL);
 }
 

@@ -289,6 +289,10 @@ static void test_poly_input_checks(void)
     CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &other), FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "of another mesh");
     fct_mesh_free(m2);
+    /* One declared, no array: said so (it read "1 given, parameters expect 1"). */
+    fct_desc_input no_array = {m, he, 1, NULL};
+    CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &no_array), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "1 polygonizations declared but no array given");
     /* Parameters out of range are refused before anything is written.  A
      * d2_bins that wrapped the combo dimension to 10 once let the poly
      * blocks write 282 floats into a 10-float buffer (ASan); 40 thresholds

@@ -882,6 +882,17 @@ static void test_bad_arguments(void)
     o.place = FCT_PLACE_LSQ;
     o.lsq_weight = 0;
     CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), FCT_ERR_INVALID);
+    /* The report's output struct is checked before it is cleared. */
+    o = opts_eps(0.9);
+    CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), 0);
+    CHECK_EQ_INT(fct_poly_report_get(p, NULL), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "no output struct");
+    fct_poly_free(p);
+    /* A NULL or empty prefix leaves the message whole. */
+    fct_error_set(FCT_ERR_IO, "base message");
+    CHECK_EQ_INT(fct_error_prefix(FCT_ERR_IO, NULL), FCT_ERR_IO);
+    CHECK_EQ_INT(fct_error_prefix(FCT_ERR_IO, ""), FCT_ERR_IO);
+    CHECK(!strcmp(fct_last_error(), "base message"));
     fct_poly_free(NULL);
     fct_halfedge_free(he);
     fct_mesh_free(m);

@@ -296,6 +296,26 @@ static void test_grid_refuses_cleanly(void)
     fct_image_free(p);
 }
 
+/* Arrays the comments promise to check are checked, before anything is
+ * written: a NULL picture array, a row without its result cards, no path. */
+static void test_missing_arrays(void)
+{
+    fct_image *g = (fct_image *)1;
+    CHECK_EQ_INT(fct_image_grid(&g, NULL, NULL, 1, 0, 2, 1, NULL, NULL), FCT_ERR_INVALID);
+    CHECK(g == NULL);
+    fct_image *png = (fct_image *)1;
+    CHECK_EQ_INT(fct_image_read_png(&png, NULL), FCT_ERR_INVALID);
+    CHECK(png == NULL);
+    FILE *fp = tmpfile();
+    CHECK(fp != NULL);
+    if (!fp) return;
+    const fct_html_row rows[1] = {{"class", NULL, NULL, 2}};
+    CHECK_EQ_INT(fct_html_eval_write(fp, "t", 0, NULL, 0, NULL, rows, 1), FCT_ERR_INVALID);
+    CHECK_STR_CONTAINS(fct_last_error(), "row 0 has no result cards");
+    CHECK_EQ_INT(ftell(fp), 0);
+    fclose(fp);
+}
+
 FCT_TESTS(TEST(test_fill_rect_extremes), TEST(test_blit_extremes), TEST(test_blit_onto_itself),
           TEST(test_text_size_saturates), TEST(test_text_draw_extremes),
-          TEST(test_grid_refuses_cleanly))
+          TEST(test_grid_refuses_cleanly), TEST(test_missing_arrays))
