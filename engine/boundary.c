@@ -71,6 +71,23 @@ int fcti_walk_loops(fct_polygonization *p, fcti_walk *w, const uint32_t *marks, 
             w->cap_loops = cap;
         }
         p->loop_offsets[w->nl++] = (uint32_t)w->pos;
+        /* A triangle whose three half-edges are all boundary marks (listed
+         * together: growth marks a dequeued triangle's edges in order) is a
+         * one-triangle region, the commonest region on finely curved
+         * meshes, and its loop is its corners in order: the walk below
+         * would step h0, h0 + 1, h0 + 2 with no rotation.  Their seen bits
+         * can stay clear: the marks are skipped here, and no other loop
+         * walk enters another region's half-edges. */
+        if (h0 % 3u == 0 && i + 2 < n && marks[i + 1] == h0 + 1 && marks[i + 2] == h0 + 2) {
+            if (w->pos + 3 > end)
+                return fct_error_set(FCT_ERR_INVALID,
+                                     "boundary walk of region %u: inconsistent twins", rr);
+            uint32_t *lv = p->loop_verts + w->pos;
+            lv[0] = tris[h0], lv[1] = tris[h0 + 1], lv[2] = tris[h0 + 2];
+            w->pos += 3;
+            i += 2;
+            continue;
+        }
         uint32_t h = h0;
         do {
             if (w->pos >= end || BIT(seen, h))
