@@ -221,15 +221,9 @@ static int fast_normal(const double C[9], const double n0[3], double x[3], doubl
  * the covariance's two nonzero eigenvalues have product |cross|^2 / 3 and
  * sum T (the squared distances to c), so lambda1 / lambda2 >= D / T^2 and
  * the test below keeps this path far from the general path's 1e-9 cut. */
-static int three_point_normal(const fct_polygonization *p, uint32_t r, const double c[3],
-                              double x[3])
+static int three_point_normal(const double *a, const double *b, const double *e,
+                              const double c[3], double x[3])
 {
-    const double *pos = p->mesh->positions;
-    uint32_t l0 = p->region_loops[r];
-    if (p->region_loops[r + 1] != l0 + 1) return 0;
-    const uint32_t *ids = p->loop_verts + p->loop_offsets[l0];
-    const double *a = pos + 3 * (size_t)ids[0], *b = pos + 3 * (size_t)ids[1],
-                 *e = pos + 3 * (size_t)ids[2];
     double T = 0.0;
     for (int k = 0; k < 3; k++) {
         double da = a[k] - c[k], db = b[k] - c[k], de = e[k] - c[k];
@@ -286,13 +280,31 @@ static void covariance_normal(const fct_polygonization *p, uint32_t r, const dou
 
 static void fit_one(fct_polygonization *p, uint32_t r)
 {
-    double s[3] = {0, 0, 0};
-    uint32_t n = 0;
-    region_points(p, r, NULL, s, &n);
-    double c[3] = {s[0] / n, s[1] / n, s[2] / n};
     const double *mn = p->normal + 3 * (size_t)r;
-    double nr[3];
-    if (!(n == 3 && three_point_normal(p, r, c, nr))) covariance_normal(p, r, c, mn, nr);
+    double c[3], nr[3];
+    uint32_t l0 = p->region_loops[r], a0 = p->loop_offsets[l0];
+    if (p->region_loops[r + 1] == l0 + 1 && p->loop_offsets[l0 + 1] - a0 == 3) {
+        /* One loop of three corners (a one-triangle region, most regions on
+         * finely curved meshes): its points are loaded once, for the
+         * centroid and the plane, instead of by region_points' general
+         * loop.  Same sums in the same order (from 0, as there). */
+        const double *pos = p->mesh->positions;
+        const uint32_t *ids = p->loop_verts + a0;
+        const double *a = pos + 3 * (size_t)ids[0], *b = pos + 3 * (size_t)ids[1],
+                     *e = pos + 3 * (size_t)ids[2];
+        for (int k = 0; k < 3; k++) {
+            double s = 0.0;
+            s += a[k], s += b[k], s += e[k];
+            c[k] = s / 3u;
+        }
+        if (!three_point_normal(a, b, e, c, nr)) covariance_normal(p, r, c, mn, nr);
+    } else {
+        double s[3] = {0, 0, 0};
+        uint32_t n = 0;
+        region_points(p, r, NULL, s, &n);
+        c[0] = s[0] / n, c[1] = s[1] / n, c[2] = s[2] / n;
+        covariance_normal(p, r, c, mn, nr);
+    }
     if (nr[0] * mn[0] + nr[1] * mn[1] + nr[2] * mn[2] < 0) nr[0] = -nr[0], nr[1] = -nr[1], nr[2] = -nr[2];
     double *pl = p->plane + 4 * (size_t)r;
     pl[0] = nr[0], pl[1] = nr[1], pl[2] = nr[2];
