@@ -137,7 +137,10 @@ static int within_dist(const grow_acc *g, const tri_geo *u, double dmax)
 static void finish_region(fct_polygonization *p, uint32_t r, const grow_acc *g)
 {
     p->area[r] = 0.5 * g->area;
-    double l = fcti_norm3(g->va);
+    /* One triangle (most regions on finely curved meshes): va is its cross
+     * product (up to the sign of a zero) and area that product's length,
+     * fcti_norm3 of the same terms (or 0 with va zeroed): no second root. */
+    double l = g->n == 1 ? g->area : fcti_norm3(g->va);
     double uc[3] = {0.0, 0.0, 0.0};
     if (!(g->area > 0)) {
         const fct_mesh *m = p->mesh;
@@ -242,7 +245,9 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                 n_skipped++;
                 continue;
             }
-            if ((rc = reserve_regions(p, &st->cap, nr + 1))) goto done;
+            /* The capacity test inline: most regions are a triangle or two,
+             * and a call per region cost more than their sums. */
+            if (nr + 1 > st->cap && (rc = reserve_regions(p, &st->cap, nr + 1))) goto done;
             uint32_t r = nr++;
             const double nb[3] = {gs.n[0], gs.n[1], gs.n[2]};
             grow_acc g;
