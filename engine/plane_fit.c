@@ -26,8 +26,10 @@
 
 /* Eigen-decomposition of the symmetric 3x3 matrix A (row-major; only the
  * upper triangle is read) by cyclic Jacobi rotations: eigenvalues ascending
- * in w[0..2], unit eigenvectors as the columns of V (row-major). */
-static void sym3_eigen(const double A[9], double w[3], double V[9])
+ * in w[0..2], unit eigenvectors as the columns of V (row-major).  Out of
+ * line: it is the rare path, and inlined into covariance_normal it cost the
+ * common one 23 instructions per triangle on the bunny (callgrind). */
+static __attribute__((noinline)) void sym3_eigen(const double A[9], double w[3], double V[9])
 {
     double a[3][3] = {{A[0], A[1], A[2]}, {A[1], A[4], A[5]}, {A[2], A[5], A[8]}};
     double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -256,7 +258,7 @@ static void covariance_normal(const fct_polygonization *p, uint32_t r, const dou
     double C[9] = {0};
     uint32_t n = 0;
     region_points(p, r, c, C, &n);
-    double w[3], V[9] = {0}; /* the fast path fills column 0 only (and then no other is read) */
+    double w[3], V[9];
     if (fast_normal(C, mn, nr, w) && w[1] - w[0] > 1e-9 * w[2]) {
         V[0] = nr[0], V[3] = nr[1], V[6] = nr[2]; /* only column 0 is used below */
     } else {
