@@ -294,7 +294,8 @@ typedef struct fct_db_index fct_db_index;
  * stale, truncated, corrupt or other-database file is rebuilt (and saved
  * atomically when opts->save and the file's folder is writable) and a
  * one-line reason is written to notice (cap bytes; "" when the file was
- * used as is).  notice may be NULL.  `opts` may be NULL (defaults).  The
+ * used as is), ending in "rebuilt", or in "rebuilt in memory" when the file
+ * could not be saved (index warns on that).  notice may be NULL.  `opts` may be NULL (defaults).  The
  * caller owns *out (fct_db_index_free), which keeps no pointer to `db`.
  */
 int fct_db_index_open(fct_db_index **out, fct_db *db, fct_desc_kind kind,
