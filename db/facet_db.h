@@ -295,8 +295,9 @@ typedef struct fct_db_index fct_db_index;
  * atomically when opts->save and the file's folder is writable) and a
  * one-line reason is written to notice (cap bytes; "" when the file was
  * used as is), ending in "rebuilt", or in "rebuilt in memory" when the file
- * could not be saved (index warns on that).  notice may be NULL.  `opts` may be NULL (defaults).  The
- * caller owns *out (fct_db_index_free), which keeps no pointer to `db`.
+ * could not be saved (index warns on that).  notice may be NULL.  `opts`
+ * may be NULL (defaults).  The caller owns *out (fct_db_index_free), which
+ * keeps no pointer to `db`.
  */
 int fct_db_index_open(fct_db_index **out, fct_db *db, fct_desc_kind kind,
                       const fct_index_opts *opts, char *notice, size_t notice_cap);

@@ -206,9 +206,9 @@ const char *fct_format_name(fct_format f);
  * checked against the bytes left before anything is allocated
  * (FCT_ERR_LIMIT).  A file with no faces fails with FCT_ERR_EMPTY ("N
  * vertices but no faces"); a missing file or a directory with FCT_ERR_IO
- * ("cannot open 'PATH': No such file or directory").  Regular files are memory-mapped and pages already parsed
- * are released as reading goes.  O(file size); what each reader accepts is
- * in docs/formats.md.
+ * ("cannot open 'PATH': No such file or directory").  Regular files are
+ * memory-mapped and pages already parsed are released as reading goes.
+ * O(file size); what each reader accepts is in docs/formats.md.
  */
 int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt);
 

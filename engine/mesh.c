@@ -367,7 +367,7 @@ static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint3
         uint32_t s = face_sizes[f];
         m->face_offsets[f] = off;
         uint32_t nt = triangulate_polygon(indices + off, s, m->positions,
-                                               m->triangles + 3 * (size_t)k, scratch);
+                                          m->triangles + 3 * (size_t)k, scratch);
         if (nt == 0) m->n_dropped_faces++;
         for (uint32_t i = 0; i < nt; i++) m->tri_face[k + i] = f;
         k += nt;

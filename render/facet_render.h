@@ -198,9 +198,10 @@ int fct_render_file_png(const char *path, double eps, uint32_t width, uint32_t h
  * captions at integer `text_scale` (>= 1).  `captions` and any entry of it
  * may be NULL; `title` may be NULL.  Background from `bg` (NULL = white).
  * The result is a new image (fct_image_free).  On failure *out is NULL:
- * FCT_ERR_INVALID when n is 0, imgs is NULL or a picture is NULL, FCT_ERR_LIMIT when the grid would be over
- * FCT_IMAGE_MAX_SIDE on a side, as a large `pad` or `text_scale` (with a
- * caption or title to draw) makes it.
+ * FCT_ERR_INVALID when n is 0, imgs is NULL or a picture is NULL,
+ * FCT_ERR_LIMIT when the grid would be over FCT_IMAGE_MAX_SIDE on a side,
+ * as a large `pad` or `text_scale` (with a caption or title to draw) makes
+ * it.
  */
 int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *const *captions,
                    uint32_t n, uint32_t cols, int pad, int text_scale, const char *title,
