@@ -82,28 +82,6 @@ static __attribute__((noinline)) void sym3_eigen(const double A[9], double w[3],
     }
 }
 
-void fcti_loop_vector_area(const double *pos, const uint32_t *ids, uint32_t n,
-                           const double origin[3], double va[3])
-{
-    va[0] = va[1] = va[2] = 0.0;
-    if (n < 3) return;
-    const double *q = pos + 3 * (size_t)ids[n - 1];
-    double b[3] = {q[0] - origin[0], q[1] - origin[1], q[2] - origin[2]};
-    for (uint32_t i = 0; i < n; i++) {
-        const double *x = pos + 3 * (size_t)ids[i];
-        double c[3] = {x[0] - origin[0], x[1] - origin[1], x[2] - origin[2]};
-        va[0] += b[1] * c[2] - b[2] * c[1];
-        va[1] += b[2] * c[0] - b[0] * c[2];
-        va[2] += b[0] * c[1] - b[1] * c[0];
-        b[0] = c[0];
-        b[1] = c[1];
-        b[2] = c[2];
-    }
-    va[0] *= 0.5;
-    va[1] *= 0.5;
-    va[2] *= 0.5;
-}
-
 void fcti_plane_basis(const double n[3], double u[3], double v[3])
 {
     /* Cross with the axis least aligned with n. */
@@ -325,7 +303,7 @@ static void outer_first(fct_polygonization *p, uint32_t r, uint32_t *scratch)
     for (uint32_t l = l0; l < l1; l++) {
         double va[3];
         uint32_t a = p->loop_offsets[l], b = p->loop_offsets[l + 1];
-        fcti_loop_vector_area(p->mesh->positions, p->loop_verts + a, b - a, o, va);
+        fcti_loop_vector_area(p->mesh->positions, p->loop_verts + a, b - a, o, va, NULL);
         double s = fabs(va[0] * n[0] + va[1] * n[1] + va[2] * n[2]);
         if (s > best_a) best_a = s, best = l;
     }

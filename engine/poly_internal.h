@@ -118,12 +118,41 @@ int fcti_fit_planes(fct_polygonization *p);
  * also the output polygons' vector areas. */
 int fcti_place_vertices(fct_polygonization *p);
 
-
 /* Vector area (half the sum of p_i x p_{i+1}) of the closed loop of `n`
  * points given by vertex ids `ids` into `pos` (3 doubles per vertex),
- * computed relative to `origin` for accuracy. */
-void fcti_loop_vector_area(const double *pos, const uint32_t *ids, uint32_t n,
-                           const double origin[3], double va[3]);
+ * computed relative to `origin` for accuracy.  When `sum` is not NULL the
+ * points' coordinates are also added to it, in loop order, so a caller
+ * wanting their mean reads them once.  Inline because placement calls it
+ * once per loop: out of line, a call per one-triangle region with `sum`
+ * tested per point cost 2.6 % more instructions in the four phases on the
+ * dragon than a copy of the loop in vertex_place.c (callgrind); inlined,
+ * the same as the copy. */
+static inline void fcti_loop_vector_area(const double *pos, const uint32_t *ids, uint32_t n,
+                                         const double origin[3], double va[3], double *sum)
+{
+    va[0] = va[1] = va[2] = 0.0;
+    if (n < 3) {
+        for (uint32_t i = 0; sum && i < n; i++)
+            for (int k = 0; k < 3; k++) sum[k] += pos[3 * (size_t)ids[i] + k];
+        return;
+    }
+    const double *q = pos + 3 * (size_t)ids[n - 1];
+    double b[3] = {q[0] - origin[0], q[1] - origin[1], q[2] - origin[2]};
+    for (uint32_t i = 0; i < n; i++) {
+        const double *x = pos + 3 * (size_t)ids[i];
+        if (sum) sum[0] += x[0], sum[1] += x[1], sum[2] += x[2];
+        double c[3] = {x[0] - origin[0], x[1] - origin[1], x[2] - origin[2]};
+        va[0] += b[1] * c[2] - b[2] * c[1];
+        va[1] += b[2] * c[0] - b[0] * c[2];
+        va[2] += b[0] * c[1] - b[1] * c[0];
+        b[0] = c[0];
+        b[1] = c[1];
+        b[2] = c[2];
+    }
+    va[0] *= 0.5;
+    va[1] *= 0.5;
+    va[2] *= 0.5;
+}
 
 /* Orthonormal u, v with u x v = n (n unit). */
 void fcti_plane_basis(const double n[3], double u[3], double v[3]);

@@ -61,40 +61,14 @@ static int poly_areas(fct_polygonization *p)
         va[0] = va[1] = va[2] = c[0] = c[1] = c[2] = 0.0;
         uint32_t l0 = p->region_loops[r], l1 = p->region_loops[r + 1];
         uint32_t a = p->loop_offsets[l0], b = p->loop_offsets[l1];
-        if (l1 == l0 + 1 && b - a >= 3) {
-            /* One loop (nearly every region; on finely curved meshes most
-             * have three or four corners): its vertices are read once for
-             * both sums instead of once per pass and a call.  The same
-             * terms in the same order as fcti_loop_vector_area and the
-             * general path below, so the same bits. */
-            const uint32_t *ids = p->loop_verts + a;
-            const uint32_t n = b - a;
-            const double *q = p->vertices + 3 * (size_t)ids[n - 1];
-            double e[3] = {q[0] - o[0], q[1] - o[1], q[2] - o[2]}, s[3] = {0.0, 0.0, 0.0};
-            for (uint32_t i = 0; i < n; i++) {
-                const double *x = p->vertices + 3 * (size_t)ids[i];
-                double d[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]};
-                s[0] += e[1] * d[2] - e[2] * d[1];
-                s[1] += e[2] * d[0] - e[0] * d[2];
-                s[2] += e[0] * d[1] - e[1] * d[0];
-                e[0] = d[0], e[1] = d[1], e[2] = d[2];
-                for (int k = 0; k < 3; k++) c[k] += x[k];
-            }
-            for (int k = 0; k < 3; k++) {
-                va[k] += 0.5 * s[k];
-                c[k] /= n;
-            }
-            p->poly_area[r] = fcti_norm3(va);
-            continue;
-        }
+        /* The loop vertices are summed in the same pass as the vector area
+         * (in loop order, which is their order in loop_verts): one read. */
         for (uint32_t l = l0; l < l1; l++) {
             double lv[3];
             uint32_t la = p->loop_offsets[l], lb = p->loop_offsets[l + 1];
-            fcti_loop_vector_area(p->vertices, p->loop_verts + la, lb - la, o, lv);
+            fcti_loop_vector_area(p->vertices, p->loop_verts + la, lb - la, o, lv, c);
             va[0] += lv[0], va[1] += lv[1], va[2] += lv[2];
         }
-        for (uint32_t i = a; i < b; i++)
-            for (int k = 0; k < 3; k++) c[k] += p->vertices[3 * (size_t)p->loop_verts[i] + k];
         for (int k = 0; k < 3; k++) c[k] = b > a ? c[k] / (b - a) : o[k];
         p->poly_area[r] = fcti_norm3(va);
     }

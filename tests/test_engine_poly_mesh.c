@@ -269,7 +269,7 @@ static void test_folded_polygon_keeps_orientation(void)
     for (uint32_t r = 0; r < 4; r++) { /* loop vector area against the plane */
         double va[3], o[3] = {0, 0, 0};
         uint32_t a = p->loop_offsets[p->region_loops[r]];
-        fcti_loop_vector_area(p->vertices, p->loop_verts + a, 3, o, va);
+        fcti_loop_vector_area(p->vertices, p->loop_verts + a, 3, o, va, NULL);
         const double *n = p->plane + 4 * r;
         folded += va[0] * n[0] + va[1] * n[1] + va[2] * n[2] < 0;
     }
