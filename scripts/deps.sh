@@ -4,11 +4,12 @@
 #   scripts/deps.sh test    the above plus what the test suite uses:
 #                           chromium (HTML page test), libcgal-demo (CGAL's
 #                           mesh corpus), clang + libFuzzer runtime (fuzz smoke),
-#                           valgrind (leak check), xmllint (SVG well-formedness)
+#                           valgrind (leak check), xmllint (SVG well-formedness),
+#                           python3 (the CLI tests' JSON, CSV and SQLite checks)
 set -euo pipefail
 want=(gcc make cmake libsqlite3-dev libflann-dev libpng-dev)
 if [ "${1:-build}" = test ]; then
-  want+=(chromium libcgal-demo clang libclang-rt-14-dev valgrind libxml2-utils)
+  want+=(chromium libcgal-demo clang libclang-rt-14-dev valgrind libxml2-utils python3)
 fi
 missing=()
 for p in "${want[@]}"; do
