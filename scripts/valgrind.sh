@@ -39,10 +39,12 @@ chmod +x "$wrap"
 one() { # one NAME COMMAND...: run, print "NAME rc seconds", keep the output
     local name=$1 t0 rc
     shift
-    t0=$(date +%s.%N)
+    t0=$(date +%s%N)
     "$@" >"$bd/vg/$name.out" 2>&1
     rc=$?
-    printf '%-28s rc=%-3s %6.1fs\n' "$name" "$rc" "$(echo "$(date +%s.%N) - $t0" | bc)"
+    # Nanoseconds in bash arithmetic: bc is not on a fresh Debian.
+    local ds=$(( ($(date +%s%N) - t0) / 100000000 ))
+    printf '%-28s rc=%-3s %4d.%ds\n' "$name" "$rc" $((ds / 10)) $((ds % 10))
 }
 export -f one
 export bd

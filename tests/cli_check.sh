@@ -65,7 +65,11 @@ run 0 check --json "$TMP/open.off"
 has "$out" '"genus": null'
 has "$out" '"volume": null'
 has "$out" '"border_loops": 1,'
-if command -v python3 >/dev/null; then
+# python3 is a test dependency (scripts/deps.sh test): without it these
+# checks used to pass by being skipped.
+if ! command -v python3 >/dev/null; then
+    bad "python3 is missing: run scripts/deps.sh test"
+else
     run 0 check --json "$TMP/tet_in.off"
     if python3 -c 'import json,sys; d=json.load(sys.stdin); sys.exit(0 if d["triangles"]==4 and d["volume"]<0 else 1)' <"$TMP/out"; then ok; else bad "json does not parse or is wrong: $out"; fi
     # A file name that is not UTF-8 still gives valid JSON (U+FFFD for each
