@@ -292,6 +292,17 @@ static uint64_t hash_fd(int fd, uint64_t size, int *ok)
 
 /* Write FLANN's file to a temporary name, append the trailer, fsync and
  * rename over the final name: readers see the old file or the new one. */
+/* The folder of `file` into dir: "." for a bare name, "/" for one at the
+ * root. */
+static void file_dir(const char *file, char *dir, size_t cap)
+{
+    const char *slash = strrchr(file, '/');
+    if (!slash)
+        snprintf(dir, cap, ".");
+    else
+        snprintf(dir, cap, "%.*s", (int)(slash - file + (slash == file)), file);
+}
+
 /* Remove "<file>.tmp.<pid>" left by processes killed while saving (each
  * as large as the index) whose pid no longer runs.  A pid reused since is
  * taken as running: the file stays, never a live writer's.  One directory
@@ -299,12 +310,9 @@ static uint64_t hash_fd(int fd, uint64_t size, int *ok)
 static void sweep_dead_tmp(const char *file)
 {
     const char *slash = strrchr(file, '/');
-    char dir[4200];
     const char *base = slash ? slash + 1 : file;
-    if (slash)
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - file + (slash == file)), file);
-    else
-        snprintf(dir, sizeof dir, ".");
+    char dir[4200];
+    file_dir(file, dir, sizeof dir);
     size_t nb = strlen(base);
     DIR *d = opendir(dir);
     if (!d) return;
@@ -483,11 +491,7 @@ int fct_db_index_file_state(fct_db *db, fct_desc_kind kind, fct_index_file_state
 static int dir_writable(const char *file)
 {
     char dir[4200];
-    snprintf(dir, sizeof dir, "%s", file);
-    char *slash = strrchr(dir, '/');
-    if (!slash) return access(".", W_OK) == 0;
-    if (slash == dir) slash[1] = '\0';
-    else *slash = '\0';
+    file_dir(file, dir, sizeof dir);
     return access(dir, W_OK) == 0;
 }
 
