@@ -3,7 +3,6 @@
 #include "facet_engine.h"
 
 #include <errno.h>
-#include <float.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
@@ -96,12 +95,11 @@ int cli_parse_doubles(const char *s, double *out, int cap)
     if (!s || !*s) return -1;
     for (;;) {
         char *end;
-        errno = 0;
         double v = strtod(p, &end);
-        /* Underflow is the nearest double (1e-400 is 0, as in awk or
-         * Python); only overflow is refused, with the non-finite. */
-        if (end == p || !isfinite(v) || (errno == ERANGE && fabs(v) > DBL_MIN) || n >= cap)
-            return -1;
+        /* ERANGE is not tested: an overflow returns HUGE_VAL, infinite and
+         * refused below, and an underflow the nearest double (1e-400 is 0,
+         * as in awk or Python). */
+        if (end == p || !isfinite(v) || n >= cap) return -1;
         out[n++] = v + 0.0; /* -0 (or -1e-400) is 0 */
         if (*end == '\0') return n;
         if (*end != ',') return -1;
