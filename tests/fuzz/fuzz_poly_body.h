@@ -81,8 +81,15 @@ static int fct_fuzz_poly_run(const fct_mesh *m, const fct_halfedge *he, const fc
     for (int mode = FCT_POLYMESH_BRIDGE; mode <= FCT_POLYMESH_TRIANGULATE; mode++) {
         rc = fct_poly_to_mesh(&out, p, mode, mode);
         if (rc) {
-            /* allowed only when there is nothing to write */
-            FUZZ_REQUIRE(out == NULL && r.n_polygons == 0, "fct_poly_to_mesh failed with polygons");
+            /* Allowed only when there is nothing to write, or when the
+             * placed vertices themselves lie outside the range every mesh
+             * must have (an input just wide enough whose output collapses
+             * below FCT_EXTENT_MIN: writing it would give a file facetdb
+             * refuses to read; found by fuzz_poly). */
+            int out_of_range = rc == FCT_ERR_INVALID &&
+                               fct_mesh_check_range(v.vertices, v.n_vertices) != 0;
+            FUZZ_REQUIRE(out == NULL && (r.n_polygons == 0 || out_of_range),
+                         "fct_poly_to_mesh failed with polygons");
             continue;
         }
         FUZZ_REQUIRE(out != NULL, "fct_poly_to_mesh gave no mesh");
