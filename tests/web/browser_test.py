@@ -356,15 +356,26 @@ def read_glb(data):
     return {"triangles": tri, "vertices": verts, "index_sum": isum, "position_sum": psum, "color_sum": csum}
 
 
-# The page's own parser (web/viewer.js, as the page loads it) on URL.
+# The page's own parser (web/viewer.js, as the page loads it) on the bytes
+# the expression {source} gives: the sums read_glb makes, or the Error's message.
 PAGE_GLB = """(async () => {{ const m = await import('/static/viewer.js');
-    const g = m.parseGLB(await (await fetch({url})).arrayBuffer());
+    let g;
+    try {{ g = m.parseGLB({source}); }} catch (e) {{ return {{error: e.message}}; }}
     let isum = 0, psum = 0, csum = 0;
     for (const i of g.indices) isum += i;
     for (const p of g.positions) psum += p;
     if (g.colors) for (const c of g.colors) csum += c;
     return {{triangles: g.triangles, vertices: g.vertices, index_sum: isum, position_sum: psum, color_sum: csum}};
 }})()"""
+
+
+def js_fetched(url):
+    return f"await (await fetch({json.dumps(url)})).arrayBuffer()"
+
+
+def js_bytes(data):
+    b64 = json.dumps(base64.b64encode(data).decode("ascii"))
+    return f"Uint8Array.from(atob({b64}), c => c.charCodeAt(0)).buffer"
 
 
 def glb_bytes(gltf, blob):
@@ -426,21 +437,9 @@ def grid_glbs():
     return {"wide": wide, "interleaved": interleaved}
 
 
-# The page's parser on bytes given in base64: its sums, or the Error's message.
-PAGE_GLB_BYTES = """(async () => {{ const m = await import('/static/viewer.js');
-    const buf = Uint8Array.from(atob({b64}), c => c.charCodeAt(0)).buffer;
-    let g;
-    try {{ g = m.parseGLB(buf); }} catch (e) {{ return {{error: e.message}}; }}
-    let isum = 0, psum = 0, csum = 0;
-    for (const i of g.indices) isum += i;
-    for (const p of g.positions) psum += p;
-    if (g.colors) for (const c of g.colors) csum += c;
-    return {{triangles: g.triangles, vertices: g.vertices, index_sum: isum, position_sum: psum, color_sum: csum}};
-}})()"""
-
-# A viewer of its own (outside the page's views) showing the base64 bytes.
-PAGE_VIEWER_BYTES = """(async () => {{ const m = await import('/static/viewer.js');
-    const buf = Uint8Array.from(atob({b64}), c => c.charCodeAt(0)).buffer;
+# A viewer of its own (outside the page's views) showing the bytes of {source}.
+PAGE_VIEWER = """(async () => {{ const m = await import('/static/viewer.js');
+    const buf = {source};
     const host = document.createElement('div'); host.className = 'viewer'; host.id = 'test-viewer';
     document.getElementById('main').prepend(host);
     const v = m.createViewer(host, {{label: 'test grid'}});
@@ -459,7 +458,7 @@ def check_parser(b, webgl):
     """The page's parser on layouts and damage facetdb's writer may not produce."""
     files = grid_glbs()
     for name, data in files.items():
-        got = b.js(PAGE_GLB_BYTES.format(b64=json.dumps(base64.b64encode(data).decode("ascii"))))
+        got = b.js(PAGE_GLB.format(source=js_bytes(data)))
         want = read_glb(data)
         what = {"wide": "a .glb with 32-bit indices", "interleaved": "an interleaved, unindexed .glb"}[name]
         ok(same_mesh(got, want), f"the page reads {what} ({want['vertices']} vertices)",
@@ -468,11 +467,11 @@ def check_parser(b, webgl):
            "a file that is not glTF": (b"solid cube\nfacet normal 0 0 1\n", "not a binary glTF"),
            "an index past the vertices": (files["wide"][:-4] + struct.pack("<I", 999999), "past its")}
     for what, (data, words) in bad.items():
-        got = b.js(PAGE_GLB_BYTES.format(b64=json.dumps(base64.b64encode(data).decode("ascii"))))
+        got = b.js(PAGE_GLB.format(source=js_bytes(data)))
         msg = got.get("error", "")
         ok(msg and (words is None or words in msg), f"the parser refuses {what} with a message", str(got)[:300])
     if webgl:
-        shown = b.js(PAGE_VIEWER_BYTES.format(b64=json.dumps(base64.b64encode(files["wide"]).decode("ascii"))))
+        shown = b.js(PAGE_VIEWER.format(source=js_bytes(files["wide"])))
         ok(shown and shown.get("vertices") == 67600, "the viewer takes 67600 vertices (32-bit indices)", str(shown))
         b.wait("document.getElementById('test-viewer').dataset.state !== 'loading'", "the test viewer")
         px = check_drawn(b, "#test-viewer canvas", "32-bit index view")
@@ -616,7 +615,7 @@ def run(args, base, mesh, expect, tmp, screenshot):
         status, glb = http(urllib.parse.urljoin(base, glb_path))
         ok(status == 200 and glb[:4] == b"glTF", f"GET {glb_path}", f"HTTP {status}")
         mine = read_glb(glb)
-        theirs = b.js(PAGE_GLB.format(url=json.dumps(glb_path)))
+        theirs = b.js(PAGE_GLB.format(source=js_fetched(glb_path)))
         ok(same_mesh(theirs, mine), f"the page reads mesh.glb as the test does ({mine['triangles']} triangles)",
            f"page {theirs}, test {mine}")
         state = viewer_state(b, 'model-viewer', "the 3D view", 60)
