@@ -33,6 +33,13 @@ foreach(src ${CLI_TESTS})
     ENVIRONMENT "FCT_SHARED_DATA=${FCT_SHARED_DATA};FCT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;FCT_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
 
+# The web page (web/) in headless Chromium against tests/web/mock_server.py,
+# which answers the HTTP API with this facetdb. Skipped (77) without chromium
+# or python3-websocket.
+add_test(NAME web_page COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_test.py --mock
+         --facetdb $<TARGET_FILE:facetdb>)
+set_tests_properties(web_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 if(FCT_FUZZ)
   add_subdirectory(fuzz)
 endif()
