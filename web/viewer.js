@@ -18,7 +18,11 @@ const GLB_MAGIC = 0x46546c67; // "glTF"
 const CHUNK_JSON = 0x4e4f534a;
 const CHUNK_BIN = 0x004e4942;
 const COMPONENTS = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4 };
-const COMPONENT_BYTES = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
+const TYPED = {
+  5120: Int8Array, 5121: Uint8Array, 5122: Int16Array, 5123: Uint16Array, 5125: Uint32Array, 5126: Float32Array,
+};
+const NORMALIZE = { 5120: 127, 5121: 255, 5122: 32767, 5123: 65535 };
+const GREY = [0.72, 0.74, 0.78];
 
 /** Parse a .glb. Returns {positions: Float32Array (xyz), colors: Float32Array
  *  (rgb) | null, indices: Uint32Array (three per triangle), triangles,
@@ -53,14 +57,17 @@ export function parseGLB(buffer) {
 
   const accessors = gltf.accessors || [];
   const views = gltf.bufferViews || [];
-  // One accessor as a flat Float64Array (numbers exact for every type here).
+  // One accessor as a flat typed array: a view of the file when its
+  // elements are packed and aligned (facetdb writes them so), a copy
+  // otherwise; normalised integers become floats in [-1, 1].
   function read(index, what) {
     const acc = accessors[index];
     if (!acc) throw new Error(`glTF: ${what} names accessor ${index}, which does not exist`);
     if (acc.sparse) throw new Error(`glTF: accessor ${index} (${what}) is sparse, which this viewer does not read`);
     const comps = COMPONENTS[acc.type];
-    const size = COMPONENT_BYTES[acc.componentType];
-    if (!comps || !size) throw new Error(`glTF: accessor ${index} (${what}) has type ${acc.type}/${acc.componentType}`);
+    const Typed = TYPED[acc.componentType];
+    if (!comps || !Typed) throw new Error(`glTF: accessor ${index} (${what}) has type ${acc.type}/${acc.componentType}`);
+    const size = Typed.BYTES_PER_ELEMENT;
     const count = acc.count;
     if (!Number.isInteger(count) || count < 0) throw new Error(`glTF: accessor ${index} (${what}) has count ${count}`);
     const view = views[acc.bufferView];
@@ -73,27 +80,35 @@ export function parseGLB(buffer) {
     if (viewEnd > bin.byteLength || (count > 0 && start + stride * (count - 1) + elem > viewEnd)) {
       throw new Error(`glTF: accessor ${index} (${what}) reads past the end of its buffer view`);
     }
-    const out = new Float64Array(count * comps);
-    const get = {
-      5120: (o) => bin.getInt8(o), 5121: (o) => bin.getUint8(o),
-      5122: (o) => bin.getInt16(o, true), 5123: (o) => bin.getUint16(o, true),
-      5125: (o) => bin.getUint32(o, true), 5126: (o) => bin.getFloat32(o, true),
-    }[acc.componentType];
-    for (let i = 0, k = 0; i < count; i++) {
-      const base = start + i * stride;
-      for (let c = 0; c < comps; c++) out[k++] = get(base + c * size);
+    let out;
+    const at = bin.byteOffset + start;
+    if (stride === elem && at % size === 0) {
+      out = new Typed(bin.buffer, at, count * comps);
+    } else {
+      out = new Typed(count * comps);
+      const get = {
+        5120: (o) => bin.getInt8(o), 5121: (o) => bin.getUint8(o),
+        5122: (o) => bin.getInt16(o, true), 5123: (o) => bin.getUint16(o, true),
+        5125: (o) => bin.getUint32(o, true), 5126: (o) => bin.getFloat32(o, true),
+      }[acc.componentType];
+      for (let i = 0, k = 0; i < count; i++) {
+        const base = start + i * stride;
+        for (let c = 0; c < comps; c++) out[k++] = get(base + c * size);
+      }
     }
-    if (acc.normalized) {
-      const scale = { 5120: 127, 5121: 255, 5122: 32767, 5123: 65535 }[acc.componentType] || 1;
-      for (let i = 0; i < out.length; i++) out[i] = Math.max(out[i] / scale, -1);
+    if (acc.normalized && NORMALIZE[acc.componentType]) {
+      const scale = NORMALIZE[acc.componentType];
+      const f = new Float32Array(out.length);
+      for (let i = 0; i < out.length; i++) f[i] = Math.max(out[i] / scale, -1);
+      out = f;
     }
     return { data: out, comps, count };
   }
 
-  const pos = [];
-  const col = [];
-  const idx = [];
-  let base = 0;
+  // Every triangle primitive, checked, then copied into one mesh.
+  const prims = [];
+  let nv = 0;
+  let ni = 0;
   let anyColor = false;
   (gltf.meshes || []).forEach((mesh, mi) => {
     (mesh.primitives || []).forEach((prim, pi) => {
@@ -112,34 +127,38 @@ export function parseGLB(buffer) {
         if (c.count !== p.count || c.comps < 3) throw new Error(`glTF: ${where} COLOR_0 does not match POSITION`);
         anyColor = true;
       }
-      for (let i = 0; i < p.count; i++) {
-        pos.push(p.data[3 * i], p.data[3 * i + 1], p.data[3 * i + 2]);
-        if (c) col.push(c.data[c.comps * i], c.data[c.comps * i + 1], c.data[c.comps * i + 2]);
-        else col.push(0.72, 0.74, 0.78);
-      }
+      let ix = null;
       if (prim.indices !== undefined) {
-        const ix = read(prim.indices, `${where} indices`);
+        ix = read(prim.indices, `${where} indices`);
         if (ix.comps !== 1) throw new Error(`glTF: ${where} indices are not SCALAR`);
-        const m = ix.count - (ix.count % 3);
-        for (let i = 0; i < m; i++) {
-          const v = ix.data[i];
-          if (v >= p.count) throw new Error(`glTF: ${where} index ${i} is ${v}, past its ${p.count} vertices`);
-          idx.push(base + v);
-        }
-      } else {
-        for (let i = 0; i < p.count - (p.count % 3); i++) idx.push(base + i);
       }
-      base += p.count;
+      const n = ix ? ix.count - (ix.count % 3) : p.count - (p.count % 3);
+      for (let i = 0; ix && i < n; i++) {
+        if (ix.data[i] >= p.count) throw new Error(`glTF: ${where} index ${i} is ${ix.data[i]}, past its ${p.count} vertices`);
+      }
+      prims.push({ p, c, ix, n });
+      nv += p.count;
+      ni += n;
     });
   });
-  if (idx.length === 0) throw new Error('glTF: the file holds no triangles');
-  return {
-    positions: new Float32Array(pos),
-    colors: anyColor ? new Float32Array(col) : null,
-    indices: new Uint32Array(idx),
-    triangles: idx.length / 3,
-    vertices: base,
-  };
+  if (ni === 0) throw new Error('glTF: the file holds no triangles');
+  const positions = new Float32Array(3 * nv);
+  const colors = anyColor ? new Float32Array(3 * nv) : null;
+  const indices = new Uint32Array(ni);
+  let vb = 0;
+  let ib = 0;
+  for (const { p, c, ix, n } of prims) {
+    positions.set(p.data, 3 * vb);
+    if (colors) {
+      for (let i = 0; i < p.count; i++) {
+        for (let k = 0; k < 3; k++) colors[3 * (vb + i) + k] = c ? c.data[c.comps * i + k] : GREY[k];
+      }
+    }
+    for (let i = 0; i < n; i++) indices[ib + i] = vb + (ix ? ix.data[i] : i);
+    vb += p.count;
+    ib += n;
+  }
+  return { positions, colors, indices, triangles: ni / 3, vertices: nv };
 }
 
 /** Area-weighted vertex normals of an indexed triangle mesh. */
@@ -150,7 +169,9 @@ function vertexNormals(pos, idx) {
     const ux = pos[b] - pos[a], uy = pos[b + 1] - pos[a + 1], uz = pos[b + 2] - pos[a + 2];
     const vx = pos[c] - pos[a], vy = pos[c + 1] - pos[a + 1], vz = pos[c + 2] - pos[a + 2];
     const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-    for (const v of [a, b, c]) { nrm[v] += nx; nrm[v + 1] += ny; nrm[v + 2] += nz; }
+    nrm[a] += nx; nrm[a + 1] += ny; nrm[a + 2] += nz;
+    nrm[b] += nx; nrm[b + 1] += ny; nrm[b + 2] += nz;
+    nrm[c] += nx; nrm[c + 1] += ny; nrm[c + 2] += nz;
   }
   for (let i = 0; i < nrm.length; i += 3) {
     const l = Math.hypot(nrm[i], nrm[i + 1], nrm[i + 2]) || 1;
