@@ -351,7 +351,11 @@ function startUpload(file) {
   const update = () => {
     if (state.upload === u && onSearch()) renderUpload();
   };
-  const body = { method: 'POST', body: file, headers: { 'Content-Type': 'application/octet-stream' } };
+  // The mesh as the form field 'mesh': its file name reaches the server,
+  // whose answer and messages then name the user's file.
+  const form = new FormData();
+  form.append('mesh', file, file.name);
+  const body = { method: 'POST', body: form };
   options.set('format', ext);
   getJSON(`/api/query?${options}`, body)
     .then((a) => { u.answer = a; }, (e) => { u.answerError = e.message; })

@@ -97,8 +97,17 @@ def http(url, data=None, ctype="application/octet-stream"):
         raise Fatal(f"{url}: {getattr(e, 'reason', e)}") from e
 
 
-def api_json(base, path, data=None):
-    status, body = http(urllib.parse.urljoin(base, path), data)
+def form(filename, data):
+    """(body, content type) of a multipart form whose field 'mesh' is the
+    file FILENAME holding DATA: what the page sends."""
+    boundary = "facetdb-test-" + os.urandom(12).hex()
+    head = (f'--{boundary}\r\nContent-Disposition: form-data; name="mesh"; filename="{filename}"\r\n'
+            "Content-Type: application/octet-stream\r\n\r\n").encode("utf-8")
+    return head + data + f"\r\n--{boundary}--\r\n".encode("ascii"), f"multipart/form-data; boundary={boundary}"
+
+
+def api_json(base, path, data=None, ctype="application/octet-stream"):
+    status, body = http(urllib.parse.urljoin(base, path), data, ctype)
     try:
         return status, json.loads(body)
     except ValueError:
@@ -248,8 +257,11 @@ class Browser:
         if not found:
             raise Fatal(f"{selector} has no option {value!r}")
 
-    def screenshot(self, path):
-        data = self.call("Page.captureScreenshot", format="png")["data"]
+    def screenshot(self, path, scale=0.75):
+        """The viewport as PNG, scaled (the docs want a small file)."""
+        size = self.js("[window.innerWidth, window.innerHeight]")
+        data = self.call("Page.captureScreenshot", format="png",
+                         clip={"x": 0, "y": 0, "width": size[0], "height": size[1], "scale": scale})["data"]
         with open(path, "wb") as f:
             f.write(base64.b64decode(data))
 
@@ -504,10 +516,12 @@ def check_drawn(b, sel, what):
 
 def run(args, base, mesh, expect, tmp, screenshot):
     # The server's own answers, which the page must show.
-    with open(mesh, "rb") as f:
-        mesh_bytes = f.read()
+    upload = os.path.join(tmp, "query-" + os.path.basename(mesh))
+    shutil.copyfile(mesh, upload)
+    with open(upload, "rb") as f:
+        body, ctype = form(os.path.basename(upload), f.read())
     fmt = os.path.splitext(mesh)[1][1:].lower()
-    status, answer = api_json(base, f"/api/query?k={K}&format={fmt}", mesh_bytes)
+    status, answer = api_json(base, f"/api/query?k={K}&format={fmt}", body, ctype)
     if not ok(status == 200 and answer.get("results"), "the API answers the query mesh",
               f"HTTP {status}: {answer}"):
         raise Fatal("no answer to compare the page with")
@@ -530,8 +544,6 @@ def run(args, base, mesh, expect, tmp, screenshot):
         print(f"note: WebGL is {'available' if webgl else 'NOT available'} in this Chromium")
 
         # --- upload through the file input ---
-        upload = os.path.join(tmp, "query-" + os.path.basename(mesh))
-        shutil.copyfile(mesh, upload)
         b.set_files("#mesh-file", [upload])
         b.wait(f"document.querySelectorAll('#results-grid .card').length > 0 || "
                f"document.getElementById('query-status').classList.contains('is-error')",
@@ -564,7 +576,7 @@ def run(args, base, mesh, expect, tmp, screenshot):
             b.js("window.scrollTo(0, 0)")
             time.sleep(0.3)
             b.screenshot(screenshot)
-            ok(os.path.getsize(screenshot) > 20000, f"screenshot {screenshot}")
+            ok(os.path.getsize(screenshot) > 20000, f"screenshot {screenshot} ({os.path.getsize(screenshot)} bytes)")
 
         # --- click a result: query by it ---
         pick = b.js("(() => { const c = document.querySelectorAll('#results-grid .card')[1];"
@@ -688,7 +700,7 @@ def run(args, base, mesh, expect, tmp, screenshot):
         with open(bad, "w", encoding="ascii") as f:
             f.write("this is not a mesh\n")
         with open(bad, "rb") as f:
-            status, err = api_json(base, "/api/query?format=off", f.read())
+            status, err = api_json(base, "/api/query?format=off", *form("broken.off", f.read()))
         ok(status == 400 and err.get("error"), "the API refuses a broken mesh with 400", f"HTTP {status}: {err}")
         b.set_files("#mesh-file", [bad])
         text = b.wait("document.getElementById('query-status').classList.contains('is-error') && "
