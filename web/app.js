@@ -641,6 +641,11 @@ async function loadInfo() {
 }
 
 function wire() {
+  // The skip link must not change the hash: the hash is the route.
+  document.querySelector('.skip').addEventListener('click', (e) => {
+    e.preventDefault();
+    $('main').focus();
+  });
   const input = $('mesh-file');
   input.addEventListener('change', () => {
     const f = input.files && input.files[0];

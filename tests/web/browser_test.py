@@ -241,6 +241,13 @@ class Browser:
         self.call("Input.dispatchMouseEvent", type="mouseWheel", x=c["x"], y=c["y"], deltaX=0,
                   deltaY=delta_y)
 
+    def key(self, key, code, vk, text=None, modifiers=0):
+        """Press and release one key (to the focused element); MODIFIERS 8: Shift."""
+        self.call("Input.dispatchKeyEvent", type="keyDown", key=key, code=code, windowsVirtualKeyCode=vk,
+                  modifiers=modifiers, **({"text": text} if text else {}))
+        self.call("Input.dispatchKeyEvent", type="keyUp", key=key, code=code, windowsVirtualKeyCode=vk,
+                  modifiers=modifiers)
+
     def set_files(self, selector, paths):
         root = self.call("DOM.getDocument", depth=1)["root"]["nodeId"]
         node = self.call("DOM.querySelector", nodeId=root, selector=selector)["nodeId"]
@@ -644,6 +651,12 @@ def run(args, base, mesh, expect, tmp, screenshot):
                 zoomed = b.js(CANVAS_PIXELS.format(sel="#model-viewer canvas"))
                 ok(zoomed["n"] > turned["n"] * 1.1, "the wheel zooms in",
                    f"{turned['n']} -> {zoomed['n']} model pixels")
+                b.js("document.querySelector('#model-viewer canvas').focus()")
+                for _ in range(4):
+                    b.key("ArrowLeft", "ArrowLeft", 37)
+                time.sleep(0.3)
+                keyed = b.js(CANVAS_PIXELS.format(sel="#model-viewer canvas"))
+                ok(keyed["hash"] != zoomed["hash"], "the arrow keys turn the model")
         else:
             ok(state == "fallback", "without WebGL the model page shows the thumbnail", state)
 
@@ -734,6 +747,16 @@ def run(args, base, mesh, expect, tmp, screenshot):
             width = b.js("[document.documentElement.scrollWidth, window.innerWidth]")
             ok(b.js(NO_OVERFLOW), f"360 px wide: {what} does not overflow", f"scrollWidth {width[0]} > {width[1]}")
         b.call("Emulation.clearDeviceMetricsOverride")
+
+        b.js("location.hash = '#/browse'")
+        b.wait("!document.getElementById('view-browse').hidden", "the browse view")
+        b.js("document.querySelector('.brand').focus()")
+        b.key("Tab", "Tab", 9, modifiers=8)
+        ok(b.js("document.activeElement.classList.contains('skip')"), "the skip link comes first in the Tab order",
+           b.js("document.activeElement.outerHTML.slice(0, 80)"))
+        b.key("Enter", "Enter", 13, "\r")
+        ok(b.js("location.hash === '#/browse' && document.activeElement === document.getElementById('main')"),
+           "the skip link moves the focus to the content and keeps the view", b.js("location.hash"))
 
         errors = b.page_errors()
         ok(not errors, "no script error or refused resource on the page", "; ".join(errors[:5]))
