@@ -286,6 +286,7 @@ export function createViewer(host, options = {}) {
       img.alt = options.label ? `${options.label} (picture)` : 'picture of the model';
       img.width = 256;
       img.height = 256;
+      img.addEventListener('error', () => img.remove(), { once: true }); // the message alone, not a broken icon
       host.prepend(img);
     }
   }
