@@ -13,17 +13,7 @@ option(FCT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(FCT_BUILD_TESTS "Build the test suite" ON)
 option(FCT_BUILD_BENCH "Build the benchmarks" ON)
 option(FCT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
-
-# POSIX interfaces (clock_gettime, getopt_long, pthreads, fileno) on top of C11.
-add_compile_definitions(_GNU_SOURCE)
-add_compile_options(-Wall -Wextra -Wpedantic)
-if(FCT_WERROR)
-  add_compile_options(-Werror)
-endif()
-if(FCT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
+option(FCT_DEBUG_CHECKS "Assert internal invariants (FCT_ASSERT; always on in Debug builds)" OFF)
 
 # ---- dependencies (Debian packages) ---------------------------------------
 find_package(Threads REQUIRED)
@@ -63,35 +53,71 @@ if(NOT PNG_FOUND)
   message(FATAL_ERROR "libpng not found: install the Debian package 'libpng-dev'")
 endif()
 
+# ---- options every facetdb target takes ----------------------------------
+# One INTERFACE target carries them, linked privately by each target below,
+# so options are set per target and reach no foreign code.
+add_library(facet_options INTERFACE)
+# POSIX interfaces (clock_gettime, getopt_long, pthreads, fileno) on top of C11.
+target_compile_definitions(facet_options INTERFACE _GNU_SOURCE
+  $<$<OR:$<CONFIG:Debug>,$<BOOL:${FCT_DEBUG_CHECKS}>>:FCT_DEBUG_CHECKS=1>)
+target_compile_options(facet_options INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${FCT_WERROR}>:-Werror>)
+if(FCT_SANITIZE)
+  target_compile_options(facet_options INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(facet_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# ---- the version, written once (project() above) -------------------------
+configure_file(${PROJECT_SOURCE_DIR}/include/facet_version.h.in
+               ${PROJECT_BINARY_DIR}/include/facet_version.h @ONLY)
+
 # ---- modules ---------------------------------------------------------------
 # Each module folder is one library; its sources are globbed so a new source
-# file needs no edit here.
-file(GLOB ENGINE_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/engine/*.c)
-add_library(facet_engine STATIC ${ENGINE_SRC})
-target_include_directories(facet_engine PUBLIC ${CMAKE_SOURCE_DIR}/engine)
-target_link_libraries(facet_engine PUBLIC ${MATH_LIBRARY})
+# file needs no edit here.  The public headers, one per module, live in
+# include/ and are the only ones a library exposes; a module's internal
+# headers stay in its folder (PRIVATE).  fct_add_module(NAME DIR) builds
+# libNAME from DIR/*.c.
+function(fct_add_module name dir)
+  file(GLOB src CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.c)
+  add_library(${name} STATIC ${src})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                            ${PROJECT_BINARY_DIR}/include
+                                     PRIVATE ${PROJECT_SOURCE_DIR}/${dir})
+  target_link_libraries(${name} PRIVATE facet_options)
+endfunction()
 
-file(GLOB DESCRIPTOR_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/descriptor/*.c)
-add_library(facet_descriptor STATIC ${DESCRIPTOR_SRC})
-target_include_directories(facet_descriptor PUBLIC ${CMAKE_SOURCE_DIR}/descriptor)
+fct_add_module(facet_util util)
+target_link_libraries(facet_util PUBLIC Threads::Threads ${MATH_LIBRARY})
+
+fct_add_module(facet_engine engine)
+target_link_libraries(facet_engine PUBLIC facet_util)
+
+fct_add_module(facet_descriptor descriptor)
 target_link_libraries(facet_descriptor PUBLIC facet_engine)
 
-file(GLOB DB_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/db/*.c)
-add_library(facet_db STATIC ${DB_SRC})
-target_include_directories(facet_db PUBLIC ${CMAKE_SOURCE_DIR}/db)
+fct_add_module(facet_db db)
 target_include_directories(facet_db PRIVATE ${FLANN_INCLUDE_DIR})
 target_compile_definitions(facet_db PRIVATE FCT_FLANN_SONAME="${FLANN_SONAME}")
-target_link_libraries(facet_db PUBLIC facet_descriptor SQLite::SQLite3 ${CMAKE_DL_LIBS} Threads::Threads)
+target_link_libraries(facet_db PUBLIC facet_descriptor SQLite::SQLite3 ${CMAKE_DL_LIBS})
 
-file(GLOB RENDER_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.c)
-add_library(facet_render STATIC ${RENDER_SRC})
-target_include_directories(facet_render PUBLIC ${CMAKE_SOURCE_DIR}/render)
+fct_add_module(facet_render render)
 target_link_libraries(facet_render PUBLIC facet_engine PNG::PNG)
 
-file(GLOB CLI_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
+fct_add_module(facet_pipeline pipeline)
+target_link_libraries(facet_pipeline PUBLIC facet_db)
+
+# The internal headers of every module, for the tests and benchmarks that
+# check or time a module's internals; never linked by a library.
+add_library(facet_internal_headers INTERFACE)
+target_include_directories(facet_internal_headers INTERFACE
+  ${PROJECT_SOURCE_DIR}/util ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/descriptor
+  ${PROJECT_SOURCE_DIR}/db ${PROJECT_SOURCE_DIR}/render ${PROJECT_SOURCE_DIR}/pipeline)
+
+file(GLOB CLI_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
 add_executable(facetdb ${CLI_SRC})
-target_include_directories(facetdb PRIVATE ${CMAKE_SOURCE_DIR}/cli)
-target_link_libraries(facetdb PRIVATE facet_db facet_render facet_descriptor facet_engine Threads::Threads)
+target_include_directories(facetdb PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_link_libraries(facetdb PRIVATE facet_options facet_pipeline facet_render)
 
 if(FCT_BUILD_TESTS)
   enable_testing()

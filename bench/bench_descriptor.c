@@ -15,7 +15,7 @@
 #include "desc_internal.h" /* block layout, for --tune */
 #include "facet_descriptor.h"
 
-#include "perturb.c"
+#include "perturb.h"
 
 #include <getopt.h>
 #include <math.h>

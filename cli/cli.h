@@ -76,6 +76,23 @@ int cli_print_usage(FILE *fp, const char *cmd);
  * refused. */
 int cli_parse_doubles(const char *s, double *out, int cap);
 
+/* Which threshold option cli_parse_eps reads: each command's range and
+ * wording of a refusal (cli_args.c). */
+typedef enum cli_eps_use {
+    CLI_EPS_POLYGONIZE,  /* polygonize -e: one value in [-1, 1] */
+    CLI_EPS_RENDER,      /* render -e: one value in [-1, 1] */
+    CLI_EPS_RENDER_LIST, /* render --eps-list: values in [-1, 1] */
+    CLI_EPS_SWEEP,       /* sweep --eps: values in [-1, 1] */
+    CLI_EPS_SIGNATURE,   /* signature --eps: values in [-1, 1] */
+    CLI_EPS_INDEX        /* index --eps: values in (0, 1], each once */
+} cli_eps_use;
+
+/* Parse the thresholds `text` ("0.985,0.945"; one value for the -e
+ * options, cap 1) into out[0 .. *n), at most cap of them, as `use`
+ * accepts them.  Returns CLI_OK, or CLI_USAGE after printing the
+ * command's usage error. */
+int cli_parse_eps(double *out, int *n, int cap, const char *text, cli_eps_use use);
+
 /* Parse a whole decimal number in [lo, hi]; returns 0 on success, -1 otherwise. */
 int cli_parse_long(const char *s, long lo, long hi, long *out);
 
@@ -88,6 +105,13 @@ int cli_parse_long(const char *s, long lo, long hi, long *out);
  * that, a copy of arg. */
 char *cli_stored_path(const char *arg);
 
+/* The last component of `path` (a pointer into it). */
+const char *cli_file_name(const char *path);
+
+/* The last component of `path` without its extension, into buf (cap
+ * bytes); returns buf.  A name that is all extension (".off") is kept. */
+const char *cli_base_name(char *buf, size_t cap, const char *path);
+
 void cli_json_string(FILE *fp, const char *s);
 void cli_json_number(FILE *fp, double v);
 
@@ -98,6 +122,16 @@ void cli_csv_field(FILE *fp, const char *s);
 /* Progress on stderr only when it is a terminal: "label  done/total [####  ]".
  * Call with done == total to finish the line. */
 void cli_progress(const char *label, size_t done, size_t total);
+
+/* Open the database at `path` for a command (fct_db_open); on failure
+ * print the error.  Returns CLI_OK or CLI_FAIL. */
+struct fct_db;
+int cli_open_db(struct fct_db **db, const char *path, unsigned flags);
+
+/* The stored model with `id` (a list of zero or one), to release with
+ * fct_db_models_free; NULL after printing the error. */
+struct fct_db_models;
+struct fct_db_models *cli_model_get(struct fct_db *db, int64_t id);
 
 /* Number of online CPUs (>= 1). */
 int cli_cpu_count(void);

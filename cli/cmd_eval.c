@@ -1,7 +1,7 @@
 /* facetdb eval: leave-one-out retrieval scores (Princeton Shape Benchmark
  * measures, fct_eval_new) over the labelled models of a database. */
 #include "cli.h"
-#include "pipeline.h"
+#include "facet_pipeline.h"
 #include "facet_render.h"
 
 #include <errno.h>
@@ -389,11 +389,11 @@ int cmd_eval(int argc, char **argv)
     }
     if (optind < argc) return cli_usage_error("eval", "unexpected argument '%s'", argv[optind]);
     if (!db_path) return cli_usage_error("eval", "--db is required");
-    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
+    fct_desc_kind kinds[FCT_PIPELINE_MAX_KINDS];
     uint32_t nk;
     int all = !strcmp(kind_name, "all");
     if (all) {
-        nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
+        nk = fct_pipeline_kinds(kinds, FCT_PIPELINE_MAX_KINDS);
     } else {
         if (fct_desc_kind_parse(kind_name, &kinds[0])) return cli_usage_error("eval", "%s", fct_last_error());
         nk = 1;
@@ -403,7 +403,7 @@ int cmd_eval(int argc, char **argv)
     if ((matrix || cla) && all)
         return cli_usage_error("eval", "--matrix and --cla need a single --kind");
     fct_db *db = NULL;
-    if (pipeline_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
+    if (cli_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
     if (fct_db_begin_read(db)) {
         fct_db_close(db);
         return cli_error_last();

@@ -1,6 +1,6 @@
 /* facetdb info: summary of a shape database and of its index files. */
 #include "cli.h"
-#include "pipeline.h"
+#include "facet_pipeline.h"
 
 #include <getopt.h>
 #include <string.h>
@@ -33,7 +33,7 @@ int cmd_info(int argc, char **argv)
     if (!db_path) return cli_usage_error("info", "--db is required");
     fct_db *db = NULL;
     fct_db_info in;
-    if (pipeline_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
+    if (cli_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
     /* The check first: on a damaged file the summary below fails, and the
      * check is what tells where the damage is. */
     int ok = 1;
@@ -76,8 +76,8 @@ int cmd_info(int argc, char **argv)
             printf("\nparameters    %s\n", in.params_text);
         }
     }
-    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
-    uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
+    fct_desc_kind kinds[FCT_PIPELINE_MAX_KINDS];
+    uint32_t nk = fct_pipeline_kinds(kinds, FCT_PIPELINE_MAX_KINDS);
     /* A file present is not a file in use: a stale or damaged one is
      * rebuilt by the next kd-tree query (info used to call it "present"). */
     static const char *const state_word[] = {"missing", "current", "stale", "bad"};
@@ -85,9 +85,9 @@ int cmd_info(int argc, char **argv)
     fct_index_opts io;
     fct_index_opts_default(&io);
     const uint32_t exact_below = io.exact_below;
-    fct_index_file_state state[PIPELINE_MAX_KINDS];
-    char why[PIPELINE_MAX_KINDS][256];
-    int64_t size[PIPELINE_MAX_KINDS];
+    fct_index_file_state state[FCT_PIPELINE_MAX_KINDS];
+    char why[FCT_PIPELINE_MAX_KINDS][256];
+    int64_t size[FCT_PIPELINE_MAX_KINDS];
     for (uint32_t k = 0; k < nk; k++) {
         char file[4200];
         struct stat sb;

@@ -1,6 +1,6 @@
 /* facetdb list: the models of a shape database. */
 #include "cli.h"
-#include "pipeline.h"
+#include "facet_pipeline.h"
 
 #include <getopt.h>
 #include <string.h>
@@ -31,7 +31,7 @@ int cmd_list(int argc, char **argv)
     if (optind < argc) return cli_usage_error("list", "unexpected argument '%s'", argv[optind]);
     fct_db *db = NULL;
     fct_db_models *m = NULL;
-    if (pipeline_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
+    if (cli_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
     if (fct_db_models_get(&m, db, NULL)) {
         fct_db_close(db);
         return cli_error_last();

@@ -223,15 +223,13 @@ int cmd_polygonize(int argc, char **argv)
     int tri = 0, colors = 0, binary = 0, json = 0, c;
     long n;
     double d;
+    int one;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":e:o:", lo, NULL)) != -1) {
         switch (c) {
         case 'e':
-            if (cli_parse_doubles(optarg, &d, 1) != 1 || d < -1 || d > 1)
-                return cli_usage_error("polygonize", "eps '%s' is not a number in [-1, 1]",
-                                       optarg);
-            o.eps = d;
+            if ((c = cli_parse_eps(&o.eps, &one, 1, optarg, CLI_EPS_POLYGONIZE)) != CLI_OK) return c;
             break;
         case OPT_RULE:
             if (!strcmp(optarg, "base")) o.rule = FCT_GROW_BASE;

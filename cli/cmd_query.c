@@ -2,7 +2,7 @@
  * model), by the descriptor parameters stored in the database. */
 #include "cli.h"
 #include "facet_render.h"
-#include "pipeline.h"
+#include "facet_pipeline.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -69,7 +69,7 @@ static int write_html(const char *page, fct_db *db, const fct_desc_params *param
     html_card(&cards[0], &pngs[0], notes[0], sizeof notes[0], query_path, eps, 0, NAN,
               query_label);
     for (int i = 0; i < n; i++) {
-        rows[i] = pipeline_model_get(db, hits[i].id);
+        rows[i] = cli_model_get(db, hits[i].id);
         if (!rows[i]) goto done;
         const fct_db_model *x = rows[i]->n ? &rows[i]->items[0] : NULL;
         html_card(&cards[i + 1], &pngs[i + 1], notes[i + 1], sizeof notes[i + 1],
@@ -175,12 +175,12 @@ int cmd_query(int argc, char **argv)
     fct_db *db = NULL;
     fct_db_index *ix = NULL;
     fct_db_hit *hits = NULL;
-    pipeline_model pm;
+    fct_pipeline_model pm;
     memset(&pm, 0, sizeof pm);
     char notice[1024];
     fct_desc_params params;
     double t0 = fct_time_now(), t_open = 0, t_an = 0, t_search = 0;
-    if (pipeline_open_db(&db, db_path, FCT_DB_READONLY)) goto done;
+    if (cli_open_db(&db, db_path, FCT_DB_READONLY)) goto done;
     /* One snapshot for vectors and model rows, whatever index commits. */
     if (fct_db_begin_read(db) || fct_db_params_get(db, &params) ||
         fct_db_index_open(&ix, db, kind, &iopts, notice, sizeof notice)) {
@@ -221,11 +221,11 @@ int cmd_query(int argc, char **argv)
         q = v->data + row * v->dim;
     } else {
         double ta = fct_time_now();
-        if (pipeline_analyse_file(&pm, mesh_path, &params, 1u << kind, 0)) {
+        if (fct_pipeline_analyse_file(&pm, mesh_path, &params, 1u << kind, 0)) {
             cli_error_last();
             goto done;
         }
-        const fct_db_vector *qv = pipeline_vector(&pm, kind);
+        const fct_db_vector *qv = fct_pipeline_vector(&pm, kind);
         if (!qv || qv->dim != v->dim) {
             cli_error("the '%s' vector of '%s' does not match the database's", kind_name,
                       mesh_path);
@@ -270,7 +270,7 @@ int cmd_query(int argc, char **argv)
         printf("%4s  %10s  %6s  %-12s  %s\n", "rank", "distance", "id", "label", "path");
     }
     for (int i = 0; i < n; i++) {
-        fct_db_models *m = pipeline_model_get(db, hits[i].id);
+        fct_db_models *m = cli_model_get(db, hits[i].id);
         if (!m) goto done;
         const fct_db_model *x = m->n ? &m->items[0] : NULL;
         if (json) {
@@ -298,7 +298,7 @@ int cmd_query(int argc, char **argv)
     if (html) {
         /* A stored query model shows its own file and label (hits and
          * misses are then marked by label). */
-        fct_db_models *qm = id ? pipeline_model_get(db, id) : NULL;
+        fct_db_models *qm = id ? cli_model_get(db, id) : NULL;
         const fct_db_model *qx = qm && qm->n ? &qm->items[0] : NULL;
         int hr = write_html(html, db, &params, qx ? qx->path : mesh_path, qx ? qx->label : NULL,
                             hits, n);
@@ -308,7 +308,7 @@ int cmd_query(int argc, char **argv)
     rc = CLI_OK;
 done:
     free(hits);
-    pipeline_model_release(&pm);
+    fct_pipeline_release(&pm);
     fct_db_index_free(ix);
     if (db) fct_db_commit(db);
     fct_db_close(db);

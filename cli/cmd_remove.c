@@ -1,6 +1,6 @@
 /* facetdb remove: delete models (by id or path) from a shape database. */
 #include "cli.h"
-#include "pipeline.h"
+#include "facet_pipeline.h"
 
 #include <getopt.h>
 #include <stdlib.h>
@@ -55,7 +55,7 @@ int cmd_remove(int argc, char **argv)
     fct_db *db = NULL;
     int64_t *ids = NULL;
     int rc = CLI_FAIL, n = 0, missing = 0;
-    if (pipeline_open_db(&db, db_path, 0)) return CLI_FAIL;
+    if (cli_open_db(&db, db_path, 0)) return CLI_FAIL;
     /* Every argument is looked up under the write lock before anything is
      * removed: one that names no model used to leave the others removed and
      * committed, and a repeated one failed after its first removal. */

@@ -102,12 +102,6 @@ static int poly_run_make(poly_run *r, const fct_mesh *m, const fct_halfedge *he,
     return CLI_OK;
 }
 
-static const char *base_name(const char *path)
-{
-    const char *s = strrchr(path, '/');
-    return s ? s + 1 : path;
-}
-
 /* One picture (PNG or SVG) of the model at a.eps, the input, or both. */
 static int render_single(const render_args *a, const fct_mesh *m, const fct_halfedge *he)
 {
@@ -189,7 +183,7 @@ static int render_sweep(const render_args *a, const fct_mesh *m, const fct_halfe
     }
     int scale = a->w >= 300 ? 2 : 1;
     if (fct_image_grid(&grid, (const fct_image *const *)tiles, caps, (uint32_t)a->n_eps, 0,
-                       8 * scale, scale, base_name(a->mesh), a->ro.background) != 0 ||
+                       8 * scale, scale, cli_file_name(a->mesh), a->ro.background) != 0 ||
         fct_image_write_png(grid, a->out) != 0) {
         cli_error_last();
         goto done;
@@ -306,7 +300,7 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
         goto done;
     }
     char title[512], sub[512];
-    snprintf(title, sizeof title, "facetdb render: %s", base_name(a->mesh));
+    snprintf(title, sizeof title, "facetdb render: %s", cli_file_name(a->mesh));
     snprintf(sub, sizeof sub, "Polygonization (Saha & Biswas) at %d thresholds, %s view", n,
              fct_view_name(a->ro.view));
     fct_html_begin(fp, title, sub);
@@ -362,15 +356,14 @@ int cmd_render(int argc, char **argv)
     int c;
     long n;
     double d;
+    int one;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":o:e:", lo, NULL)) != -1) {
         switch (c) {
         case 'o': a.out = optarg; break;
         case 'e':
-            if (cli_parse_doubles(optarg, &d, 1) != 1 || d < -1 || d > 1)
-                return cli_usage_error("render", "eps '%s' is not a number in [-1, 1]", optarg);
-            a.eps = d;
+            if ((c = cli_parse_eps(&a.eps, &one, 1, optarg, CLI_EPS_RENDER)) != CLI_OK) return c;
             a.eps_given = 1;
             break;
         case OPT_VIEW:
@@ -388,14 +381,9 @@ int cmd_render(int argc, char **argv)
         case OPT_EDGES: a.ro.face_edges = 1; break;
         case OPT_SWEEP: a.sweep = 1; break;
         case OPT_LIST:
-            a.n_eps = cli_parse_doubles(optarg, a.eps_list, MAX_EPS);
-            if (a.n_eps < 1)
-                return cli_usage_error("render", "'%s' is not a list of up to %d thresholds",
-                                       optarg, MAX_EPS);
-            for (int i = 0; i < a.n_eps; i++)
-                if (a.eps_list[i] < -1 || a.eps_list[i] > 1)
-                    return cli_usage_error("render", "threshold %g is not in [-1, 1]",
-                                           a.eps_list[i]);
+            if ((c = cli_parse_eps(a.eps_list, &a.n_eps, MAX_EPS, optarg, CLI_EPS_RENDER_LIST)) !=
+                CLI_OK)
+                return c;
             a.list_given = 1;
             break;
         case OPT_HTML: a.html = optarg; break;

@@ -1,7 +1,7 @@
 /* facetdb signature: a model's polygons in decreasing order of area with
  * their shape numbers, per eps - from a mesh file or from a database. */
 #include "cli.h"
-#include "pipeline.h"
+#include "facet_pipeline.h"
 
 #include <getopt.h>
 #include <stdlib.h>
@@ -76,7 +76,7 @@ static int db_polygon(void *ctx, int64_t model_id, double eps, const fct_sig_pol
 {
     out_ctx *o = ctx;
     if (model_id != o->cur_id) {
-        fct_db_models *m = pipeline_model_get(o->db, model_id);
+        fct_db_models *m = cli_model_get(o->db, model_id);
         if (!m) return -1;
         free(o->cur_path);
         o->cur_path = strdup(m->n ? m->items[0].path : "?");
@@ -112,13 +112,9 @@ int cmd_signature(int argc, char **argv)
                 return cli_usage_error("signature", "--id wants a model id");
             break;
         case 'e':
-            n_eps = cli_parse_doubles(optarg, eps, FCT_DESC_MAX_EPS);
-            if (n_eps < 1) return cli_usage_error("signature", "--eps wants numbers like 0.985");
-            /* A usage error here, as in polygonize, sweep and render: the
-             * polygonizer's own refusal came back as a failure (exit 1). */
-            for (int i = 0; i < n_eps; i++)
-                if (eps[i] < -1 || eps[i] > 1)
-                    return cli_usage_error("signature", "eps %g is not in [-1, 1]", eps[i]);
+            if ((c = cli_parse_eps(eps, &n_eps, FCT_DESC_MAX_EPS, optarg, CLI_EPS_SIGNATURE)) !=
+                CLI_OK)
+                return c;
             break;
         case 'f':
             if (!strcmp(optarg, "json")) json = 1;
@@ -138,10 +134,10 @@ int cmd_signature(int argc, char **argv)
         if (n_eps)
             return cli_usage_error("signature", "--eps is for MESH; with --db the signatures "
                                                 "are at the database's thresholds");
-        if (pipeline_open_db(&o.db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
+        if (cli_open_db(&o.db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
         fct_db_models *known = NULL;
         if (!all) { /* an id not in the database is an error, not an empty list */
-            known = pipeline_model_get(o.db, id);
+            known = cli_model_get(o.db, id);
             if (known && !known->n)
                 cli_error("database '%s' has no model %ld", db_path, id);
         }
@@ -168,9 +164,9 @@ int cmd_signature(int argc, char **argv)
             p.n_eps = (uint32_t)n_eps;
             memcpy(p.eps, eps, (size_t)n_eps * sizeof *eps);
         }
-        pipeline_model m;
+        fct_pipeline_model m;
         o.model = argv[optind];
-        if (pipeline_analyse_file(&m, argv[optind], &p, PIPELINE_NO_VECTORS, 0)) {
+        if (fct_pipeline_analyse_file(&m, argv[optind], &p, FCT_PIPELINE_NO_VECTORS, 0)) {
             cli_error_last();
         } else {
             print_header(&o);
@@ -179,7 +175,7 @@ int cmd_signature(int argc, char **argv)
                     print_polygon(&o, p.eps[l], &m.levels[l].polygons[i]);
             rc = CLI_OK;
         }
-        pipeline_model_release(&m);
+        fct_pipeline_release(&m);
     }
     /* Closed on a failure too, once opened: stdout stays one JSON value
      * (the polygons read before the error), the exit status and stderr say

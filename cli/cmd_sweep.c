@@ -34,16 +34,6 @@ const char cmd_sweep_usage[] =
 
 #define MAX_EPS 64
 
-/* Object name: the file name without folders and extension. */
-static void object_name(const char *path, char *buf, size_t cap)
-{
-    const char *b = strrchr(path, '/');
-    b = b ? b + 1 : path;
-    snprintf(buf, cap, "%s", b);
-    char *dot = strrchr(buf, '.');
-    if (dot && dot != buf) *dot = '\0';
-}
-
 /* Percentages to two decimals without a "-0.00". */
 static double pct(double v) { return fabs(v) < 0.005 ? 0.0 : v; }
 
@@ -118,13 +108,7 @@ int cmd_sweep(int argc, char **argv)
     while ((c = getopt_long(argc, argv, ":e:", lo, NULL)) != -1) {
         switch (c) {
         case 'e':
-            n_eps = cli_parse_doubles(optarg, eps, MAX_EPS);
-            if (n_eps < 1)
-                return cli_usage_error("sweep", "'%s' is not a list of up to %d numbers", optarg,
-                                       MAX_EPS);
-            for (int i = 0; i < n_eps; i++)
-                if (eps[i] < -1 || eps[i] > 1)
-                    return cli_usage_error("sweep", "eps %g is not in [-1, 1]", eps[i]);
+            if ((c = cli_parse_eps(eps, &n_eps, MAX_EPS, optarg, CLI_EPS_SWEEP)) != CLI_OK) return c;
             break;
         case 'f':
             if (!strcmp(optarg, "table")) fmt = 0;
@@ -163,7 +147,7 @@ int cmd_sweep(int argc, char **argv)
     if (plot_stdout) fmt = -1;
     const char *path = argv[optind];
     char obj[256];
-    object_name(path, obj, sizeof obj);
+    cli_base_name(obj, sizeof obj, path);
 
     int ret = CLI_FAIL;
     fct_mesh *m = NULL;

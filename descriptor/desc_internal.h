@@ -35,10 +35,6 @@ double fcti_tri_area(const fct_mesh *m, uint32_t t, double sc, double centroid[3
  * exact, every scale-free result keeps its bits.  O(vertices). */
 double fcti_mesh_scale(const fct_mesh *m);
 
-/* The descriptor's fcti_pow2_scale (engine_internal.h is the engine's own):
- * 2^-k bringing x > 0 near 1, of its root when root is 2; always finite. */
-double fcti_desc_pow2_scale(double x, int root);
-
 typedef struct fcti_area_idx {
     double a;   /* region area */
     uint32_t r; /* region id */

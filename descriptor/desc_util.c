@@ -12,16 +12,7 @@ double fcti_mesh_scale(const fct_mesh *m)
         mx = x > mx ? x : mx;
     }
     if (!(mx > 0) || !isfinite(mx)) return 1.0;
-    return fcti_desc_pow2_scale(mx, 1);
-}
-
-double fcti_desc_pow2_scale(double x, int root)
-{
-    int e;
-    frexp(x, &e);
-    e /= root;
-    e = e < -1021 ? -1021 : e > 1021 ? 1021 : e;
-    return ldexp(1.0, -e);
+    return fct_pow2_scale(mx, 1);
 }
 
 double fcti_tri_area(const fct_mesh *m, uint32_t t, double sc, double centroid[3])

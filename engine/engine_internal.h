@@ -36,30 +36,6 @@ int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
                          uint32_t *indices, uint8_t *colors);
 
 /*
- * Number parsing (engine/parse_num.c).  Each parses one token starting
- * exactly at p (no leading blanks) and stops at `end` at the latest; returns
- * the first byte after the token, or NULL when there is no number there.
- * fcti_parse_double is exact (correctly rounded, like strtod in the C
- * locale): a fast path for <= 2^53 mantissas with |exp10| <= 22, a long
- * double candidate checked exactly with 128-bit integers for up to 19-digit
- * mantissas with negative exponents down to -22, strtod on a bounded copy
- * otherwise.  It accepts "nan", "inf" and "infinity" (any case,
- * signed) so callers can reject them with a precise message.
- */
-const char *fcti_parse_double(const char *p, const char *end, double *out);
-/* The shortest of printf's %.15g, %.16g and %.17g that reads back to d,
- * into buf (at least 32 bytes, NUL-terminated); returns its length.  Same
- * text as fcti_format_double_printf, the plain snprintf + strtod version
- * (kept as the reference for tests), about ten times faster
- * (engine/format_num.c). */
-int fcti_format_double(char *buf, double d);
-int fcti_format_double_printf(char *buf, double d);
-/* Unsigned decimal integer; sets *overflow (may be NULL) when > UINT64_MAX. */
-const char *fcti_parse_u64(const char *p, const char *end, uint64_t *out);
-/* Optionally signed decimal integer, saturating at +-INT64_MAX. */
-const char *fcti_parse_i64(const char *p, const char *end, int64_t *out);
-
-/*
  * Readers (engine/mesh_io_*.c).  Each parses data[0..size) into a new mesh.
  * Messages are "line N: what" or "offset N: what" without the file name;
  * fct_mesh_read_memory prefixes "cannot read 'NAME'".
@@ -197,21 +173,6 @@ const char *fcti_coord_problem(double x, char *buf, size_t size);
  * for 500k vertices). */
 int fcti_check_extent(const double *positions, uint32_t n);
 
-/* A power of two to multiply by (exactly) so that x comes near 1: 2^-k with
- * x = f 2^k, f in [0.5, 1); root 2 when x is a square, for the scale of its
- * root (x 2^-2k near 1).  For x > 0 finite.  k stays within double's normal
- * exponents, so the scale is always finite (a subnormal x gets 2^1021:
- * still exact, still near enough).  The one place this is worked out for
- * the engine's fourth-power computations (norm, degeneracy, planes). */
-static inline double fcti_pow2_scale(double x, int root)
-{
-    int e;
-    frexp(x, &e);
-    e /= root;
-    e = e < -1021 ? -1021 : e > 1021 ? 1021 : e;
-    return ldexp(1.0, -e);
-}
-
 /* |v| without overflow or underflow in the squares.  Cross products of
  * coordinates beyond about 1e77 have squares beyond DBL_MAX, so a triangle
  * there would get an infinite area (and count as degenerate) though its
@@ -225,20 +186,6 @@ static inline double fcti_norm3(const double v[3])
     if (s <= DBL_MAX && s >= DBL_MIN) return sqrt(s);
     return fcti_norm3_scaled(v);
 }
-
-/* Checked allocation helpers: n * size with overflow check; NULL on failure
- * (and the per-thread error set).  Blocks of 2 MiB and more are rounded up
- * to whole 2 MiB pages and marked MADV_HUGEPAGE on Linux (engine/mesh.c
- * says how), because first-touch page faults cost more than the work on
- * them (measured on these VMs: 10 us per 4 KiB fault, 40 MiB touched in
- * 107 ms with small pages, 4-50 ms with huge ones).  Free everything with
- * free(). */
-void *fcti_malloc_array(size_t n, size_t size);
-void *fcti_calloc_array(size_t n, size_t size);
-/* realloc to n * size bytes (old may be NULL); NULL on failure with the
- * error set, `old` then still valid.  Growing into a big block copies into a
- * fresh advised one. */
-void *fcti_realloc_array(void *old, size_t n, size_t size);
 
 /*
  * Polygons with holes in 2D (engine/earclip.c), shared by the triangulation

@@ -94,9 +94,9 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
     p->n_triangles = nt;
 
     double t0 = fct_time_now();
-    p->tri_region = fcti_malloc_array(nt, sizeof(uint32_t));
-    p->region_tris = fcti_malloc_array(nt, sizeof(uint32_t));
-    p->he_border = fcti_calloc_array((3 * (size_t)nt + 63) / 64, sizeof(uint64_t));
+    p->tri_region = fct_malloc_array(nt, sizeof(uint32_t));
+    p->region_tris = fct_malloc_array(nt, sizeof(uint32_t));
+    p->he_border = fct_calloc_array((3 * (size_t)nt + 63) / 64, sizeof(uint64_t));
     if (!p->tri_region || !p->region_tris || !p->he_border) {
         rc = FCT_ERR_NOMEM;
         goto done;
@@ -104,8 +104,8 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
     /* Without filtering each triangle's normal is computed where it is
      * tested (no 24 bytes per triangle to allocate, touch and read back). */
     if (o.smooth_normals > 0) {
-        cmp = fcti_malloc_array(nt, 3 * sizeof(double));
-        tmp = fcti_malloc_array(nt, 3 * sizeof(double));
+        cmp = fct_malloc_array(nt, 3 * sizeof(double));
+        tmp = fct_malloc_array(nt, 3 * sizeof(double));
         if (!cmp || !tmp) {
             rc = FCT_ERR_NOMEM;
             goto done;

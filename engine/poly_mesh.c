@@ -50,8 +50,8 @@ static int64_t drop_folded_pairs(uint32_t *idx, uint8_t *col, const uint32_t *re
 {
     size_t cap = 16;
     while (cap < 2 * nt) cap *= 2;
-    uint32_t *slot = fcti_malloc_array(cap, sizeof(uint32_t));
-    uint8_t *drop = fcti_calloc_array(nt ? nt : 1, 1);
+    uint32_t *slot = fct_malloc_array(cap, sizeof(uint32_t));
+    uint8_t *drop = fct_calloc_array(nt ? nt : 1, 1);
     if (!slot || !drop) {
         free(slot);
         free(drop);
@@ -138,11 +138,11 @@ static int edge_set_init(edge_set *s, uint32_t n_vertices, size_t hint)
 {
     memset(s, 0, sizeof *s);
     s->cap = hint > 8 ? 2 * hint : 16;
-    s->filter = fcti_calloc_array((size_t)n_vertices + 1, sizeof *s->filter);
-    s->deg = fcti_calloc_array((size_t)n_vertices + 1, sizeof *s->deg);
-    s->head = fcti_malloc_array((size_t)n_vertices + 1, sizeof *s->head);
-    s->other = fcti_malloc_array(s->cap, sizeof *s->other);
-    s->next = fcti_malloc_array(s->cap, sizeof *s->next);
+    s->filter = fct_calloc_array((size_t)n_vertices + 1, sizeof *s->filter);
+    s->deg = fct_calloc_array((size_t)n_vertices + 1, sizeof *s->deg);
+    s->head = fct_malloc_array((size_t)n_vertices + 1, sizeof *s->head);
+    s->other = fct_malloc_array(s->cap, sizeof *s->other);
+    s->next = fct_malloc_array(s->cap, sizeof *s->next);
     if (!s->filter || !s->deg || !s->head || !s->other || !s->next) return FCT_ERR_NOMEM;
     memset(s->head, 0xff, ((size_t)n_vertices + 1) * sizeof *s->head);
     return FCT_OK;
@@ -174,9 +174,9 @@ static void edge_set_add(edge_set *s, uint32_t a, uint32_t b)
     if (a == b || edge_set_has(s, a, b)) return;
     if (s->n + 2 > s->cap) {
         size_t cap = 2 * s->cap;
-        uint32_t *o = cap <= UINT32_MAX ? fcti_realloc_array(s->other, cap, sizeof *o) : NULL;
+        uint32_t *o = cap <= UINT32_MAX ? fct_realloc_array(s->other, cap, sizeof *o) : NULL;
         if (o) s->other = o;
-        uint32_t *nx = o ? fcti_realloc_array(s->next, cap, sizeof *nx) : NULL;
+        uint32_t *nx = o ? fct_realloc_array(s->next, cap, sizeof *nx) : NULL;
         if (nx) s->next = nx;
         if (!o || !nx) {
             s->nomem = 1;
@@ -319,7 +319,7 @@ static int64_t flip_repeated_diagonals(uint32_t *idx, const uint32_t *region_of,
     size_t n = 0, cap = 64;
     int64_t left = -1;
     int rc_rep = edge_set_init(&rep, p->n_vout, n_rep);
-    if (rc_rep || !(cand = fcti_malloc_array(cap, sizeof *cand))) {
+    if (rc_rep || !(cand = fct_malloc_array(cap, sizeof *cand))) {
         left = FCT_ERR_NOMEM;
         goto done;
     }
@@ -335,7 +335,7 @@ static int64_t flip_repeated_diagonals(uint32_t *idx, const uint32_t *region_of,
             !edge_set_has(&rep, q[2], q[0]))
             continue;
         if (n == cap) {
-            uint32_t *g = fcti_realloc_array(cand, 2 * cap, sizeof *cand);
+            uint32_t *g = fct_realloc_array(cand, 2 * cap, sizeof *cand);
             if (!g) {
                 left = FCT_ERR_NOMEM;
                 goto done;
@@ -345,7 +345,7 @@ static int64_t flip_repeated_diagonals(uint32_t *idx, const uint32_t *region_of,
         }
         cand[n++] = (uint32_t)t;
     }
-    if (!(e = fcti_malloc_array(3 * n + 1, sizeof *e))) {
+    if (!(e = fct_malloc_array(3 * n + 1, sizeof *e))) {
         left = FCT_ERR_NOMEM;
         goto done;
     }
@@ -374,7 +374,7 @@ static void note_repeated(void *ctx, uint32_t a, uint32_t b)
     avoid_ctx *c = ctx;
     if (c->n_rep == c->cap_rep) {
         size_t cap = c->cap_rep ? 2 * c->cap_rep : 64;
-        uint64_t *r = fcti_realloc_array(c->rep, cap, sizeof *r);
+        uint64_t *r = fct_realloc_array(c->rep, cap, sizeof *r);
         if (!r) {
             c->nomem = 1;
             return;
@@ -414,13 +414,13 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
     }
     if (n_faces > UINT32_MAX || n_idx > UINT32_MAX)
         return fct_error_set(FCT_ERR_LIMIT, "poly to mesh: too many faces");
-    double *pts = fcti_malloc_array(max_ring + 1, 2 * sizeof(double));
-    uint32_t *buf = fcti_malloc_array(3 * max_ring + 3, sizeof(uint32_t));
-    uint32_t *loff = fcti_malloc_array(max_loops + 1, sizeof(uint32_t));
-    uint32_t *idx = fcti_malloc_array(n_idx + 1, sizeof(uint32_t));
-    uint32_t *sizes = tri_mode ? NULL : fcti_malloc_array(n_faces + 1, sizeof(uint32_t));
-    uint8_t *col = colors ? fcti_malloc_array(n_faces + 1, 4) : NULL;
-    uint32_t *region_of = tri_mode ? fcti_malloc_array(n_faces + 1, sizeof(uint32_t)) : NULL;
+    double *pts = fct_malloc_array(max_ring + 1, 2 * sizeof(double));
+    uint32_t *buf = fct_malloc_array(3 * max_ring + 3, sizeof(uint32_t));
+    uint32_t *loff = fct_malloc_array(max_loops + 1, sizeof(uint32_t));
+    uint32_t *idx = fct_malloc_array(n_idx + 1, sizeof(uint32_t));
+    uint32_t *sizes = tri_mode ? NULL : fct_malloc_array(n_faces + 1, sizeof(uint32_t));
+    uint8_t *col = colors ? fct_malloc_array(n_faces + 1, 4) : NULL;
+    uint32_t *region_of = tri_mode ? fct_malloc_array(n_faces + 1, sizeof(uint32_t)) : NULL;
     edge_set es;
     memset(&es, 0, sizeof es);
     avoid_ctx ac = {&es, NULL, NULL, 0, 0, 0};

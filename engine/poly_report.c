@@ -29,7 +29,7 @@ static int region_stats(const fct_polygonization *p, fct_poly_report *rep)
     rep->region_min = nr ? mn : 0;
     rep->region_max = mx;
     rep->region_mean = nr ? (double)p->n_triangles / nr : 0.0;
-    uint32_t *hist = fcti_calloc_array((size_t)mx + 1, sizeof(uint32_t));
+    uint32_t *hist = fct_calloc_array((size_t)mx + 1, sizeof(uint32_t));
     if (!hist) return FCT_ERR_NOMEM;
     for (uint32_t r = 0; r < nr; r++) hist[p->region_size[r]]++;
     uint32_t want = nr ? (nr - 1) / 2 : 0, acc = 0;
@@ -73,7 +73,7 @@ int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep)
     {
         /* Input vertices used by a triangle (eq. 2's v_i). */
         const fct_mesh *m = p->mesh;
-        uint8_t *used = fcti_calloc_array(m->n_vertices, 1);
+        uint8_t *used = fct_calloc_array(m->n_vertices, 1);
         if (!used) return FCT_ERR_NOMEM;
         for (size_t h = 0; h < 3 * (size_t)m->n_triangles; h++) used[m->triangles[h]] = 1;
         uint32_t vi = 0;
@@ -117,7 +117,7 @@ int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep)
     rep->plane_dist_max = dmax;
     rep->plane_dist_mean = p->polygon_space ? dsum / p->polygon_space : 0.0;
     {
-        uint8_t *on = fcti_calloc_array(p->n_vout, 1);
+        uint8_t *on = fct_calloc_array(p->n_vout, 1);
         if (!on) return FCT_ERR_NOMEM;
         uint32_t ps = 0, nv = 0;
         for (uint32_t r = 0; r < p->n_regions; r++) {

@@ -2,7 +2,7 @@
  * into this test): levels, signatures and vectors of every kind, the
  * assembled combo vector equal to fct_desc_compute's, determinism, and
  * invariance of the poly vector's nearest match under a pose change. */
-#include "../cli/pipeline.c"
+#include "facet_pipeline.h"
 #include "fct_test.h"
 
 static int write_mesh(fct_mesh *m, char *path, size_t cap, const char *name)
@@ -20,12 +20,12 @@ static void test_pipeline_kinds(void)
     CHECK_EQ_INT(write_mesh(m, path, sizeof path, "pipeline_cyl.off"), 0);
     fct_desc_params p;
     fct_desc_params_default(&p);
-    pipeline_model a, b;
-    CHECK_EQ_INT(pipeline_analyse_file(&a, path, &p, 0, 1), 0);
-    CHECK_EQ_INT(pipeline_analyse_file(&b, path, &p, 0, 0), 0);
+    fct_pipeline_model a, b;
+    CHECK_EQ_INT(fct_pipeline_analyse_file(&a, path, &p, 0, 1), 0);
+    CHECK_EQ_INT(fct_pipeline_analyse_file(&b, path, &p, 0, 0), 0);
     CHECK_EQ_INT(a.n_levels, p.n_eps);
-    fct_desc_kind kinds[PIPELINE_MAX_KINDS];
-    uint32_t nk = pipeline_kinds(kinds, PIPELINE_MAX_KINDS);
+    fct_desc_kind kinds[FCT_PIPELINE_MAX_KINDS];
+    uint32_t nk = fct_pipeline_kinds(kinds, FCT_PIPELINE_MAX_KINDS);
     CHECK_EQ_INT(a.n_vectors, nk);
     for (uint32_t l = 0; l < a.n_levels; l++) {
         CHECK_NEAR(a.levels[l].report.eps, p.eps[l], 0);
@@ -53,20 +53,20 @@ static void test_pipeline_kinds(void)
     CHECK(b.he == NULL && a.he != NULL);
     for (uint32_t l = 0; l < a.n_levels; l++) CHECK(b.poly[l] == NULL && a.poly[l] != NULL);
     fct_db_entry e;
-    pipeline_entry(&a, &e);
+    fct_pipeline_entry(&e, &a);
     CHECK_EQ_INT(e.model.n_triangles, m->n_triangles);
     CHECK(e.model.volume > 0);
     /* Only the asked kind. */
-    pipeline_model c;
-    CHECK_EQ_INT(pipeline_analyse_file(&c, path, &p, 1u << FCT_DESC_D2, 0), 0);
+    fct_pipeline_model c;
+    CHECK_EQ_INT(fct_pipeline_analyse_file(&c, path, &p, 1u << FCT_DESC_D2, 0), 0);
     CHECK_EQ_INT(c.n_vectors, 1);
-    CHECK(pipeline_vector(&c, FCT_DESC_D2) != NULL && pipeline_vector(&c, FCT_DESC_POLY) == NULL);
-    pipeline_model_release(&c);
-    CHECK_EQ_INT(pipeline_analyse_file(&c, path, &p, PIPELINE_NO_VECTORS, 0), 0);
+    CHECK(fct_pipeline_vector(&c, FCT_DESC_D2) != NULL && fct_pipeline_vector(&c, FCT_DESC_POLY) == NULL);
+    fct_pipeline_release(&c);
+    CHECK_EQ_INT(fct_pipeline_analyse_file(&c, path, &p, FCT_PIPELINE_NO_VECTORS, 0), 0);
     CHECK_EQ_INT(c.n_vectors, 0);
-    pipeline_model_release(&c);
-    pipeline_model_release(&a);
-    pipeline_model_release(&b);
+    fct_pipeline_release(&c);
+    fct_pipeline_release(&a);
+    fct_pipeline_release(&b);
     fct_mesh_free(m);
 }
 
@@ -90,20 +90,20 @@ static void test_pipeline_keeps_what_is_read(void)
     CHECK_EQ_INT(fct_desc_reads(FCT_DESC_D2, &paper), 0);
     const fct_desc_params *ps[2] = {&paper, &smooth};
     for (int k = 0; k < 2; k++) {
-        pipeline_model a, b;
-        CHECK_EQ_INT(pipeline_analyse_file(&a, path, ps[k], 0, 1), 0);
-        CHECK_EQ_INT(pipeline_analyse_file(&b, path, ps[k], 0, 0), 0);
+        fct_pipeline_model a, b;
+        CHECK_EQ_INT(fct_pipeline_analyse_file(&a, path, ps[k], 0, 1), 0);
+        CHECK_EQ_INT(fct_pipeline_analyse_file(&b, path, ps[k], 0, 0), 0);
         CHECK_EQ_INT(a.n_vectors, b.n_vectors);
         for (uint32_t i = 0; i < a.n_vectors && i < b.n_vectors; i++)
             CHECK(a.vectors[i].dim == b.vectors[i].dim &&
                   !memcmp(a.vectors[i].data, b.vectors[i].data, a.vectors[i].dim * sizeof(float)));
         /* Only D2 asked: nothing is read, so both go. */
-        pipeline_model c;
-        CHECK_EQ_INT(pipeline_analyse_file(&c, path, ps[k], 1u << FCT_DESC_D2, 0), 0);
+        fct_pipeline_model c;
+        CHECK_EQ_INT(fct_pipeline_analyse_file(&c, path, ps[k], 1u << FCT_DESC_D2, 0), 0);
         CHECK(c.he == NULL && c.poly[0] == NULL);
-        pipeline_model_release(&a);
-        pipeline_model_release(&b);
-        pipeline_model_release(&c);
+        fct_pipeline_release(&a);
+        fct_pipeline_release(&b);
+        fct_pipeline_release(&c);
     }
     fct_mesh_free(m);
 }
@@ -112,21 +112,21 @@ static void test_pipeline_errors(void)
 {
     fct_desc_params p;
     fct_desc_params_default(&p);
-    pipeline_model a;
+    fct_pipeline_model a;
     char path[4200];
     fct_t_tmp_path(path, sizeof path, "pipeline_missing.off");
     remove(path);
-    CHECK(pipeline_analyse_file(&a, path, &p, 0, 0) != 0);
+    CHECK(fct_pipeline_analyse_file(&a, path, &p, 0, 0) != 0);
     CHECK_STR_CONTAINS(fct_last_error(), "pipeline_missing.off");
-    pipeline_model_release(&a);
+    fct_pipeline_release(&a);
     const char bad[] = "OFF\n3 1 0\n0 0 0\n1 0 0\n";
-    char *copy = malloc(sizeof bad); /* pipeline_analyse takes and frees it */
+    char *copy = malloc(sizeof bad); /* fct_pipeline_analyse takes and frees it */
     CHECK(copy != NULL);
     if (!copy) return;
     memcpy(copy, bad, sizeof bad);
-    CHECK(pipeline_analyse(&a, "bad.off", copy, sizeof bad - 1, &p, 0, 0) != 0);
+    CHECK(fct_pipeline_analyse(&a, "bad.off", copy, sizeof bad - 1, &p, 0, 0) != 0);
     CHECK_STR_CONTAINS(fct_last_error(), "bad.off");
-    pipeline_model_release(&a);
+    fct_pipeline_release(&a);
 }
 
 FCT_TESTS(TEST(test_pipeline_kinds), TEST(test_pipeline_keeps_what_is_read),

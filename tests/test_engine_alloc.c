@@ -12,13 +12,13 @@
 static void test_big_arrays_keep_contents(void)
 {
     size_t n = (1u << 20) / sizeof(uint32_t); /* 1 MiB: a small block */
-    uint32_t *a = fcti_malloc_array(n, sizeof *a);
+    uint32_t *a = fct_malloc_array(n, sizeof *a);
     CHECK(a != NULL);
     if (!a) return;
     for (size_t i = 0; i < n; i++) a[i] = (uint32_t)(i * 2654435761u);
     /* 3 MiB, then 9 MiB: each a big block, filled from the old one. */
     for (size_t grow = 3; grow <= 9; grow *= 3) {
-        uint32_t *b = fcti_realloc_array(a, grow * n, sizeof *a);
+        uint32_t *b = fct_realloc_array(a, grow * n, sizeof *a);
         CHECK(b != NULL);
         if (!b) {
             free(a);
@@ -32,7 +32,7 @@ static void test_big_arrays_keep_contents(void)
     }
     free(a);
     size_t nz = (5u << 20) / sizeof(double);
-    double *z = fcti_calloc_array(nz, sizeof *z);
+    double *z = fct_calloc_array(nz, sizeof *z);
     CHECK(z != NULL);
     if (!z) return;
     size_t nonzero = 0;

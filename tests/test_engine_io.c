@@ -44,7 +44,7 @@ static void test_parse_double_exact(void)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         double a = 0, b = strtod(cases[i], NULL);
         const char *s = cases[i], *e = s + strlen(s);
-        CHECK_MSG(fcti_parse_double(s, e, &a) == e, "%s not consumed", s);
+        CHECK_MSG(fct_parse_double(&a, s, e) == e, "%s not consumed", s);
         CHECK_MSG(memcmp(&a, &b, sizeof a) == 0, "%s: %.17g vs strtod %.17g", s, a, b);
     }
     /* random doubles printed at 17, 16 and 15 digits read back as strtod does */
@@ -72,25 +72,25 @@ static void test_parse_double_exact(void)
         }
         double a, b = strtod(buf, NULL);
         const char *e = buf + strlen(buf);
-        if (fcti_parse_double(buf, e, &a) != e || memcmp(&a, &b, 8)) bad++;
+        if (fct_parse_double(&a, buf, e) != e || memcmp(&a, &b, 8)) bad++;
     }
     CHECK_EQ_INT(bad, 0);
     double d;
     const char *s = "nan inf -Infinity";
-    CHECK(fcti_parse_double(s, s + 3, &d) == s + 3 && isnan(d));
-    CHECK(fcti_parse_double(s + 4, s + 7, &d) == s + 7 && isinf(d) && d > 0);
-    CHECK(fcti_parse_double(s + 8, s + 17, &d) == s + 17 && isinf(d) && d < 0);
+    CHECK(fct_parse_double(&d, s, s + 3) == s + 3 && isnan(d));
+    CHECK(fct_parse_double(&d, s + 4, s + 7) == s + 7 && isinf(d) && d > 0);
+    CHECK(fct_parse_double(&d, s + 8, s + 17) == s + 17 && isinf(d) && d < 0);
     s = "abc";
-    CHECK(fcti_parse_double(s, s + 3, &d) == NULL);
+    CHECK(fct_parse_double(&d, s, s + 3) == NULL);
     s = "-";
-    CHECK(fcti_parse_double(s, s + 1, &d) == NULL);
+    CHECK(fct_parse_double(&d, s, s + 1) == NULL);
     s = "1e";
-    CHECK(fcti_parse_double(s, s + 2, &d) == s + 1 && d == 1);
+    CHECK(fct_parse_double(&d, s, s + 2) == s + 1 && d == 1);
     s = "12345"; /* bounded by end: only "12" */
-    CHECK(fcti_parse_double(s, s + 2, &d) == s + 2 && d == 12);
+    CHECK(fct_parse_double(&d, s, s + 2) == s + 2 && d == 12);
     uint64_t u;
     s = "99999999999999999999999";
-    CHECK(fcti_parse_u64(s, s + strlen(s), &u) && u == UINT64_MAX);
+    CHECK(fct_parse_u64(&u, s, s + strlen(s)) && u == UINT64_MAX);
 }
 
 /* ---- OFF ------------------------------------------------------------------- */
@@ -114,15 +114,15 @@ static void test_format_double(void)
             double d = sgn ? -cases[i] : cases[i];
             double nb[3] = {d, nextafter(d, INFINITY), nextafter(d, -INFINITY)};
             for (int k = 0; k < 3; k++) {
-                int na = fcti_format_double(a, nb[k]), nr = fcti_format_double_printf(b, nb[k]);
+                int na = fct_format_double(a, nb[k]), nr = fct_format_double_printf(b, nb[k]);
                 CHECK_MSG(na == nr && !strcmp(a, b), "%a: '%s' vs printf '%s'", nb[k], a, b);
             }
         }
     }
     const double special[] = {NAN, INFINITY, -INFINITY};
     for (int k = 0; k < 3; k++) {
-        fcti_format_double(a, special[k]);
-        fcti_format_double_printf(b, special[k]);
+        fct_format_double(a, special[k]);
+        fct_format_double_printf(b, special[k]);
         CHECK_MSG(!strcmp(a, b), "'%s' vs printf '%s'", a, b);
     }
     uint64_t st = 7;
@@ -139,12 +139,12 @@ static void test_format_double(void)
         default: d = (fct_rand_unit(&st) - 0.5) * pow(10, (int)(bits % 60) - 30); break;
         }
         if (!isfinite(d)) continue;
-        int na = fcti_format_double(a, d), nr = fcti_format_double_printf(b, d);
+        int na = fct_format_double(a, d), nr = fct_format_double_printf(b, d);
         if (na != nr || strcmp(a, b)) {
             if (bad++ < 5) CHECK_MSG(0, "%a: '%s' vs printf '%s'", d, a, b);
         }
         double back = 0;
-        if (fcti_parse_double(a, a + na, &back) != a + na || back != d) bad++;
+        if (fct_parse_double(&back, a, a + na) != a + na || back != d) bad++;
     }
     CHECK_EQ_INT(bad, 0);
 }
