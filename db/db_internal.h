@@ -69,6 +69,14 @@ int fcti_setting_get_i64(fct_db *db, const char *key, int64_t *out, int *found);
 int fcti_autotx_begin(fct_db *db, int *own);
 int fcti_autotx_end(fct_db *db, int own, int status);
 
+/* The schema check of fct_db_open (db_schema.c): probe reads the schema
+ * version and the table counts in one statement; check refuses what is not
+ * a facetdb database this build understands and gives its version;
+ * upgrade migrates an older schema (refused read-only). */
+int fcti_schema_probe(fct_db *db, int64_t *probe);
+int fcti_schema_check(fct_db *db, int64_t probe, int *version);
+int fcti_schema_upgrade(fct_db *db, int version);
+
 /* Number of stored vectors of `kind` (in the open transaction, if any). */
 int fcti_vectors_count(fct_db *db, fct_desc_kind kind, int64_t *count);
 

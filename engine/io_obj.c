@@ -2,7 +2,7 @@
  * and negative (relative) indices, polygons of any size, a backslash at the
  * end of a line continues it; every other statement (vt, vn, g, o, s,
  * usemtl, l, ...) and '#' comments are ignored. */
-#include "engine_internal.h"
+#include "io_internal.h"
 
 #include <math.h>
 #include <stdarg.h>

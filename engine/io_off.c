@@ -3,7 +3,7 @@
  * such as normals, colours and texture coordinates are skipped), polygon
  * faces with optional per-face colours (3 or 4 values, integers 0-255 or
  * floats 0-1; a single colour-map index is ignored). */
-#include "engine_internal.h"
+#include "io_internal.h"
 
 #include <math.h>
 #include <string.h>

@@ -3,7 +3,7 @@
  * (many exporters write that).  STL is a triangle soup: vertices are welded
  * by exact position (-0.0 == 0.0) with a hash on the coordinates' bit
  * patterns, O(n), so a closed STL becomes a closed mesh. */
-#include "engine_internal.h"
+#include "io_internal.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -12,6 +12,7 @@
  * Regions without loops (closed pieces) give no face.  Colours: polygon k
  * gets hue frac(k * 0.618...) (golden ratio), saturation 0.65, value 0.95:
  * deterministic, and neighbours in region order differ strongly. */
+#include "geom_internal.h"
 #include "poly_internal.h"
 
 #include <math.h>

@@ -1,7 +1,7 @@
 /* Ear clipping of polygons with holes: every case gives ring length - 2
  * triangles, counter-clockwise, covering exactly the polygon's area, with
  * every non-degenerate triangle inside the polygon. */
-#include "engine_internal.h"
+#include "geom_internal.h"
 #include "fct_test.h"
 
 typedef struct poly {
