@@ -84,15 +84,15 @@ static int fill(const char *path, uint32_t n, const float *real, uint32_t dim)
         e.model.hash = fct_rand_next(&s);
         e.n_vectors = 1;
         e.vectors = &v;
-        if (fct_db_put(db, &e, NULL)) goto fail;
+        if (fct_db_put(NULL, NULL, db, &e)) goto fail;
     }
     free(x);
     if (fct_db_commit(db)) goto fail;
-    fct_db_close(db);
+    fct_db_free(db);
     return 0;
 fail:
     fprintf(stderr, "bench_db: %s\n", fct_last_error());
-    fct_db_close(db);
+    fct_db_free(db);
     return -1;
 }
 
@@ -121,9 +121,9 @@ static void *load_worker(void *arg)
         for (uint32_t j = 0; j < v->dim; j++)
             q[j] = v->data[r * v->dim + j] + (float)(0.02 * (fct_rand_unit(&c->seed) - 0.5));
         double t = fct_time_now();
-        fct_db_index_search(c->ix, q, 10, 0, a);
+        fct_db_index_search(a, NULL, c->ix, q, 10, 0);
         c->lat[c->n++] = fct_time_now() - t;
-        fct_db_index_search(c->ix, q, 1, 1, b);
+        fct_db_index_search(b, NULL, c->ix, q, 1, 1);
         if (a[0].id != b[0].id) c->mismatches++;
     }
     free(q);
@@ -148,7 +148,7 @@ int main(int argc, char **argv)
     fct_db_vectors *sv = NULL;
     if (seed_db) {
         if (fct_db_open(&sdb, seed_db, FCT_DB_READONLY) ||
-            fct_db_vectors_load(&sv, sdb, FCT_DESC_POLY) || sv->n < 2)
+            fct_db_vectors_new(&sv, sdb, FCT_DESC_POLY) || sv->n < 2)
             return fprintf(stderr, "bench_db: %s\n", fct_last_error()), 1;
         seeds = sv;
         printf("vectors derived from %zu real descriptors in %s\n", sv->n, seed_db);
@@ -191,20 +191,20 @@ int main(int argc, char **argv)
         tf = fct_time_now() - tf;
         fct_db *db = NULL;
         fct_db_index *ix = NULL;
-        fct_index_opts o;
-        fct_index_opts_default(&o);
+        fct_db_index_opts o;
+        fct_db_index_opts_default(&o);
         /* open 1: builds and saves the forest; open 2: loads the file. */
         double to1 = fct_time_now();
         if (fct_db_open(&db, path, FCT_DB_READONLY) ||
-            fct_db_index_open(&ix, db, FCT_DESC_POLY, &o, NULL, 0))
+            fct_db_index_open(&ix, NULL, 0, db, FCT_DESC_POLY, &o))
             return fprintf(stderr, "bench_db: %s\n", fct_last_error()), 1;
         to1 = fct_time_now() - to1;
         fct_db_index_free(ix);
-        fct_db_close(db);
+        fct_db_free(db);
         double to2 = fct_time_now();
         char notice[512];
         if (fct_db_open(&db, path, FCT_DB_READONLY) ||
-            fct_db_index_open(&ix, db, FCT_DESC_POLY, &o, notice, sizeof notice))
+            fct_db_index_open(&ix, notice, sizeof notice, db, FCT_DESC_POLY, &o))
             return 1;
         to2 = fct_time_now() - to2;
         if (notice[0]) printf("  notice: %s\n", notice);
@@ -219,35 +219,35 @@ int main(int argc, char **argv)
             for (uint32_t j = 0; j < dim; j++)
                 q[j] = v->data[r * dim + j] + (float)(0.02 * (fct_rand_unit(&s) - 0.5));
             double x = fct_time_now();
-            fct_db_index_search(ix, q, 10, 1, a);
+            fct_db_index_search(a, NULL, ix, q, 10, 1);
             te += fct_time_now() - x;
             x = fct_time_now();
-            int nb = fct_db_index_search(ix, q, 10, 0, b);
+            int nb = fct_db_index_search(b, NULL, ix, q, 10, 0);
             tk += fct_time_now() - x;
             for (int i = 0; i < 10; i++)
                 for (int j = 0; j < nb; j++) hits += a[i].id == b[j].id;
         }
         double tr = fct_time_now();
-        fct_db_index_search(ix, real, 10, 0, b);
+        fct_db_index_search(b, NULL, ix, real, 10, 0);
         tr = fct_time_now() - tr;
         if (b[0].distance != 0) printf("  the real query's own vector was not found first\n");
         printf("%8u  %9.2f  %9.1f  %9.1f  %9.3f  %10.3f  %10.3f  %8.3f  (%s)\n", n, tf, to1 * 1e3,
                to2 * 1e3, te / nq * 1e3, tk / nq * 1e3, tr * 1e3, (double)hits / (10.0 * nq),
-               fct_db_index_method(ix) == FCT_INDEX_KDTREE ? "kd-forest" : "exact");
+               fct_db_index_method(ix) == FCT_DB_METHOD_KDTREE ? "kd-forest" : "exact");
         fflush(stdout);
 
         /* At the largest size: recall and latency against `checks`. */
-        if (!*sp && fct_db_index_method(ix) == FCT_INDEX_KDTREE) {
+        if (!*sp && fct_db_index_method(ix) == FCT_DB_METHOD_KDTREE) {
             printf("  checks sweep at %u vectors (8 trees; rebuilt in memory, not saved):\n", n);
             const char *cp = checks_s;
             while (*cp) {
                 int ch = (int)strtol(cp, (char **)&cp, 10);
                 if (*cp == ',') cp++;
-                fct_index_opts oc = o;
+                fct_db_index_opts oc = o;
                 oc.checks = ch;
                 oc.save = 0;
                 fct_db_index *ic = NULL;
-                if (fct_db_index_open(&ic, db, FCT_DESC_POLY, &oc, NULL, 0)) return 1;
+                if (fct_db_index_open(&ic, NULL, 0, db, FCT_DESC_POLY, &oc)) return 1;
                 hits = 0;
                 tk = 0;
                 s = 9;
@@ -255,9 +255,9 @@ int main(int argc, char **argv)
                     size_t r = (size_t)(fct_rand_next(&s) % v->n);
                     for (uint32_t j = 0; j < dim; j++)
                         q[j] = v->data[r * dim + j] + (float)(0.02 * (fct_rand_unit(&s) - 0.5));
-                    fct_db_index_search(ix, q, 10, 1, a);
+                    fct_db_index_search(a, NULL, ix, q, 10, 1);
                     double x = fct_time_now();
-                    int nb = fct_db_index_search(ic, q, 10, 0, b);
+                    int nb = fct_db_index_search(b, NULL, ic, q, 10, 0);
                     tk += fct_time_now() - x;
                     for (int i = 0; i < 10; i++)
                         for (int j = 0; j < nb; j++) hits += a[i].id == b[j].id;
@@ -300,7 +300,7 @@ int main(int argc, char **argv)
         }
         free(q);
         fct_db_index_free(ix);
-        fct_db_close(db);
+        fct_db_free(db);
         rm_db(path);
     }
     struct rusage ru;
@@ -311,6 +311,6 @@ int main(int argc, char **argv)
     fct_mesh_free(m);
     free(real);
     fct_db_vectors_free(sv);
-    fct_db_close(sdb);
+    fct_db_free(sdb);
     return 0;
 }

@@ -180,7 +180,7 @@ static double tune_score(const float *const *bd, const double *w, uint32_t nb, f
         for (uint32_t k = 0; k < nb; k++) d += w[k] * bd[k][i];
         dist[i] = (float)d;
     }
-    fct_eval_result *r = NULL;
+    fct_eval *r = NULL;
     if (fct_eval_new(&r, dist, b->label, b->n, b->n_classes)) return -1;
     *s = r->micro;
     fct_eval_free(r);
@@ -303,7 +303,7 @@ int main(int argc, char **argv)
     char *ks = strdup(kinds);
     for (char *t = strtok(ks, ","); t; t = strtok(NULL, ",")) {
         fct_desc_kind k;
-        if (fct_desc_kind_parse(t, &k) || b.n_kinds == MAX_KINDS) {
+        if (fct_desc_kind_parse(&k, t) || b.n_kinds == MAX_KINDS) {
             fprintf(stderr, "bench: %s\n", fct_last_error());
             return 2;
         }
@@ -321,7 +321,7 @@ int main(int argc, char **argv)
             if (strstr(perturb, p == PERTURB_ROT ? "rot" : perturb_name((perturb_kind)p)))
                 pmask |= 1 << p;
     char ptext[512];
-    fct_desc_params_format(&b.params, ptext, sizeof ptext);
+    fct_desc_params_format(ptext, sizeof ptext, &b.params);
     printf("models %u, classes %u, params %s\n", (unsigned)b.n, (unsigned)b.n_classes, ptext);
 
     uint32_t n = b.n;
@@ -364,7 +364,7 @@ int main(int argc, char **argv)
                 dist[(size_t)i * n + j] =
                     fct_desc_distance(b.kinds[k], orig + (size_t)i * b.stride + b.off[k],
                                       orig + (size_t)j * b.stride + b.off[k], b.dim[k]);
-        fct_eval_result *r = NULL;
+        fct_eval *r = NULL;
         if (fct_eval_new(&r, dist, b.label, n, b.n_classes)) {
             fprintf(stderr, "bench: %s\n", fct_last_error());
             return 1;

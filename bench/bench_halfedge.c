@@ -93,7 +93,7 @@ static int bench_mesh(const char *name, fct_mesh *m)
     }
     uint32_t flipped = 0;
     c0 = cpu_now();
-    if (fct_mesh_orient(m, &flipped)) return 1;
+    if (fct_mesh_orient(&flipped, m)) return 1;
     double t_orient = cpu_now() - c0;
     printf("%-12s %8.0f tris  build cold %6.1f (cpu %6.1f)  warm %6.1f (cpu %6.1f) ns/tri  "
            "check cpu %6.1f  orient cpu %6.1f ns/tri  peak build %5.1f  check %5.1f B/tri\n",

@@ -135,7 +135,7 @@ int main(int argc, char **argv)
             if (s == 1 && fmts[f].o.format == FCT_FMT_STL && !fmts[f].o.binary) continue; /* 1.2 GB */
             char path[4200];
             snprintf(path, sizeof path, "%s/bench_io_%u.%s", dir, m->n_triangles, fmts[f].ext);
-            if (fct_mesh_write(m, path, &fmts[f].o)) {
+            if (fct_mesh_write(path, m, &fmts[f].o)) {
                 fprintf(stderr, "bench_io: %s\n", fct_last_error());
                 continue;
             }

@@ -86,7 +86,7 @@ static double bare_bfs(const fct_mesh *m, const fct_halfedge *he, const uint32_t
             uint32_t t = queue[head++];
             for (uint32_t k = 0; k < 3; k++) {
                 uint32_t tw = twins[3 * t + k];
-                uint32_t u = tw == FCT_NONE ? t : fct_he_face(tw);
+                uint32_t u = tw == FCT_NONE ? t : fct_halfedge_face(tw);
                 uint32_t lu = lab[u], join = (lu == FCT_NONE) & (region[u] == r);
                 lab[u] = lu ^ ((lu ^ r) & (0u - join));
                 queue[tail] = u;
@@ -117,7 +117,7 @@ static int polygonize(const fct_mesh *m, result *r)
         if (fct_poly_new(&p, m, he, &o)) goto done;
         r->t_cpu = fmin(r->t_cpu, cpu_now() - c1);
         fct_poly_report rep;
-        fct_poly_report_get(p, &rep);
+        fct_poly_report_get(&rep, p);
         r->t_he = fmin(r->t_he, t1 - t0);
         r->t_grow = fmin(r->t_grow, rep.t_grow);
         r->t_boundary = fmin(r->t_boundary, rep.t_boundary);
@@ -134,7 +134,7 @@ static int polygonize(const fct_mesh *m, result *r)
         if (!region && !(region = malloc(((size_t)m->n_triangles + 1) * sizeof *region)))
             goto done;
         fct_poly_view v;
-        fct_poly_view_get(p, &v);
+        fct_poly_view_get(&v, p);
         memcpy(region, v.tri_region, (size_t)m->n_triangles * sizeof *region);
         fct_poly_free(p);
         p = NULL;
@@ -277,9 +277,9 @@ static int case_f2f(const void *a, result *r)
     if (fct_poly_new(&p, m, he, &o)) return -1;
     r->t_cpu = cpu_now() - c1;
     fct_poly_report rep;
-    fct_poly_report_get(p, &rep);
+    fct_poly_report_get(&rep, p);
     fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
-    if (fct_poly_to_mesh(&out, p, FCT_POLYMESH_BRIDGE, 0) || fct_mesh_write(out, f->out, &wo))
+    if (fct_poly_to_mesh(&out, p, FCT_POLYMESH_BRIDGE, 0) || fct_mesh_write(f->out, out, &wo))
         return -1;
     double t2 = fct_time_now();
     r->tris = m->n_triangles;
@@ -444,7 +444,7 @@ int main(int argc, char **argv)
         if (pid == 0) {
             fct_mesh *m = NULL;
             fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
-            int bad = make_sphere(&m, sizes[i], 1) || fct_mesh_write(m, in, &wo);
+            int bad = make_sphere(&m, sizes[i], 1) || fct_mesh_write(in, m, &wo);
             if (bad) fprintf(stderr, "cannot write %s: %s\n", in, fct_last_error());
             _exit(bad);
         }

@@ -45,7 +45,7 @@ static int run(const job *j)
     if (!rc && j->png) {
         uint8_t *buf = NULL;
         size_t len = 0;
-        rc = fct_image_png_memory(j->img, &buf, &len);
+        rc = fct_image_png_memory(&buf, &len, j->img);
         free(buf);
     }
     return rc;
@@ -105,7 +105,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_render: %s\n", fct_last_error());
         return 1;
     }
-    fct_poly_view_get(p, &v);
+    fct_poly_view_get(&v, p);
     printf("model: %u vertices, %u triangles, %u polygons at eps 0.985; 800x600\n",
            m->n_vertices, m->n_triangles, v.n_regions);
     fct_image *img = NULL;

@@ -159,7 +159,7 @@ done:
 static int p_decimate(fct_mesh **out, const fct_mesh *m)
 {
     double lo[3], hi[3];
-    fct_mesh_bbox(m, lo, hi);
+    fct_mesh_bbox(lo, hi, m);
     double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                        (hi[2] - lo[2]) * (hi[2] - lo[2]));
     double target = 0.4 * m->n_triangles;
@@ -182,7 +182,7 @@ static int p_noise(fct_mesh **out, const fct_mesh *m, uint64_t *rng)
     if (rc) return rc;
     fct_mesh *o = *out;
     double lo[3], hi[3];
-    fct_mesh_bbox(m, lo, hi);
+    fct_mesh_bbox(lo, hi, m);
     double sigma = 0.002 * sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
                                 (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                 (hi[2] - lo[2]) * (hi[2] - lo[2]));

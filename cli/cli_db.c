@@ -18,7 +18,7 @@ fct_db_models *cli_model_get(fct_db *db, int64_t id)
 {
     fct_db_models *m = NULL;
     fct_db_filter f = {id, NULL, 0, 0};
-    if (fct_db_models_get(&m, db, &f)) {
+    if (fct_db_models_new(&m, db, &f)) {
         fprintf(stderr, "facetdb: %s\n", fct_last_error());
         return NULL;
     }

@@ -127,13 +127,13 @@ int cmd_check(int argc, char **argv)
         fct_halfedge_free(he);
         he = NULL;
         fct_check_report after;
-        if (fct_mesh_orient(m, &flipped) != 0 || fct_halfedge_new(&he, m) != 0 ||
+        if (fct_mesh_orient(&flipped, m) != 0 || fct_halfedge_new(&he, m) != 0 ||
             fct_mesh_check(&after, m, he) != 0) {
             ret = cli_error_last();
             goto done;
         }
         vol_after = after.volume;
-        if (outpath && fct_mesh_write(m, outpath, NULL) != 0) {
+        if (outpath && fct_mesh_write(outpath, m, NULL) != 0) {
             ret = cli_error_last();
             goto done;
         }

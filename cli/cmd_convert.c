@@ -74,7 +74,7 @@ int cmd_convert(int argc, char **argv)
         return cli_usage_error("convert", "--binary applies to PLY and STL only");
     fct_mesh *m = NULL;
     if (fct_mesh_read(&m, in, in_fmt)) return cli_error_last();
-    int rc = fct_mesh_write(m, out, &wo);
+    int rc = fct_mesh_write(out, m, &wo);
     fct_mesh_free(m);
     return rc ? cli_error_last() : CLI_OK;
 }

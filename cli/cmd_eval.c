@@ -97,7 +97,7 @@ static void json_scores(const char *key, const fct_eval_scores *s)
 
 /* The queries of r (the models of classes of two or more, which the micro
  * mean is over); *classes gets the number of those classes. */
-static uint32_t eval_queries(const fct_eval_result *r, uint32_t *classes)
+static uint32_t eval_queries(const fct_eval *r, uint32_t *classes)
 {
     uint32_t q = 0, c2 = 0;
     for (uint32_t c = 0; c < r->n_classes; c++)
@@ -134,7 +134,7 @@ static void text_scores(const char *name, int size, const fct_eval_scores *s)
  * is the database's first threshold.  Returns CLI_OK or prints the error. */
 static int eval_write_html(const char *page, uint32_t n, const char *const *paths,
                            const uint32_t *labels, const char *const *class_names,
-                           const float *dist, const fct_eval_result *res, double eps,
+                           const float *dist, const fct_eval *res, double eps,
                            const char *title)
 {
     enum { K = 6, COLS = 8 };
@@ -192,7 +192,7 @@ static int eval_write_html(const char *page, uint32_t n, const char *const *path
             uint32_t id = j == 0 ? q : order[j - 1];
             size_t len = 0;
             fct_poly_report rep;
-            if (fct_render_file_png(paths[id], eps, 240, 180, NULL, &pq[j], &len, &rep) == 0)
+            if (fct_render_file_png(&pq[j], &len, &rep, paths[id], eps, 240, 180, NULL) == 0)
                 snprintf(nq[j], 160, "#P=%u C=%.2f", rep.n_polygons, rep.compression);
             else
                 snprintf(nq[j], 160, "no picture: %s", fct_last_error());
@@ -227,19 +227,19 @@ done:
 }
 
 /* The --html page of one evaluated kind: looks up every model's file path
- * (fct_db_models_get, ordered by id) and the first threshold, then renders.
+ * (fct_db_models_new, ordered by id) and the first threshold, then renders.
  * Cost: one pass over the models table plus a polygonization and render of
  * each class's query and its K nearest models. */
 static int eval_html_kind(const char *page, fct_db *db, const eval_set *s, const float *dist,
-                          const fct_eval_result *r, const char *kind_name)
+                          const fct_eval *r, const char *kind_name)
 {
     fct_db_models *m = NULL;
     fct_desc_params params;
     const char **paths = NULL;
     int rc = CLI_FAIL;
     double eps = 0.985;
-    if (fct_db_params_get(db, &params) == 0 && params.n_eps) eps = params.eps[0];
-    if (fct_db_models_get(&m, db, NULL)) return cli_error_last();
+    if (fct_db_params_get(&params, db) == 0 && params.n_eps) eps = params.eps[0];
+    if (fct_db_models_new(&m, db, NULL)) return cli_error_last();
     paths = malloc(sizeof *paths * (s->n ? s->n : 1));
     if (!paths) {
         rc = cli_error("eval: out of memory");
@@ -276,10 +276,10 @@ static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const 
     fct_db_vectors *v = NULL;
     eval_set s;
     float *dist = NULL;
-    fct_eval_result *r = NULL;
+    fct_eval *r = NULL;
     int rc = CLI_FAIL;
     memset(&s, 0, sizeof s);
-    if (fct_db_vectors_load(&v, db, kind)) return cli_error_last();
+    if (fct_db_vectors_new(&v, db, kind)) return cli_error_last();
     if (set_build(&s, v)) {
         cli_error_last();
         goto done;
@@ -395,7 +395,7 @@ int cmd_eval(int argc, char **argv)
     if (all) {
         nk = fct_pipeline_kinds(kinds, FCT_PIPELINE_MAX_KINDS);
     } else {
-        if (fct_desc_kind_parse(kind_name, &kinds[0])) return cli_usage_error("eval", "%s", fct_last_error());
+        if (fct_desc_kind_parse(&kinds[0], kind_name)) return cli_usage_error("eval", "%s", fct_last_error());
         nk = 1;
     }
     if (json && html && !strcmp(html, "-"))
@@ -405,7 +405,7 @@ int cmd_eval(int argc, char **argv)
     fct_db *db = NULL;
     if (cli_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
     if (fct_db_begin_read(db)) {
-        fct_db_close(db);
+        fct_db_free(db);
         return cli_error_last();
     }
     int rc = CLI_OK, done_any = 0;
@@ -421,6 +421,6 @@ int cmd_eval(int argc, char **argv)
     if (json) printf("]}\n");
     if (rc == CLI_OK && !done_any)
         rc = cli_error("eval: no labelled models with descriptor vectors in '%s'", db_path);
-    fct_db_close(db);
+    fct_db_free(db);
     return rc;
 }

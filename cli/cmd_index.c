@@ -135,7 +135,7 @@ static int write_job(fct_db *db, job *j, uint32_t max_poly)
         /* Added or updated is what the write found, not what the snapshot
          * said: another index may have added or removed the path since
          * (its adds were counted as ours). */
-        return fct_db_put_ex(db, &e, &j->id, &j->existed);
+        return fct_db_put(&j->id, &j->existed, db, &e);
     }
     default: return 0;
     }
@@ -250,7 +250,7 @@ static int open_db(index_run *r)
 {
     const index_args *a = r->a;
     int st = fct_db_open(&r->db, a->db_path, FCT_DB_CREATE);
-    if (!st) st = fct_db_params_get(r->db, &r->params);
+    if (!st) st = fct_db_params_get(&r->params, r->db);
     if (st == FCT_ERR_NOTFOUND) {
         fct_desc_params_default(&r->params);
         st = 0;
@@ -264,7 +264,7 @@ static int open_db(index_run *r)
         return cli_error_last();
     char buf[32];
     int found = 0;
-    if (fct_db_setting_get(r->db, "max_polygons", buf, sizeof buf, &found))
+    if (fct_db_setting_get(buf, sizeof buf, &found, r->db, "max_polygons"))
         return cli_error_last();
     long *max_poly = &r->max_poly;
     *max_poly = a->max_poly;
@@ -434,7 +434,7 @@ static void refresh_indexes(fct_db *db)
     for (uint32_t k = 0; k < nk; k++) {
         fct_db_index *ix = NULL;
         char notice[4600];
-        if (fct_db_index_open(&ix, db, kinds[k], NULL, notice, sizeof notice))
+        if (fct_db_index_open(&ix, notice, sizeof notice, db, kinds[k], NULL))
             cli_error("cannot build the '%s' index: %s", fct_desc_kind_name(kinds[k]),
                       fct_last_error());
         else if (strstr(notice, "rebuilt in memory")) /* the save failed (a full disk) */
@@ -450,7 +450,7 @@ static void index_free(index_run *r)
     snapshot_free(&r->snap);
     labels_free(&r->L);
     strvec_free(&r->files);
-    fct_db_close(r->db);
+    fct_db_free(r->db);
 }
 
 int cmd_index(int argc, char **argv)

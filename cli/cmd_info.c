@@ -38,15 +38,15 @@ int cmd_info(int argc, char **argv)
      * check is what tells where the damage is. */
     int ok = 1;
     if (fct_db_begin_read(db)) {
-        fct_db_close(db);
+        fct_db_free(db);
         return cli_error_last();
     }
     if (check && fct_db_check(db) != 0) {
         ok = 0;
         cli_error_last();
     }
-    if (fct_db_info_get(db, &in)) {
-        fct_db_close(db);
+    if (fct_db_info_get(&in, db)) {
+        fct_db_free(db);
         return ok ? cli_error_last() : CLI_FAIL;
     }
     if (json) {
@@ -82,10 +82,10 @@ int cmd_info(int argc, char **argv)
      * rebuilt by the next kd-tree query (info used to call it "present"). */
     static const char *const state_word[] = {"missing", "current", "stale", "bad"};
     /* Each model has a vector of every kind: below this a query scans. */
-    fct_index_opts io;
-    fct_index_opts_default(&io);
+    fct_db_index_opts io;
+    fct_db_index_opts_default(&io);
     const uint32_t exact_below = io.exact_below;
-    fct_index_file_state state[FCT_PIPELINE_MAX_KINDS];
+    fct_db_file_state state[FCT_PIPELINE_MAX_KINDS];
     char why[FCT_PIPELINE_MAX_KINDS][256];
     int64_t size[FCT_PIPELINE_MAX_KINDS];
     for (uint32_t k = 0; k < nk; k++) {
@@ -93,11 +93,11 @@ int cmd_info(int argc, char **argv)
         struct stat sb;
         size[k] = -1;
         if (fct_db_index_file(file, sizeof file, db_path, kinds[k]) ||
-            fct_db_index_file_state(db, kinds[k], &state[k], why[k], sizeof why[k])) {
-            fct_db_close(db);
+            fct_db_index_file_state(&state[k], why[k], sizeof why[k], db, kinds[k])) {
+            fct_db_free(db);
             return cli_error_last();
         }
-        if (state[k] != FCT_INDEX_FILE_MISSING && stat(file, &sb) == 0) size[k] = sb.st_size;
+        if (state[k] != FCT_DB_FILE_MISSING && stat(file, &sb) == 0) size[k] = sb.st_size;
     }
     for (uint32_t k = 0; json && k < nk; k++) {
         printf("%s\"%s\":", k ? "," : "", fct_desc_kind_name(kinds[k]));
@@ -109,12 +109,12 @@ int cmd_info(int argc, char **argv)
         const char *name = fct_desc_kind_name(kinds[k]);
         if (json)
             printf("%s\"%s\":\"%s\"", k ? "," : "", name, state_word[state[k]]);
-        else if (state[k] == FCT_INDEX_FILE_MISSING && in.n_models < exact_below)
+        else if (state[k] == FCT_DB_FILE_MISSING && in.n_models < exact_below)
             printf("index %-7s exact scan (fewer than %u models; no index file)\n", name,
                    exact_below);
-        else if (state[k] == FCT_INDEX_FILE_MISSING)
+        else if (state[k] == FCT_DB_FILE_MISSING)
             printf("index %-7s kd-forest file missing: the next query builds it\n", name);
-        else if (state[k] == FCT_INDEX_FILE_CURRENT)
+        else if (state[k] == FCT_DB_FILE_CURRENT)
             printf("index %-7s kd-forest file present and current\n", name);
         else
             printf("index %-7s kd-forest file %s: the next kd-tree query rebuilds it\n", name,
@@ -122,6 +122,6 @@ int cmd_info(int argc, char **argv)
     }
     if (json) printf("}}\n");
     fct_db_commit(db);
-    fct_db_close(db);
+    fct_db_free(db);
     return ok ? CLI_OK : CLI_FAIL;
 }

@@ -32,8 +32,8 @@ int cmd_list(int argc, char **argv)
     fct_db *db = NULL;
     fct_db_models *m = NULL;
     if (cli_open_db(&db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
-    if (fct_db_models_get(&m, db, NULL)) {
-        fct_db_close(db);
+    if (fct_db_models_new(&m, db, NULL)) {
+        fct_db_free(db);
         return cli_error_last();
     }
     if (json) putchar('[');
@@ -71,6 +71,6 @@ int cmd_list(int argc, char **argv)
     }
     if (json) printf("]\n");
     fct_db_models_free(m);
-    fct_db_close(db);
+    fct_db_free(db);
     return CLI_OK;
 }

@@ -305,7 +305,7 @@ int cmd_polygonize(int argc, char **argv)
     }
     have_chk = fct_mesh_check(&chk, m, he) == 0;
     fct_poly_report rep;
-    if (fct_poly_report_get(p, &rep) != 0) {
+    if (fct_poly_report_get(&rep, p) != 0) {
         ret = cli_error_last();
         goto done;
     }
@@ -319,14 +319,14 @@ int cmd_polygonize(int argc, char **argv)
         int mode = tri || fct_format_from_path(outpath) == FCT_FMT_STL ? FCT_POLYMESH_TRIANGULATE
                                                                        : FCT_POLYMESH_NGONS;
         if (fct_poly_to_mesh(&out, p, mode, colors) != 0 ||
-            fct_mesh_write(out, outpath, &wo) != 0) {
+            fct_mesh_write(outpath, out, &wo) != 0) {
             ret = cli_error_last();
             goto done;
         }
     }
     if (labels) {
         fct_poly_view v;
-        fct_poly_view_get(p, &v);
+        fct_poly_view_get(&v, p);
         if (write_labels(labels, m, &v) != CLI_OK) goto done;
     }
     double t_write = fct_time_now() - t1;

@@ -43,7 +43,7 @@ static void html_card(fct_html_card *c, uint8_t **png, char *note, size_t cap, c
     fct_poly_report rep;
     memset(c, 0, sizeof *c);
     *png = NULL;
-    if (path && fct_render_file_png(path, eps, 320, 240, NULL, png, &len, &rep) == 0)
+    if (path && fct_render_file_png(png, &len, &rep, path, eps, 320, 240, NULL) == 0)
         snprintf(note, cap, "#P=%u C=%.2f", rep.n_polygons, rep.compression);
     else
         snprintf(note, cap, "no picture: %s", path ? fct_last_error() : "no file");
@@ -131,8 +131,8 @@ int cmd_query(int argc, char **argv)
     const char *db_path = NULL, *stored_path = NULL, *kind_name = "poly", *html = NULL;
     long k = 10, id = 0;
     int exact = 0, json = 0, c;
-    fct_index_opts iopts;
-    fct_index_opts_default(&iopts);
+    fct_db_index_opts iopts;
+    fct_db_index_opts_default(&iopts);
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":d:k:i:p:K:xJ", longopts, NULL)) != -1) {
@@ -152,9 +152,9 @@ int cmd_query(int argc, char **argv)
         case 'J': json = 1; break;
         case 'H': html = optarg; break;
         case 'M':
-            if (!strcmp(optarg, "auto")) iopts.method = FCT_INDEX_AUTO;
-            else if (!strcmp(optarg, "exact")) iopts.method = FCT_INDEX_EXACT;
-            else if (!strcmp(optarg, "kdtree")) iopts.method = FCT_INDEX_KDTREE;
+            if (!strcmp(optarg, "auto")) iopts.method = FCT_DB_METHOD_AUTO;
+            else if (!strcmp(optarg, "exact")) iopts.method = FCT_DB_METHOD_EXACT;
+            else if (!strcmp(optarg, "kdtree")) iopts.method = FCT_DB_METHOD_KDTREE;
             else return cli_usage_error("query", "--method is auto, exact or kdtree");
             break;
         default: return cli_option_error("query", c, argv);
@@ -164,12 +164,12 @@ int cmd_query(int argc, char **argv)
     if (!db_path) return cli_usage_error("query", "--db is required");
     if (json && html && !strcmp(html, "-"))
         return cli_usage_error("query", "--json and --html - would both write to stdout");
-    if (exact && iopts.method == FCT_INDEX_KDTREE) /* it used to scan silently */
+    if (exact && iopts.method == FCT_DB_METHOD_KDTREE) /* it used to scan silently */
         return cli_usage_error("query", "--exact and --method kdtree contradict each other");
     if ((mesh_path != NULL) + (id != 0) + (stored_path != NULL) != 1 || optind + 1 < argc)
         return cli_usage_error("query", "give one MESH, --id or --path");
     fct_desc_kind kind;
-    if (fct_desc_kind_parse(kind_name, &kind)) return cli_usage_error("query", "%s", fct_last_error());
+    if (fct_desc_kind_parse(&kind, kind_name)) return cli_usage_error("query", "%s", fct_last_error());
 
     int rc = CLI_FAIL;
     fct_db *db = NULL;
@@ -182,8 +182,8 @@ int cmd_query(int argc, char **argv)
     double t0 = fct_time_now(), t_open = 0, t_an = 0, t_search = 0;
     if (cli_open_db(&db, db_path, FCT_DB_READONLY)) goto done;
     /* One snapshot for vectors and model rows, whatever index commits. */
-    if (fct_db_begin_read(db) || fct_db_params_get(db, &params) ||
-        fct_db_index_open(&ix, db, kind, &iopts, notice, sizeof notice)) {
+    if (fct_db_begin_read(db) || fct_db_params_get(&params, db) ||
+        fct_db_index_open(&ix, notice, sizeof notice, db, kind, &iopts)) {
         cli_error_last();
         goto done;
     }
@@ -199,7 +199,7 @@ int cmd_query(int argc, char **argv)
         char *abs = cli_stored_path(stored_path);
         fct_db_models *m = NULL;
         fct_db_filter f = {0, abs ? abs : stored_path, 0, 0};
-        if (fct_db_models_get(&m, db, &f)) {
+        if (fct_db_models_new(&m, db, &f)) {
             free(abs);
             cli_error_last();
             goto done;
@@ -240,8 +240,8 @@ int cmd_query(int argc, char **argv)
         goto done;
     }
     double ts = fct_time_now();
-    fct_index_method used;
-    int n = fct_db_index_search_ex(ix, q, (uint32_t)k, exact, hits, &used);
+    fct_db_method used;
+    int n = fct_db_index_search(hits, &used, ix, q, (uint32_t)k, exact);
     t_search = fct_time_now() - ts;
     if (n < 0) {
         cli_error_last();
@@ -249,7 +249,7 @@ int cmd_query(int argc, char **argv)
     }
     /* What answered, not what the index was opened as: k > 250 and a
      * forest that finds too few are answered by the scan. */
-    const char *method = used == FCT_INDEX_KDTREE ? "kd-forest" : "exact";
+    const char *method = used == FCT_DB_METHOD_KDTREE ? "kd-forest" : "exact";
     /* With the page on stdout the page is all that goes there. */
     const int text = !json && !(html && !strcmp(html, "-"));
     if (json) {
@@ -311,6 +311,6 @@ done:
     fct_pipeline_release(&pm);
     fct_db_index_free(ix);
     if (db) fct_db_commit(db);
-    fct_db_close(db);
+    fct_db_free(db);
     return rc;
 }

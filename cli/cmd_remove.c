@@ -25,7 +25,7 @@ static int resolve(fct_db *db, const char *db_path, const char *arg, int64_t *id
     char *abs = by_path ? cli_stored_path(arg) : NULL;
     fct_db_models *m = NULL;
     fct_db_filter f = {by_path ? 0 : n, by_path ? (abs ? abs : arg) : NULL, 0, 0};
-    int st = fct_db_models_get(&m, db, &f);
+    int st = fct_db_models_new(&m, db, &f);
     free(abs);
     *id = !st && m->n ? m->items[0].id : 0;
     fct_db_models_free(m);
@@ -98,6 +98,6 @@ int cmd_remove(int argc, char **argv)
     rc = CLI_OK;
 done:
     free(ids);
-    fct_db_close(db); /* rolls back what was not committed */
+    fct_db_free(db); /* rolls back what was not committed */
     return rc;
 }

@@ -96,9 +96,9 @@ static int poly_run_make(poly_run *r, const fct_mesh *m, const fct_halfedge *he,
     fct_poly_opts_default(&po);
     po.eps = eps;
     memset(r, 0, sizeof *r);
-    if (fct_poly_new(&r->p, m, he, &po) != 0 || fct_poly_report_get(r->p, &r->rep) != 0)
+    if (fct_poly_new(&r->p, m, he, &po) != 0 || fct_poly_report_get(&r->rep, r->p) != 0)
         return cli_error_last();
-    fct_poly_view_get(r->p, &r->v);
+    fct_poly_view_get(&r->v, r->p);
     return CLI_OK;
 }
 
@@ -132,7 +132,7 @@ static int render_single(const render_args *a, const fct_mesh *m, const fct_half
     fct_render_opts ro = a->ro;
     uint32_t w = a->w;
     if (a->side_by_side) {
-        ro.show = FCT_SHOW_BOTH;
+        ro.show = FCT_RENDER_SHOW_BOTH;
         w *= 2;
     }
     if (fct_image_new(&img, w, a->h, ro.background) != 0) {
@@ -140,7 +140,7 @@ static int render_single(const render_args *a, const fct_mesh *m, const fct_half
         goto done;
     }
     int rc = a->original ? fct_render_mesh(img, m, &ro) : fct_render_poly(img, m, &run.v, &ro);
-    if (!rc) rc = fct_image_write_png(img, a->out);
+    if (!rc) rc = fct_image_write_png(a->out, img);
     fct_image_free(img);
     if (rc) {
         cli_error_last();
@@ -184,7 +184,7 @@ static int render_sweep(const render_args *a, const fct_mesh *m, const fct_halfe
     int scale = a->w >= 300 ? 2 : 1;
     if (fct_image_grid(&grid, (const fct_image *const *)tiles, caps, (uint32_t)a->n_eps, 0,
                        8 * scale, scale, cli_file_name(a->mesh), a->ro.background) != 0 ||
-        fct_image_write_png(grid, a->out) != 0) {
+        fct_image_write_png(a->out, grid) != 0) {
         cli_error_last();
         goto done;
     }
@@ -246,7 +246,7 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
     /* The input first, then each threshold. */
     fct_render_opts ro = a->ro;
     size_t len0 = 0;
-    if (fct_render_png_memory(m, NULL, a->w, a->h, &ro, &png[0], &len0) != 0) {
+    if (fct_render_png_memory(&png[0], &len0, m, NULL, a->w, a->h, &ro) != 0) {
         cli_error_last();
         goto done;
     }
@@ -258,7 +258,7 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
         poly_run run;
         if (poly_run_make(&run, m, he, a->eps_list[i]) != CLI_OK) goto done;
         size_t len = 0;
-        int rc = fct_render_png_memory(m, &run.v, a->w, a->h, &ro, &png[i + 1], &len);
+        int rc = fct_render_png_memory(&png[i + 1], &len, m, &run.v, a->w, a->h, &ro);
         eps[i] = a->eps_list[i];
         reps[i] = run.rep;
         C[i] = run.rep.compression;
@@ -302,7 +302,7 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
     char title[512], sub[512];
     snprintf(title, sizeof title, "facetdb render: %s", cli_file_name(a->mesh));
     snprintf(sub, sizeof sub, "Polygonization (Saha & Biswas) at %d thresholds, %s view", n,
-             fct_view_name(a->ro.view));
+             fct_render_view_name(a->ro.view));
     fct_html_begin(fp, title, sub);
     fct_html_heading(fp, "Pictures");
     fct_html_cards(fp, cards, (uint32_t)n + 1, NULL);
@@ -367,7 +367,7 @@ int cmd_render(int argc, char **argv)
             a.eps_given = 1;
             break;
         case OPT_VIEW:
-            if (fct_view_parse(optarg, &a.ro.view) != 0)
+            if (fct_render_view_parse(&a.ro.view, optarg) != 0)
                 return cli_usage_error("render", "%s", fct_last_error());
             break;
         case OPT_SIZE:

@@ -143,7 +143,7 @@ int cmd_signature(int argc, char **argv)
         }
         if (!all && (!known || !known->n)) {
             fct_db_models_free(known);
-            fct_db_close(o.db);
+            fct_db_free(o.db);
             return CLI_FAIL;
         }
         fct_db_models_free(known);
@@ -153,7 +153,7 @@ int cmd_signature(int argc, char **argv)
         else
             rc = CLI_OK;
         fct_db_commit(o.db);
-        fct_db_close(o.db);
+        fct_db_free(o.db);
         free(o.cur_path);
     } else {
         if (optind != argc - 1) return cli_usage_error("signature", "give one MESH (or --db)");

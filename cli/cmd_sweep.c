@@ -175,7 +175,7 @@ int cmd_sweep(int argc, char **argv)
         fct_polygonization *p = NULL;
         fct_poly_report r;
         o.eps = eps[i];
-        if (fct_poly_new(&p, m, he, &o) != 0 || fct_poly_report_get(p, &r) != 0) {
+        if (fct_poly_new(&p, m, he, &o) != 0 || fct_poly_report_get(&r, p) != 0) {
             fct_poly_free(p);
             if (fmt == 2) printf("]\n");
             ret = cli_error_last();

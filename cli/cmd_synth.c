@@ -212,7 +212,7 @@ int cmd_synth(int argc, char **argv)
             rc = cli_error_last();
         } else {
             random_pose(m, &s);
-            if (fct_mesh_write(m, path, NULL)) rc = cli_error_last();
+            if (fct_mesh_write(path, m, NULL)) rc = cli_error_last();
         }
         fct_mesh_free(m);
         cli_csv_field(csv, file);

@@ -22,7 +22,7 @@ static int cmp_by_hash(const void *a, const void *b)
 int snapshot_load(snapshot *s, fct_db *db)
 {
     memset(s, 0, sizeof *s);
-    int st = fct_db_models_get(&s->m, db, NULL);
+    int st = fct_db_models_new(&s->m, db, NULL);
     if (st) return st;
     size_t n = s->m->n ? s->m->n : 1;
     s->by_path = malloc(n * sizeof(size_t));

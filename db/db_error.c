@@ -56,7 +56,7 @@ int fcti_step_done(fct_db *db, sqlite3_stmt *st, const char *what)
     return fcti_sql_fail(db, rc, what);
 }
 
-int fcti_scalar(fct_db *db, const char *sql, int64_t *out, const char *what)
+int fcti_scalar(int64_t *out, fct_db *db, const char *sql, const char *what)
 {
     sqlite3_stmt *st = NULL;
     int rc = sqlite3_prepare_v2(db->h, sql, -1, &st, NULL);

@@ -12,9 +12,9 @@
 /* FLANN returns wrong neighbours for k > 250; answer those exactly. */
 #define FLANN_MAX_K 250
 
-void fct_index_opts_default(fct_index_opts *o)
+void fct_db_index_opts_default(fct_db_index_opts *o)
 {
-    o->method = FCT_INDEX_AUTO;
+    o->method = FCT_DB_METHOD_AUTO;
     o->exact_below = 2000;
     o->trees = 8;
     o->checks = 256;
@@ -75,7 +75,7 @@ static float l1_dist(const float *a, const float *b, uint32_t dim)
 
 /* ---- build and open ------------------------------------------------------ */
 
-static void params_init(struct FLANNParameters *fp, const fct_index_opts *o)
+static void params_init(struct FLANNParameters *fp, const fct_db_index_opts *o)
 {
     *fp = *fcti_fl.defaults;
     fp->algorithm = FLANN_INDEX_KDTREE;
@@ -100,25 +100,24 @@ static int build(fct_db_index *ix)
     return 0;
 }
 
-int fct_db_index_open(fct_db_index **out, fct_db *db, fct_desc_kind kind,
-                      const fct_index_opts *opts, char *notice, size_t notice_cap)
+int fct_db_index_open(fct_db_index **out, char *notice, size_t notice_cap, fct_db *db, fct_desc_kind kind, const fct_db_index_opts *opts)
 {
     *out = NULL;
     if (notice && notice_cap) notice[0] = '\0';
-    fct_index_opts o;
+    fct_db_index_opts o;
     if (opts)
         o = *opts;
     else
-        fct_index_opts_default(&o);
+        fct_db_index_opts_default(&o);
     fct_db_index *ix = calloc(1, sizeof *ix);
     if (!ix) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
-    int st = fct_db_vectors_load(&ix->v, db, kind);
+    int st = fct_db_vectors_new(&ix->v, db, kind);
     if (st) goto done;
     ix->method = o.method;
-    if (ix->method == FCT_INDEX_AUTO)
-        ix->method = ix->v->n < o.exact_below ? FCT_INDEX_EXACT : FCT_INDEX_KDTREE;
-    if (ix->v->n < 2 || ix->v->dim == 0) ix->method = FCT_INDEX_EXACT;
-    if (ix->method == FCT_INDEX_EXACT) goto done; /* no FLANN needed */
+    if (ix->method == FCT_DB_METHOD_AUTO)
+        ix->method = ix->v->n < o.exact_below ? FCT_DB_METHOD_EXACT : FCT_DB_METHOD_KDTREE;
+    if (ix->v->n < 2 || ix->v->dim == 0) ix->method = FCT_DB_METHOD_EXACT;
+    if (ix->method == FCT_DB_METHOD_EXACT) goto done; /* no FLANN needed */
     if ((st = fcti_flann_ready())) goto done;
     params_init(&ix->fp, &o);
     char file[4200], why[256];
@@ -154,7 +153,7 @@ void fct_db_index_free(fct_db_index *ix)
 
 const fct_db_vectors *fct_db_index_vectors(const fct_db_index *ix) { return ix->v; }
 
-fct_index_method fct_db_index_method(const fct_db_index *ix) { return ix->method; }
+fct_db_method fct_db_index_method(const fct_db_index *ix) { return ix->method; }
 
 /* (distance, id) order: nearest first, ties by model id. */
 static int hit_less(const fct_db_hit *a, const fct_db_hit *b)
@@ -191,14 +190,13 @@ static uint32_t scan_exact(const fct_db_vectors *v, const float *q, uint32_t k, 
     return n;
 }
 
-int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, int exact,
-                           fct_db_hit *hits, fct_index_method *used)
+int fct_db_index_search(fct_db_hit *hits, fct_db_method *used, const fct_db_index *ix, const float *q, uint32_t k, int exact)
 {
     const fct_db_vectors *v = ix->v;
-    if (used) *used = FCT_INDEX_EXACT;
+    if (used) *used = FCT_DB_METHOD_EXACT;
     if (k > v->n) k = (uint32_t)v->n;
     if (k == 0) return 0;
-    if (exact || ix->method != FCT_INDEX_KDTREE || !ix->fl || k > FLANN_MAX_K)
+    if (exact || ix->method != FCT_DB_METHOD_KDTREE || !ix->fl || k > FLANN_MAX_K)
         return (int)scan_exact(v, q, k, hits);
     int idx[FLANN_MAX_K];
     float dist[FLANN_MAX_K];
@@ -229,12 +227,6 @@ int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, i
     /* Short of k distinct models: asking FLANN again would drop the same
      * branches, the scan cannot miss one. */
     if (n < k) return (int)scan_exact(v, q, k, hits);
-    if (used) *used = FCT_INDEX_KDTREE;
+    if (used) *used = FCT_DB_METHOD_KDTREE;
     return (int)n;
-}
-
-int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
-                        fct_db_hit *hits)
-{
-    return fct_db_index_search_ex(ix, q, k, exact, hits, NULL);
 }

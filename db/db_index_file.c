@@ -283,11 +283,10 @@ done:
     return r;
 }
 
-int fct_db_index_file_state(fct_db *db, fct_desc_kind kind, fct_index_file_state *state,
-                            char *why, size_t cap)
+int fct_db_index_file_state(fct_db_file_state *state, char *why, size_t cap, fct_db *db, fct_desc_kind kind)
 {
     char file[4200], buf[256];
-    *state = FCT_INDEX_FILE_MISSING;
+    *state = FCT_DB_FILE_MISSING;
     if (!why || !cap) why = buf, cap = sizeof buf;
     why[0] = '\0';
     int st = fct_db_index_file(file, sizeof file, db->path, kind);
@@ -295,24 +294,24 @@ int fct_db_index_file_state(fct_db *db, fct_desc_kind kind, fct_index_file_state
     trailer t, want = {TRAILER_FORMAT, (uint32_t)kind, db->uid, 0, 0, 0, 0, 0, 0, 0};
     fct_desc_params p;
     int64_t n = 0;
-    if ((st = fct_db_params_get(db, &p)) == 0)
+    if ((st = fct_db_params_get(&p, db)) == 0)
         want.dim = fct_desc_dim(kind, &p);
     else if (st != FCT_ERR_NOTFOUND) /* nothing indexed yet: no vectors */
         return st;
-    if ((st = fct_db_generation(db, &want.generation)) ||
-        (st = fcti_vectors_count(db, kind, &n)))
+    if ((st = fct_db_generation(&want.generation, db)) ||
+        (st = fcti_vectors_count(&n, db, kind)))
         return st;
     want.n = (uint64_t)n;
     int fd = open(file, O_RDONLY | O_CLOEXEC);
     if (fd < 0) {
         if (errno == ENOENT) return 0;
         snprintf(why, cap, "cannot be read: %s", strerror(errno));
-        *state = FCT_INDEX_FILE_BAD;
+        *state = FCT_DB_FILE_BAD;
         return 0;
     }
     int r = trailer_check(&t, fd, &want, why, cap);
     close(fd);
-    *state = r == 0 ? FCT_INDEX_FILE_CURRENT : r == 2 ? FCT_INDEX_FILE_STALE : FCT_INDEX_FILE_BAD;
+    *state = r == 0 ? FCT_DB_FILE_CURRENT : r == 2 ? FCT_DB_FILE_STALE : FCT_DB_FILE_BAD;
     return 0;
 }
 

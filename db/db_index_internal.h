@@ -10,7 +10,7 @@
 
 struct fct_db_index {
     fct_db_vectors *v;
-    fct_index_method method;
+    fct_db_method method;
     flann_index_t fl;
     struct FLANNParameters fp;
 };

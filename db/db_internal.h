@@ -48,21 +48,21 @@ struct fct_db {
 int fcti_sql_fail(fct_db *db, int rc, const char *what);
 
 /* The cached statement `id`, reset and with bindings cleared. */
-int fcti_stmt(fct_db *db, fcti_stmt_id id, sqlite3_stmt **out);
+int fcti_stmt(sqlite3_stmt **out, fct_db *db, fcti_stmt_id id);
 
 /* Run SQL without results (schema, pragmas, transactions). */
 int fcti_exec(fct_db *db, const char *sql, const char *what);
 
 /* First column of the first row of `sql` as an integer. */
-int fcti_scalar(fct_db *db, const char *sql, int64_t *out, const char *what);
+int fcti_scalar(int64_t *out, fct_db *db, const char *sql, const char *what);
 
 /* Step a statement that returns no rows (SQLITE_DONE expected). */
 int fcti_step_done(fct_db *db, sqlite3_stmt *st, const char *what);
 
 /* settings table access (text values). */
-int fcti_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found);
+int fcti_setting_get(char *buf, size_t cap, int *found, fct_db *db, const char *key);
 int fcti_setting_set(fct_db *db, const char *key, const char *value);
-int fcti_setting_get_i64(fct_db *db, const char *key, int64_t *out, int *found);
+int fcti_setting_get_i64(int64_t *out, int *found, fct_db *db, const char *key);
 
 /* Implicit transaction around a single write when none is open:
  * *own is set when this call began one; finish with fcti_autotx_end. */
@@ -78,7 +78,7 @@ int fcti_schema_check(fct_db *db, int64_t probe, int *version);
 int fcti_schema_upgrade(fct_db *db, int version);
 
 /* Number of stored vectors of `kind` (in the open transaction, if any). */
-int fcti_vectors_count(fct_db *db, fct_desc_kind kind, int64_t *count);
+int fcti_vectors_count(int64_t *count, fct_db *db, fct_desc_kind kind);
 
 
 #endif

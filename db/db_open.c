@@ -244,7 +244,7 @@ static int read_uid(fct_db *db)
 {
     char buf[64];
     int found = 0;
-    int st = fcti_setting_get(db, "uid", buf, sizeof buf, &found);
+    int st = fcti_setting_get(buf, sizeof buf, &found, db, "uid");
     if (!st) db->uid = found ? strtoull(buf, NULL, 16) : 0;
     return st;
 }
@@ -265,14 +265,14 @@ int fct_db_open(fct_db **out, const char *path, unsigned flags)
     st = read_uid(db);
 done:
     if (st) {
-        fct_db_close(db);
+        fct_db_free(db);
         return st;
     }
     *out = db;
     return 0;
 }
 
-void fct_db_close(fct_db *db)
+void fct_db_free(fct_db *db)
 {
     if (!db) return;
     if (db->tx && db->h) sqlite3_exec(db->h, "ROLLBACK", NULL, NULL, NULL);

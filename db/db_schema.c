@@ -42,7 +42,7 @@ static const char *const stmt_sql[FCTI_ST_COUNT] = {
                             "VALUES(?1, ?2, ?3, ?4, ?5)",
 };
 
-int fcti_stmt(fct_db *db, fcti_stmt_id id, sqlite3_stmt **out)
+int fcti_stmt(sqlite3_stmt **out, fct_db *db, fcti_stmt_id id)
 {
     if (!db->st[id]) {
         int rc = sqlite3_prepare_v3(db->h, stmt_sql[id], -1, SQLITE_PREPARE_PERSISTENT,
@@ -101,7 +101,7 @@ static const char *const migrations[FCT_DB_SCHEMA_VERSION] = {
 static int read_user_version(fct_db *db, int *v)
 {
     int64_t x = 0;
-    int st = fcti_scalar(db, "PRAGMA user_version", &x, "reading the schema version");
+    int st = fcti_scalar(&x, db, "PRAGMA user_version", "reading the schema version");
     *v = (int)x;
     return st;
 }
@@ -158,12 +158,10 @@ int fcti_schema_probe(fct_db *db, int64_t *probe)
 {
     /* Version and table count from one snapshot: read apart, a schema
      * another process commits in between would look foreign. */
-    return fcti_scalar(db,
-                       "SELECT (SELECT user_version FROM pragma_user_version) * 4294967296 + "
+    return fcti_scalar(probe, db, "SELECT (SELECT user_version FROM pragma_user_version) * 4294967296 + "
                        "(SELECT count(*) FROM sqlite_master) * 8 + "
                        "(SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
-                       "('settings', 'models', 'polygonizations', 'polygons', 'descriptors'))",
-                       probe, "reading the schema version");
+                       "('settings', 'models', 'polygonizations', 'polygons', 'descriptors'))", "reading the schema version");
 }
 
 int fcti_schema_check(fct_db *db, int64_t probe, int *version)

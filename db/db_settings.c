@@ -7,10 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-int fcti_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found)
+int fcti_setting_get(char *buf, size_t cap, int *found, fct_db *db, const char *key)
 {
     sqlite3_stmt *s = NULL;
-    int st = fcti_stmt(db, FCTI_ST_SETTING_GET, &s);
+    int st = fcti_stmt(&s, db, FCTI_ST_SETTING_GET);
     if (st) return st;
     *found = 0;
     sqlite3_bind_text(s, 1, key, -1, SQLITE_STATIC);
@@ -35,10 +35,10 @@ int fcti_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *fo
     return rc == SQLITE_DONE ? 0 : fcti_sql_fail(db, rc, "reading settings");
 }
 
-int fcti_setting_get_i64(fct_db *db, const char *key, int64_t *out, int *found)
+int fcti_setting_get_i64(int64_t *out, int *found, fct_db *db, const char *key)
 {
     char buf[64];
-    int st = fcti_setting_get(db, key, buf, sizeof buf, found);
+    int st = fcti_setting_get(buf, sizeof buf, found, db, key);
     if (st) return st;
     *out = 0;
     if (!*found) return 0;
@@ -56,7 +56,7 @@ int fcti_setting_get_i64(fct_db *db, const char *key, int64_t *out, int *found)
 int fcti_setting_set(fct_db *db, const char *key, const char *value)
 {
     sqlite3_stmt *s = NULL;
-    int st = fcti_stmt(db, FCTI_ST_SETTING_SET, &s);
+    int st = fcti_stmt(&s, db, FCTI_ST_SETTING_SET);
     if (st) return st;
     sqlite3_bind_text(s, 1, key, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 2, value, -1, SQLITE_STATIC);
@@ -65,12 +65,12 @@ int fcti_setting_set(fct_db *db, const char *key, const char *value)
     return st;
 }
 
-int fct_db_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found)
+int fct_db_setting_get(char *buf, size_t cap, int *found, fct_db *db, const char *key)
 {
     int dummy;
     if (cap) buf[0] = '\0';
     if (!key) return fct_error_set(FCT_ERR_INVALID, "database '%s': no setting key", db->path);
-    return fcti_setting_get(db, key, buf, cap, found ? found : &dummy);
+    return fcti_setting_get(buf, cap, found ? found : &dummy, db, key);
 }
 
 int fct_db_setting_set(fct_db *db, const char *key, const char *value)
@@ -84,10 +84,10 @@ int fct_db_setting_set(fct_db *db, const char *key, const char *value)
     return fcti_autotx_end(db, own, st);
 }
 
-int fct_db_generation(fct_db *db, int64_t *gen)
+int fct_db_generation(int64_t *gen, fct_db *db)
 {
     int found = 0;
-    return fcti_setting_get_i64(db, "generation", gen, &found);
+    return fcti_setting_get_i64(gen, &found, db, "generation");
 }
 
 /* "poly:1:dim,d2:1:dim" for every kind this build computes under p. */
@@ -106,11 +106,11 @@ static int kinds_text(const fct_desc_params *p, char *buf, size_t cap)
     return 0;
 }
 
-int fct_db_params_get(fct_db *db, fct_desc_params *p)
+int fct_db_params_get(fct_desc_params *p, fct_db *db)
 {
     char buf[1024];
     int found = 0;
-    int st = fcti_setting_get(db, "params", buf, sizeof buf, &found);
+    int st = fcti_setting_get(buf, sizeof buf, &found, db, "params");
     if (st) return st;
     if (!found)
         return fct_error_set(FCT_ERR_NOTFOUND, "database '%s' has no models yet (run facetdb index)",
@@ -129,12 +129,12 @@ int fct_db_params_check_set(fct_db *db, const fct_desc_params *p)
      * Levels are told apart by eps, so a repeat is refused too (it would
      * store every polygonization twice). */
     if ((st = fct_desc_params_check(p))) return st;
-    if ((st = fct_desc_params_format(p, want, sizeof want))) return st;
+    if ((st = fct_desc_params_format(want, sizeof want, p))) return st;
     if (kinds_text(p, kinds, sizeof kinds))
         return fct_error_set(FCT_ERR_LIMIT, "too many descriptor kinds");
     int own;
     if ((st = fcti_autotx_begin(db, &own))) return st;
-    if ((st = fcti_setting_get(db, "params", have, sizeof have, &found))) goto done;
+    if ((st = fcti_setting_get(have, sizeof have, &found, db, "params"))) goto done;
     if (!found) {
         if ((st = fcti_setting_set(db, "params", want))) goto done;
         if ((st = fcti_setting_set(db, "kinds", kinds))) goto done;
@@ -162,7 +162,7 @@ int fct_db_params_check_set(fct_db *db, const fct_desc_params *p)
                                db->path, have, want);
         goto done;
     }
-    if ((st = fcti_setting_get(db, "kinds", have_kinds, sizeof have_kinds, &found))) goto done;
+    if ((st = fcti_setting_get(have_kinds, sizeof have_kinds, &found, db, "kinds"))) goto done;
     if (found && strcmp(have_kinds, kinds) != 0)
         st = fct_error_set(FCT_ERR_MISMATCH,
                            "database '%s' holds descriptors %s but this build computes %s; "

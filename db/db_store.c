@@ -46,7 +46,7 @@ static void bind_model(sqlite3_stmt *s, const fct_db_model *m)
 static int find_path(fct_db *db, const char *path, int64_t *id)
 {
     sqlite3_stmt *s = NULL;
-    int st = fcti_stmt(db, FCTI_ST_MODEL_BY_PATH, &s);
+    int st = fcti_stmt(&s, db, FCTI_ST_MODEL_BY_PATH);
     if (st) return st;
     sqlite3_bind_text(s, 1, path, -1, SQLITE_STATIC);
     int rc = sqlite3_step(s);
@@ -61,7 +61,7 @@ static int delete_children(fct_db *db, int64_t id)
                                        FCTI_ST_DESC_DELETE};
     for (size_t i = 0; i < sizeof del / sizeof del[0]; i++) {
         sqlite3_stmt *s = NULL;
-        int st = fcti_stmt(db, del[i], &s);
+        int st = fcti_stmt(&s, db, del[i]);
         if (st) return st;
         sqlite3_bind_int64(s, 1, id);
         if ((st = fcti_step_done(db, s, "deleting a model's rows"))) return st;
@@ -76,7 +76,7 @@ static int put_levels(fct_db *db, int64_t id, const fct_db_entry *e)
     int st;
     for (uint32_t l = 0; l < e->n_levels; l++) {
         const fct_poly_report *r = &e->levels[l].report;
-        if ((st = fcti_stmt(db, FCTI_ST_LEVEL_INSERT, &s))) return st;
+        if ((st = fcti_stmt(&s, db, FCTI_ST_LEVEL_INSERT))) return st;
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_int(s, 2, (int)l);
         sqlite3_bind_double(s, 3, r->eps);
@@ -97,7 +97,7 @@ static int put_levels(fct_db *db, int64_t id, const fct_db_entry *e)
         if ((st = fcti_step_done(db, s, "writing a polygonization"))) return st;
         for (uint32_t i = 0; i < e->levels[l].n_polygons; i++) {
             const fct_sig_polygon *p = &e->levels[l].polygons[i];
-            if ((st = fcti_stmt(db, FCTI_ST_POLY_INSERT, &s))) return st;
+            if ((st = fcti_stmt(&s, db, FCTI_ST_POLY_INSERT))) return st;
             sqlite3_bind_int64(s, 1, id);
             sqlite3_bind_int(s, 2, (int)l);
             sqlite3_bind_int64(s, 3, i);
@@ -126,7 +126,7 @@ static int put_vectors(fct_db *db, int64_t id, const fct_db_entry *e)
         const char *kind = fct_desc_kind_name(v->kind);
         if (!kind) return fct_error_set(FCT_ERR_INVALID, "unknown descriptor kind %d", v->kind);
         sqlite3_stmt *s = NULL;
-        int st = fcti_stmt(db, FCTI_ST_DESC_INSERT, &s);
+        int st = fcti_stmt(&s, db, FCTI_ST_DESC_INSERT);
         if (st) return st;
         sqlite3_bind_int64(s, 1, id);
         sqlite3_bind_text(s, 2, kind, -1, SQLITE_STATIC);
@@ -139,12 +139,7 @@ static int put_vectors(fct_db *db, int64_t id, const fct_db_entry *e)
     return 0;
 }
 
-int fct_db_put(fct_db *db, const fct_db_entry *e, int64_t *id_out)
-{
-    return fct_db_put_ex(db, e, id_out, NULL);
-}
-
-int fct_db_put_ex(fct_db *db, const fct_db_entry *e, int64_t *id_out, int *replaced)
+int fct_db_put(int64_t *id_out, int *replaced, fct_db *db, const fct_db_entry *e)
 {
     if (replaced) *replaced = 0;
     if (!e || !e->model.path) return fct_error_set(FCT_ERR_INVALID, "model without a path");
@@ -158,12 +153,12 @@ int fct_db_put_ex(fct_db *db, const fct_db_entry *e, int64_t *id_out, int *repla
     found = id != 0;
     if (id) {
         if ((st = delete_children(db, id))) goto undo;
-        if ((st = fcti_stmt(db, FCTI_ST_MODEL_UPDATE, &s))) goto undo;
+        if ((st = fcti_stmt(&s, db, FCTI_ST_MODEL_UPDATE))) goto undo;
         bind_model(s, &e->model);
         sqlite3_bind_int64(s, 18, id);
         if ((st = fcti_step_done(db, s, "updating a model"))) goto undo;
     } else {
-        if ((st = fcti_stmt(db, FCTI_ST_MODEL_INSERT, &s))) goto undo;
+        if ((st = fcti_stmt(&s, db, FCTI_ST_MODEL_INSERT))) goto undo;
         bind_model(s, &e->model);
         if ((st = fcti_step_done(db, s, "adding a model"))) goto undo;
         id = sqlite3_last_insert_rowid(db->h);
@@ -188,7 +183,7 @@ static int update_one(fct_db *db, fcti_stmt_id sid, int64_t id, const char *a, c
     int own, st;
     if ((st = fcti_autotx_begin(db, &own))) return st;
     sqlite3_stmt *s = NULL;
-    if ((st = fcti_stmt(db, sid, &s))) goto done;
+    if ((st = fcti_stmt(&s, db, sid))) goto done;
     int i = 1;
     if (sid != FCTI_ST_MODEL_DELETE) {
         if (a)
@@ -251,7 +246,7 @@ static char *dup_column(sqlite3_stmt *s, int i)
     return t ? strdup((const char *)t) : NULL;
 }
 
-int fct_db_models_get(fct_db_models **out, fct_db *db, const fct_db_filter *f)
+int fct_db_models_new(fct_db_models **out, fct_db *db, const fct_db_filter *f)
 {
     *out = NULL;
     static const char sql[] =
@@ -358,7 +353,7 @@ int fct_db_polygons_foreach(fct_db *db, int64_t model_id, fct_db_polygon_fn fn, 
     return st;
 }
 
-int fct_db_reports_get(fct_db *db, int64_t model_id, fct_poly_report *out, uint32_t cap)
+int fct_db_reports_get(fct_poly_report *out, uint32_t cap, fct_db *db, int64_t model_id)
 {
     static const char sql[] =
         "SELECT eps, v_in, f_in, v_out, n_polygons, polygon_space, n_loops, n_holes, area_in, "
@@ -395,14 +390,14 @@ int fct_db_reports_get(fct_db *db, int64_t model_id, fct_poly_report *out, uint3
     return st;
 }
 
-int fct_db_info_get(fct_db *db, fct_db_info *o)
+int fct_db_info_get(fct_db_info *o, fct_db *db)
 {
     memset(o, 0, sizeof *o);
     int st, found = 0;
     int64_t v = 0;
-    if ((st = fcti_scalar(db, "PRAGMA user_version", &v, "summarising"))) return st;
+    if ((st = fcti_scalar(&v, db, "PRAGMA user_version", "summarising"))) return st;
     o->schema_version = (int)v;
-    if ((st = fct_db_generation(db, &o->generation))) return st;
+    if ((st = fct_db_generation(&o->generation, db))) return st;
     const struct {
         const char *sql;
         int64_t *out;
@@ -412,8 +407,8 @@ int fct_db_info_get(fct_db *db, fct_db_info *o)
                   {"SELECT count(*) FROM polygons", &o->n_polygons},
                   {"SELECT count(*) FROM descriptors", &o->n_vectors}};
     for (size_t i = 0; i < sizeof counts / sizeof counts[0]; i++)
-        if ((st = fcti_scalar(db, counts[i].sql, counts[i].out, "summarising"))) return st;
-    if ((st = fcti_setting_get(db, "params", o->params_text, sizeof o->params_text, &found)))
+        if ((st = fcti_scalar(counts[i].out, db, counts[i].sql, "summarising"))) return st;
+    if ((st = fcti_setting_get(o->params_text, sizeof o->params_text, &found, db, "params")))
         return st;
     if (found && !fct_desc_params_parse(&o->params, o->params_text)) o->has_params = 1;
     struct stat sb;

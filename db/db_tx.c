@@ -23,7 +23,7 @@ int fct_db_begin_read(fct_db *db)
     /* A deferred transaction takes its snapshot at the first read: read now. */
     int64_t g;
     db->tx = FCTI_TX_READ;
-    if ((st = fct_db_generation(db, &g))) {
+    if ((st = fct_db_generation(&g, db))) {
         fct_db_rollback(db);
         return st;
     }
@@ -38,7 +38,7 @@ int fct_db_commit(fct_db *db)
         int64_t g = 0;
         int found = 0;
         char buf[32];
-        if ((st = fcti_setting_get_i64(db, "generation", &g, &found))) goto done;
+        if ((st = fcti_setting_get_i64(&g, &found, db, "generation"))) goto done;
         snprintf(buf, sizeof buf, "%lld", (long long)(g + 1));
         if ((st = fcti_setting_set(db, "generation", buf))) goto done;
     }

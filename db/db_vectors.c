@@ -56,7 +56,7 @@ static int index_labels(fct_db_vectors *v, char **row_label)
     return 0;
 }
 
-int fcti_vectors_count(fct_db *db, fct_desc_kind kind, int64_t *count)
+int fcti_vectors_count(int64_t *count, fct_db *db, fct_desc_kind kind)
 {
     const char *name = fct_desc_kind_name(kind);
     if (!name) return fct_error_set(FCT_ERR_INVALID, "unknown descriptor kind %d", (int)kind);
@@ -73,7 +73,7 @@ int fcti_vectors_count(fct_db *db, fct_desc_kind kind, int64_t *count)
     return rc == SQLITE_OK ? 0 : fcti_sql_fail(db, rc, "counting descriptors");
 }
 
-int fct_db_vectors_load(fct_db_vectors **out, fct_db *db, fct_desc_kind kind)
+int fct_db_vectors_new(fct_db_vectors **out, fct_db *db, fct_desc_kind kind)
 {
     *out = NULL;
     const char *name = fct_desc_kind_name(kind);
@@ -88,14 +88,14 @@ int fct_db_vectors_load(fct_db_vectors **out, fct_db *db, fct_desc_kind kind)
     v->kind = kind;
     v->version = fct_desc_version(kind);
     fct_desc_params p;
-    if ((st = fct_db_params_get(db, &p))) goto done;
+    if ((st = fct_db_params_get(&p, db))) goto done;
     v->dim = fct_desc_dim(kind, &p);
     if (!db->tx) {
         if ((st = fct_db_begin_read(db))) goto done;
         own_read = 1;
     }
-    if ((st = fct_db_generation(db, &v->generation))) goto done;
-    if ((st = fcti_vectors_count(db, kind, &count))) goto done;
+    if ((st = fct_db_generation(&v->generation, db))) goto done;
+    if ((st = fcti_vectors_count(&count, db, kind))) goto done;
     cap = (size_t)count ? (size_t)count : 1;
     v->data = malloc(cap * v->dim * sizeof(float) + 1);
     v->ids = malloc(cap * sizeof *v->ids);

@@ -52,7 +52,7 @@ int fcti_d2_compute(float *out, const fct_desc_params *p, const fct_desc_input *
     const double sc = fcti_mesh_scale(m);
     double acc = 0;
     for (uint32_t t = 0; t < m->n_triangles; t++) {
-        acc += fcti_tri_area(m, t, sc, NULL);
+        acc += fcti_tri_area(NULL, m, t, sc);
         cdf[t] = acc;
     }
     if (!(acc > 0) || !isfinite(acc)) {

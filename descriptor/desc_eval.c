@@ -62,7 +62,7 @@ static void query_scores(fct_eval_scores *q, const unsigned char *hit, uint32_t 
     q->map = ap / rel;
 }
 
-int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *labels, uint32_t n,
+int fct_eval_new(fct_eval **out, const float *dist, const uint32_t *labels, uint32_t n,
                  uint32_t n_classes)
 {
     *out = NULL;
@@ -73,7 +73,7 @@ int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *label
             return fct_error_set(FCT_ERR_INVALID, "eval: model %u has class %u of %u",
                                  (unsigned)i, (unsigned)labels[i], (unsigned)n_classes);
     int rc = FCT_OK;
-    fct_eval_result *r = calloc(1, sizeof *r);
+    fct_eval *r = calloc(1, sizeof *r);
     ranked *rk = malloc(sizeof *rk * n);
     unsigned char *hit = malloc(n);
     if (!r || !rk || !hit) goto nomem;
@@ -131,7 +131,7 @@ done:
     return rc;
 }
 
-void fct_eval_free(fct_eval_result *r)
+void fct_eval_free(fct_eval *r)
 {
     if (!r) return;
     free(r->per_class);

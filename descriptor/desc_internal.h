@@ -25,7 +25,7 @@ uint32_t fcti_poly_blocks(uint32_t *len, const char **name, uint32_t cap);
 /* Area of triangle t of m with its coordinates multiplied by sc (a power
  * of two from fcti_mesh_scale, so the result is the true area times sc^2
  * to the bit); its centroid, times sc, into centroid[3] when not NULL. */
-double fcti_tri_area(const fct_mesh *m, uint32_t t, double sc, double centroid[3]);
+double fcti_tri_area(double centroid[3], const fct_mesh *m, uint32_t t, double sc);
 
 /* A power of two 2^-k that brings m's largest |coordinate| into [0.5, 1)
  * (1 for an all-zero mesh).  Products of four coordinates (second moments
@@ -45,11 +45,11 @@ typedef struct fcti_area_idx {
  * particular (but deterministic) order; their total area in *total (may be
  * NULL).  NULL with the message set when out of memory.  O(R + top log top)
  * expected; top >= R sorts all, O(R log R). */
-fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total, uint32_t top);
+fcti_area_idx *fcti_regions_by_area(double *total, const fct_poly_view *v, uint32_t top);
 
 /* Perimeter, n_vertices, compactness and elongation of region r of v into s
  * (s->area must be set).  O(loop vertices). */
-void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s);
+void fcti_region_shape(fct_sig_polygon *s, const fct_poly_view *v, uint32_t r);
 
 /* Add weight w, spread linearly between the two nearest bin centres, to a
  * histogram of n bins covering [lo, hi) (values outside go to the end bins). */

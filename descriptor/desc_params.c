@@ -63,7 +63,7 @@ int fct_desc_params_check(const fct_desc_params *p)
     return FCT_OK;
 }
 
-int fct_desc_params_format(const fct_desc_params *p, char *buf, size_t cap)
+int fct_desc_params_format(char *buf, size_t cap, const fct_desc_params *p)
 {
     char tmp[512];
     size_t len = 0;
@@ -191,7 +191,7 @@ const char *fct_desc_kind_name(fct_desc_kind k)
     return (int)k >= 1 && (int)k <= FCT_DESC_N_KINDS ? kind_names[k] : NULL;
 }
 
-int fct_desc_kind_parse(const char *name, fct_desc_kind *out)
+int fct_desc_kind_parse(fct_desc_kind *out, const char *name)
 {
     for (int k = 1; k <= FCT_DESC_N_KINDS; k++)
         if (name && !strcmp(name, kind_names[k])) {

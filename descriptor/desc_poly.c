@@ -114,7 +114,7 @@ static void surface_frame(const fct_mesh *m, frame *f)
     double A = 0, s[3] = {0, 0, 0}, S[9] = {0};
     for (uint32_t t = 0; t < m->n_triangles; t++) {
         double g[3];
-        double ar = fcti_tri_area(m, t, sc, g);
+        double ar = fcti_tri_area(g, m, t, sc);
         A += ar;
         for (int k = 0; k < 3; k++) s[k] += ar * g[k];
         for (int i = 0; i < 3; i++)
@@ -138,11 +138,11 @@ static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1]
 static int poly_blocks(float *out, const fct_polygonization *poly, const frame *f)
 {
     fct_poly_view v;
-    fct_poly_view_get(poly, &v);
+    fct_poly_view_get(&v, poly);
     uint32_t R = v.n_regions;
     if (R == 0) return fct_error_set(FCT_ERR_EMPTY, "poly descriptor: no polygons");
     double total;
-    fcti_area_idx *ord = fcti_regions_by_area(&v, &total, TOP_SORTED);
+    fcti_area_idx *ord = fcti_regions_by_area(&total, &v, TOP_SORTED);
     if (!ord) return FCT_ERR_NOMEM;
     if (!(total > 0)) total = 1;
 
@@ -171,7 +171,7 @@ static int poly_blocks(float *out, const fct_polygonization *poly, const frame *
         if (i < TOP_SHAPE) { /* the rest weigh little and cost a loop walk each */
             fct_sig_polygon s;
             s.area = ord[i].a;
-            fcti_region_shape(&v, r, &s);
+            fcti_region_shape(&s, &v, r);
             fcti_hist_add(blk[B_COMP], block_len[B_COMP], 0, 1, s.compactness, share);
             fcti_hist_add(blk[B_ELON], block_len[B_ELON], 0, 1, s.elongation, share);
         }
@@ -295,7 +295,7 @@ int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input
             return fct_error_set(FCT_ERR_INVALID,
                                  "poly descriptor: polygonization %u is %s", (unsigned)e,
                                  in->poly[e] ? "of another mesh" : "missing");
-        fct_poly_opts_get(in->poly[e], &r);
+        fct_poly_opts_get(&r, in->poly[e]);
         if (r.eps != p->eps[e])
             return fct_error_set(FCT_ERR_INVALID,
                                  "poly descriptor: polygonization %u is at eps %g, parameters "

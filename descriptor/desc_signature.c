@@ -8,7 +8,7 @@
 /* Perimeter, boundary vertex count and elongation of region r from its loops:
  * the loops are projected on the region's plane and their area moments
  * summed (Green's theorem; holes run the other way and subtract). */
-void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
+void fcti_region_shape(fct_sig_polygon *s, const fct_poly_view *v, uint32_t r)
 {
     const double *n = v->normal + 3 * (size_t)r;
     /* In-plane basis u, w with u _|_ n. */
@@ -73,11 +73,11 @@ void fcti_region_shape(const fct_poly_view *v, uint32_t r, fct_sig_polygon *s)
 uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygonization *p)
 {
     fct_poly_view v;
-    fct_poly_view_get(p, &v);
+    fct_poly_view_get(&v, p);
     uint32_t R = v.n_regions;
     if (cap == 0 || R == 0) return R;
     double total;
-    fcti_area_idx *key = fcti_regions_by_area(&v, &total, cap);
+    fcti_area_idx *key = fcti_regions_by_area(&total, &v, cap);
     if (!key) { /* 0 with regions present says it (see the header) */
         fct_error_set(FCT_ERR_NOMEM, "signature: out of memory sorting %u regions", R);
         return 0;
@@ -97,7 +97,7 @@ uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygo
             s->normal[k] = v.normal[3 * (size_t)r + k];
             s->centroid[k] = v.centroid[3 * (size_t)r + k];
         }
-        fcti_region_shape(&v, r, s);
+        fcti_region_shape(s, &v, r);
     }
     free(key);
     return R;

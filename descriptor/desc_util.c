@@ -15,7 +15,7 @@ double fcti_mesh_scale(const fct_mesh *m)
     return fct_pow2_scale(mx, 1);
 }
 
-double fcti_tri_area(const fct_mesh *m, uint32_t t, double sc, double centroid[3])
+double fcti_tri_area(double centroid[3], const fct_mesh *m, uint32_t t, double sc)
 {
     const uint32_t *v = m->triangles + 3 * (size_t)t;
     const double *pa = m->positions + 3 * (size_t)v[0], *pb = m->positions + 3 * (size_t)v[1],
@@ -74,7 +74,7 @@ static void select_top(fcti_area_idx *a, size_t n, size_t k)
     }
 }
 
-fcti_area_idx *fcti_regions_by_area(const fct_poly_view *v, double *total, uint32_t top)
+fcti_area_idx *fcti_regions_by_area(double *total, const fct_poly_view *v, uint32_t top)
 {
     uint32_t R = v->n_regions;
     fcti_area_idx *ord = malloc(sizeof *ord * (R ? R : 1));

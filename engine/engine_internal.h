@@ -43,7 +43,7 @@ static inline int fcti_coord_ok(double x)
 }
 /* What is wrong with a coordinate that is not: "coordinate is not finite"
  * or "coordinate 1e+300 is beyond +-1e+50", into buf (returned). */
-const char *fcti_coord_problem(double x, char *buf, size_t size);
+const char *fcti_coord_problem(char *buf, size_t size, double x);
 /* The extent half of fct_mesh_check_range, for the readers, which have
  * checked each coordinate as they parsed it (one pass of min / max: 0.5 ms
  * for 500k vertices). */

@@ -28,7 +28,7 @@
 struct fct_halfedge {
     const fct_mesh *mesh;
     uint32_t *twin;  /* 3 * n_triangles */
-    uint8_t *kind;   /* 3 * n_triangles, enum fct_he_kind */
+    uint8_t *kind;   /* 3 * n_triangles, enum fct_halfedge_kind */
     fct_halfedge_counts counts;
     uint32_t n_cut;        /* groups: misoriented pairs and non-manifold edges */
     uint32_t *cut_offsets; /* n_cut + 1 */
@@ -52,10 +52,9 @@ const fct_mesh *fct_halfedge_mesh(const fct_halfedge *he) { return he->mesh; }
 
 const uint8_t *fct_halfedge_kinds(const fct_halfedge *he) { return he->kind; }
 
-void fct_halfedge_counts_get(const fct_halfedge *he, fct_halfedge_counts *c) { *c = he->counts; }
+void fct_halfedge_counts_get(fct_halfedge_counts *c, const fct_halfedge *he) { *c = he->counts; }
 
-uint32_t fct_halfedge_cut_edges(const fct_halfedge *he, const uint32_t **offsets,
-                                const uint32_t **hes)
+uint32_t fct_halfedge_cut_edges(const uint32_t **offsets, const uint32_t **hes, const fct_halfedge *he)
 {
     if (offsets) *offsets = he->cut_offsets;
     if (hes) *hes = he->cut_hes;
@@ -127,7 +126,7 @@ static inline int match_bucket(fct_halfedge *he, const uint32_t *tri, uint64_t *
         c->edges++;
         if (g == 1) {
             he->twin[h0] = FCT_NONE;
-            he->kind[h0] = FCT_HE_BORDER;
+            he->kind[h0] = FCT_HALFEDGE_BORDER;
             c->border_edges++;
         } else if (g == 2) {
             uint32_t h1 = (uint32_t)k[i + 1] >> sh;
@@ -139,7 +138,7 @@ static inline int match_bucket(fct_halfedge *he, const uint32_t *tri, uint64_t *
                 he->twin[h1] = h0;
             } else {
                 he->twin[h0] = he->twin[h1] = FCT_NONE;
-                he->kind[h0] = he->kind[h1] = FCT_HE_MISORIENTED;
+                he->kind[h0] = he->kind[h1] = FCT_HALFEDGE_MISORIENTED;
                 c->misoriented_edges++;
                 int rc = push_cut(he, k + i, 2, sh);
                 if (rc) return rc;
@@ -147,7 +146,7 @@ static inline int match_bucket(fct_halfedge *he, const uint32_t *tri, uint64_t *
         } else {
             for (uint32_t q = i; q < j; q++) {
                 he->twin[(uint32_t)k[q] >> sh] = FCT_NONE;
-                he->kind[(uint32_t)k[q] >> sh] = FCT_HE_NONMANIFOLD;
+                he->kind[(uint32_t)k[q] >> sh] = FCT_HALFEDGE_NONMANIFOLD;
             }
             c->nonmanifold_edges++;
             int rc = push_cut(he, k + i, g, sh);
@@ -177,7 +176,7 @@ static int count_smaller(const uint32_t *tri, size_t nh, uint32_t nv, unsigned s
                          uint32_t *cnt)
 {
     for (size_t h = 0; h < nh; h++) {
-        uint32_t a = tri[h], b = tri[fct_he_next((uint32_t)h)];
+        uint32_t a = tri[h], b = tri[fct_halfedge_next((uint32_t)h)];
         if (a >= nv || b >= nv) return out_of_range(h);
         cnt[((a < b ? a : b) >> shift) + 1]++;
     }
@@ -246,7 +245,7 @@ static int build_partitioned(fct_halfedge *he, const fct_mesh *m, unsigned sh)
         rc = fct_error_set(FCT_ERR_NOMEM, "out of memory building half-edges (%zu)", nh);
         goto done;
     }
-    memset(he->kind, FCT_HE_PAIRED, nh);
+    memset(he->kind, FCT_HALFEDGE_PAIRED, nh);
     fct_halfedge_counts c = {0, 0, 0, 0};
     uint32_t p0 = 0;
     for (uint32_t q = 0; q < np; q++) {
@@ -337,7 +336,7 @@ int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
     }
     /* Paired is the common kind: write it in one sequential sweep and only
      * the exceptions below. */
-    memset(he->kind, FCT_HE_PAIRED, nh);
+    memset(he->kind, FCT_HALFEDGE_PAIRED, nh);
 
     uint32_t b0 = 0;
     fct_halfedge_counts c = {0, 0, 0, 0};

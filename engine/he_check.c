@@ -86,8 +86,7 @@ static int puf_union(uint32_t *p, uint8_t *par, uint8_t *bad, uint32_t a, uint32
     return 0;
 }
 
-void fcti_orientation_classes(const fct_mesh *m, const fct_halfedge *he, uint32_t *root,
-                              uint8_t *parity, uint8_t *bad)
+void fcti_orientation_classes(uint32_t *root, uint8_t *parity, uint8_t *bad, const fct_mesh *m, const fct_halfedge *he)
 {
     const uint32_t nt = m->n_triangles;
     const uint32_t *tw = fct_halfedge_twins(he);
@@ -99,10 +98,10 @@ void fcti_orientation_classes(const fct_mesh *m, const fct_halfedge *he, uint32_
         if (tw[h] != FCT_NONE && tw[h] > h)
             puf_union(root, parity, bad, (uint32_t)(h / 3), tw[h] / 3, 0);
     const uint32_t *off, *hes;
-    uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
+    uint32_t ng = fct_halfedge_cut_edges(&off, &hes, he);
     const uint8_t *kind = fct_halfedge_kinds(he);
     for (uint32_t g = 0; g < ng; g++)
-        if (off[g + 1] - off[g] == 2 && kind[hes[off[g]]] == FCT_HE_MISORIENTED)
+        if (off[g + 1] - off[g] == 2 && kind[hes[off[g]]] == FCT_HALFEDGE_MISORIENTED)
             puf_union(root, parity, bad, hes[off[g]] / 3, hes[off[g] + 1] / 3, 1);
     for (uint32_t t = 0; t < nt; t++) {
         uint8_t pt;
@@ -156,7 +155,7 @@ static int group_duplicates(const uint32_t *tri, const uint32_t *h, uint32_t k, 
         for (uint32_t i = 0; i < k; i++) {
             if (h[i] % 3 != 0) continue;
             for (uint32_t j = 0; j < k; j++)
-                if (h[j] / 3 < h[i] / 3 && tri[fct_he_prev(h[j])] == tri[fct_he_prev(h[i])]) {
+                if (h[j] / 3 < h[i] / 3 && tri[fct_halfedge_prev(h[j])] == tri[fct_halfedge_prev(h[i])]) {
                     (*dup)++;
                     break;
                 }
@@ -165,7 +164,7 @@ static int group_duplicates(const uint32_t *tri, const uint32_t *h, uint32_t k, 
     }
     uint64_t *key = fct_malloc_array(k, sizeof *key);
     if (!key) return FCT_ERR_NOMEM;
-    for (uint32_t i = 0; i < k; i++) key[i] = (uint64_t)tri[fct_he_prev(h[i])] << 32 | h[i];
+    for (uint32_t i = 0; i < k; i++) key[i] = (uint64_t)tri[fct_halfedge_prev(h[i])] << 32 | h[i];
     qsort(key, k, sizeof *key, cmp_u64);
     /* In each run of equal third vertex every triangle but the first
      * (smallest half-edge, so smallest triangle) is a repeat. */
@@ -184,10 +183,10 @@ static int count_duplicates(const fct_mesh *m, const fct_halfedge *he, uint32_t 
     uint32_t dup = 0;
     for (uint32_t t = 0; t < nt; t++) {
         uint32_t h = 3 * t, u = tw[h];
-        if (u != FCT_NONE && u / 3 < t && tri[fct_he_prev(u)] == tri[fct_he_prev(h)]) dup++;
+        if (u != FCT_NONE && u / 3 < t && tri[fct_halfedge_prev(u)] == tri[fct_halfedge_prev(h)]) dup++;
     }
     const uint32_t *off, *hes;
-    uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
+    uint32_t ng = fct_halfedge_cut_edges(&off, &hes, he);
     for (uint32_t g = 0; g < ng; g++) {
         int rc = group_duplicates(tri, hes + off[g], off[g + 1] - off[g], &dup);
         if (rc) return rc;
@@ -208,10 +207,10 @@ static uint32_t fan_walk(const uint32_t *mate, const uint32_t *tri, uint8_t *see
         if (m == FCT_NONE) return e;
         /* A twin ends at v, a misoriented partner starts at v. */
         int starts = tri[m] == v;
-        uint32_t corner = starts ? m : fct_he_next(m);
+        uint32_t corner = starts ? m : fct_halfedge_next(m);
         if (corner == start || seen[corner] & 1) return FCT_NONE;
         seen[corner] |= 1;
-        e = starts ? fct_he_prev(m) : corner;
+        e = starts ? fct_halfedge_prev(m) : corner;
     }
     return FCT_NONE; /* only on a corrupt structure */
 }
@@ -235,9 +234,9 @@ static int64_t fans_and_loops(const fct_mesh *m, const fct_halfedge *he, uint8_t
     }
     memcpy(mate, tw, nh * sizeof *mate);
     const uint32_t *off, *hes;
-    uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
+    uint32_t ng = fct_halfedge_cut_edges(&off, &hes, he);
     for (uint32_t g = 0; g < ng; g++) {
-        if (off[g + 1] - off[g] != 2 || kind[hes[off[g]]] != FCT_HE_MISORIENTED) continue;
+        if (off[g + 1] - off[g] != 2 || kind[hes[off[g]]] != FCT_HALFEDGE_MISORIENTED) continue;
         mate[hes[off[g]]] = hes[off[g] + 1];
         mate[hes[off[g] + 1]] = hes[off[g]];
     }
@@ -254,11 +253,11 @@ static int64_t fans_and_loops(const fct_mesh *m, const fct_halfedge *he, uint8_t
         if (fans[v] < 2) fans[v]++;
         uint32_t end1 = fan_walk(mate, tri, seen, v, c, c, nh);
         if (end1 == FCT_NONE) continue;
-        uint32_t end2 = fan_walk(mate, tri, seen, v, fct_he_prev(c), c, nh);
+        uint32_t end2 = fan_walk(mate, tri, seen, v, fct_halfedge_prev(c), c, nh);
         if (end2 != FCT_NONE) uf_union(luf, end1, end2);
     }
     for (size_t h = 0; h < nh; h++)
-        if (kind[h] == FCT_HE_BORDER) seen[uf_find(luf, (uint32_t)h)] |= 2;
+        if (kind[h] == FCT_HALFEDGE_BORDER) seen[uf_find(luf, (uint32_t)h)] |= 2;
     for (size_t h = 0; h < nh; h++)
         loops += mate[h] == FCT_NONE && luf[h] == h && (seen[h] & 2);
 done:
@@ -278,7 +277,7 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     memset(rep, 0, sizeof *rep);
     const uint32_t nt = m->n_triangles, nv = m->n_vertices;
     fct_halfedge_counts c;
-    fct_halfedge_counts_get(he, &c);
+    fct_halfedge_counts_get(&c, he);
     rep->vertices = nv;
     rep->faces = m->n_faces;
     rep->triangles = nt;
@@ -316,7 +315,7 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     if ((rc = count_duplicates(m, he, &rep->duplicate_faces))) goto done;
 
     /* Orientability: 2-colouring through twins and misoriented pairs. */
-    fcti_orientation_classes(m, he, oroot, parity, bad);
+    fcti_orientation_classes(oroot, parity, bad, m, he);
     rep->orientable = 1;
     for (uint32_t t = 0; t < nt; t++)
         if (oroot[t] == t && bad[t]) rep->orientable = 0;
@@ -327,7 +326,7 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     memcpy(comp, oroot, nt * sizeof *comp);
     {
         const uint32_t *off, *hes;
-        uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
+        uint32_t ng = fct_halfedge_cut_edges(&off, &hes, he);
         for (uint32_t g = 0; g < ng; g++)
             for (uint32_t k = off[g] + 1; k < off[g + 1]; k++)
                 uf_union(comp, hes[off[g]] / 3, hes[k] / 3);
@@ -341,9 +340,9 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
         int64_t g2 = 2 * (int64_t)rep->components - rep->euler;
         if (g2 >= 0 && g2 % 2 == 0) rep->genus = (int)(g2 / 2);
     }
-    fct_mesh_bbox(m, rep->bbox_lo, rep->bbox_hi);
+    fct_mesh_bbox(rep->bbox_lo, rep->bbox_hi, m);
     double vol = 0.0;
-    fct_mesh_area_volume(m, &rep->area, &vol);
+    fct_mesh_area_volume(&rep->area, &vol, m);
     rep->volume = rep->closed && c.misoriented_edges == 0 ? vol : NAN;
 
 done:

@@ -25,7 +25,7 @@ static void reverse_face(fct_mesh *m, uint32_t f)
     }
 }
 
-int fct_mesh_orient(fct_mesh *m, uint32_t *n_flipped)
+int fct_mesh_orient(uint32_t *n_flipped, fct_mesh *m)
 {
     int rc = FCT_OK;
     fct_halfedge *he = NULL;
@@ -49,7 +49,7 @@ int fct_mesh_orient(fct_mesh *m, uint32_t *n_flipped)
         rc = FCT_ERR_NOMEM;
         goto done;
     }
-    fcti_orientation_classes(m, he, root, parity, bad);
+    fcti_orientation_classes(root, parity, bad, m, he);
 
     /* count[r]: triangles of class r; vol[r] (before it holds volumes): how
      * many of them have parity 1. */
@@ -70,14 +70,14 @@ int fct_mesh_orient(fct_mesh *m, uint32_t *n_flipped)
      * (translation-invariant when closed; the centre keeps it accurate). */
     const uint8_t *kind = fct_halfedge_kinds(he);
     double lo[3], hi[3], c[3];
-    fct_mesh_bbox(m, lo, hi);
+    fct_mesh_bbox(lo, hi, m);
     for (int k = 0; k < 3; k++) c[k] = 0.5 * (lo[k] + hi[k]);
     for (uint32_t t = 0; t < nt; t++) {
         uint32_t r = root[t];
         const uint32_t *v = m->triangles + 3 * (size_t)t;
         for (int k = 0; k < 3; k++)
-            if (kind[3 * (size_t)t + k] == FCT_HE_BORDER ||
-                kind[3 * (size_t)t + k] == FCT_HE_NONMANIFOLD)
+            if (kind[3 * (size_t)t + k] == FCT_HALFEDGE_BORDER ||
+                kind[3 * (size_t)t + k] == FCT_HALFEDGE_NONMANIFOLD)
                 open[r] = 1;
         const double *P = m->positions + 3 * (size_t)v[0], *Q = m->positions + 3 * (size_t)v[1],
                      *R = m->positions + 3 * (size_t)v[2];

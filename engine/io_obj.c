@@ -147,7 +147,7 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                 if (!fcti_coord_ok(*d)) {
                     char why[128];
                     rc = fcti_text_error(FCT_ERR_PARSE, &t, "%s",
-                                         fcti_coord_problem(*d, why, sizeof why));
+                                         fcti_coord_problem(why, sizeof why, *d));
                     goto done;
                 }
                 t.p = q;

@@ -113,7 +113,7 @@ int fcti_read_off(fct_mesh **out, const char *data, size_t size)
             if (!fcti_coord_ok(pos[3 * (size_t)v + k])) {
                 char why[128];
                 rc = ERR(FCT_ERR_PARSE, &t, "vertex %u: %s", v,
-                         fcti_coord_problem(pos[3 * (size_t)v + k], why, sizeof why));
+                         fcti_coord_problem(why, sizeof why, pos[3 * (size_t)v + k]));
                 goto done;
             }
             t.p = q;

@@ -212,7 +212,7 @@ static int read_vertices(ply_reader *r, const ply_elem *el, double *pos)
                     char why[128];
                     r->off = (size_t)((const char *)b + off[k] - r->data);
                     return berr(r, FCT_ERR_PARSE, "vertex %llu: %s", (unsigned long long)v,
-                                fcti_coord_problem(p[k], why, sizeof why));
+                                fcti_coord_problem(why, sizeof why, p[k]));
                 }
             }
             if ((v & 0xffff) == 0) fcti_io_progress((const char *)b);
@@ -246,7 +246,7 @@ static int read_vertices(ply_reader *r, const ply_elem *el, double *pos)
                 if (!fcti_coord_ok(d)) {
                     char why[128];
                     return berr(r, FCT_ERR_PARSE, "vertex %llu: %s", (unsigned long long)v,
-                                fcti_coord_problem(d, why, sizeof why));
+                                fcti_coord_problem(why, sizeof why, d));
                 }
                 pos[3 * v + (size_t)(pr->role - R_X)] = d;
             }

@@ -357,7 +357,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
                 if (!fcti_coord_ok(c[j])) {
                     char why[128];
                     rc = fcti_text_error(FCT_ERR_PARSE, &t, "%s",
-                                         fcti_coord_problem(c[j], why, sizeof why));
+                                         fcti_coord_problem(why, sizeof why, c[j]));
                     goto done;
                 }
                 t.p = q;

@@ -314,7 +314,7 @@ static int write_stream(const fct_mesh *m, FILE *fp, const char *name, const fct
     return FCT_OK;
 }
 
-int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name, const fct_write_opts *opts)
+int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_write_opts *opts)
 {
     return write_stream(m, fp, name, opts, 0);
 }
@@ -369,14 +369,14 @@ static int open_target(const char *path, char *tmp, char *dest, size_t cap, FILE
     return fct_error_set(FCT_ERR_IO, "cannot write '%s': no temporary name beside it", path);
 }
 
-int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *opts)
+int fct_mesh_write(const char *path, const fct_mesh *m, const fct_write_opts *opts)
 {
     if (!path) return fct_error_set(FCT_ERR_INVALID, "cannot write: no path given");
     fct_write_opts o = {FCT_FMT_AUTO, 0, 0, 1};
     if (opts) o = *opts;
     if (o.format == FCT_FMT_AUTO) o.format = fct_format_from_path(path);
     if (o.format == FCT_FMT_AUTO) o.format = FCT_FMT_OFF;
-    if (!strcmp(path, "-")) return fct_mesh_write_file(m, stdout, "<stdout>", &o);
+    if (!strcmp(path, "-")) return fct_mesh_write_file(stdout, "<stdout>", m, &o);
     /* What would be refused is refused before anything is opened: a
      * multiply linked file is written in place, and an unknown format or a
      * missing mesh found after opening it had already emptied it. */

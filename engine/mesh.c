@@ -50,7 +50,7 @@ void fct_mesh_free(fct_mesh *m)
     free(m);
 }
 
-const char *fcti_coord_problem(double x, char *buf, size_t size)
+const char *fcti_coord_problem(char *buf, size_t size, double x)
 {
     if (!isfinite(x))
         snprintf(buf, size, "coordinate is not finite");
@@ -90,7 +90,7 @@ int fct_mesh_check_range(const double *positions, uint32_t n)
             if (!fcti_coord_ok(positions[i])) {
                 char why[128];
                 return fct_error_set(FCT_ERR_INVALID, "vertex %zu: %s", i / 3,
-                                     fcti_coord_problem(positions[i], why, sizeof why));
+                                     fcti_coord_problem(why, sizeof why, positions[i]));
             }
     }
     return fcti_check_extent(positions, n);
@@ -115,7 +115,7 @@ done:
     return rc;
 }
 
-void fct_mesh_bbox(const fct_mesh *m, double lo[3], double hi[3])
+void fct_mesh_bbox(double lo[3], double hi[3], const fct_mesh *m)
 {
     for (int k = 0; k < 3; k++) {
         lo[k] = INFINITY;
@@ -141,7 +141,7 @@ void fct_mesh_bbox(const fct_mesh *m, double lo[3], double hi[3])
         for (int k = 0; k < 3; k++) lo[k] = hi[k] = 0.0;
 }
 
-void fct_mesh_area_volume(const fct_mesh *m, double *area, double *volume)
+void fct_mesh_area_volume(double *area, double *volume, const fct_mesh *m)
 {
     double a = 0.0, vol = 0.0;
     for (uint32_t t = 0; t < m->n_triangles; t++) {

@@ -110,7 +110,7 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
             rc = FCT_ERR_NOMEM;
             goto done;
         }
-        fcti_face_normals(m, cmp);
+        fcti_face_normals(cmp, m);
         fcti_filter_normals(m, fct_halfedge_twins(he), cmp, tmp, o.smooth_normals);
         free(tmp);
         tmp = NULL;
@@ -143,9 +143,9 @@ done:
 
 const fct_mesh *fct_poly_mesh(const fct_polygonization *p) { return p ? p->mesh : NULL; }
 
-void fct_poly_opts_get(const fct_polygonization *p, fct_poly_opts *o) { *o = p->opts; }
+void fct_poly_opts_get(fct_poly_opts *o, const fct_polygonization *p) { *o = p->opts; }
 
-void fct_poly_view_get(const fct_polygonization *p, fct_poly_view *v)
+void fct_poly_view_get(fct_poly_view *v, const fct_polygonization *p)
 {
     memset(v, 0, sizeof *v);
     v->n_regions = p->n_regions;

@@ -60,7 +60,7 @@ int fcti_walk_loops(fct_polygonization *p, fcti_walk *w, const uint32_t *marks, 
     for (size_t i = 0; i < n; i++) {
         uint32_t h0 = marks[i];
         if (BIT(seen, h0)) continue;
-        uint32_t rr = p->tri_region[fct_he_face(h0)];
+        uint32_t rr = p->tri_region[fct_halfedge_face(h0)];
         /* The regions from next_region to rr - 1 have no loop (closed pieces). */
         while (w->next_region <= rr) p->region_loops[w->next_region++] = (uint32_t)w->nl;
         if (w->nl == w->cap_loops) {
@@ -96,10 +96,10 @@ int fcti_walk_loops(fct_polygonization *p, fcti_walk *w, const uint32_t *marks, 
             seen[h >> 6] |= (uint64_t)1 << (h & 63);
             p->loop_verts[w->pos++] = tris[h];
             /* Rotate around the end vertex inside the region's wedge. */
-            uint32_t g = fct_he_next(h);
+            uint32_t g = fct_halfedge_next(h);
             size_t steps = 0;
             while (!BIT(border, g)) { /* interior: twin exists, same region */
-                g = fct_he_next(twins[g]);
+                g = fct_halfedge_next(twins[g]);
                 if (++steps > n_he)
                     return fct_error_set(FCT_ERR_INVALID,
                                          "boundary walk of region %u: twins do not close a fan",

@@ -68,7 +68,7 @@ static inline void tri_geo_sums(tri_geo *g, const fct_mesh *m, uint32_t t)
     g->p = m->positions + 3 * (size_t)v[0];
     g->q = m->positions + 3 * (size_t)v[1];
     g->r = m->positions + 3 * (size_t)v[2];
-    fcti_tri_cross_raw(m, t, g->c);
+    fcti_tri_cross_raw(g->c, m, t);
     double len = fcti_norm3(g->c);
     if (len > 0 && isfinite(len)) {
         g->len = len;
@@ -169,7 +169,7 @@ static inline int base_test(const fct_mesh *m, uint32_t u, const double nb[3], d
                             double thr2, int *ok)
 {
     double c[3];
-    fcti_tri_cross_raw(m, u, c);
+    fcti_tri_cross_raw(c, m, u);
     double ss = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
     if (!(ss >= DBL_MIN && ss <= DBL_MAX)) return 0;
     double dot = c[0] * nb[0] + c[1] * nb[1] + c[2] * nb[2];
@@ -280,7 +280,7 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                         MARK(h);
                         continue;
                     }
-                    uint32_t u = fct_he_face(tw);
+                    uint32_t u = fct_halfedge_face(tw);
                     uint32_t ru = region[u];
                     if (ru == r) continue;
                     if (!(ru & FCTI_UNASSIGNED) || ru == (r | FCTI_UNASSIGNED)) {
@@ -370,7 +370,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
         dmax = o->dist;
         if (o->dist_relative) {
             double lo[3], hi[3];
-            fct_mesh_bbox(m, lo, hi);
+            fct_mesh_bbox(lo, hi, m);
             double dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
             dmax *= sqrt(dx * dx + dy * dy + dz * dz);
         }
@@ -400,7 +400,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     p->polygon_space = (uint32_t)n_border;
     /* Twinless half-edges are exactly these three kinds (halfedge.c). */
     fct_halfedge_counts hc;
-    fct_halfedge_counts_get(p->he, &hc);
+    fct_halfedge_counts_get(&hc, p->he);
     p->input_closed = !hc.border_edges && !hc.misoriented_edges && !hc.nonmanifold_edges;
     p->area_in = area_in;
     p->volume_in = vol_in;

@@ -60,7 +60,7 @@ struct fct_polygonization {
 
 /* Cross product (q - p) x (r - p) of triangle t into c (no length: growth's
  * angle test avoids the square root). */
-static inline void fcti_tri_cross_raw(const fct_mesh *m, uint32_t t, double c[3])
+static inline void fcti_tri_cross_raw(double c[3], const fct_mesh *m, uint32_t t)
 {
     const uint32_t *v = m->triangles + 3 * (size_t)t;
     const double *p = m->positions + 3 * (size_t)v[0];
@@ -76,7 +76,7 @@ static inline void fcti_tri_cross_raw(const fct_mesh *m, uint32_t t, double c[3]
 /* Unit face normals of m's triangles into n (3 per triangle); a triangle of
  * zero (or non-finite) area gets (0,0,0).  Returns the number of degenerate
  * triangles. */
-uint32_t fcti_face_normals(const fct_mesh *m, double *n);
+uint32_t fcti_face_normals(double *n, const fct_mesh *m);
 
 /* `iters` rounds of similarity-weighted neighbour averaging of the unit
  * normals n (in place; `tmp` is scratch of the same size). */
@@ -127,8 +127,7 @@ int fcti_place_vertices(fct_polygonization *p);
  * tested per point cost 2.6 % more instructions in the four phases on the
  * dragon than a copy of the loop in vertex_place.c (callgrind); inlined,
  * the same as the copy. */
-static inline void fcti_loop_vector_area(const double *pos, const uint32_t *ids, uint32_t n,
-                                         const double origin[3], double va[3], double *sum)
+static inline void fcti_loop_vector_area(double va[3], double *sum, const double *pos, const uint32_t *ids, uint32_t n, const double origin[3])
 {
     va[0] = va[1] = va[2] = 0.0;
     if (n < 3) {
@@ -155,6 +154,6 @@ static inline void fcti_loop_vector_area(const double *pos, const uint32_t *ids,
 }
 
 /* Orthonormal u, v with u x v = n (n unit). */
-void fcti_plane_basis(const double n[3], double u[3], double v[3]);
+void fcti_plane_basis(double u[3], double v[3], const double n[3]);
 
 #endif

@@ -448,7 +448,7 @@ int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int 
         uint32_t a = p->loop_offsets[l0], b = p->loop_offsets[l1];
         const double *pl = p->plane + 4 * (size_t)r, *c = p->centroid + 3 * (size_t)r;
         double u[3], v[3];
-        fcti_plane_basis(pl, u, v);
+        fcti_plane_basis(u, v, pl);
         for (uint32_t i = a; i < b; i++) {
             const double *x = p->vertices + 3 * (size_t)p->loop_verts[i];
             double d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};

@@ -16,11 +16,11 @@
 /* Triangle t's cross product into c; returns its length (twice the area). */
 static double tri_cross(const fct_mesh *m, uint32_t t, double c[3])
 {
-    fcti_tri_cross_raw(m, t, c);
+    fcti_tri_cross_raw(c, m, t);
     return fcti_norm3(c);
 }
 
-uint32_t fcti_face_normals(const fct_mesh *m, double *n)
+uint32_t fcti_face_normals(double *n, const fct_mesh *m)
 {
     uint32_t degenerate = 0;
     for (uint32_t t = 0; t < m->n_triangles; t++) {
@@ -67,7 +67,7 @@ void fcti_filter_normals(const fct_mesh *m, const uint32_t *twins, double *n, do
             for (uint32_t k = 0; k < 3; k++) {
                 uint32_t tw = twins[3 * (size_t)t + k];
                 if (tw == FCT_NONE) continue;
-                uint32_t j = fct_he_face(tw);
+                uint32_t j = fct_halfedge_face(tw);
                 const double *nj = n + 3 * (size_t)j;
                 double cj[3];
                 double aj = 0.5 * tri_cross(m, j, cj);

@@ -66,7 +66,7 @@ static int poly_areas(fct_polygonization *p)
         for (uint32_t l = l0; l < l1; l++) {
             double lv[3];
             uint32_t la = p->loop_offsets[l], lb = p->loop_offsets[l + 1];
-            fcti_loop_vector_area(p->vertices, p->loop_verts + la, lb - la, o, lv, c);
+            fcti_loop_vector_area(lv, c, p->vertices, p->loop_verts + la, lb - la, o);
             va[0] += lv[0], va[1] += lv[1], va[2] += lv[2];
         }
         for (int k = 0; k < 3; k++) c[k] = b > a ? c[k] / (b - a) : o[k];

@@ -82,7 +82,7 @@ static __attribute__((noinline)) void sym3_eigen(const double A[9], double w[3],
     }
 }
 
-void fcti_plane_basis(const double n[3], double u[3], double v[3])
+void fcti_plane_basis(double u[3], double v[3], const double n[3])
 {
     /* Cross with the axis least aligned with n. */
     double ax[3] = {0, 0, 0};
@@ -179,7 +179,7 @@ static int fast_normal(const double C[9], const double n0[3], double x[3], doubl
     }
     if (!conv) return 0;
     double u[3], v[3];
-    fcti_plane_basis(x, u, v);
+    fcti_plane_basis(u, v, x);
     double l0 = QF(x, x), puu = QF(u, u), puv = QF(u, v), pvv = QF(v, v);
 #undef QF
     double mid = 0.5 * (puu + pvv), h = 0.5 * (puu - pvv);
@@ -303,7 +303,7 @@ static void outer_first(fct_polygonization *p, uint32_t r, uint32_t *scratch)
     for (uint32_t l = l0; l < l1; l++) {
         double va[3];
         uint32_t a = p->loop_offsets[l], b = p->loop_offsets[l + 1];
-        fcti_loop_vector_area(p->mesh->positions, p->loop_verts + a, b - a, o, va, NULL);
+        fcti_loop_vector_area(va, NULL, p->mesh->positions, p->loop_verts + a, b - a, o);
         double s = fabs(va[0] * n[0] + va[1] * n[1] + va[2] * n[2]);
         if (s > best_a) best_a = s, best = l;
     }

@@ -45,7 +45,7 @@ static int region_stats(const fct_polygonization *p, fct_poly_report *rep)
     return FCT_OK;
 }
 
-int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep)
+int fct_poly_report_get(fct_poly_report *rep, const fct_polygonization *p)
 {
     if (!rep) return fct_error_set(FCT_ERR_INVALID, "report: no output struct");
     memset(rep, 0, sizeof *rep);

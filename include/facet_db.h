@@ -51,12 +51,12 @@ enum {
  * writer's shared-memory file while one is at work, else, with no
  * write-ahead log pending, by reading the file as immutable, under an
  * flock() that facetdb's writers wait for (and it for them).  Free with
- * fct_db_close.
+ * fct_db_free.
  */
 int fct_db_open(fct_db **out, const char *path, unsigned flags);
 
 /* Close; accepts NULL.  Rolls back an open transaction. */
-void fct_db_close(fct_db *db);
+void fct_db_free(fct_db *db);
 
 /* The path given to fct_db_open (borrowed). */
 const char *fct_db_path(const fct_db *db);
@@ -89,7 +89,7 @@ int fct_db_rollback(fct_db *db);
 
 /* The descriptor parameters fixed by the first index (FCT_ERR_NOTFOUND when
  * none are stored yet). */
-int fct_db_params_get(fct_db *db, fct_desc_params *p);
+int fct_db_params_get(fct_desc_params *p, fct_db *db);
 
 /*
  * Store `p` (and the kind/version/dimension of every descriptor kind this
@@ -105,11 +105,11 @@ int fct_db_params_check_set(fct_db *db, const fct_desc_params *p);
  * *found (0 when the key is absent, buf then ""; found may be NULL); a
  * value of cap bytes or more is FCT_ERR_LIMIT (buf then "", never a cut
  * value).  A NULL key, or a NULL value to set, is FCT_ERR_INVALID. */
-int fct_db_setting_get(fct_db *db, const char *key, char *buf, size_t cap, int *found);
+int fct_db_setting_get(char *buf, size_t cap, int *found, fct_db *db, const char *key);
 int fct_db_setting_set(fct_db *db, const char *key, const char *value);
 
 /* The generation: bumped by every commit that changes the descriptor set. */
-int fct_db_generation(fct_db *db, int64_t *gen);
+int fct_db_generation(int64_t *gen, fct_db *db);
 
 /* ------------------------------------------------------------------------ */
 /* Models                                                                    */
@@ -157,14 +157,13 @@ typedef struct fct_db_entry {
  * in its own when none is open; a model is always written whole or not at
  * all.  The new id goes to *id (may be NULL).
  */
-int fct_db_put(fct_db *db, const fct_db_entry *e, int64_t *id);
 
 /* fct_db_put, and *replaced (may be NULL) set to 1 when a model with that
  * path existed when the row was written (its rows were replaced under its
  * id: an update), 0 when the model was added.  What a caller decided from an
  * earlier read may be out of date by then: another process may have added
  * or removed the path meanwhile. */
-int fct_db_put_ex(fct_db *db, const fct_db_entry *e, int64_t *id, int *replaced);
+int fct_db_put(int64_t *id, int *replaced, fct_db *db, const fct_db_entry *e);
 
 /* Give model `id` a new path and name (a moved file).  FCT_ERR_NOTFOUND when
  * there is no such model. */
@@ -182,7 +181,7 @@ typedef struct fct_db_models {
     fct_db_model *items; /* by id */
 } fct_db_models;
 
-/* Which models fct_db_models_get returns: all fields that are set must match. */
+/* Which models fct_db_models_new returns: all fields that are set must match. */
 typedef struct fct_db_filter {
     int64_t id;       /* 0: any */
     const char *path; /* NULL: any */
@@ -192,7 +191,7 @@ typedef struct fct_db_filter {
 
 /* Models matching `f` (NULL: all), ordered by id.  Free with
  * fct_db_models_free (accepts NULL). */
-int fct_db_models_get(fct_db_models **out, fct_db *db, const fct_db_filter *f);
+int fct_db_models_new(fct_db_models **out, fct_db *db, const fct_db_filter *f);
 void fct_db_models_free(fct_db_models *m);
 
 /* Call fn for every stored polygon of model `model_id` (0: every model), in
@@ -206,7 +205,7 @@ int fct_db_polygons_foreach(fct_db *db, int64_t model_id, fct_db_polygon_fn fn, 
  * returns the count or a negative status.  Only the fields the database
  * keeps are set (eps, v_in, f_in, v_out, n_polygons, polygon_space, n_loops,
  * n_holes, area/volume in and out, dA_pct, dV_pct, compression). */
-int fct_db_reports_get(fct_db *db, int64_t model_id, fct_poly_report *out, uint32_t cap);
+int fct_db_reports_get(fct_poly_report *out, uint32_t cap, fct_db *db, int64_t model_id);
 
 /* Run SQLite's PRAGMA integrity_check (cost: reads the whole file).  0
  * when it reports "ok", else FCT_ERR_DB with its first complaint. */
@@ -227,7 +226,7 @@ typedef struct fct_db_info {
  * read transaction, if any).  Cost: five count(*) queries, two of them over
  * every polygon and vector row (linear in the database), and a stat of
  * the file and its WAL.  Neither argument may be NULL. */
-int fct_db_info_get(fct_db *db, fct_db_info *out);
+int fct_db_info_get(fct_db_info *out, fct_db *db);
 
 /* ------------------------------------------------------------------------ */
 /* Vectors                                                                   */
@@ -251,35 +250,35 @@ typedef struct fct_db_vectors {
  * of that kind is left out.  FCT_ERR_MISMATCH when the stored vectors have
  * another version or dimension than this build computes.  Free with
  * fct_db_vectors_free (accepts NULL).  Cost: O(n * dim). */
-int fct_db_vectors_load(fct_db_vectors **out, fct_db *db, fct_desc_kind kind);
+int fct_db_vectors_new(fct_db_vectors **out, fct_db *db, fct_desc_kind kind);
 void fct_db_vectors_free(fct_db_vectors *v);
 
 /* ------------------------------------------------------------------------ */
 /* Nearest-neighbour index                                                   */
 /* ------------------------------------------------------------------------ */
 
-typedef enum fct_index_method {
-    FCT_INDEX_AUTO = 0,  /* exact below opts.exact_below vectors, kd-forest above */
-    FCT_INDEX_EXACT = 1, /* linear scan, no file */
-    FCT_INDEX_KDTREE = 2 /* FLANN randomized kd-tree forest */
-} fct_index_method;
+typedef enum fct_db_method {
+    FCT_DB_METHOD_AUTO = 0,  /* exact below opts.exact_below vectors, kd-forest above */
+    FCT_DB_METHOD_EXACT = 1, /* linear scan, no file */
+    FCT_DB_METHOD_KDTREE = 2 /* FLANN randomized kd-tree forest */
+} fct_db_method;
 
-typedef struct fct_index_opts {
-    fct_index_method method;
+typedef struct fct_db_index_opts {
+    fct_db_method method;
     uint32_t exact_below; /* AUTO: linear scan below this many vectors (2000) */
     uint32_t trees;       /* kd-forest size (8) */
     int checks;           /* leaves visited per query (see docs/database.md) */
     int save;             /* write a rebuilt index file next to the database (1) */
-} fct_index_opts;
+} fct_db_index_opts;
 
 /* Set *o (not NULL) to the defaults in the comments above: AUTO, exact
  * below 2000 vectors, 8 trees, the tuned checks, save on. */
-void fct_index_opts_default(fct_index_opts *o);
+void fct_db_index_opts_default(fct_db_index_opts *o);
 
 typedef struct fct_db_index fct_db_index;
 
 /*
- * Open the index of `kind`: load the vectors (fct_db_vectors_load), then for
+ * Open the index of `kind`: load the vectors (fct_db_vectors_new), then for
  * the kd-forest look for "<db path>.<kind>.flann".  Its trailer (database
  * id, generation, vector count, dimension, checksums of the vectors and of
  * the FLANN payload) is verified before FLANN reads a byte of it; a missing,
@@ -291,8 +290,7 @@ typedef struct fct_db_index fct_db_index;
  * may be NULL (defaults).  The caller owns *out (fct_db_index_free), which
  * keeps no pointer to `db`.
  */
-int fct_db_index_open(fct_db_index **out, fct_db *db, fct_desc_kind kind,
-                      const fct_index_opts *opts, char *notice, size_t notice_cap);
+int fct_db_index_open(fct_db_index **out, char *notice, size_t notice_cap, fct_db *db, fct_desc_kind kind, const fct_db_index_opts *opts);
 
 /* Accepts NULL. */
 void fct_db_index_free(fct_db_index *ix);
@@ -301,8 +299,8 @@ void fct_db_index_free(fct_db_index *ix);
 const fct_db_vectors *fct_db_index_vectors(const fct_db_index *ix);
 
 /* Method the index was opened with (EXACT below the threshold); a search
- * may still scan (see fct_db_index_search_ex). */
-fct_index_method fct_db_index_method(const fct_db_index *ix);
+ * may still scan (see fct_db_index_search). */
+fct_db_method fct_db_index_method(const fct_db_index *ix);
 
 typedef struct fct_db_hit {
     int64_t id;     /* model id */
@@ -316,23 +314,20 @@ typedef struct fct_db_hit {
  * answers are unreliable).  Writes min(k, n) hits and returns that count or
  * a negative status.  Reentrant for one index used from several threads.
  */
-int fct_db_index_search(const fct_db_index *ix, const float *q, uint32_t k, int exact,
-                        fct_db_hit *hits);
 
 /* fct_db_index_search, and the method that gave this answer to *used (may
- * be NULL): FCT_INDEX_KDTREE only when FLANN's neighbours are the answer;
- * FCT_INDEX_EXACT for the scan (an exact index, `exact`, k > 250, or FLANN
+ * be NULL): FCT_DB_METHOD_KDTREE only when FLANN's neighbours are the answer;
+ * FCT_DB_METHOD_EXACT for the scan (an exact index, `exact`, k > 250, or FLANN
  * finding fewer than min(k, n) distinct models), so that what a caller
  * reports is what was done, whatever method the index was opened with. */
-int fct_db_index_search_ex(const fct_db_index *ix, const float *q, uint32_t k, int exact,
-                           fct_db_hit *hits, fct_index_method *used);
+int fct_db_index_search(fct_db_hit *hits, fct_db_method *used, const fct_db_index *ix, const float *q, uint32_t k, int exact);
 
-typedef enum fct_index_file_state {
-    FCT_INDEX_FILE_MISSING = 0, /* no file: the next kd-tree search builds one */
-    FCT_INDEX_FILE_CURRENT = 1, /* describes the database as it is */
-    FCT_INDEX_FILE_STALE = 2,   /* its trailer is of another state: rebuilt when next opened */
-    FCT_INDEX_FILE_BAD = 3      /* truncated, corrupt, unreadable or another database's */
-} fct_index_file_state;
+typedef enum fct_db_file_state {
+    FCT_DB_FILE_MISSING = 0, /* no file: the next kd-tree search builds one */
+    FCT_DB_FILE_CURRENT = 1, /* describes the database as it is */
+    FCT_DB_FILE_STALE = 2,   /* its trailer is of another state: rebuilt when next opened */
+    FCT_DB_FILE_BAD = 3      /* truncated, corrupt, unreadable or another database's */
+} fct_db_file_state;
 
 /*
  * What fct_db_index_open would find in the index file of `kind`, without
@@ -347,8 +342,7 @@ typedef enum fct_index_file_state {
  * vectors; the database is at 4, 63 vectors)"), "" when current or missing.
  * Returns 0 or a negative status (a database failure).
  */
-int fct_db_index_file_state(fct_db *db, fct_desc_kind kind, fct_index_file_state *state,
-                            char *why, size_t cap);
+int fct_db_index_file_state(fct_db_file_state *state, char *why, size_t cap, fct_db *db, fct_desc_kind kind);
 
 /* Path of the index file of `kind` for database path `db_path` into buf. */
 int fct_db_index_file(char *buf, size_t cap, const char *db_path, fct_desc_kind kind);

@@ -99,7 +99,7 @@ int fct_desc_params_check(const fct_desc_params *p);
 
 /* Canonical text form ("eps=0.985,0.945,0.905;d2_samples=...;...") written
  * to `buf` (cap bytes, NUL-terminated); returns FCT_ERR_LIMIT if too small. */
-int fct_desc_params_format(const fct_desc_params *p, char *buf, size_t cap);
+int fct_desc_params_format(char *buf, size_t cap, const fct_desc_params *p);
 
 /* Parse the canonical form (unknown keys are an error naming the key). */
 int fct_desc_params_parse(fct_desc_params *p, const char *text);
@@ -108,7 +108,7 @@ int fct_desc_params_parse(fct_desc_params *p, const char *text);
 const char *fct_desc_kind_name(fct_desc_kind k);
 
 /* Kind from its name; FCT_ERR_INVALID (with message) when unknown. */
-int fct_desc_kind_parse(const char *name, fct_desc_kind *out);
+int fct_desc_kind_parse(fct_desc_kind *out, const char *name);
 
 /* Version of the kind's encoding: bumped whenever vectors change. */
 uint32_t fct_desc_version(fct_desc_kind k);
@@ -163,7 +163,7 @@ typedef struct fct_eval_scores {
     double map;  /* mean average precision */
 } fct_eval_scores;
 
-typedef struct fct_eval_result {
+typedef struct fct_eval {
     uint32_t n_models;
     uint32_t n_classes;
     fct_eval_scores micro;        /* mean over queries (models of classes of two or more) */
@@ -171,7 +171,7 @@ typedef struct fct_eval_result {
     fct_eval_scores *per_class;   /* n_classes entries; all NaN for a class of one model */
     uint32_t *class_size;         /* n_classes entries */
     uint32_t *nearest;            /* n_models: index of each query's top match */
-} fct_eval_result;
+} fct_eval;
 
 /* Leave-one-out evaluation of an n x n distance matrix (row = query; the
  * diagonal is ignored) with class ids labels[i] in [0, n_classes).  Ties in
@@ -179,11 +179,11 @@ typedef struct fct_eval_result {
  * queries: their per_class scores are NaN and neither mean counts them.
  * The caller owns *out and its arrays (one fct_eval_free); *out is NULL on
  * failure.  O(n^2 log n). */
-int fct_eval_new(fct_eval_result **out, const float *dist, const uint32_t *labels, uint32_t n,
+int fct_eval_new(fct_eval **out, const float *dist, const uint32_t *labels, uint32_t n,
                  uint32_t n_classes);
 
 /* Accepts NULL. */
-void fct_eval_free(fct_eval_result *r);
+void fct_eval_free(fct_eval *r);
 
 /* Write an n x n distance matrix (row-major float32, native byte order: the
  * binary matrix psbTable reads) to `path`. */

@@ -116,12 +116,12 @@ static inline uint32_t fct_mesh_tri_face(const fct_mesh *m, uint32_t t)
 
 /* Axis-aligned bounding box of the vertices that faces use (all vertices if
  * none is used).  lo and hi receive 3 doubles each. */
-void fct_mesh_bbox(const fct_mesh *m, double lo[3], double hi[3]);
+void fct_mesh_bbox(double lo[3], double hi[3], const fct_mesh *m);
 
 /* Surface area (sum of triangle areas) and signed enclosed volume (divergence
  * theorem over the triangles; meaningful for closed, consistently oriented
  * meshes).  Either output may be NULL. */
-void fct_mesh_area_volume(const fct_mesh *m, double *area, double *volume);
+void fct_mesh_area_volume(double *area, double *volume, const fct_mesh *m);
 
 /* Apply x' = s * R x + t in place (R row-major 3x3; NULL R = identity).
  * Does not check the result: keep it inside FCT_COORD_MAX. */
@@ -192,11 +192,10 @@ typedef struct fct_write_opts {
  * mode is kept; a symbolic link keeps pointing to the new file); a device,
  * FIFO or multiply linked file is written in place and never removed.
  */
-int fct_mesh_write(const fct_mesh *m, const char *path, const fct_write_opts *opts);
+int fct_mesh_write(const char *path, const fct_mesh *m, const fct_write_opts *opts);
 
 /* Same, to an open stream; `name` is used in messages. */
-int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name,
-                        const fct_write_opts *opts);
+int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_write_opts *opts);
 
 /* ------------------------------------------------------------------------ */
 /* Half-edge mesh (DCEL) and checks                                          */
@@ -209,9 +208,9 @@ int fct_mesh_write_file(const fct_mesh *m, FILE *fp, const char *name,
  * a non-manifold edge (more than two half-edges, or two with the same
  * direction), has twin FCT_NONE: the mesh is cut there.
  */
-static inline uint32_t fct_he_next(uint32_t h) { return h % 3u == 2u ? h - 2u : h + 1u; }
-static inline uint32_t fct_he_prev(uint32_t h) { return h % 3u == 0u ? h + 2u : h - 1u; }
-static inline uint32_t fct_he_face(uint32_t h) { return h / 3u; }
+static inline uint32_t fct_halfedge_next(uint32_t h) { return h % 3u == 2u ? h - 2u : h + 1u; }
+static inline uint32_t fct_halfedge_prev(uint32_t h) { return h % 3u == 0u ? h + 2u : h - 1u; }
+static inline uint32_t fct_halfedge_face(uint32_t h) { return h / 3u; }
 
 typedef struct fct_halfedge fct_halfedge;
 
@@ -230,17 +229,17 @@ const uint32_t *fct_halfedge_twins(const fct_halfedge *he);
 const fct_mesh *fct_halfedge_mesh(const fct_halfedge *he);
 
 /* Origin vertex of half-edge h. */
-static inline uint32_t fct_he_origin(const fct_mesh *m, uint32_t h) { return m->triangles[h]; }
+static inline uint32_t fct_halfedge_origin(const fct_mesh *m, uint32_t h) { return m->triangles[h]; }
 
-/* What lies across a half-edge.  Only FCT_HE_PAIRED half-edges have a twin. */
-enum fct_he_kind {
-    FCT_HE_PAIRED = 0,      /* the edge has exactly two half-edges, opposite directions */
-    FCT_HE_BORDER = 1,      /* the only half-edge on its edge */
-    FCT_HE_MISORIENTED = 2, /* two half-edges on the edge, same direction */
-    FCT_HE_NONMANIFOLD = 3  /* three or more half-edges on the edge */
+/* What lies across a half-edge.  Only FCT_HALFEDGE_PAIRED half-edges have a twin. */
+enum fct_halfedge_kind {
+    FCT_HALFEDGE_PAIRED = 0,      /* the edge has exactly two half-edges, opposite directions */
+    FCT_HALFEDGE_BORDER = 1,      /* the only half-edge on its edge */
+    FCT_HALFEDGE_MISORIENTED = 2, /* two half-edges on the edge, same direction */
+    FCT_HALFEDGE_NONMANIFOLD = 3  /* three or more half-edges on the edge */
 };
 
-/* Borrowed array of 3 * n_triangles kinds (enum fct_he_kind, one byte each). */
+/* Borrowed array of 3 * n_triangles kinds (enum fct_halfedge_kind, one byte each). */
 const uint8_t *fct_halfedge_kinds(const fct_halfedge *he);
 
 typedef struct fct_halfedge_counts {
@@ -251,14 +250,13 @@ typedef struct fct_halfedge_counts {
 } fct_halfedge_counts;
 
 /* Edge counts found while building.  O(1). */
-void fct_halfedge_counts_get(const fct_halfedge *he, fct_halfedge_counts *c);
+void fct_halfedge_counts_get(fct_halfedge_counts *c, const fct_halfedge *he);
 
 /* The cut edges that hold more than one half-edge (misoriented pairs and
  * non-manifold edges) as groups: group g has half-edges
  * hes[offsets[g] .. offsets[g+1]), ascending.  Returns the number of groups;
  * offsets and hes (borrowed) may be NULL. */
-uint32_t fct_halfedge_cut_edges(const fct_halfedge *he, const uint32_t **offsets,
-                                const uint32_t **hes);
+uint32_t fct_halfedge_cut_edges(const uint32_t **offsets, const uint32_t **hes, const fct_halfedge *he);
 
 typedef struct fct_check_report {
     uint32_t vertices, faces, triangles;
@@ -296,7 +294,7 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
  * Writes the number of triangles flipped to *n_flipped (may be NULL).  Any
  * fct_halfedge built from m must be rebuilt afterwards.  Input polygon faces
  * are reversed with their triangles (first vertex kept).  O(n). */
-int fct_mesh_orient(fct_mesh *m, uint32_t *n_flipped);
+int fct_mesh_orient(uint32_t *n_flipped, fct_mesh *m);
 
 /* ------------------------------------------------------------------------ */
 /* Polygonization (Saha & Biswas, Algorithm 1, and better)                   */
@@ -382,7 +380,7 @@ typedef struct fct_poly_view {
 } fct_poly_view;
 
 /* Fill `v` with borrowed pointers into `p`. */
-void fct_poly_view_get(const fct_polygonization *p, fct_poly_view *v);
+void fct_poly_view_get(fct_poly_view *v, const fct_polygonization *p);
 
 typedef struct fct_poly_report {
     double eps;
@@ -412,12 +410,12 @@ typedef struct fct_poly_report {
 /* The mesh `p` was built from (borrowed; what fct_poly_new was given), and
  * the options it was built with, into *o.  O(1). */
 const fct_mesh *fct_poly_mesh(const fct_polygonization *p);
-void fct_poly_opts_get(const fct_polygonization *p, fct_poly_opts *o);
+void fct_poly_opts_get(fct_poly_opts *o, const fct_polygonization *p);
 
 /* The paper's measures and ours for `p`.  Area of the result is the sum of
  * the polygons' vector areas (holes subtracted); volume by the divergence
  * theorem over the polygons (docs/polygonization.md). */
-int fct_poly_report_get(const fct_polygonization *p, fct_poly_report *rep);
+int fct_poly_report_get(fct_poly_report *rep, const fct_polygonization *p);
 
 enum {
     FCT_POLYMESH_BRIDGE = 0,      /* one n-gon per region; holes bridged to the outer loop */

@@ -49,8 +49,8 @@ int fct_pipeline_analyse_file(fct_pipeline_model *out, const char *path, const f
 /* The vector of kind k, or NULL when it was not computed. */
 const fct_db_vector *fct_pipeline_vector(const fct_pipeline_model *m, fct_desc_kind k);
 
-/* Fill an entry for fct_db_put (model facts, levels, vectors; borrowed from
- * m); the caller sets path, name, label, hash, size and added. */
+/* Fill an entry for fct_db_put(vectors; borrowed from
+ * m, NULL, model facts, levels); the caller sets path, name, label, hash, size and added. */
 void fct_pipeline_entry(fct_db_entry *e, const fct_pipeline_model *m);
 
 void fct_pipeline_release(fct_pipeline_model *m);

@@ -66,11 +66,11 @@ void fct_image_fill_rect(fct_image *img, int x, int y, int w, int h, const uint8
 void fct_image_blit(fct_image *dst, const fct_image *src, int x, int y);
 
 /* Write an 8-bit RGB PNG file ("-" = standard output). */
-int fct_image_write_png(const fct_image *img, const char *path);
+int fct_image_write_png(const char *path, const fct_image *img);
 
 /* Encode as PNG in memory: *buf (malloc'ed, caller frees with free()) and
  * *len.  For data URIs and tests. */
-int fct_image_png_memory(const fct_image *img, uint8_t **buf, size_t *len);
+int fct_image_png_memory(uint8_t **buf, size_t *len, const fct_image *img);
 
 /* Decode an 8-bit or 16-bit PNG (grey, RGB, with or without alpha, palette;
  * alpha is composited over white) into a new RGB image, which the caller
@@ -86,13 +86,12 @@ int fct_image_read_png(fct_image **out, const char *path);
  * every glyph cell is 6 x 8 units (5 x 7 ink, one unit of spacing); '\n'
  * starts a new line.  A size over INT_MAX is given as INT_MAX (computed
  * without overflow for any scale and length).  Either output may be NULL. */
-void fct_text_size(const char *text, int scale, int *w, int *h);
+void fct_image_text_size(int *w, int *h, const char *text, int scale);
 
 /* Draw `text` with its top-left corner at (x, y) in colour `rgb`, clipped to
  * the image (any int x, y and scale; positions are computed without
  * overflow).  Characters outside printable ASCII are drawn as '?'. */
-void fct_text_draw(fct_image *img, int x, int y, const char *text, int scale,
-                   const uint8_t rgb[3]);
+void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int scale, const uint8_t rgb[3]);
 
 /* ------------------------------------------------------------------------ */
 /* Rendering meshes and polygonizations                                      */
@@ -105,22 +104,22 @@ void fct_text_draw(fct_image *img, int x, int y, const char *text, int scale,
  *   top:   seen from +y (screen right = +x, screen up = -z)
  *   iso:   seen from (1, 1, 1) (right = (1, 0, -1) / sqrt 2)
  */
-typedef enum fct_view { FCT_VIEW_ISO = 0, FCT_VIEW_FRONT, FCT_VIEW_SIDE, FCT_VIEW_TOP } fct_view;
+typedef enum fct_render_view { FCT_RENDER_VIEW_ISO = 0, FCT_RENDER_VIEW_FRONT, FCT_RENDER_VIEW_SIDE, FCT_RENDER_VIEW_TOP } fct_render_view;
 
 /* "iso", "front", "side", "top" -> view; returns 0, or FCT_ERR_INVALID. */
-int fct_view_parse(const char *name, fct_view *out);
+int fct_render_view_parse(fct_render_view *out, const char *name);
 /* Constant name of a view. */
-const char *fct_view_name(fct_view v);
+const char *fct_render_view_name(fct_render_view v);
 
 /* What fct_render_poly draws into the image. */
 typedef enum fct_render_show {
-    FCT_SHOW_POLY = 0,     /* the polygonization */
-    FCT_SHOW_ORIGINAL = 1, /* the input mesh in grey */
-    FCT_SHOW_BOTH = 2      /* input left half, polygonization right half, same framing */
+    FCT_RENDER_SHOW_POLY = 0,     /* the polygonization */
+    FCT_RENDER_SHOW_ORIGINAL = 1, /* the input mesh in grey */
+    FCT_RENDER_SHOW_BOTH = 2      /* input left half, polygonization right half, same framing */
 } fct_render_show;
 
 typedef struct fct_render_opts {
-    fct_view view;
+    fct_render_view view;
     fct_render_show show;   /* fct_render_poly only */
     int supersample;        /* 1 .. 4: render at s x s and box-filter (anti-aliasing);
                                lowered for pictures over 64 M samples */
@@ -144,7 +143,7 @@ void fct_render_opts_default(fct_render_opts *o);
 
 /* Deterministic colour of region `r`: hues spaced by the golden ratio, so
  * neighbouring ids differ clearly. */
-void fct_render_region_color(uint32_t r, uint8_t rgb[3]);
+void fct_render_region_color(uint8_t rgb[3], uint32_t r);
 
 /*
  * Draw `m` into the whole of `img` (cleared to the background first): fitted
@@ -175,9 +174,7 @@ int fct_render_poly(fct_image *img, const fct_mesh *m, const fct_poly_view *v,
 /* Render (poly when `v` is non-NULL, else the mesh) into a new width x
  * height image and encode it as PNG in memory (*png malloc'ed; free()).
  * For HTML cards. */
-int fct_render_png_memory(const fct_mesh *m, const fct_poly_view *v, uint32_t width,
-                          uint32_t height, const fct_render_opts *opts, uint8_t **png,
-                          size_t *len);
+int fct_render_png_memory(uint8_t **png, size_t *len, const fct_mesh *m, const fct_poly_view *v, uint32_t width, uint32_t height, const fct_render_opts *opts);
 
 /*
  * Read the mesh file at `path`, polygonize it at `eps` (the paper's rules
@@ -187,9 +184,7 @@ int fct_render_png_memory(const fct_mesh *m, const fct_poly_view *v, uint32_t wi
  * of stored models in HTML pages.  Cost: reading, an O(n) polygonization
  * and a render.
  */
-int fct_render_file_png(const char *path, double eps, uint32_t width, uint32_t height,
-                        const fct_render_opts *opts, uint8_t **png, size_t *len,
-                        fct_poly_report *rep);
+int fct_render_file_png(uint8_t **png, size_t *len, fct_poly_report *rep, const char *path, double eps, uint32_t width, uint32_t height, const fct_render_opts *opts);
 
 /*
  * Compose pictures into a grid with a caption (may contain '\n') under each

@@ -43,8 +43,8 @@ int fct_pipeline_analyse(fct_pipeline_model *m, const char *name, void *data, si
      * at most one is alive while the descriptors run theirs. */
     const int free_poly = !keep_poly && !(reads & FCT_DESC_READS_POLY);
     if ((st = fct_halfedge_new(&m->he, m->mesh))) return fct_error_prefix(st, name);
-    fct_mesh_bbox(m->mesh, m->bbox_lo, m->bbox_hi);
-    fct_mesh_area_volume(m->mesh, &m->area, &m->volume);
+    fct_mesh_bbox(m->bbox_lo, m->bbox_hi, m->mesh);
+    fct_mesh_area_volume(&m->area, &m->volume, m->mesh);
     double t1 = fct_time_now();
     m->t_read = t1 - t0;
     m->n_levels = params->n_eps;
@@ -54,7 +54,7 @@ int fct_pipeline_analyse(fct_pipeline_model *m, const char *name, void *data, si
         o.eps = params->eps[l];
         if ((st = fct_poly_new(&m->poly[l], m->mesh, m->he, &o))) return fct_error_prefix(st, name);
         fct_db_level *lv = &m->levels[l];
-        if ((st = fct_poly_report_get(m->poly[l], &lv->report))) return fct_error_prefix(st, name);
+        if ((st = fct_poly_report_get(&lv->report, m->poly[l]))) return fct_error_prefix(st, name);
         uint32_t n = fct_desc_signature(NULL, 0, m->poly[l]);
         m->sig[l] = malloc((n ? n : 1) * sizeof *m->sig[l]);
         if (!m->sig[l]) return fct_error_set(FCT_ERR_NOMEM, "out of memory");

@@ -157,7 +157,7 @@ static int encode_png(const fct_image *img, png_sink *sink)
     return FCT_OK;
 }
 
-int fct_image_write_png(const fct_image *img, const char *path)
+int fct_image_write_png(const char *path, const fct_image *img)
 {
     int to_stdout = !strcmp(path, "-");
     FILE *fp = to_stdout ? stdout : fopen(path, "wb");
@@ -174,7 +174,7 @@ int fct_image_write_png(const fct_image *img, const char *path)
     return FCT_OK;
 }
 
-int fct_image_png_memory(const fct_image *img, uint8_t **buf, size_t *len)
+int fct_image_png_memory(uint8_t **buf, size_t *len, const fct_image *img)
 {
     *buf = NULL;
     *len = 0;

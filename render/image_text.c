@@ -117,7 +117,7 @@ static int cells_px(size_t n, int unit, int scale)
     return px > INT_MAX ? INT_MAX : (int)px;
 }
 
-void fct_text_size(const char *text, int scale, int *w, int *h)
+void fct_image_text_size(int *w, int *h, const char *text, int scale)
 {
     if (scale < 1) scale = 1;
     size_t cols = 0, maxc = 0, lines = 1;
@@ -133,8 +133,7 @@ void fct_text_size(const char *text, int scale, int *w, int *h)
     if (h) *h = cells_px(lines, 8, scale);
 }
 
-void fct_text_draw(fct_image *img, int x, int y, const char *text, int scale,
-                   const uint8_t rgb[3])
+void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int scale, const uint8_t rgb[3])
 {
     if (scale < 1) scale = 1;
     /* Positions in 64 bits: x + 6 * scale per glyph passes INT_MAX for large
@@ -188,12 +187,12 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
         if (imgs[i]->height > ch) ch = imgs[i]->height;
         if (captions && captions[i]) {
             int th;
-            fct_text_size(captions[i], text_scale, NULL, &th);
+            fct_image_text_size(NULL, &th, captions[i], text_scale);
             if (th > caption_h) caption_h = th;
         }
     }
     int title_h = 0;
-    if (title && *title) fct_text_size(title, text_scale, NULL, &title_h);
+    if (title && *title) fct_image_text_size(NULL, &title_h, title, text_scale);
     /* Sizes in 64 bits (4 * text_scale alone can pass INT_MAX; the text
      * heights are saturated at INT_MAX).  The padding, a cell's height and
      * the title's are each at most a side of the picture, so refusing them
@@ -218,8 +217,8 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
     int top = pad;
     if (title_h) {
         int tw;
-        fct_text_size(title, text_scale, &tw, NULL);
-        fct_text_draw(g, ((int)W - tw) / 2, top, title, text_scale, ink);
+        fct_image_text_size(&tw, NULL, title, text_scale);
+        fct_image_text_draw(g, ((int)W - tw) / 2, top, title, text_scale, ink);
         top += title_h + pad;
     }
     for (uint32_t i = 0; i < n; i++) {
@@ -236,8 +235,8 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
                 memcpy(line, p, nk);
                 line[nk] = 0;
                 int tw;
-                fct_text_size(line, text_scale, &tw, NULL);
-                fct_text_draw(g, x + ((int)cw - tw) / 2, ly, line, text_scale, ink);
+                fct_image_text_size(&tw, NULL, line, text_scale);
+                fct_image_text_draw(g, x + ((int)cw - tw) / 2, ly, line, text_scale, ink);
                 ly += 8 * text_scale;
                 p += k;
                 if (*p == '\n') p++;

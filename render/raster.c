@@ -10,8 +10,8 @@
 void fct_render_opts_default(fct_render_opts *o)
 {
     memset(o, 0, sizeof *o);
-    o->view = FCT_VIEW_ISO;
-    o->show = FCT_SHOW_POLY;
+    o->view = FCT_RENDER_VIEW_ISO;
+    o->show = FCT_RENDER_SHOW_POLY;
     o->supersample = 2;
     o->margin = 0.05;
     o->line_width = 1.5;
@@ -28,23 +28,23 @@ void fct_render_opts_default(fct_render_opts *o)
 
 static const char *const view_names[] = {"iso", "front", "side", "top"};
 
-int fct_view_parse(const char *name, fct_view *out)
+int fct_render_view_parse(fct_render_view *out, const char *name)
 {
     for (int i = 0; i < 4; i++)
         if (name && !strcmp(name, view_names[i])) {
-            *out = (fct_view)i;
+            *out = (fct_render_view)i;
             return FCT_OK;
         }
     return fct_error_set(FCT_ERR_INVALID, "unknown view '%s' (iso, front, side, top)",
                          name ? name : "");
 }
 
-const char *fct_view_name(fct_view v)
+const char *fct_render_view_name(fct_render_view v)
 {
     return (unsigned)v < 4 ? view_names[v] : "?";
 }
 
-void fct_render_region_color(uint32_t r, uint8_t rgb[3])
+void fct_render_region_color(uint8_t rgb[3], uint32_t r)
 {
     /* Hue by the golden ratio; saturation and value alternate over three
      * steps so that hues that come round close again still differ. */
@@ -73,7 +73,7 @@ static void normalize3(double v[3])
     if (l > 0) v[0] /= l, v[1] /= l, v[2] /= l;
 }
 
-void fcti_camera_fit(fcti_camera *c, fct_view view, const fct_mesh *m, double W, double H,
+void fcti_camera_fit(fcti_camera *c, fct_render_view view, const fct_mesh *m, double W, double H,
                      double margin)
 {
     static const double basis[4][3][3] = {
@@ -139,7 +139,7 @@ double fcti_shade(const fcti_camera *c, const double n[3], double ambient)
     return ambient + (1 - ambient) * (d > 0 ? d : 0);
 }
 
-void fcti_tri_normal(const fct_mesh *m, uint32_t t, double n[3])
+void fcti_tri_normal(double n[3], const fct_mesh *m, uint32_t t)
 {
     const uint32_t *v = m->triangles + 3 * (size_t)t;
     const double *a = m->positions + 3 * (size_t)v[0], *b = m->positions + 3 * (size_t)v[1],
@@ -337,7 +337,7 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
     fcti_camera_light(&cam, o->light);
     for (uint32_t i = 0; i < m->n_vertices; i++) {
         double q[3];
-        fcti_project(&cam, m->positions + 3 * (size_t)i, q);
+        fcti_project(q, &cam, m->positions + 3 * (size_t)i);
         cv.px[3 * (size_t)i] = (float)q[0];
         cv.px[3 * (size_t)i + 1] = (float)q[1];
         cv.px[3 * (size_t)i + 2] = (float)q[2];
@@ -350,9 +350,9 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
             base = paint->palette + paint->stride * idx;
         }
         double n[3];
-        fcti_tri_normal(m, t, n);
+        fcti_tri_normal(n, m, t);
         uint8_t col[3];
-        fcti_scale_rgb(base, fcti_shade(&cam, n, o->ambient), col);
+        fcti_scale_rgb(col, base, fcti_shade(&cam, n, o->ambient));
         fill_triangle(&cv, cv.px + 3 * (size_t)tv[0], cv.px + 3 * (size_t)tv[1],
                       cv.px + 3 * (size_t)tv[2], col);
     }
@@ -469,17 +469,17 @@ int fct_render_poly(fct_image *img, const fct_mesh *m, const fct_poly_view *v,
     if (!opts) fct_render_opts_default(&def), opts = &def;
     int rc = check_mesh(m);
     if (rc) return rc;
-    if (opts->show == FCT_SHOW_ORIGINAL) {
+    if (opts->show == FCT_RENDER_SHOW_ORIGINAL) {
         tri_paint grey = {opts->base_color, NULL, 0, NULL};
         return render_view(img, 0, img->width, m, &grey, NULL, opts);
     }
     if ((rc = check_view(m, v))) return rc;
     uint8_t *pal = malloc(3 * (size_t)(v->n_regions ? v->n_regions : 1));
     if (!pal) return fct_error_set(FCT_ERR_NOMEM, "out of memory for %u colours", v->n_regions);
-    for (uint32_t r = 0; r < v->n_regions; r++) fct_render_region_color(r, pal + 3 * (size_t)r);
+    for (uint32_t r = 0; r < v->n_regions; r++) fct_render_region_color(pal + 3 * (size_t)r, r);
     tri_paint paint = {NULL, pal, 3, v->tri_region};
     line_set lines = {m, v, 0};
-    if (opts->show == FCT_SHOW_BOTH && img->width >= 2) {
+    if (opts->show == FCT_RENDER_SHOW_BOTH && img->width >= 2) {
         tri_paint grey = {opts->base_color, NULL, 0, NULL};
         uint32_t half = img->width / 2;
         rc = render_view(img, 0, half, m, &grey, NULL, opts);
@@ -491,9 +491,7 @@ int fct_render_poly(fct_image *img, const fct_mesh *m, const fct_poly_view *v,
     return rc;
 }
 
-int fct_render_png_memory(const fct_mesh *m, const fct_poly_view *v, uint32_t width,
-                          uint32_t height, const fct_render_opts *opts, uint8_t **png,
-                          size_t *len)
+int fct_render_png_memory(uint8_t **png, size_t *len, const fct_mesh *m, const fct_poly_view *v, uint32_t width, uint32_t height, const fct_render_opts *opts)
 {
     *png = NULL;
     *len = 0;
@@ -504,7 +502,7 @@ int fct_render_png_memory(const fct_mesh *m, const fct_poly_view *v, uint32_t wi
     int rc = fct_image_new(&img, width, height, o.background);
     if (rc) return rc;
     rc = v ? fct_render_poly(img, m, v, &o) : fct_render_mesh(img, m, &o);
-    if (!rc) rc = fct_image_png_memory(img, png, len);
+    if (!rc) rc = fct_image_png_memory(png, len, img);
     fct_image_free(img);
     return rc;
 }

@@ -17,14 +17,14 @@ typedef struct fcti_camera {
 /* Fit the camera for `view` to the vertices that the triangles use (all of
  * m's when it has no triangles) inside a W x H viewport with `margin`
  * (fraction of the smaller side) left blank. */
-void fcti_camera_fit(fcti_camera *c, fct_view view, const fct_mesh *m, double W, double H,
+void fcti_camera_fit(fcti_camera *c, fct_render_view view, const fct_mesh *m, double W, double H,
                      double margin);
 
 /* Set c->light from a camera-space direction (x right, y up, z toward the
  * viewer); a zero or non-finite vector gives the default. */
 void fcti_camera_light(fcti_camera *c, const double cam_dir[3]);
 
-static inline void fcti_project(const fcti_camera *c, const double p[3], double out[3])
+static inline void fcti_project(double out[3], const fcti_camera *c, const double p[3])
 {
     out[0] = c->W * 0.5 + ((p[0] * c->r[0] + p[1] * c->r[1] + p[2] * c->r[2]) - c->cx) * c->s;
     out[1] = c->H * 0.5 - ((p[0] * c->u[0] + p[1] * c->u[1] + p[2] * c->u[2]) - c->cy) * c->s;
@@ -37,7 +37,7 @@ static inline void fcti_project(const fcti_camera *c, const double p[3], double 
 double fcti_shade(const fcti_camera *c, const double n[3], double ambient);
 
 /* rgb * shade, rounded and clamped. */
-static inline void fcti_scale_rgb(const uint8_t in[3], double shade, uint8_t out[3])
+static inline void fcti_scale_rgb(uint8_t out[3], const uint8_t in[3], double shade)
 {
     for (int k = 0; k < 3; k++) {
         double v = in[k] * shade + 0.5;
@@ -46,7 +46,7 @@ static inline void fcti_scale_rgb(const uint8_t in[3], double shade, uint8_t out
 }
 
 /* Normal (b - a) x (c - a) of triangle t of m (not normalised). */
-void fcti_tri_normal(const fct_mesh *m, uint32_t t, double n[3]);
+void fcti_tri_normal(double n[3], const fct_mesh *m, uint32_t t);
 
 /* Write s (NULL = "") with XML's five special characters escaped (and
  * control characters replaced): for SVG and HTML text and attributes. */

@@ -48,7 +48,7 @@ static int by_depth(const void *a, const void *b)
 static void svg_point(FILE *fp, const fcti_camera *c, const double *p, char lead)
 {
     double q[3];
-    fcti_project(c, p, q);
+    fcti_project(q, c, p);
     fprintf(fp, "%c%.2f %.2f", lead, q[0], q[1]);
 }
 
@@ -68,7 +68,7 @@ static int svg_mesh(FILE *fp, const fct_mesh *m, const fcti_camera *cam,
         for (int i = 0; i < 3; i++)
             for (int k = 0; k < 3; k++) c[k] += m->positions[3 * (size_t)v[i] + k] / 3;
         double q[3];
-        fcti_project(cam, c, q);
+        fcti_project(q, cam, c);
         items[t] = (depth_item){q[2], t};
     }
     qsort(items, m->n_triangles, sizeof *items, by_depth);
@@ -78,9 +78,9 @@ static int svg_mesh(FILE *fp, const fct_mesh *m, const fcti_camera *cam,
         const uint8_t *base = o->base_color;
         if (o->face_colors && m->face_colors) base = m->face_colors + 4 * (size_t)fct_mesh_tri_face(m, t);
         double n[3];
-        fcti_tri_normal(m, t, n);
+        fcti_tri_normal(n, m, t);
         uint8_t col[3];
-        fcti_scale_rgb(base, fcti_shade(cam, n, o->ambient), col);
+        fcti_scale_rgb(col, base, fcti_shade(cam, n, o->ambient));
         fputs("<path d=\"", fp);
         for (int k = 0; k < 3; k++) svg_point(fp, cam, m->positions + 3 * (size_t)v[k], k ? 'L' : 'M');
         fputs("Z\"", fp);
@@ -104,7 +104,7 @@ static int svg_poly(FILE *fp, const fct_poly_view *v, const fcti_camera *cam,
     if (!items) return fct_error_set(FCT_ERR_NOMEM, "out of memory for the svg");
     for (uint32_t r = 0; r < v->n_regions; r++) {
         double q[3];
-        fcti_project(cam, v->centroid + 3 * (size_t)r, q);
+        fcti_project(q, cam, v->centroid + 3 * (size_t)r);
         items[r] = (depth_item){q[2], r};
     }
     qsort(items, v->n_regions, sizeof *items, by_depth);
@@ -113,8 +113,8 @@ static int svg_poly(FILE *fp, const fct_poly_view *v, const fcti_camera *cam,
         uint32_t l0 = v->region_loops[r], l1 = v->region_loops[r + 1];
         if (l0 >= l1) continue; /* a closed piece without boundary */
         uint8_t base[3], col[3];
-        fct_render_region_color(r, base);
-        fcti_scale_rgb(base, fcti_shade(cam, v->normal + 3 * (size_t)r, o->ambient), col);
+        fct_render_region_color(base, r);
+        fcti_scale_rgb(col, base, fcti_shade(cam, v->normal + 3 * (size_t)r, o->ambient));
         fputs("<path d=\"", fp);
         for (uint32_t l = l0; l < l1; l++) {
             for (uint32_t k = v->loop_offsets[l]; k < v->loop_offsets[l + 1]; k++)

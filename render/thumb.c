@@ -4,9 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-int fct_render_file_png(const char *path, double eps, uint32_t width, uint32_t height,
-                        const fct_render_opts *opts, uint8_t **png, size_t *len,
-                        fct_poly_report *rep)
+int fct_render_file_png(uint8_t **png, size_t *len, fct_poly_report *rep, const char *path, double eps, uint32_t width, uint32_t height, const fct_render_opts *opts)
 {
     *png = NULL;
     *len = 0;
@@ -20,17 +18,17 @@ int fct_render_file_png(const char *path, double eps, uint32_t width, uint32_t h
         goto done;
     }
     if (isnan(eps)) {
-        rc = fct_render_png_memory(m, NULL, width, height, opts, png, len);
+        rc = fct_render_png_memory(png, len, m, NULL, width, height, opts);
         goto done;
     }
     fct_poly_opts po;
     fct_poly_opts_default(&po);
     po.eps = eps;
     if ((rc = fct_halfedge_new(&he, m)) || (rc = fct_poly_new(&p, m, he, &po))) goto done;
-    if (rep && (rc = fct_poly_report_get(p, rep))) goto done;
+    if (rep && (rc = fct_poly_report_get(rep, p))) goto done;
     fct_poly_view v;
-    fct_poly_view_get(p, &v);
-    rc = fct_render_png_memory(m, &v, width, height, opts, png, len);
+    fct_poly_view_get(&v, p);
+    rc = fct_render_png_memory(png, len, m, &v, width, height, opts);
 done:
     fct_poly_free(p);
     fct_halfedge_free(he);

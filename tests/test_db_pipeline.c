@@ -8,7 +8,7 @@
 static int write_mesh(fct_mesh *m, char *path, size_t cap, const char *name)
 {
     fct_t_tmp_path(path, cap, name);
-    return fct_mesh_write(m, path, NULL);
+    return fct_mesh_write(path, m, NULL);
 }
 
 static void test_pipeline_kinds(void)

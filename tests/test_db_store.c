@@ -67,7 +67,7 @@ static void test_open_errors(void)
     struct stat sb;
     CHECK(stat(path, &sb) == 0 && sb.st_size == 0);
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
-    fct_db_close(db);
+    fct_db_free(db);
     db = NULL;
 
     /* Another application's SQLite file. */
@@ -82,7 +82,7 @@ static void test_open_errors(void)
     /* A database from the future. */
     tmp_db(path, sizeof path, "store_future.db");
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
-    fct_db_close(db);
+    fct_db_free(db);
     db = NULL;
     sqlite3_open(path, &h);
     sqlite3_exec(h, "PRAGMA user_version = 99", NULL, NULL, NULL);
@@ -141,7 +141,7 @@ static void test_open_errors(void)
     CHECK_MSG(access(journal, F_OK) == 0, "no hot journal made");
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_DB);
     CHECK_STR_CONTAINS(fct_last_error(), "is empty (not indexed yet)");
-    fct_db_close(NULL);
+    fct_db_free(NULL);
 }
 
 /* A fake model with two levels and one vector of every kind. */
@@ -218,7 +218,7 @@ static void test_roundtrip(void)
     tmp_db(path, sizeof path, "store_rt.db");
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
     if (!db) return;
-    CHECK_EQ_INT(fct_db_params_get(db, &p), FCT_ERR_NOTFOUND);
+    CHECK_EQ_INT(fct_db_params_get(&p, db), FCT_ERR_NOTFOUND);
     fct_desc_params_default(&p);
     fct_desc_params rep = p;
     rep.eps[1] = rep.eps[0]; /* a repeat would store each polygonization twice */
@@ -233,8 +233,8 @@ static void test_roundtrip(void)
     rep.eps[1] = rep.eps[2] = NAN;
     CHECK_EQ_INT(fct_db_params_check_set(db, &rep), FCT_ERR_INVALID);
     fct_desc_params got;
-    CHECK_EQ_INT(fct_db_params_get(db, &got), FCT_ERR_NOTFOUND);
-    CHECK_EQ_INT(fct_db_params_get(db, &rep), FCT_ERR_NOTFOUND);
+    CHECK_EQ_INT(fct_db_params_get(&got, db), FCT_ERR_NOTFOUND);
+    CHECK_EQ_INT(fct_db_params_get(&rep, db), FCT_ERR_NOTFOUND);
     CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
     CHECK_EQ_INT(fct_db_params_check_set(db, &p), 0);
     fct_desc_params q = p;
@@ -248,18 +248,18 @@ static void test_roundtrip(void)
     const size_t n = sizeof paths / sizeof paths[0];
     static fake f[5];
     int64_t ids[5], g0 = -1, g1 = -1;
-    CHECK_EQ_INT(fct_db_generation(db, &g0), 0);
+    CHECK_EQ_INT(fct_db_generation(&g0, db), 0);
     CHECK_EQ_INT(fct_db_begin(db), 0);
     for (size_t i = 0; i < n; i++) {
         fake_init(&f[i], paths[i], i % 2 ? "b" : "a", i + 1, &p);
-        CHECK_EQ_INT(fct_db_put(db, &f[i].e, &ids[i]), 0);
+        CHECK_EQ_INT(fct_db_put(&ids[i], NULL, db, &f[i].e), 0);
     }
     CHECK_EQ_INT(fct_db_commit(db), 0);
-    CHECK_EQ_INT(fct_db_generation(db, &g1), 0);
+    CHECK_EQ_INT(fct_db_generation(&g1, db), 0);
     CHECK_EQ_INT(g1, g0 + 1);
 
     fct_db_models *m = NULL;
-    CHECK_EQ_INT(fct_db_models_get(&m, db, NULL), 0);
+    CHECK_EQ_INT(fct_db_models_new(&m, db, NULL), 0);
     CHECK_EQ_INT(m ? m->n : 0, n);
     for (size_t i = 0; m && i < n && i < m->n; i++) {
         CHECK(!strcmp(m->items[i].path, paths[i]));
@@ -271,12 +271,12 @@ static void test_roundtrip(void)
     fct_db_models_free(m);
     for (size_t i = 0; i < n; i++) {
         fct_db_filter flt = {0, paths[i], 0, 0};
-        CHECK_EQ_INT(fct_db_models_get(&m, db, &flt), 0);
+        CHECK_EQ_INT(fct_db_models_new(&m, db, &flt), 0);
         CHECK_EQ_INT(m->n, 1);
         CHECK_EQ_INT(m->items[0].id, ids[i]);
         fct_db_models_free(m);
         fct_db_filter fh = {0, NULL, 1, f[i].e.model.hash};
-        CHECK_EQ_INT(fct_db_models_get(&m, db, &fh), 0);
+        CHECK_EQ_INT(fct_db_models_new(&m, db, &fh), 0);
         CHECK_EQ_INT(m->n, 1);
         fct_db_models_free(m);
     }
@@ -284,13 +284,13 @@ static void test_roundtrip(void)
     CHECK_EQ_INT(fct_db_polygons_foreach(db, ids[2], count_polys, &np), 0);
     CHECK_EQ_INT(np, 6);
     fct_poly_report r[4];
-    CHECK_EQ_INT(fct_db_reports_get(db, ids[1], r, 4), 2);
+    CHECK_EQ_INT(fct_db_reports_get(r, 4, db, ids[1]), 2);
     CHECK_NEAR(r[1].compression, 1.5, 0);
     CHECK(isnan(r[0].volume_in));
 
     /* Vectors of the first kind come back bit for bit, with labels. */
     fct_db_vectors *v = NULL;
-    CHECK_EQ_INT(fct_db_vectors_load(&v, db, f[0].vec[0].kind), 0);
+    CHECK_EQ_INT(fct_db_vectors_new(&v, db, f[0].vec[0].kind), 0);
     if (v) {
         CHECK_EQ_INT(v->n, n);
         CHECK_EQ_INT(v->n_labels, 2);
@@ -308,14 +308,14 @@ static void test_roundtrip(void)
     fake_init(&f[0], paths[0], NULL, 99, &p);
     int64_t id2 = 0;
     int replaced = 0;
-    CHECK_EQ_INT(fct_db_put_ex(db, &f[0].e, &id2, &replaced), 0);
+    CHECK_EQ_INT(fct_db_put(&id2, &replaced, db, &f[0].e), 0);
     CHECK_EQ_INT(id2, ids[0]);
     CHECK_EQ_INT(replaced, 1);
     np = 0;
     CHECK_EQ_INT(fct_db_polygons_foreach(db, 0, count_polys, &np), 0);
     CHECK_EQ_INT(np, 6 * (int)n);
     fct_db_info info;
-    CHECK_EQ_INT(fct_db_info_get(db, &info), 0);
+    CHECK_EQ_INT(fct_db_info_get(&info, db), 0);
     CHECK_EQ_INT(info.n_models, n);
     CHECK_EQ_INT(info.n_labelled, n - 1);
     CHECK_EQ_INT(info.schema_version, FCT_DB_SCHEMA_VERSION);
@@ -325,16 +325,16 @@ static void test_roundtrip(void)
     CHECK_EQ_INT(fct_db_move(db, ids[1], "/elsewhere/x.off", "x"), 0);
     CHECK_EQ_INT(fct_db_set_label(db, ids[1], "z"), 0);
     fct_db_filter flt = {ids[1], NULL, 0, 0};
-    CHECK_EQ_INT(fct_db_models_get(&m, db, &flt), 0);
+    CHECK_EQ_INT(fct_db_models_new(&m, db, &flt), 0);
     CHECK(m->n == 1 && !strcmp(m->items[0].path, "/elsewhere/x.off") &&
           !strcmp(m->items[0].label, "z"));
     fct_db_models_free(m);
-    CHECK_EQ_INT(fct_db_generation(db, &g0), 0);
+    CHECK_EQ_INT(fct_db_generation(&g0, db), 0);
     CHECK_EQ_INT(g0, g1 + 1); /* moves and labels keep the descriptor set */
     CHECK_EQ_INT(fct_db_remove(db, ids[3]), 0);
     CHECK_EQ_INT(fct_db_remove(db, ids[3]), FCT_ERR_NOTFOUND);
     CHECK_EQ_INT(fct_db_move(db, 12345, "/x", "x"), FCT_ERR_NOTFOUND);
-    CHECK_EQ_INT(fct_db_generation(db, &g0), 0);
+    CHECK_EQ_INT(fct_db_generation(&g0, db), 0);
     CHECK_EQ_INT(g0, g1 + 2);
     np = 0;
     CHECK_EQ_INT(fct_db_polygons_foreach(db, ids[3], count_polys, &np), 0);
@@ -343,11 +343,11 @@ static void test_roundtrip(void)
     /* A rolled-back batch leaves nothing. */
     CHECK_EQ_INT(fct_db_begin(db), 0);
     fake_init(&f[4], "/tmp/rolled-back.off", NULL, 7, &p);
-    CHECK_EQ_INT(fct_db_put_ex(db, &f[4].e, NULL, &replaced), 0);
+    CHECK_EQ_INT(fct_db_put(NULL, &replaced, db, &f[4].e), 0);
     CHECK_EQ_INT(replaced, 0);
     CHECK_EQ_INT(fct_db_rollback(db), 0);
     fct_db_filter fr = {0, "/tmp/rolled-back.off", 0, 0};
-    CHECK_EQ_INT(fct_db_models_get(&m, db, &fr), 0);
+    CHECK_EQ_INT(fct_db_models_new(&m, db, &fr), 0);
     CHECK_EQ_INT(m->n, 0);
     fct_db_models_free(m);
 
@@ -356,22 +356,22 @@ static void test_roundtrip(void)
     char sb[8];
     int found = -1;
     CHECK_EQ_INT(fct_db_setting_set(db, "max_polygons", "1234567"), 0);
-    CHECK_EQ_INT(fct_db_setting_get(db, "max_polygons", sb, sizeof sb, &found), 0);
+    CHECK_EQ_INT(fct_db_setting_get(sb, sizeof sb, &found, db, "max_polygons"), 0);
     CHECK(found == 1 && !strcmp(sb, "1234567"));
     CHECK_EQ_INT(fct_db_setting_set(db, "max_polygons", "12345678"), 0);
-    CHECK_EQ_INT(fct_db_setting_get(db, "max_polygons", sb, sizeof sb, &found), FCT_ERR_LIMIT);
+    CHECK_EQ_INT(fct_db_setting_get(sb, sizeof sb, &found, db, "max_polygons"), FCT_ERR_LIMIT);
     CHECK(sb[0] == '\0');
     CHECK_STR_CONTAINS(fct_last_error(), "'max_polygons' is 8 bytes long");
-    CHECK_EQ_INT(fct_db_setting_get(db, "no such key", sb, sizeof sb, &found), 0);
+    CHECK_EQ_INT(fct_db_setting_get(sb, sizeof sb, &found, db, "no such key"), 0);
     CHECK(found == 0 && sb[0] == '\0');
     CHECK_EQ_INT(fct_db_setting_set(db, "max_polygons", "64"), 0);
-    CHECK_EQ_INT(fct_db_setting_get(db, "max_polygons", sb, sizeof sb, NULL), 0); /* found NULL */
+    CHECK_EQ_INT(fct_db_setting_get(sb, sizeof sb, NULL, db, "max_polygons"), 0); /* found NULL */
     CHECK(!strcmp(sb, "64"));
     /* A NULL key was stored as a row (SQLite's PRIMARY KEY takes NULL). */
     CHECK_EQ_INT(fct_db_setting_set(db, NULL, "v"), FCT_ERR_INVALID);
     CHECK_EQ_INT(fct_db_setting_set(db, "k", NULL), FCT_ERR_INVALID);
-    CHECK_EQ_INT(fct_db_setting_get(db, NULL, sb, sizeof sb, &found), FCT_ERR_INVALID);
-    fct_db_close(db);
+    CHECK_EQ_INT(fct_db_setting_get(sb, sizeof sb, &found, db, NULL), FCT_ERR_INVALID);
+    fct_db_free(db);
 
     /* A damaged generation counter is named, not read as 0. */
     sqlite3 *h = NULL;
@@ -382,9 +382,9 @@ static void test_roundtrip(void)
     CHECK_EQ_INT(sqlite3_changes(h), 1);
     sqlite3_close(h);
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), 0);
-    CHECK_EQ_INT(fct_db_generation(db, &g0), FCT_ERR_DB);
+    CHECK_EQ_INT(fct_db_generation(&g0, db), FCT_ERR_DB);
     CHECK_STR_CONTAINS(fct_last_error(), "'generation' is '12x', not an integer");
-    fct_db_close(db);
+    fct_db_free(db);
     CHECK_EQ_INT(sqlite3_open(path, &h), SQLITE_OK);
     char sql[96];
     snprintf(sql, sizeof sql, "UPDATE settings SET value = '%lld' WHERE key = 'generation'",
@@ -394,11 +394,11 @@ static void test_roundtrip(void)
 
     /* Reopen read-only: everything is still there. */
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), 0);
-    CHECK_EQ_INT(fct_db_models_get(&m, db, NULL), 0);
+    CHECK_EQ_INT(fct_db_models_new(&m, db, NULL), 0);
     CHECK_EQ_INT(m ? m->n : 0, n - 1);
     fct_db_models_free(m);
-    CHECK(fct_db_put(db, &f[4].e, NULL) != 0);
-    fct_db_close(db);
+    CHECK(fct_db_put(NULL, NULL, db, &f[4].e) != 0);
+    fct_db_free(db);
 }
 
 /* ---- index ---------------------------------------------------------------- */
@@ -428,7 +428,7 @@ static int fill_random(fct_db *db, uint32_t n, uint64_t seed, fct_desc_kind *kin
         e.model.hash = fct_rand_next(&s);
         e.n_vectors = 1;
         e.vectors = &v;
-        if (fct_db_put(db, &e, NULL)) return -1;
+        if (fct_db_put(NULL, NULL, db, &e)) return -1;
     }
     free(x);
     *kind_out = kind;
@@ -447,9 +447,9 @@ static void test_index_recall(void)
     CHECK_EQ_INT(fill_random(db, n, 5, &kind), 0);
     fct_db_index *ix = NULL;
     char notice[512];
-    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
     if (!ix) return;
-    CHECK_EQ_INT(fct_db_index_method(ix), FCT_INDEX_KDTREE);
+    CHECK_EQ_INT(fct_db_index_method(ix), FCT_DB_METHOD_KDTREE);
     CHECK_STR_CONTAINS(notice, "is missing");
     const fct_db_vectors *v = fct_db_index_vectors(ix);
     CHECK_EQ_INT(v->n, n);
@@ -462,7 +462,7 @@ static void test_index_recall(void)
         size_t r = (size_t)(fct_rand_next(&s) % v->n);
         for (uint32_t j = 0; j < v->dim; j++)
             q[j] = v->data[r * v->dim + j] + (float)(0.05 * (fct_rand_unit(&s) - 0.5));
-        int na = fct_db_index_search(ix, q, 10, 1, a), nb = fct_db_index_search(ix, q, 10, 0, b);
+        int na = fct_db_index_search(a, NULL, ix, q, 10, 1), nb = fct_db_index_search(b, NULL, ix, q, 10, 0);
         CHECK_EQ_INT(na, 10);
         CHECK_EQ_INT(nb, 10);
         for (int i = 0; i < na; i++)
@@ -477,7 +477,7 @@ static void test_index_recall(void)
         size_t r = (size_t)(fct_rand_next(&s) % v->n);
         for (uint32_t j = 0; j < v->dim; j++)
             q[j] = v->data[r * v->dim + j] + (float)(0.3 * (fct_rand_unit(&s) - 0.5));
-        CHECK_EQ_INT(fct_db_index_search(ix, q, 10, 1, a), 10);
+        CHECK_EQ_INT(fct_db_index_search(a, NULL, ix, q, 10, 1), 10);
         float best[10];
         int64_t bid[10];
         int nb = 0;
@@ -501,24 +501,24 @@ static void test_index_recall(void)
            n, v->dim, recall, top_ok, nq);
     CHECK(recall >= 0.95);
     /* Stored vector queried exactly: itself at distance 0. */
-    CHECK_EQ_INT(fct_db_index_search(ix, v->data + 17 * v->dim, 3, 0, a), 3);
+    CHECK_EQ_INT(fct_db_index_search(a, NULL, ix, v->data + 17 * v->dim, 3, 0), 3);
     CHECK(a[0].id == v->ids[17] && a[0].distance == 0);
     /* k > 250 falls back to the exact scan and stays ordered. */
     fct_db_hit *big = malloc(300 * sizeof *big);
-    fct_index_method used = FCT_INDEX_AUTO;
-    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 300, 0, big, &used), 300);
-    CHECK_EQ_INT(used, FCT_INDEX_EXACT); /* and says so */
+    fct_db_method used = FCT_DB_METHOD_AUTO;
+    CHECK_EQ_INT(fct_db_index_search(big, &used, ix, q, 300, 0), 300);
+    CHECK_EQ_INT(used, FCT_DB_METHOD_EXACT); /* and says so */
     for (int i = 1; i < 300; i++) CHECK(big[i - 1].distance <= big[i].distance);
-    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 10, 0, big, &used), 10);
-    CHECK_EQ_INT(used, FCT_INDEX_KDTREE);
-    CHECK_EQ_INT(fct_db_index_search_ex(ix, q, 10, 1, big, &used), 10);
-    CHECK_EQ_INT(used, FCT_INDEX_EXACT);
+    CHECK_EQ_INT(fct_db_index_search(big, &used, ix, q, 10, 0), 10);
+    CHECK_EQ_INT(used, FCT_DB_METHOD_KDTREE);
+    CHECK_EQ_INT(fct_db_index_search(big, &used, ix, q, 10, 1), 10);
+    CHECK_EQ_INT(used, FCT_DB_METHOD_EXACT);
     free(big);
     free(q);
     fct_db_index_free(ix);
 
     /* Reopened: the saved file is used as is. */
-    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
     CHECK_MSG(notice[0] == '\0', "notice: %s", notice);
     fct_db_index_free(ix);
 
@@ -559,25 +559,25 @@ static void test_index_recall(void)
             for (long i = 0; i < size; i++) fputc((int)((i * 131) & 0xff), fp);
             fclose(fp);
         }
-        CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+        CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
         CHECK_MSG(strstr(notice, faults[fi].expect) && strstr(notice, "rebuilt"),
                   "%s: notice '%s'", faults[fi].what, notice);
         fct_db_index_free(ix);
         /* The rebuilt file is good again. */
-        CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+        CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
         CHECK_MSG(notice[0] == '\0', "%s: after rebuild: %s", faults[fi].what, notice);
         fct_db_index_free(ix);
     }
 
     /* What info reports, without opening the index. */
-    fct_index_file_state fs = FCT_INDEX_FILE_BAD;
-    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
-    CHECK_MSG(fs == FCT_INDEX_FILE_CURRENT && !notice[0], "state %d: %s", (int)fs, notice);
+    fct_db_file_state fs = FCT_DB_FILE_BAD;
+    CHECK_EQ_INT(fct_db_index_file_state(&fs, notice, sizeof notice, db, kind), 0);
+    CHECK_MSG(fs == FCT_DB_FILE_CURRENT && !notice[0], "state %d: %s", (int)fs, notice);
 
     /* Stale: the database changed after the file was written. */
     CHECK_EQ_INT(fct_db_remove(db, 5), 0);
-    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
-    CHECK_EQ_INT(fs, FCT_INDEX_FILE_STALE);
+    CHECK_EQ_INT(fct_db_index_file_state(&fs, notice, sizeof notice, db, kind), 0);
+    CHECK_EQ_INT(fs, FCT_DB_FILE_STALE);
     CHECK_STR_CONTAINS(notice, "is stale");
     /* A stale file's payload is not read: a flipped byte in it leaves the
      * verdict stale (it is rebuilt either way). */
@@ -591,37 +591,37 @@ static void test_index_recall(void)
             fputc(ch ^ 0x55, fp);
             fclose(fp);
         }
-        CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
-        CHECK_EQ_INT(fs, FCT_INDEX_FILE_STALE);
+        CHECK_EQ_INT(fct_db_index_file_state(&fs, notice, sizeof notice, db, kind), 0);
+        CHECK_EQ_INT(fs, FCT_DB_FILE_STALE);
     }
-    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
     CHECK_STR_CONTAINS(notice, "stale");
     fct_db_index_free(ix);
-    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, NULL, 0), 0);
-    CHECK_EQ_INT(fs, FCT_INDEX_FILE_CURRENT);
+    CHECK_EQ_INT(fct_db_index_file_state(&fs, NULL, 0, db, kind), 0);
+    CHECK_EQ_INT(fs, FCT_DB_FILE_CURRENT);
     CHECK_EQ_INT(truncate(file, size / 2), 0);
-    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
-    CHECK_EQ_INT(fs, FCT_INDEX_FILE_BAD);
+    CHECK_EQ_INT(fct_db_index_file_state(&fs, notice, sizeof notice, db, kind), 0);
+    CHECK_EQ_INT(fs, FCT_DB_FILE_BAD);
     CHECK_STR_CONTAINS(notice, "truncated");
     CHECK_EQ_INT(unlink(file), 0);
-    CHECK_EQ_INT(fct_db_index_file_state(db, kind, &fs, notice, sizeof notice), 0);
-    CHECK_EQ_INT(fs, FCT_INDEX_FILE_MISSING);
-    fct_db_close(db);
+    CHECK_EQ_INT(fct_db_index_file_state(&fs, notice, sizeof notice, db, kind), 0);
+    CHECK_EQ_INT(fs, FCT_DB_FILE_MISSING);
+    fct_db_free(db);
 
     /* From another database: same vectors, other uid. */
     char other[4200], ofile[4400];
     tmp_db(other, sizeof other, "store_index_other.db");
     CHECK_EQ_INT(fct_db_open(&db, other, FCT_DB_CREATE), 0);
     CHECK_EQ_INT(fill_random(db, n, 5, &kind), 0);
-    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
     fct_db_index_free(ix);
     fct_db_index_file(ofile, sizeof ofile, other, kind);
     snprintf(cmd, sizeof cmd, "cp '%s' '%s'", copy, ofile);
     CHECK_EQ_INT(system(cmd), 0);
-    CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, NULL, notice, sizeof notice), 0);
+    CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
     CHECK_STR_CONTAINS(notice, "another database");
     fct_db_index_free(ix);
-    fct_db_close(db);
+    fct_db_free(db);
     unlink(copy);
 }
 
@@ -633,9 +633,9 @@ static void test_index_recall(void)
 static void test_index_distinct(void)
 {
     static const uint32_t sizes[] = {2, 3, 14, 40, 120};
-    fct_index_opts o;
-    fct_index_opts_default(&o);
-    o.method = FCT_INDEX_KDTREE;
+    fct_db_index_opts o;
+    fct_db_index_opts_default(&o);
+    o.method = FCT_DB_METHOD_KDTREE;
     o.save = 0;
     for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++) {
         char path[4200], name[64];
@@ -648,9 +648,9 @@ static void test_index_distinct(void)
         if (!db) return;
         CHECK_EQ_INT(fill_random(db, n, 11 + n, &kind), 0);
         fct_db_index *ix = NULL;
-        CHECK_EQ_INT(fct_db_index_open(&ix, db, kind, &o, NULL, 0), 0);
+        CHECK_EQ_INT(fct_db_index_open(&ix, NULL, 0, db, kind, &o), 0);
         if (!ix) {
-            fct_db_close(db);
+            fct_db_free(db);
             return;
         }
         const fct_db_vectors *v = fct_db_index_vectors(ix);
@@ -660,7 +660,7 @@ static void test_index_distinct(void)
             const uint32_t ks[] = {n + 1, n, n > 1 ? n - 1 : 1, n / 2 + 1};
             for (size_t ki = 0; ki < sizeof ks / sizeof ks[0]; ki++) {
                 uint32_t k = ks[ki], want = k < n ? k : n;
-                int got = fct_db_index_search(ix, v->data + (size_t)r * v->dim, k, 0, hits);
+                int got = fct_db_index_search(hits, NULL, ix, v->data + (size_t)r * v->dim, k, 0);
                 int distinct = got == (int)want;
                 for (int i = 0; distinct && i < got; i++)
                     for (int j = 0; j < i; j++)
@@ -675,7 +675,7 @@ static void test_index_distinct(void)
         CHECK_EQ_INT(bad, 0);
         free(hits);
         fct_db_index_free(ix);
-        fct_db_close(db);
+        fct_db_free(db);
     }
 }
 
@@ -693,11 +693,11 @@ static int nobody_reader(const char *path, int ready, int hold_ms, int64_t want)
         return 2;
     }
     fct_db_info info;
-    int bad = fct_db_info_get(db, &info) != 0 || info.n_models != want;
+    int bad = fct_db_info_get(&info, db) != 0 || info.n_models != want;
     if (ready >= 0 && write(ready, "r", 1) != 1) bad = 1;
     struct timespec ts = {hold_ms / 1000, (hold_ms % 1000) * 1000000L};
     nanosleep(&ts, NULL);
-    fct_db_close(db);
+    fct_db_free(db);
     return bad ? 3 : 0;
 }
 
@@ -719,7 +719,7 @@ static void test_reader_without_write_access(void)
     fct_desc_kind kind;
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_CREATE), 0);
     CHECK_EQ_INT(fill_random(db, 40, 3, &kind), 0);
-    fct_db_close(db);
+    fct_db_free(db);
 
     int fds[2];
     CHECK_EQ_INT(pipe(fds), 0);
@@ -738,7 +738,7 @@ static void test_reader_without_write_access(void)
     double waited = fct_time_now() - t0;
     CHECK_MSG(waited > 0.3, "the writer waited %.3f s, not for the reader's 0.6 s", waited);
     CHECK_EQ_INT(fct_db_remove(db, 1), 0);
-    fct_db_close(db);
+    fct_db_free(db);
     int status = -1;
     CHECK_EQ_INT(waitpid(pid, &status, 0), pid);
     CHECK_MSG(WIFEXITED(status) && WEXITSTATUS(status) == 0, "reader status %d", status);

@@ -7,7 +7,7 @@ static void test_params_roundtrip(void)
     fct_desc_params p, q;
     fct_desc_params_default(&p);
     char buf[512];
-    CHECK_EQ_INT(fct_desc_params_format(&p, buf, sizeof buf), 0);
+    CHECK_EQ_INT(fct_desc_params_format(buf, sizeof buf, &p), 0);
     CHECK_STR_CONTAINS(buf, "eps=0.985,0.945,0.905;");
     memset(&q, 0xff, sizeof q);
     CHECK_EQ_INT(fct_desc_params_parse(&q, buf), 0);
@@ -16,10 +16,10 @@ static void test_params_roundtrip(void)
     p.eps[1] = 0.1 + 0.2;
     p.n_eps = 2;
     p.seed = 18446744073709551615ull;
-    CHECK_EQ_INT(fct_desc_params_format(&p, buf, sizeof buf), 0);
+    CHECK_EQ_INT(fct_desc_params_format(buf, sizeof buf, &p), 0);
     CHECK_EQ_INT(fct_desc_params_parse(&q, buf), 0);
     CHECK(q.eps[1] == p.eps[1] && q.n_eps == 2 && q.seed == p.seed);
-    CHECK(fct_desc_params_format(&p, buf, 10) == FCT_ERR_LIMIT);
+    CHECK(fct_desc_params_format(buf, 10, &p) == FCT_ERR_LIMIT);
     CHECK(fct_desc_params_parse(&q, "eps=0.9;colour=red") == FCT_ERR_PARSE);
     CHECK_STR_CONTAINS(fct_last_error(), "'colour'");
     CHECK(fct_desc_params_parse(&q, "d2_bins=x") == FCT_ERR_PARSE);
@@ -40,13 +40,13 @@ static void test_kinds(void)
     for (int i = 1; i <= FCT_DESC_N_KINDS; i++) {
         const char *name = fct_desc_kind_name((fct_desc_kind)i);
         CHECK(name != NULL);
-        CHECK_EQ_INT(fct_desc_kind_parse(name, &k), 0);
+        CHECK_EQ_INT(fct_desc_kind_parse(&k, name), 0);
         CHECK_EQ_INT(k, i);
         CHECK(fct_desc_version(k) > 0);
         CHECK(fct_desc_dim(k, &p) > 0);
     }
     CHECK(fct_desc_kind_name((fct_desc_kind)99) == NULL);
-    CHECK(fct_desc_kind_parse("shape", &k) == FCT_ERR_INVALID);
+    CHECK(fct_desc_kind_parse(&k, "shape") == FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "'shape'");
     CHECK_EQ_INT(fct_desc_dim(FCT_DESC_D2, &p), p.d2_bins);
     CHECK_EQ_INT(fct_desc_dim(FCT_DESC_COMBO, &p),

@@ -16,7 +16,7 @@ static void test_four_models(void)
 {
     const float d[16] = {0, 1, 2, 3, 1, 0, 0.5f, 4, 2, 0.5f, 0, 5, 3, 4, 5, 0};
     const uint32_t lab[4] = {0, 0, 1, 1};
-    fct_eval_result *r = NULL;
+    fct_eval *r = NULL;
     CHECK_EQ_INT(fct_eval_new(&r, d, lab, 4, 2), 0);
     if (!r) return;
     double l3 = 1 / log2(3.0);
@@ -56,7 +56,7 @@ static void test_ties_singletons_nan(void)
     const float d[25] = {x, 1, 1, 1, 0.5f, 5, x, 4, 3, 2, 0, 3, x, 2, 3,
                          NAN, 0.1f, 0.2f, x, 0.3f, 1, 1, 1, 1, x};
     const uint32_t lab[5] = {0, 1, 0, 0, 2};
-    fct_eval_result *r = NULL;
+    fct_eval *r = NULL;
     CHECK_EQ_INT(fct_eval_new(&r, d, lab, 5, 3), 0);
     if (!r) return;
     double dcg0 = (1 / log2(3.0) + 0.5) / 2;
@@ -95,7 +95,7 @@ static void test_emeasure_top32(void)
         lab[i] = 0;
         for (int j = 0; j < N; j++) d[i * N + j] = (float)abs(i - j);
     }
-    fct_eval_result *r = NULL;
+    fct_eval *r = NULL;
     CHECK_EQ_INT(fct_eval_new(&r, d, lab, N, 1), 0);
     if (!r) return;
     CHECK_NEAR(r->micro.em, 64.0 / 71, 1e-12);
@@ -119,7 +119,7 @@ static void test_emeasure_small_db(void)
         lab[i] = i < 5 ? 0 : 1;
         for (int j = 0; j < N; j++) d[i * N + j] = (float)abs(i - j) + ((i < 5) != (j < 5)) * 100;
     }
-    fct_eval_result *r = NULL;
+    fct_eval *r = NULL;
     CHECK_EQ_INT(fct_eval_new(&r, d, lab, N, 2), 0);
     if (!r) return;
     CHECK_NEAR(r->micro.em, 8.0 / 13, 1e-12);
@@ -142,7 +142,7 @@ static void test_bad_input(void)
     const float d[4] = {0, 1, 1, 0};
     const uint32_t lab[2] = {0, 1};
     const uint32_t bad[2] = {0, 5};
-    fct_eval_result *r = NULL;
+    fct_eval *r = NULL;
     CHECK(fct_eval_new(&r, d, bad, 2, 2) == FCT_ERR_INVALID);
     CHECK(r == NULL);
     CHECK(fct_eval_new(&r, d, lab, 2, 2) == FCT_ERR_INVALID); /* no class of two */

@@ -75,7 +75,7 @@ static void test_repeated_polygonization_reuses_memory(void)
         fct_mesh *out = NULL;
         if (p) CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
         fct_poly_report r;
-        if (p && fct_poly_report_get(p, &r) == 0) n_poly[k] = r.n_polygons;
+        if (p && fct_poly_report_get(&r, p) == 0) n_poly[k] = r.n_polygons;
         fct_mesh_free(out);
         fct_poly_free(p);
         fct_halfedge_free(he);

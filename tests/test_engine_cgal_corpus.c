@@ -66,7 +66,7 @@ static int polygonize_ok(const char *name, const fct_mesh *m, const fct_halfedge
         return 1;
     }
     fct_poly_view v;
-    fct_poly_view_get(p, &v);
+    fct_poly_view_get(&v, p);
     size_t bad = 0;
     for (uint32_t i = 0; i < v.n_vertices; i++) bad += !finite3(v.vertices + 3 * (size_t)i);
     CHECK_MSG(bad == 0, "%s: eps %.3f: %zu output vertices not finite", name, eps, bad);
@@ -81,7 +81,7 @@ static int polygonize_ok(const char *name, const fct_mesh *m, const fct_halfedge
             break;
         }
     fct_poly_report r;
-    CHECK_EQ_INT(fct_poly_report_get(p, &r), 0);
+    CHECK_EQ_INT(fct_poly_report_get(&r, p), 0);
     CHECK_MSG(isfinite(r.area_in) && isfinite(r.area_out) && isfinite(r.compression) &&
                   isfinite(r.plane_dist_max) && isfinite(r.plane_dist_mean),
               "%s: eps %.3f: NaN in report (area %g %g, C %g, dist %g %g)", name, eps, r.area_in,
@@ -159,7 +159,7 @@ static void test_cgal_meshes(void)
         he = NULL;
         /* Orienting must not break anything either. */
         uint32_t flipped = 0;
-        CHECK_MSG(fct_mesh_orient(m, &flipped) == 0, "%s: orient: %s", names[i], fct_last_error());
+        CHECK_MSG(fct_mesh_orient(&flipped, m) == 0, "%s: orient: %s", names[i], fct_last_error());
         fct_check_report o;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&o, m, he), 0);

@@ -142,7 +142,7 @@ static void test_flipped_plate(void)
     CHECK_EQ_INT(r.nonmanifold_vertices, 0);
     CHECK_EQ_INT(r.orientable, 1);
     uint32_t flipped = 0;
-    CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+    CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
     CHECK_EQ_INT(flipped, 32);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.misoriented_edges, 0);
@@ -259,13 +259,13 @@ static void test_flipped_sphere(void)
     /* A misoriented pair is still a manifold edge: fans stay whole. */
     CHECK_EQ_INT(r.nonmanifold_vertices, 0);
     uint32_t flipped = 0;
-    CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+    CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
     CHECK_EQ_INT(flipped, n_flip);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.misoriented_edges, 0);
     CHECK(r.volume > 0);
     double vref = 0;
-    fct_mesh_area_volume(ref, NULL, &vref);
+    fct_mesh_area_volume(NULL, &vref, ref);
     CHECK_NEAR(r.volume, vref, 1e-12);
     /* Same vertex sets and cyclic order as the reference. */
     uint32_t same = 0;
@@ -297,12 +297,12 @@ static void test_inside_out(void)
     CHECK_EQ_INT(r.misoriented_edges, 0);
     CHECK_NEAR(r.volume, -1, 1e-12);
     uint32_t flipped = 0;
-    CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+    CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
     CHECK_EQ_INT(flipped, m->n_triangles);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_NEAR(r.volume, 1, 1e-12);
     /* Orienting an oriented mesh changes nothing. */
-    CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+    CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
     CHECK_EQ_INT(flipped, 0);
     fct_mesh_free(m);
 }
@@ -325,7 +325,7 @@ static void test_orient_polygons(void)
     CHECK_EQ_INT(r.triangles, 12);
     CHECK_EQ_INT(r.misoriented_edges, 4);
     uint32_t flipped = 0;
-    CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+    CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
     CHECK_EQ_INT(flipped, 2);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.misoriented_edges, 0);
@@ -385,7 +385,7 @@ static void test_moebius(void)
     CHECK_EQ_INT(r.genus, -1);
     CHECK_EQ_INT(r.border_edges, 2 * N);
     uint32_t flipped = 7;
-    CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+    CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
     CHECK_EQ_INT(flipped, 0);
     fct_mesh_free(m);
 }
@@ -446,7 +446,7 @@ static void test_degenerate(void)
         static const uint32_t st[] = {0, 1, 2, 0, 3, 1};
         CHECK_EQ_INT(fct_mesh_new_copy(&m, 4, sp, 2, NULL, st, NULL), 0);
         double a = 0;
-        if (m) fct_mesh_area_volume(m, &a, NULL);
+        if (m) fct_mesh_area_volume(&a, NULL, m);
         CHECK_NEAR(a, 0.5, 1e-15);
         CHECK_EQ_INT(run_check(m, &r), 0);
         CHECK(isfinite(r.area));
@@ -529,7 +529,7 @@ static void test_two_components(void)
         CHECK_EQ_INT(run_check(bs, &r), 0);
         check_closed(&r, 2, 0);
         double vs;
-        fct_mesh_area_volume(sphere, NULL, &vs);
+        fct_mesh_area_volume(NULL, &vs, sphere);
         CHECK_NEAR(r.volume, 1 + vs, 1e-12);
         CHECK_NEAR(r.bbox_hi[0], 6, 1e-12);
     }
@@ -544,7 +544,7 @@ static void test_two_components(void)
             v[2] = x;
         }
         uint32_t flipped = 0;
-        CHECK_EQ_INT(fct_mesh_orient(bt, &flipped), 0);
+        CHECK_EQ_INT(fct_mesh_orient(&flipped, bt), 0);
         CHECK_EQ_INT(flipped, torus->n_triangles);
     }
     fct_mesh_free(bs);
@@ -573,7 +573,7 @@ static void test_empty(void)
     CHECK(isnan(r.volume));
     CHECK_NEAR(r.area, 0, 0);
     uint32_t flipped = 9;
-    CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+    CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
     CHECK_EQ_INT(flipped, 0);
     fct_mesh_free(m);
 }

@@ -29,7 +29,7 @@ static uint32_t on_edge(const uint32_t *tri, uint32_t nt, uint32_t a, uint32_t b
 {
     uint32_t k = 0;
     for (uint32_t h = 0; h < 3 * nt; h++) {
-        uint32_t x = tri[h], y = tri[fct_he_next(h)];
+        uint32_t x = tri[h], y = tri[fct_halfedge_next(h)];
         if ((x == a && y == b) || (x == b && y == a)) hs[k++] = h;
     }
     return k;
@@ -43,7 +43,7 @@ static void brute_force(const fct_mesh *m, brute *r)
     for (uint32_t t = 0; t < nt; t++) comp[t] = t;
     /* Edges: the first half-edge (lowest id) of each undirected edge. */
     for (uint32_t h = 0; h < 3 * nt; h++) {
-        uint32_t a = tri[h], b = tri[fct_he_next(h)];
+        uint32_t a = tri[h], b = tri[fct_halfedge_next(h)];
         uint32_t k = on_edge(tri, nt, a, b, hs);
         if (hs[0] != h) continue;
         r->edges++;
@@ -57,7 +57,7 @@ static void brute_force(const fct_mesh *m, brute *r)
         uint32_t vp[MAXV], on[MAXV] = {0};
         for (uint32_t v = 0; v < nv; v++) vp[v] = v;
         for (uint32_t h = 0; h < 3 * nt; h++) {
-            uint32_t a = tri[h], b = tri[fct_he_next(h)];
+            uint32_t a = tri[h], b = tri[fct_halfedge_next(h)];
             if (on_edge(tri, nt, a, b, hs) != 1) continue;
             bf_union(vp, a, b);
             on[a] = on[b] = 1;
@@ -82,12 +82,12 @@ static void brute_force(const fct_mesh *m, brute *r)
             if (tri[h] != v) continue;
             ncorner++;
             /* The two edges of h's triangle at v: h and prev(h). */
-            uint32_t e2[2] = {h, fct_he_prev(h)};
+            uint32_t e2[2] = {h, fct_halfedge_prev(h)};
             for (int s = 0; s < 2; s++) {
-                uint32_t a = tri[e2[s]], b = tri[fct_he_next(e2[s])];
+                uint32_t a = tri[e2[s]], b = tri[fct_halfedge_next(e2[s])];
                 if (on_edge(tri, nt, a, b, hs) != 2) continue;
                 uint32_t o = hs[0] == e2[s] ? hs[1] : hs[0];
-                uint32_t oc = tri[o] == v ? o : fct_he_next(o); /* its corner at v */
+                uint32_t oc = tri[o] == v ? o : fct_halfedge_next(o); /* its corner at v */
                 bf_union(cp, h, oc);
             }
         }
@@ -110,7 +110,7 @@ static void brute_force(const fct_mesh *m, brute *r)
         while (changed) {
             changed = 0;
             for (uint32_t h = 0; h < 3 * nt; h++) {
-                uint32_t k = on_edge(tri, nt, tri[h], tri[fct_he_next(h)], hs);
+                uint32_t k = on_edge(tri, nt, tri[h], tri[fct_halfedge_next(h)], hs);
                 if (k != 2 || hs[0] != h) continue;
                 uint32_t a = hs[0] / 3, b = hs[1] / 3, d = tri[hs[0]] == tri[hs[1]];
                 if (par[a] != 2 && par[b] == 2) par[b] = par[a] ^ d, changed = 1;
@@ -182,7 +182,7 @@ static void test_random_soups(void)
         /* Orient: orientable soups end with no misoriented edge; the edge
          * structure is untouched. */
         uint32_t flipped = 0;
-        CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+        CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
         CHECK(flipped <= m->n_triangles);
         fct_check_report o;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
@@ -238,7 +238,7 @@ static void test_random_flips(void)
         CHECK_EQ_INT(r.genus, 0);
         fct_halfedge_free(he);
         he = NULL;
-        CHECK_EQ_INT(fct_mesh_orient(m, NULL), 0);
+        CHECK_EQ_INT(fct_mesh_orient(NULL, m), 0);
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&r, m, he), 0);
         CHECK_EQ_INT(r.misoriented_edges, 0);

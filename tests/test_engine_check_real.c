@@ -83,7 +83,7 @@ static void test_shared_meshes(void)
         fct_halfedge_free(he);
         he = NULL;
         uint32_t flipped = 0;
-        CHECK_EQ_INT(fct_mesh_orient(m, &flipped), 0);
+        CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
         fct_check_report o;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&o, m, he), 0);

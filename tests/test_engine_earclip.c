@@ -449,7 +449,7 @@ static void test_mesh_polygon_faces(void)
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 5, pos, 1, sizes, idx, NULL), 0);
     CHECK_EQ_INT(m->n_triangles, 3);
     double a;
-    fct_mesh_area_volume(m, &a, NULL);
+    fct_mesh_area_volume(&a, NULL, m);
     CHECK_NEAR(a, 12 - 0.5 * 4 * 2, 1e-12); /* 4x3 box minus the notch triangle */
     for (uint32_t t = 0; t < m->n_triangles; t++) CHECK_EQ_INT(m->tri_face[t], 0);
     /* triangles keep the face's orientation (+z) */
@@ -465,7 +465,7 @@ static void test_mesh_polygon_faces(void)
     uint32_t s4[] = {4}, i4[] = {1, 2, 3, 0}; /* fan from vertex 1 would leave the face */
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 4, q, 1, s4, i4, NULL), 0);
     CHECK_EQ_INT(m->n_triangles, 2);
-    fct_mesh_area_volume(m, &a, NULL);
+    fct_mesh_area_volume(&a, NULL, m);
     /* the plane's area factor: the face lies in x = z, scaled by sqrt(2) */
     CHECK_NEAR(a, sqrt(2.0) * (0.5 * 2 * 0.5 + 0.5 * 2 * 1.0) / 1.0 * 1.0, 1e-9);
     fct_mesh_free(m);

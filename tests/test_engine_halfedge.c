@@ -14,13 +14,13 @@ static size_t twin_violations(const fct_mesh *m, const fct_halfedge *he)
     for (size_t i = 0; i < nh; i++) {
         uint32_t h = (uint32_t)i, t = tw[h];
         if (t == FCT_NONE) {
-            bad += kind[h] == FCT_HE_PAIRED;
+            bad += kind[h] == FCT_HALFEDGE_PAIRED;
             continue;
         }
-        bad += kind[h] != FCT_HE_PAIRED || t >= nh || tw[t] != h ||
-               fct_he_origin(m, t) != fct_he_origin(m, fct_he_next(h)) ||
-               fct_he_origin(m, h) != fct_he_origin(m, fct_he_next(t)) ||
-               fct_he_face(t) == fct_he_face(h);
+        bad += kind[h] != FCT_HALFEDGE_PAIRED || t >= nh || tw[t] != h ||
+               fct_halfedge_origin(m, t) != fct_halfedge_origin(m, fct_halfedge_next(h)) ||
+               fct_halfedge_origin(m, h) != fct_halfedge_origin(m, fct_halfedge_next(t)) ||
+               fct_halfedge_face(t) == fct_halfedge_face(h);
     }
     return bad;
 }
@@ -34,7 +34,7 @@ static void test_box_all_paired(void)
     CHECK(fct_halfedge_mesh(he) == m);
     CHECK_EQ_INT(twin_violations(m, he), 0);
     fct_halfedge_counts c;
-    fct_halfedge_counts_get(he, &c);
+    fct_halfedge_counts_get(&c, he);
     CHECK_EQ_INT(c.edges, 3 * m->n_triangles / 2);
     CHECK_EQ_INT(c.border_edges, 0);
     CHECK_EQ_INT(c.misoriented_edges, 0);
@@ -43,7 +43,7 @@ static void test_box_all_paired(void)
     size_t none = 0;
     for (size_t h = 0; h < 3 * (size_t)m->n_triangles; h++) none += tw[h] == FCT_NONE;
     CHECK_EQ_INT(none, 0);
-    CHECK_EQ_INT(fct_halfedge_cut_edges(he, NULL, NULL), 0);
+    CHECK_EQ_INT(fct_halfedge_cut_edges(NULL, NULL, he), 0);
     fct_halfedge_free(he);
     fct_mesh_free(m);
 }
@@ -57,7 +57,7 @@ static void test_shuffled_sphere(void)
     CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
     CHECK_EQ_INT(twin_violations(m, he), 0);
     fct_halfedge_counts c;
-    fct_halfedge_counts_get(he, &c);
+    fct_halfedge_counts_get(&c, he);
     CHECK_EQ_INT(c.edges, 3 * m->n_triangles / 2);
     CHECK_EQ_INT(c.border_edges, 0);
     fct_halfedge_free(he);
@@ -74,7 +74,7 @@ static void test_high_valence(void)
     CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
     CHECK_EQ_INT(twin_violations(m, he), 0);
     fct_halfedge_counts c;
-    fct_halfedge_counts_get(he, &c);
+    fct_halfedge_counts_get(&c, he);
     CHECK_EQ_INT(c.border_edges, 0);
     CHECK_EQ_INT(c.edges, 3 * m->n_triangles / 2);
     fct_halfedge_free(he);
@@ -89,13 +89,13 @@ static void test_plate_border(void)
     CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
     CHECK_EQ_INT(twin_violations(m, he), 0);
     fct_halfedge_counts c;
-    fct_halfedge_counts_get(he, &c);
+    fct_halfedge_counts_get(&c, he);
     /* 4x4 grid: 2*4*5 axis edges + 16 diagonals; 16 on the rim. */
     CHECK_EQ_INT(c.edges, 56);
     CHECK_EQ_INT(c.border_edges, 16);
     const uint8_t *k = fct_halfedge_kinds(he);
     size_t nb = 0;
-    for (size_t h = 0; h < 3 * (size_t)m->n_triangles; h++) nb += k[h] == FCT_HE_BORDER;
+    for (size_t h = 0; h < 3 * (size_t)m->n_triangles; h++) nb += k[h] == FCT_HALFEDGE_BORDER;
     CHECK_EQ_INT(nb, 16);
     fct_halfedge_free(he);
     fct_mesh_free(m);
@@ -119,14 +119,14 @@ static void test_nonmanifold_and_misoriented(void)
     CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
     CHECK_EQ_INT(twin_violations(m, he), 0);
     fct_halfedge_counts c;
-    fct_halfedge_counts_get(he, &c);
+    fct_halfedge_counts_get(&c, he);
     CHECK_EQ_INT(c.nonmanifold_edges, 1);
     CHECK_EQ_INT(c.misoriented_edges, 1);
     /* edges: 0-1, 1-2, 2-0, 0-3, 1-3, 0-4, 1-4, 2-5, 5-1 = 9 */
     CHECK_EQ_INT(c.edges, 9);
     CHECK_EQ_INT(c.border_edges, 9 - 2);
     const uint32_t *off = NULL, *hes = NULL;
-    uint32_t ng = fct_halfedge_cut_edges(he, &off, &hes);
+    uint32_t ng = fct_halfedge_cut_edges(&off, &hes, he);
     CHECK_EQ_INT(ng, 2);
     if (ng == 2) {
         CHECK_EQ_INT(off[0], 0);
@@ -140,9 +140,9 @@ static void test_nonmanifold_and_misoriented(void)
         CHECK_EQ_INT(hes[4], 9);
     }
     const uint8_t *k = fct_halfedge_kinds(he);
-    CHECK_EQ_INT(k[0], FCT_HE_NONMANIFOLD);
-    CHECK_EQ_INT(k[1], FCT_HE_MISORIENTED);
-    CHECK_EQ_INT(k[9], FCT_HE_MISORIENTED);
+    CHECK_EQ_INT(k[0], FCT_HALFEDGE_NONMANIFOLD);
+    CHECK_EQ_INT(k[1], FCT_HALFEDGE_MISORIENTED);
+    CHECK_EQ_INT(k[9], FCT_HALFEDGE_MISORIENTED);
     fct_halfedge_free(he);
     fct_mesh_free(m);
 }
@@ -177,8 +177,8 @@ static void test_partitioned_matches_ordered(void)
     if (!ha || !hb) goto done;
     CHECK_EQ_INT(twin_violations(b, hb), 0);
     fct_halfedge_counts ca, cb;
-    fct_halfedge_counts_get(ha, &ca);
-    fct_halfedge_counts_get(hb, &cb);
+    fct_halfedge_counts_get(&ca, ha);
+    fct_halfedge_counts_get(&cb, hb);
     CHECK_EQ_INT(cb.edges, ca.edges);
     CHECK_EQ_INT(cb.border_edges, 3);
     CHECK_EQ_INT(cb.border_edges, ca.border_edges);
@@ -186,14 +186,14 @@ static void test_partitioned_matches_ordered(void)
     CHECK(cb.misoriented_edges > 1000);
     CHECK_EQ_INT(cb.nonmanifold_edges, 3);
     const uint32_t *oa, *ob, *ea, *eb;
-    uint32_t ga = fct_halfedge_cut_edges(ha, &oa, &ea), gb = fct_halfedge_cut_edges(hb, &ob, &eb);
+    uint32_t ga = fct_halfedge_cut_edges(&oa, &ea, ha), gb = fct_halfedge_cut_edges(&ob, &eb, hb);
     CHECK_EQ_INT(gb, ga);
     size_t bad = 0;
     for (uint32_t g = 0; g < gb; g++) {
         uint32_t h0 = eb[ob[g]];
-        uint32_t lo0 = fct_he_origin(b, h0), hi0 = fct_he_origin(b, fct_he_next(h0));
+        uint32_t lo0 = fct_halfedge_origin(b, h0), hi0 = fct_halfedge_origin(b, fct_halfedge_next(h0));
         for (uint32_t i = ob[g]; i < ob[g + 1]; i++) {
-            uint32_t x = fct_he_origin(b, eb[i]), y = fct_he_origin(b, fct_he_next(eb[i]));
+            uint32_t x = fct_halfedge_origin(b, eb[i]), y = fct_halfedge_origin(b, fct_halfedge_next(eb[i]));
             bad += !((x == lo0 && y == hi0) || (x == hi0 && y == lo0));
         }
     }
@@ -219,7 +219,7 @@ static void test_empty_and_null(void)
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 1, pos, 0, NULL, none, NULL), 0);
     CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
     fct_halfedge_counts c;
-    fct_halfedge_counts_get(he, &c);
+    fct_halfedge_counts_get(&c, he);
     CHECK_EQ_INT(c.edges, 0);
     fct_halfedge_free(he);
     fct_mesh_free(m);

@@ -199,7 +199,7 @@ static void test_off_polygons_colors(void)
     CHECK_EQ_INT(m->tri_face[0], 0);
     CHECK_EQ_INT(m->tri_face[6], 2);
     double a;
-    fct_mesh_area_volume(m, &a, NULL);
+    fct_mesh_area_volume(&a, NULL, m);
     CHECK_NEAR(a, 2 + 0.5 + 1, 1e-12);
     fct_mesh_free(m);
     /* a face repeating a vertex is kept as input face but not triangulated */
@@ -498,13 +498,13 @@ static void test_stl_float_range(void)
     FILE *fp = tmpfile();
     CHECK(fp != NULL);
     if (fp && m) {
-        CHECK_EQ_INT(fct_mesh_write_file(m, fp, "tiny.stl", &o), FCT_ERR_INVALID);
+        CHECK_EQ_INT(fct_mesh_write_file(fp, "tiny.stl", m, &o), FCT_ERR_INVALID);
         CHECK_STR_CONTAINS(fct_last_error(), "below the normal range");
         m->positions[3] = 1;
-        CHECK_EQ_INT(fct_mesh_write_file(m, fp, "ok.stl", &o), 0);
+        CHECK_EQ_INT(fct_mesh_write_file(fp, "ok.stl", m, &o), 0);
         o.binary = 0; /* text keeps every digit */
         m->positions[3] = 1e-40;
-        CHECK_EQ_INT(fct_mesh_write_file(m, fp, "text.stl", &o), 0);
+        CHECK_EQ_INT(fct_mesh_write_file(fp, "text.stl", m, &o), 0);
     }
     if (fp) fclose(fp);
     fct_mesh_free(m);
@@ -519,16 +519,16 @@ static void test_api_contracts(void)
     fct_t_tmp_path(b, sizeof b, "linked_b.off");
     unlink(a);
     unlink(b);
-    CHECK_EQ_INT(fct_mesh_write(m, a, NULL), 0);
+    CHECK_EQ_INT(fct_mesh_write(a, m, NULL), 0);
     CHECK_EQ_INT(link(a, b), 0);
     struct stat s0, s1;
     CHECK_EQ_INT(stat(a, &s0), 0);
     /* A multiply linked file is written in place: a failure known before
      * writing (unknown format, no mesh) used to empty it first. */
     fct_write_opts o = {(fct_format)99, 0, 0, 1};
-    CHECK_EQ_INT(fct_mesh_write(m, a, &o), FCT_ERR_INVALID);
+    CHECK_EQ_INT(fct_mesh_write(a, m, &o), FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "unknown format");
-    CHECK_EQ_INT(fct_mesh_write(NULL, a, NULL), FCT_ERR_INVALID);
+    CHECK_EQ_INT(fct_mesh_write(a, NULL, NULL), FCT_ERR_INVALID);
     CHECK_EQ_INT(stat(a, &s1), 0);
     CHECK_EQ_INT(s1.st_size, s0.st_size);
     unlink(a);
@@ -694,7 +694,7 @@ static void test_round_trips(void)
         for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
             fct_write_opts o = {v[i].fmt, v[i].binary, v[i].be, 1};
             fct_t_tmp_path(path, sizeof path, v[i].name);
-            int rc = fct_mesh_write(gen[g], path, &o);
+            int rc = fct_mesh_write(path, gen[g], &o);
             CHECK_MSG(rc == 0, "%s: %s", v[i].name, fct_last_error());
             fct_mesh *r = NULL;
             rc = fct_mesh_read(&r, path, FCT_FMT_AUTO);
@@ -709,10 +709,10 @@ static void test_round_trips(void)
         fct_t_tmp_path(path, sizeof path, "rt.stl");
         fct_mesh *r = NULL;
         if (g == 0) { /* 1.8e308 does not fit a float: refused, nothing left behind */
-            CHECK_EQ_INT(fct_mesh_write(gen[g], path, &o), FCT_ERR_INVALID);
+            CHECK_EQ_INT(fct_mesh_write(path, gen[g], &o), FCT_ERR_INVALID);
             CHECK(access(path, F_OK) != 0);
         } else {
-            CHECK_EQ_INT(fct_mesh_write(gen[g], path, &o), 0);
+            CHECK_EQ_INT(fct_mesh_write(path, gen[g], &o), 0);
             CHECK_EQ_INT(fct_mesh_read(&r, path, FCT_FMT_AUTO), 0);
             if (r) CHECK_EQ_INT(r->n_vertices, gen[g]->n_vertices);
             if (r) CHECK_EQ_INT(r->n_triangles, gen[g]->n_triangles);
@@ -721,7 +721,7 @@ static void test_round_trips(void)
             unlink(path);
         }
         o.binary = 0; /* ASCII STL writes doubles: exact */
-        CHECK_EQ_INT(fct_mesh_write(gen[g], path, &o), 0);
+        CHECK_EQ_INT(fct_mesh_write(path, gen[g], &o), 0);
         CHECK_EQ_INT(fct_mesh_read(&r, path, FCT_FMT_AUTO), 0);
         if (g > 0 && r)
             for (uint32_t t = 0; t < r->n_triangles * 3; t++)
@@ -735,7 +735,7 @@ static void test_round_trips(void)
     /* no colours requested: none written */
     fct_write_opts o = {FCT_FMT_OFF, 0, 0, 0};
     fct_t_tmp_path(path, sizeof path, "nocol.off");
-    CHECK_EQ_INT(fct_mesh_write(gen[0], path, &o), 0);
+    CHECK_EQ_INT(fct_mesh_write(path, gen[0], &o), 0);
     fct_mesh *r = NULL;
     CHECK_EQ_INT(fct_mesh_read(&r, path, FCT_FMT_AUTO), 0);
     CHECK(r && !r->face_colors);
@@ -756,7 +756,7 @@ static void test_truncated_everywhere(void)
     for (int i = 0; i < 7; i++) {
         fct_write_opts o = {FCT_FMT_AUTO, bin[i], be[i], 1};
         fct_t_tmp_path(path, sizeof path, names[i]);
-        CHECK_EQ_INT(fct_mesh_write(i == 6 ? box : m, path, &o), 0);
+        CHECK_EQ_INT(fct_mesh_write(path, i == 6 ? box : m, &o), 0);
         FILE *fp = fopen(path, "rb");
         char *data = malloc(1 << 20);
         size_t n = fp ? fread(data, 1, 1 << 20, fp) : 0;

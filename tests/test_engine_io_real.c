@@ -51,7 +51,7 @@ static void round_trip(const fct_mesh *m, const char *name)
         FILE *fp = open_memstream(&buf, &len);
         CHECK(fp != NULL);
         if (!fp) return;
-        CHECK_EQ_INT(fct_mesh_write_file(m, fp, "mem", &opts[k]), 0);
+        CHECK_EQ_INT(fct_mesh_write_file(fp, "mem", m, &opts[k]), 0);
         fclose(fp);
         fct_mesh *r = NULL;
         CHECK_MSG(fct_mesh_read_memory(&r, buf, len, opts[k].format, "mem") == 0, "%s: %s", name,

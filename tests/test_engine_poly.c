@@ -23,8 +23,8 @@ static int run_poly(run *r, fct_mesh *m, const fct_poly_opts *o)
     if (r->rc) return r->rc;
     r->rc = fct_poly_new(&r->p, m, r->he, o);
     if (r->rc) return r->rc;
-    fct_poly_view_get(r->p, &r->v);
-    r->rc = fct_poly_report_get(r->p, &r->rep);
+    fct_poly_view_get(&r->v, r->p);
+    r->rc = fct_poly_report_get(&r->rep, r->p);
     return r->rc;
 }
 
@@ -188,7 +188,7 @@ static void test_cube_interior_split(void)
         fct_mesh *m = cube_interior_split(3);
         CHECK(m != NULL);
         double a_in, v_in;
-        fct_mesh_area_volume(m, &a_in, &v_in);
+        fct_mesh_area_volume(&a_in, &v_in, m);
         CHECK_NEAR(v_in, 8, 1e-12); /* outward orientation */
         double R[9];
         const double axis[3] = {-0.2, 0.9, 0.4}, t[3] = {3, 2, 1};
@@ -231,7 +231,7 @@ static void test_extreme_scales(void)
         CHECK_EQ_INT(fct_gen_box(&m, 1, 2, 3, 3), 0);
         fct_mesh_transform(m, NULL, scales[i], NULL);
         double a, v, s2 = scales[i] * scales[i];
-        fct_mesh_area_volume(m, &a, &v);
+        fct_mesh_area_volume(&a, &v, m);
         CHECK_MSG(fabs(a / s2 - 22) < 1e-9, "scale %g: area %g", scales[i], a);
         CHECK_MSG(fabs(v / (s2 * scales[i]) - 6) < 1e-9, "scale %g: volume %g", scales[i], v);
         run r;
@@ -257,7 +257,7 @@ static void test_cube_subdivided(void)
         fct_rotation_axis_angle(R, axis, 0.81);
         if (rot) fct_mesh_transform(m, R, 1.0, t);
         double a_in, v_in;
-        fct_mesh_area_volume(m, &a_in, &v_in);
+        fct_mesh_area_volume(&a_in, &v_in, m);
         run r;
         fct_poly_opts o = opts_eps(rot ? 0.999 : 1.0);
         CHECK_EQ_INT(run_poly(&r, m, &o), 0);
@@ -541,7 +541,7 @@ static void test_open_and_nonmanifold(void)
         CHECK_EQ_INT(fct_mesh_new_copy(&m, 6, tpos, cut[c].nt, NULL, cut[c].idx, NULL), 0);
         CHECK_EQ_INT(run_poly(&r, m, NULL), 0);
         fct_halfedge_counts hc;
-        fct_halfedge_counts_get(r.he, &hc);
+        fct_halfedge_counts_get(&hc, r.he);
         CHECK_EQ_INT(hc.border_edges, 0);
         CHECK_EQ_INT(hc.nonmanifold_edges, cut[c].nonmanifold);
         CHECK_EQ_INT(hc.misoriented_edges, cut[c].misoriented);
@@ -885,7 +885,7 @@ static void test_bad_arguments(void)
     /* The report's output struct is checked before it is cleared. */
     o = opts_eps(0.9);
     CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), 0);
-    CHECK_EQ_INT(fct_poly_report_get(p, NULL), FCT_ERR_INVALID);
+    CHECK_EQ_INT(fct_poly_report_get(NULL, p), FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "no output struct");
     fct_poly_free(p);
     /* A NULL or empty prefix leaves the message whole. */
@@ -959,8 +959,8 @@ static void test_reentrant_and_deterministic(void)
         fct_poly_opts o = opts_eps(jobs[i].eps);
         CHECK_EQ_INT(fct_poly_new(&q, m, he, &o), 0);
         fct_poly_view a, b;
-        fct_poly_view_get(jobs[i].p, &a);
-        fct_poly_view_get(q, &b);
+        fct_poly_view_get(&a, jobs[i].p);
+        fct_poly_view_get(&b, q);
         CHECK_EQ_INT(a.n_regions, b.n_regions);
         CHECK_EQ_INT(a.polygon_space, b.polygon_space);
         CHECK_EQ_INT(a.n_vertices, b.n_vertices);

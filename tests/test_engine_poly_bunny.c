@@ -41,7 +41,7 @@ static void test_bunny_table1(void)
         fct_polygonization *p = NULL;
         fct_poly_report r;
         CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), 0);
-        CHECK_EQ_INT(fct_poly_report_get(p, &r), 0);
+        CHECK_EQ_INT(fct_poly_report_get(&r, p), 0);
         fprintf(stderr, "bunny eps %.3f: #P %u (%u)  #v %u (%u)  P_s %u (%u)  C %.3f (%.2f)  "
                         "dA %.2f%% (%.2f)  dV %.2f%% (%.2f)  outer loops only: #v %u P_s %u\n",
                 o.eps, r.n_polygons, paper[i].P, r.v_out, paper[i].v, r.polygon_space,
@@ -139,7 +139,7 @@ static void test_cgal_meshes(void)
             fct_poly_report r;
             CHECK_MSG(fct_poly_new(&p, m, he, &o) == 0, "%s: %s", meshes[i].file, fct_last_error());
             if (!p) continue;
-            CHECK_EQ_INT(fct_poly_report_get(p, &r), 0);
+            CHECK_EQ_INT(fct_poly_report_get(&r, p), 0);
             if (!e && meshes[i].p1) CHECK_EQ_INT(r.n_polygons, meshes[i].p1);
             if (!e && meshes[i].p1 && m->n_faces == m->n_triangles)
                 CHECK_EQ_INT(r.v_out, r.v_in);

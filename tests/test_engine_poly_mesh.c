@@ -29,11 +29,11 @@ static void test_plate_hole_bridge_and_triangulate(void)
     CHECK_EQ_INT(out->n_vertices, 56);
     CHECK(out->face_colors != NULL);
     double a, v;
-    fct_mesh_area_volume(out, &a, NULL);
+    fct_mesh_area_volume(&a, NULL, out);
     CHECK_NEAR(a, 4 - 0.64, 1e-9); /* the writer's triangulation keeps the hole */
     char path[4096];
     fct_t_tmp_path(path, sizeof path, "poly_plate_hole.off");
-    CHECK_EQ_INT(fct_mesh_write(out, path, NULL), 0);
+    CHECK_EQ_INT(fct_mesh_write(path, out, NULL), 0);
     CHECK_EQ_INT(fct_mesh_read(&back, path, FCT_FMT_AUTO), 0);
     if (back) {
         CHECK_EQ_INT(back->n_faces, 1);
@@ -44,7 +44,7 @@ static void test_plate_hole_bridge_and_triangulate(void)
         for (uint32_t i = 0; i < 58; i++) same &= f0[i] == f1[i];
         CHECK(same);
         for (uint32_t i = 0; i < 3 * 56; i++) CHECK(back->positions[i] == out->positions[i]);
-        fct_mesh_area_volume(back, &a, NULL);
+        fct_mesh_area_volume(&a, NULL, back);
         CHECK_NEAR(a, 4 - 0.64, 1e-9);
     }
     fct_mesh_free(back);
@@ -54,7 +54,7 @@ static void test_plate_hole_bridge_and_triangulate(void)
     CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
     CHECK_EQ_INT(out->n_faces, 56);
     CHECK(out->face_colors == NULL);
-    fct_mesh_area_volume(out, &a, NULL);
+    fct_mesh_area_volume(&a, NULL, out);
     CHECK_NEAR(a, 4 - 0.64, 1e-9);
     /* Every triangle faces up like the plate. */
     int up = 0, down = 0;
@@ -84,7 +84,7 @@ static void test_triangulated_sphere_is_closed(void)
     fct_polygonization *p = poly_of(m, &he, 0.985);
     CHECK(p != NULL);
     fct_poly_report rep;
-    CHECK_EQ_INT(fct_poly_report_get(p, &rep), 0);
+    CHECK_EQ_INT(fct_poly_report_get(&rep, p), 0);
     CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 1), 0);
     CHECK_EQ_INT(out->n_vertices, rep.v_out);
     CHECK_EQ_INT(out->n_triangles, rep.polygon_space + 2 * rep.n_holes - 2 * rep.n_polygons);
@@ -94,7 +94,7 @@ static void test_triangulated_sphere_is_closed(void)
     CHECK(cr.closed);
     CHECK_EQ_INT(cr.nonmanifold_edges, 0);
     double a, v;
-    fct_mesh_area_volume(out, &a, &v);
+    fct_mesh_area_volume(&a, &v, out);
     /* Fans of near-planar polygons: close to the report's measures. */
     CHECK_MSG(fabs(v - rep.volume_out) < 1e-2 * fabs(rep.volume_out), "%g vs %g", v,
               rep.volume_out);
@@ -119,7 +119,7 @@ static void test_bridge_on_cube(void)
     CHECK_EQ_INT(out->n_faces, 6);
     for (uint32_t f = 0; f < 6; f++) CHECK_EQ_INT(fct_mesh_face_size(out, f), 12);
     double a, v;
-    fct_mesh_area_volume(out, &a, &v);
+    fct_mesh_area_volume(&a, &v, out);
     CHECK_NEAR(a, 22, 1e-9);
     CHECK_NEAR(v, 6, 1e-9);
     int distinct = 1;
@@ -163,7 +163,7 @@ static void test_ngons_match_bridge(void)
         char path[4096];
         fct_t_tmp_path(path, sizeof path, names[i]);
         fct_write_opts wo = {FCT_FMT_AUTO, i, 0, 1};
-        CHECK_EQ_INT(fct_mesh_write(ng, path, &wo), 0);
+        CHECK_EQ_INT(fct_mesh_write(path, ng, &wo), 0);
         CHECK_EQ_INT(fct_mesh_read(&back, path, FCT_FMT_AUTO), 0);
         if (!back) continue;
         CHECK_EQ_INT(back->n_faces, br->n_faces);
@@ -177,12 +177,12 @@ static void test_ngons_match_bridge(void)
     char stl[4096];
     fct_t_tmp_path(stl, sizeof stl, "poly_ngons.stl");
     remove(stl);
-    CHECK_EQ_INT(fct_mesh_write(ng, stl, NULL), FCT_ERR_INVALID);
+    CHECK_EQ_INT(fct_mesh_write(stl, ng, NULL), FCT_ERR_INVALID);
     CHECK(strstr(fct_last_error(), "STL needs triangles") != NULL);
     FILE *fp = fopen(stl, "rb");
     CHECK(fp == NULL);
     if (fp) fclose(fp);
-    CHECK_EQ_INT(fct_mesh_write(br, stl, NULL), 0); /* BRIDGE has its triangles */
+    CHECK_EQ_INT(fct_mesh_write(stl, br, NULL), 0); /* BRIDGE has its triangles */
 done:
     fct_mesh_free(ng);
     fct_mesh_free(br);
@@ -212,7 +212,7 @@ static void test_triangulated_box_is_closed(void)
     CHECK_EQ_INT(cr.duplicate_faces, 0);
     CHECK_EQ_INT(cr.misoriented_edges, 0);
     double a, v;
-    fct_mesh_area_volume(out, &a, &v);
+    fct_mesh_area_volume(&a, &v, out);
     CHECK_NEAR(a, 6, 1e-12);
     CHECK_NEAR(v, 1, 1e-12);
     fct_halfedge_free(he2);
@@ -269,7 +269,7 @@ static void test_folded_polygon_keeps_orientation(void)
     for (uint32_t r = 0; r < 4; r++) { /* loop vector area against the plane */
         double va[3], o[3] = {0, 0, 0};
         uint32_t a = p->loop_offsets[p->region_loops[r]];
-        fcti_loop_vector_area(p->vertices, p->loop_verts + a, 3, o, va, NULL);
+        fcti_loop_vector_area(va, NULL, p->vertices, p->loop_verts + a, 3, o);
         const double *n = p->plane + 4 * r;
         folded += va[0] * n[0] + va[1] * n[1] + va[2] * n[2] < 0;
     }

@@ -141,22 +141,22 @@ static void test_text_size_saturates(void)
 {
     int w = 0, h = 0;
     /* The reviewer's case: 11 x 2^28 and 15 x 2^28 are over INT_MAX. */
-    fct_text_size("AB\nC", 1 << 28, &w, &h);
+    fct_image_text_size(&w, &h, "AB\nC", 1 << 28);
     CHECK_EQ_INT(w, INT_MAX);
     CHECK_EQ_INT(h, INT_MAX);
-    fct_text_size("", INT_MAX, &w, &h);
+    fct_image_text_size(&w, &h, "", INT_MAX);
     CHECK_EQ_INT(w, 0);
     CHECK_EQ_INT(h, INT_MAX);
     /* Exact up to INT_MAX: 5 x 429496729 = 2147483645; 7 x 306783378 =
      * 2147483646. */
-    fct_text_size("A", INT_MAX / 5, &w, &h);
+    fct_image_text_size(&w, &h, "A", INT_MAX / 5);
     CHECK_EQ_INT(w, 2147483645);
     CHECK_EQ_INT(h, INT_MAX);
-    fct_text_size("A", INT_MAX / 7, &w, &h);
+    fct_image_text_size(&w, &h, "A", INT_MAX / 7);
     CHECK_EQ_INT(h, 2147483646);
-    fct_text_size("AB", INT_MAX / 11 + 1, &w, NULL);
+    fct_image_text_size(&w, NULL, "AB", INT_MAX / 11 + 1);
     CHECK_EQ_INT(w, INT_MAX);
-    fct_text_size("AB\nC", 3, &w, &h); /* ordinary sizes unchanged */
+    fct_image_text_size(&w, &h, "AB\nC", 3); /* ordinary sizes unchanged */
     CHECK_EQ_INT(w, 33);
     CHECK_EQ_INT(h, 45);
 }
@@ -172,7 +172,7 @@ static void read_glyphs(void)
     for (int c = 32; c < 127; c++) {
         char s[2] = {(char)c, 0};
         fct_image_fill_rect(cell, 0, 0, 6, 8, bg);
-        fct_text_draw(cell, 0, 0, s, 1, red);
+        fct_image_text_draw(cell, 0, 0, s, 1, red);
         for (int r = 0; r < 7; r++)
             for (int k = 0; k < 5; k++)
                 glyph[c][r][k] = fct_image_px(cell, (uint32_t)k, (uint32_t)r)[0] == 255;
@@ -233,7 +233,7 @@ static void test_text_draw_extremes(void)
         fct_image *img = NULL;
         CHECK_EQ_INT(fct_image_new(&img, 20, 20, bg), 0);
         if (!img) continue;
-        fct_text_draw(img, cases[c].x, cases[c].y, cases[c].text, cases[c].scale, red);
+        fct_image_text_draw(img, cases[c].x, cases[c].y, cases[c].text, cases[c].scale, red);
         CHECK_MSG(text_errors(img, cases[c].x, cases[c].y, cases[c].text, cases[c].scale) == 0,
                   "'%s' at (%d, %d) scale %d", cases[c].text, cases[c].x, cases[c].y,
                   cases[c].scale);
@@ -243,9 +243,9 @@ static void test_text_draw_extremes(void)
     fct_image *img = NULL;
     CHECK_EQ_INT(fct_image_new(&img, 20, 20, bg), 0);
     if (img) {
-        fct_text_draw(img, 0, 0, "A", INT_MAX / 2, red);
+        fct_image_text_draw(img, 0, 0, "A", INT_MAX / 2, red);
         CHECK(text_errors(img, 0, 0, "A", INT_MAX / 2) == 0);
-        fct_text_draw(img, 0, -(1 << 30), "A", 1 << 30, red);
+        fct_image_text_draw(img, 0, -(1 << 30), "A", 1 << 30, red);
         CHECK(fct_image_px(img, 19, 19)[0] == 255 && fct_image_px(img, 0, 0)[0] == 255);
         fct_image_free(img);
     }

@@ -36,7 +36,7 @@ static void test_png_file_roundtrip(void)
     CHECK_EQ_INT(fct_render_mesh(img, m, NULL), 0);
     char path[4096];
     fct_t_tmp_path(path, sizeof path, "render_roundtrip.png");
-    CHECK_EQ_INT(fct_image_write_png(img, path), 0);
+    CHECK_EQ_INT(fct_image_write_png(path, img), 0);
     uint32_t w = 0, h = 0;
     uint8_t *px = decode_rgb(path, NULL, 0, &w, &h);
     CHECK(px != NULL);
@@ -62,7 +62,7 @@ static void test_png_memory(void)
     fct_image_fill_rect(img, 5, 5, 10, 10, red);
     uint8_t *buf = NULL;
     size_t len = 0;
-    CHECK_EQ_INT(fct_image_png_memory(img, &buf, &len), 0);
+    CHECK_EQ_INT(fct_image_png_memory(&buf, &len, img), 0);
     CHECK(len > 8 && memcmp(buf, "\x89PNG\r\n\x1a\n", 8) == 0);
     uint32_t w = 0, h = 0;
     uint8_t *px = decode_rgb(NULL, buf, len, &w, &h);
@@ -128,7 +128,7 @@ static void test_png_errors(void)
     CHECK_EQ_INT(fct_image_new(&img, 0, 10, NULL), FCT_ERR_INVALID);
     CHECK(img == NULL);
     CHECK_EQ_INT(fct_image_new(&img, 4, 4, NULL), 0);
-    CHECK_EQ_INT(fct_image_write_png(img, "/nonexistent-dir/x.png"), FCT_ERR_IO);
+    CHECK_EQ_INT(fct_image_write_png("/nonexistent-dir/x.png", img), FCT_ERR_IO);
     CHECK_STR_CONTAINS(fct_last_error(), "/nonexistent-dir/x.png");
     fct_image *back = NULL;
     char path[4096];
@@ -156,17 +156,17 @@ static int count_ink(const fct_image *img, int x0, int y0, int x1, int y1)
 static void test_text(void)
 {
     int w, h;
-    fct_text_size("AB", 2, &w, &h);
+    fct_image_text_size(&w, &h, "AB", 2);
     CHECK_EQ_INT(w, 22);
     CHECK_EQ_INT(h, 14);
-    fct_text_size("ab\nlonger", 1, &w, &h);
+    fct_image_text_size(&w, &h, "ab\nlonger", 1);
     CHECK_EQ_INT(w, 35);
     CHECK_EQ_INT(h, 15);
     fct_image *img = NULL;
     CHECK_EQ_INT(fct_image_new(&img, 40, 20, NULL), 0);
     static const uint8_t black[3] = {0, 0, 0};
     /* 'I' at scale 1: the top bar is columns 1..3, the stem column 2. */
-    fct_text_draw(img, 0, 0, "I", 1, black);
+    fct_image_text_draw(img, 0, 0, "I", 1, black);
     CHECK(fct_image_px(img, 1, 0)[0] == 0 && fct_image_px(img, 3, 0)[0] == 0);
     CHECK(fct_image_px(img, 0, 0)[0] == 255 && fct_image_px(img, 4, 0)[0] == 255);
     CHECK(fct_image_px(img, 2, 3)[0] == 0 && fct_image_px(img, 1, 3)[0] == 255);
@@ -180,13 +180,13 @@ static void test_text(void)
     for (int c = 33; c < 127; c++) {
         fct_image_fill_rect(a, 0, 0, 6, 8, white);
         char s[2] = {(char)c, 0};
-        fct_text_draw(a, 0, 0, s, 1, black);
+        fct_image_text_draw(a, 0, 0, s, 1, black);
         if (count_ink(a, 0, 0, 6, 8) == 0) all_ink = 0;
     }
     CHECK(all_ink);
     /* Clipping: drawing off the image is harmless. */
-    fct_text_draw(img, -10, -3, "#P=12 C=0.61", 3, black);
-    fct_text_draw(img, 38, 18, "xyz", 2, black);
+    fct_image_text_draw(img, -10, -3, "#P=12 C=0.61", 3, black);
+    fct_image_text_draw(img, 38, 18, "xyz", 2, black);
     fct_image_free(a);
     fct_image_free(img);
 }
@@ -233,24 +233,24 @@ static void test_file_png(void)
     CHECK_EQ_INT(fct_gen_box(&m, 1, 2, 3, 2), 0);
     char path[4096];
     fct_t_tmp_path(path, sizeof path, "render_box.off");
-    CHECK_EQ_INT(fct_mesh_write(m, path, NULL), 0);
+    CHECK_EQ_INT(fct_mesh_write(path, m, NULL), 0);
     fct_mesh_free(m);
     uint8_t *png = NULL, *grey = NULL;
     size_t len = 0, glen = 0;
     fct_poly_report rep;
     memset(&rep, 0, sizeof rep);
-    CHECK_EQ_INT(fct_render_file_png(path, 0.985, 90, 70, NULL, &png, &len, &rep), 0);
+    CHECK_EQ_INT(fct_render_file_png(&png, &len, &rep, path, 0.985, 90, 70, NULL), 0);
     CHECK_EQ_INT(rep.n_polygons, 6); /* one per side of the box */
     uint32_t w = 0, h = 0;
     uint8_t *px = png ? decode_rgb(NULL, png, len, &w, &h) : NULL;
     CHECK(px && w == 90 && h == 70);
     free(px);
-    CHECK_EQ_INT(fct_render_file_png(path, NAN, 90, 70, NULL, &grey, &glen, NULL), 0);
+    CHECK_EQ_INT(fct_render_file_png(&grey, &glen, NULL, path, NAN, 90, 70, NULL), 0);
     CHECK(grey && (glen != len || memcmp(grey, png, len) != 0));
     free(png);
     free(grey);
     fct_t_tmp_path(path, sizeof path, "render_no_such_file.off");
-    CHECK(fct_render_file_png(path, 0.985, 90, 70, NULL, &png, &len, NULL) < 0);
+    CHECK(fct_render_file_png(&png, &len, NULL, path, 0.985, 90, 70, NULL) < 0);
     CHECK(png == NULL);
     CHECK_STR_CONTAINS(fct_last_error(), "render_no_such_file.off");
 }

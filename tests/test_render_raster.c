@@ -49,7 +49,7 @@ static void test_cube_front(void)
     CHECK_EQ_INT(fct_gen_box(&m, 2, 2, 2, 3), 0);
     fct_render_opts o;
     fct_render_opts_default(&o);
-    o.view = FCT_VIEW_FRONT;
+    o.view = FCT_RENDER_VIEW_FRONT;
     o.supersample = 1;
     o.margin = 0.1;
     fct_image *img = NULL;
@@ -190,7 +190,7 @@ static void test_poly_colours_and_lines(void)
     for (uint32_t t = 0; t < 12; t++) CHECK(cp.tri_region[t] < 6);
     fct_render_opts o;
     fct_render_opts_default(&o);
-    o.view = FCT_VIEW_FRONT;
+    o.view = FCT_RENDER_VIEW_FRONT;
     o.supersample = 1;
     o.margin = 0.1;
     o.line_width = 3;
@@ -199,7 +199,7 @@ static void test_poly_colours_and_lines(void)
     CHECK_EQ_INT(fct_render_poly(img, m, &cp.v, &o), 0);
     /* Region 5 is the +z side. */
     uint8_t base[3], want[3];
-    fct_render_region_color(5, base);
+    fct_render_region_color(base, 5);
     static const double r[3] = {1, 0, 0}, u[3] = {0, 1, 0}, f[3] = {0, 0, 1};
     shade_rgb(base, expected_shade(f, r, u, f, o.light, o.ambient), want);
     CHECK(px_eq(img, 100, 100, want, 1));
@@ -215,20 +215,20 @@ static void test_poly_colours_and_lines(void)
 
     /* Side by side: grey input on the left, colours on the right, same
      * framing (each half 100 wide). */
-    o.show = FCT_SHOW_BOTH;
+    o.show = FCT_RENDER_SHOW_BOTH;
     CHECK_EQ_INT(fct_render_poly(img, m, &cp.v, &o), 0);
     uint8_t grey[3];
     shade_rgb(o.base_color, expected_shade(f, r, u, f, o.light, o.ambient), grey);
     CHECK(px_eq(img, 50, 100, grey, 1));
     CHECK(px_eq(img, 150, 100, want, 1));
-    o.show = FCT_SHOW_ORIGINAL;
+    o.show = FCT_RENDER_SHOW_ORIGINAL;
     CHECK_EQ_INT(fct_render_poly(img, m, &cp.v, &o), 0);
     CHECK(px_eq(img, 100, 100, grey, 1));
     CHECK(px_eq(img, 20, 100, grey, 1)); /* no outline on the input */
 
     /* A view that does not belong to the mesh is refused. */
     cp.v.n_triangles = 11;
-    o.show = FCT_SHOW_POLY;
+    o.show = FCT_RENDER_SHOW_POLY;
     CHECK_EQ_INT(fct_render_poly(img, m, &cp.v, &o), FCT_ERR_INVALID);
     cp.v.n_triangles = 12;
     cp.tri_region[3] = 6;
@@ -257,7 +257,7 @@ static void test_iso_edge_lines_depth(void)
      * hidden edge x = z = -1 runs behind) they are not. */
     CHECK(px_eq(img, 150, 150 + 40, o.line_color, 0));
     uint8_t base[3], top[3];
-    fct_render_region_color(3, base); /* the +y side */
+    fct_render_region_color(base, 3); /* the +y side */
     double r[3], u[3], f[3];
     iso_basis(r, u, f);
     static const double ny[3] = {0, 1, 0};
@@ -278,8 +278,8 @@ static void test_deterministic_and_supersampled(void)
     o.face_edges = 1;
     uint8_t *a = NULL, *b = NULL;
     size_t na = 0, nb = 0;
-    CHECK_EQ_INT(fct_render_png_memory(m, NULL, 320, 240, &o, &a, &na), 0);
-    CHECK_EQ_INT(fct_render_png_memory(m, NULL, 320, 240, &o, &b, &nb), 0);
+    CHECK_EQ_INT(fct_render_png_memory(&a, &na, m, NULL, 320, 240, &o), 0);
+    CHECK_EQ_INT(fct_render_png_memory(&b, &nb, m, NULL, 320, 240, &o), 0);
     CHECK(na > 100 && na == nb && memcmp(a, b, na) == 0);
     free(a);
     free(b);
@@ -311,7 +311,7 @@ static void test_face_colours(void)
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 4, pos, 2, NULL, idx, col), 0);
     fct_render_opts o;
     fct_render_opts_default(&o);
-    o.view = FCT_VIEW_FRONT;
+    o.view = FCT_RENDER_VIEW_FRONT;
     o.supersample = 1;
     o.ambient = 1;
     fct_image *img = NULL;
@@ -332,27 +332,27 @@ static void test_region_colours(void)
     uint8_t a[3], b[3];
     int distinct = 1;
     for (uint32_t r = 0; r < 64; r++) {
-        fct_render_region_color(r, a);
-        fct_render_region_color(r + 1, b);
+        fct_render_region_color(a, r);
+        fct_render_region_color(b, r + 1);
         int d = abs(a[0] - b[0]) + abs(a[1] - b[1]) + abs(a[2] - b[2]);
         if (d < 40) distinct = 0;
     }
     CHECK(distinct);
-    fct_render_region_color(7, a);
-    fct_render_region_color(7, b);
+    fct_render_region_color(a, 7);
+    fct_render_region_color(b, 7);
     CHECK(memcmp(a, b, 3) == 0);
 }
 
 static void test_views_parse(void)
 {
-    fct_view v;
-    CHECK_EQ_INT(fct_view_parse("top", &v), 0);
-    CHECK_EQ_INT(v, FCT_VIEW_TOP);
-    CHECK_EQ_INT(fct_view_parse("side", &v), 0);
-    CHECK_EQ_INT(v, FCT_VIEW_SIDE);
-    CHECK_EQ_INT(fct_view_parse("diagonal", &v), FCT_ERR_INVALID);
+    fct_render_view v;
+    CHECK_EQ_INT(fct_render_view_parse(&v, "top"), 0);
+    CHECK_EQ_INT(v, FCT_RENDER_VIEW_TOP);
+    CHECK_EQ_INT(fct_render_view_parse(&v, "side"), 0);
+    CHECK_EQ_INT(v, FCT_RENDER_VIEW_SIDE);
+    CHECK_EQ_INT(fct_render_view_parse(&v, "diagonal"), FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "diagonal");
-    CHECK(!strcmp(fct_view_name(FCT_VIEW_FRONT), "front"));
+    CHECK(!strcmp(fct_render_view_name(FCT_RENDER_VIEW_FRONT), "front"));
 }
 
 FCT_TESTS(TEST(test_cube_front), TEST(test_cube_iso_faces), TEST(test_poly_colours_and_lines),

@@ -234,7 +234,7 @@ static void test_poly_svg_order_and_holes(void)
                        .centroid = centroid};
     fct_render_opts o;
     fct_render_opts_default(&o);
-    o.view = FCT_VIEW_FRONT;
+    o.view = FCT_RENDER_VIEW_FRONT;
     char path[4096];
     FILE *fp = open_tmp(path, sizeof path, "render_poly.svg");
     if (!fp) return;
@@ -253,7 +253,7 @@ static void test_poly_svg_order_and_holes(void)
             for (const char *q = first; q < end1; q++) moves += *q == 'M';
             CHECK_EQ_INT(moves, 2);
             uint8_t c1[3];
-            fct_render_region_color(1, c1);
+            fct_render_region_color(c1, 1);
             /* Facing the viewer, the shade is ambient + (1 - ambient) L.z. */
             double L = sqrt(o.light[0] * o.light[0] + o.light[1] * o.light[1] +
                             o.light[2] * o.light[2]);
@@ -449,8 +449,8 @@ static void test_results_page(void)
     CHECK_EQ_INT(fct_gen_sphere(&ball, 1, 10, 16), 0);
     uint8_t *png[2] = {NULL, NULL};
     size_t len[2] = {0, 0};
-    CHECK_EQ_INT(fct_render_png_memory(box, NULL, 160, 120, NULL, &png[0], &len[0]), 0);
-    CHECK_EQ_INT(fct_render_png_memory(ball, NULL, 160, 120, NULL, &png[1], &len[1]), 0);
+    CHECK_EQ_INT(fct_render_png_memory(&png[0], &len[0], box, NULL, 160, 120, NULL), 0);
+    CHECK_EQ_INT(fct_render_png_memory(&png[1], &len[1], ball, NULL, 160, 120, NULL), 0);
     fct_html_card q = {png[0], len[0], 0, NAN, "box", "models/q<1>.off", "#P=6 C=0.02"};
     fct_html_card r[3] = {
         {png[0], len[0], 1, 0.0, "box", "models/box & co.off", NULL},

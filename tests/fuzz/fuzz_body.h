@@ -37,7 +37,7 @@ static int fct_fuzz_one(const uint8_t *data, size_t size, fct_format fmt)
     FILE *fp = open_memstream(&buf, &len);
     if (!fp) goto done;
     fct_write_opts o = {FCT_FMT_PLY, 1, (int)(size & 1), 1};
-    rc = fct_mesh_write_file(m, fp, "mem.ply", &o);
+    rc = fct_mesh_write_file(fp, "mem.ply", m, &o);
     fclose(fp);
     if (rc) {
         bad = 1;

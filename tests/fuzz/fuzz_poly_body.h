@@ -55,14 +55,14 @@ static int fct_fuzz_poly_run(const fct_mesh *m, const fct_halfedge *he, const fc
     }
     FUZZ_REQUIRE(rc == 0, "fct_poly_new failed on a mesh that read");
     fct_poly_view v;
-    fct_poly_view_get(p, &v);
+    fct_poly_view_get(&v, p);
     FUZZ_REQUIRE(v.n_triangles == m->n_triangles, "view triangle count");
     for (uint32_t i = 0; i < v.polygon_space; i++)
         FUZZ_REQUIRE(v.loop_verts[i] < v.n_vertices, "loop vertex out of range");
     for (uint32_t t = 0; t < v.n_triangles; t++)
         FUZZ_REQUIRE(v.tri_region[t] < v.n_regions, "triangle region out of range");
     fct_poly_report r;
-    FUZZ_REQUIRE(fct_poly_report_get(p, &r) == 0, "fct_poly_report_get failed");
+    FUZZ_REQUIRE(fct_poly_report_get(&r, p) == 0, "fct_poly_report_get failed");
     FUZZ_REQUIRE(r.n_polygons <= r.n_regions && r.n_regions <= m->n_triangles, "region counts");
     if (finite) {
         FUZZ_REQUIRE(fct_fuzz_all_finite(v.vertices, 3 * (size_t)v.n_vertices), "output vertex not finite");
@@ -137,7 +137,7 @@ static int fct_fuzz_poly_one(const uint8_t *data, size_t size)
     /* orient a second copy (reading 64 kB again is cheaper than copying by hand) */
     FUZZ_REQUIRE(fct_mesh_read_memory(&m2, data, size, FCT_FMT_AUTO, "fuzz") == 0, "second read failed");
     uint32_t flipped = 0;
-    FUZZ_REQUIRE(fct_mesh_orient(m2, &flipped) == 0, "fct_mesh_orient failed");
+    FUZZ_REQUIRE(fct_mesh_orient(&flipped, m2) == 0, "fct_mesh_orient failed");
     FUZZ_REQUIRE(flipped <= m2->n_triangles, "flipped more triangles than there are");
     FUZZ_REQUIRE(fct_halfedge_new(&he2, m2) == 0, "fct_halfedge_new failed after orient");
     fct_check_report c2;
