@@ -86,6 +86,80 @@ static void print_json(FILE *fp, const char *path, const fct_check_report *r, co
     fprintf(fp, "]");
 }
 
+/* What --orient did: triangles flipped, the volume after, where written. */
+typedef struct orient_result {
+    int done;
+    uint32_t flipped;
+    double volume;
+    const char *outpath;
+} orient_result;
+
+/* Orient m's components (fct_mesh_orient), check it again for the volume
+ * and write it to outpath (may be NULL).  *he is rebuilt for the new
+ * orientation. */
+static int orient_mesh(orient_result *o, fct_mesh *m, fct_halfedge **he, const char *outpath)
+{
+    fct_halfedge_free(*he);
+    *he = NULL;
+    fct_check_report after;
+    o->done = 1;
+    o->outpath = outpath;
+    if (fct_mesh_orient(&o->flipped, m) != 0 || fct_halfedge_new(he, m) != 0 ||
+        fct_mesh_check(&after, m, *he) != 0)
+        return cli_error_last();
+    o->volume = after.volume;
+    if (outpath && fct_mesh_write(outpath, m, NULL) != 0) return cli_error_last();
+    return CLI_OK;
+}
+
+/* The report (and --orient's result), human or JSON, to fp. */
+static int print_report(FILE *fp, const char *path, const fct_check_report *r,
+                        const orient_result *o, int json)
+{
+    const row rows[] = {
+        {"vertices", "vertices", r->vertices, 0},
+        {"faces", "faces", r->faces, 0},
+        {"triangles", "triangles", r->triangles, 0},
+        {"edges", "edges", r->edges, 0},
+        {"border edges", "border_edges", r->border_edges, 0},
+        {"border loops", "border_loops", r->border_loops, 0},
+        {"non-manifold edges", "nonmanifold_edges", r->nonmanifold_edges, 0},
+        {"non-manifold vertices", "nonmanifold_vertices", r->nonmanifold_vertices, 0},
+        {"degenerate faces", "degenerate_faces", r->degenerate_faces, 0},
+        {"duplicate faces", "duplicate_faces", r->duplicate_faces, 0},
+        {"unused vertices", "unused_vertices", r->unused_vertices, 0},
+        {"misoriented edges", "misoriented_edges", r->misoriented_edges, 0},
+        {"components", "components", r->components, 0},
+        {"closed", "closed", r->closed, 1},
+        {"orientable", "orientable", r->orientable, 1},
+        {"euler", "euler", (double)r->euler, 0},
+        {"genus", "genus", r->genus, 3},
+        {"area", "area", r->area, 2},
+        {"volume", "volume", r->volume, 2},
+    };
+    const size_t nrows = sizeof rows / sizeof rows[0];
+    if (json) {
+        print_json(fp, path, r, rows, nrows);
+        if (o->done) {
+            fprintf(fp, ", \"orient\": {\"flipped\": %u, \"volume\": ", o->flipped);
+            cli_json_number(fp, o->volume);
+            fprintf(fp, ", \"output\": ");
+            cli_json_string(fp, o->outpath);
+            fprintf(fp, "}");
+        }
+        fprintf(fp, "}\n");
+    } else {
+        print_human(fp, path, r, rows, nrows);
+        if (o->done) {
+            fprintf(fp, "%-22s %u\n", "flipped triangles", o->flipped);
+            if (isnan(o->volume)) fprintf(fp, "%-22s -\n", "volume after orient");
+            else fprintf(fp, "%-22s %.9g\n", "volume after orient", o->volume);
+            if (o->outpath) fprintf(fp, "%-22s %s\n", "written", o->outpath);
+        }
+    }
+    return fflush(fp) == 0 ? CLI_OK : cli_error("cannot write the report");
+}
+
 int cmd_check(int argc, char **argv)
 {
     static const struct option opts[] = {{"json", no_argument, NULL, 'j'},
@@ -113,8 +187,7 @@ int cmd_check(int argc, char **argv)
     fct_mesh *m = NULL;
     fct_halfedge *he = NULL;
     fct_check_report r;
-    uint32_t flipped = 0;
-    double vol_after = NAN;
+    orient_result o = {0, 0, NAN, NULL};
     if (fct_mesh_read(&m, path, FCT_FMT_AUTO) != 0) {
         ret = cli_error_last();
         goto done;
@@ -123,68 +196,11 @@ int cmd_check(int argc, char **argv)
         ret = cli_error_last();
         goto done;
     }
-    if (orient) {
-        fct_halfedge_free(he);
-        he = NULL;
-        fct_check_report after;
-        if (fct_mesh_orient(&flipped, m) != 0 || fct_halfedge_new(&he, m) != 0 ||
-            fct_mesh_check(&after, m, he) != 0) {
-            ret = cli_error_last();
-            goto done;
-        }
-        vol_after = after.volume;
-        if (outpath && fct_mesh_write(outpath, m, NULL) != 0) {
-            ret = cli_error_last();
-            goto done;
-        }
-    }
-
-    const row rows[] = {
-        {"vertices", "vertices", r.vertices, 0},
-        {"faces", "faces", r.faces, 0},
-        {"triangles", "triangles", r.triangles, 0},
-        {"edges", "edges", r.edges, 0},
-        {"border edges", "border_edges", r.border_edges, 0},
-        {"border loops", "border_loops", r.border_loops, 0},
-        {"non-manifold edges", "nonmanifold_edges", r.nonmanifold_edges, 0},
-        {"non-manifold vertices", "nonmanifold_vertices", r.nonmanifold_vertices, 0},
-        {"degenerate faces", "degenerate_faces", r.degenerate_faces, 0},
-        {"duplicate faces", "duplicate_faces", r.duplicate_faces, 0},
-        {"unused vertices", "unused_vertices", r.unused_vertices, 0},
-        {"misoriented edges", "misoriented_edges", r.misoriented_edges, 0},
-        {"components", "components", r.components, 0},
-        {"closed", "closed", r.closed, 1},
-        {"orientable", "orientable", r.orientable, 1},
-        {"euler", "euler", (double)r.euler, 0},
-        {"genus", "genus", r.genus, 3},
-        {"area", "area", r.area, 2},
-        {"volume", "volume", r.volume, 2},
-    };
-    const size_t nrows = sizeof rows / sizeof rows[0];
+    if (orient && (ret = orient_mesh(&o, m, &he, outpath)) != CLI_OK) goto done;
     /* With "-o -" the mesh went to standard output: the report goes to
      * standard error so the two do not mix. */
     FILE *fp = outpath && !strcmp(outpath, "-") ? stderr : stdout;
-    if (json) {
-        print_json(fp, path, &r, rows, nrows);
-        if (orient) {
-            fprintf(fp, ", \"orient\": {\"flipped\": %u, \"volume\": ", flipped);
-            cli_json_number(fp, vol_after);
-            fprintf(fp, ", \"output\": ");
-            cli_json_string(fp, outpath);
-            fprintf(fp, "}");
-        }
-        fprintf(fp, "}\n");
-    } else {
-        print_human(fp, path, &r, rows, nrows);
-        if (orient) {
-            fprintf(fp, "%-22s %u\n", "flipped triangles", flipped);
-            if (isnan(vol_after)) fprintf(fp, "%-22s -\n", "volume after orient");
-            else fprintf(fp, "%-22s %.9g\n", "volume after orient", vol_after);
-            if (outpath) fprintf(fp, "%-22s %s\n", "written", outpath);
-        }
-    }
-    ret = fflush(fp) == 0 ? CLI_OK : cli_error("cannot write the report");
-
+    ret = print_report(fp, path, &r, &o, json);
 done:
     fct_halfedge_free(he);
     fct_mesh_free(m);

@@ -127,9 +127,52 @@ static void text_scores(const char *name, int size, const fct_eval_scores *s)
     printf("\n");
 }
 
+enum { PAGE_K = 6, PAGE_COLS = 8 };
+
+/* The page's table cells: one row per class, then the micro and macro
+ * means; cells[] points into cellbuf.  Returns the number of rows. */
+static uint32_t page_table(const char **cells, char (*cellbuf)[32], const fct_eval *res,
+                           const char *const *class_names)
+{
+    uint32_t nc = res->n_classes, nrows = 0;
+    for (uint32_t c = 0; c < nc + 2; c++) {
+        const fct_eval_scores *s = c < nc ? &res->per_class[c] : c == nc ? &res->micro : &res->macro;
+        char(*b)[32] = cellbuf + (size_t)nrows * PAGE_COLS;
+        snprintf(b[0], 32, "%s", c < nc ? class_names[c] : c == nc ? "all (micro)" : "all (macro)");
+        snprintf(b[1], 32, "%u",
+                 c < nc ? res->class_size[c] : c == nc ? eval_queries(res, NULL) : res->n_models);
+        const double v[6] = {s->nn, s->ft, s->st, s->em, s->dcg, s->map};
+        for (int k = 0; k < 6; k++) score_cell(b[2 + k], 32, v[k]);
+        for (int k = 0; k < PAGE_COLS; k++) cells[(size_t)nrows * PAGE_COLS + k] = b[k];
+        nrows++;
+    }
+    return nrows;
+}
+
+/* order[0 .. min(m, PAGE_K)) = the PAGE_K models nearest to q (ties by
+ * index) among the n - 1 others, by a partial selection sort; returns that
+ * count. */
+static uint32_t nearest_of(uint32_t *order, uint32_t q, uint32_t n, const float *dist)
+{
+    uint32_t m = 0;
+    for (uint32_t i = 0; i < n; i++)
+        if (i != q) order[m++] = i;
+    uint32_t kk = m < PAGE_K ? m : PAGE_K;
+    for (uint32_t a = 0; a < kk; a++)
+        for (uint32_t b = a + 1; b < m; b++) {
+            float da = dist[(size_t)q * n + order[a]], db = dist[(size_t)q * n + order[b]];
+            if (db < da || (db == da && order[b] < order[a])) {
+                uint32_t t = order[a];
+                order[a] = order[b];
+                order[b] = t;
+            }
+        }
+    return kk;
+}
+
 /* The --html page: the per-class table and, for each class, its first model
- * as the query beside its K nearest models (hits green, misses red).  n
- * models with their file paths and compact class ids labels[i] in
+ * as the query beside its PAGE_K nearest models (hits green, misses red).
+ * n models with their file paths and compact class ids labels[i] in
  * [0, res->n_classes), the n x n distance matrix dist (row = query); `eps`
  * is the database's first threshold.  Returns CLI_OK or prints the error. */
 static int eval_write_html(const char *page, uint32_t n, const char *const *paths,
@@ -137,9 +180,9 @@ static int eval_write_html(const char *page, uint32_t n, const char *const *path
                            const float *dist, const fct_eval *res, double eps,
                            const char *title)
 {
-    enum { K = 6, COLS = 8 };
-    static const char *const cols[COLS] = {"class", "models", "NN", "FT", "ST", "E", "DCG", "mAP"};
-    uint32_t nc = res->n_classes;
+    static const char *const cols[PAGE_COLS] = {"class", "models", "NN", "FT",
+                                                "ST",    "E",      "DCG", "mAP"};
+    const uint32_t K = PAGE_K, COLS = PAGE_COLS, nc = res->n_classes;
     char (*cellbuf)[32] = calloc((size_t)(nc + 2) * COLS, sizeof *cellbuf);
     const char **cells = calloc((size_t)(nc + 2) * COLS, sizeof *cells);
     fct_html_row *rows = calloc(nc ? nc : 1, sizeof *rows);
@@ -152,39 +195,14 @@ static int eval_write_html(const char *page, uint32_t n, const char *const *path
         cli_error("out of memory");
         goto done;
     }
-    /* The table: one row per class, then the micro and macro means. */
-    uint32_t nrows = 0;
-    for (uint32_t c = 0; c < nc + 2; c++) {
-        const fct_eval_scores *s = c < nc ? &res->per_class[c] : c == nc ? &res->micro : &res->macro;
-        char(*b)[32] = cellbuf + (size_t)nrows * COLS;
-        snprintf(b[0], 32, "%s", c < nc ? class_names[c] : c == nc ? "all (micro)" : "all (macro)");
-        snprintf(b[1], 32, "%u",
-                 c < nc ? res->class_size[c] : c == nc ? eval_queries(res, NULL) : res->n_models);
-        const double v[6] = {s->nn, s->ft, s->st, s->em, s->dcg, s->map};
-        for (int k = 0; k < 6; k++) score_cell(b[2 + k], 32, v[k]);
-        for (int k = 0; k < COLS; k++) cells[(size_t)nrows * COLS + k] = b[k];
-        nrows++;
-    }
+    uint32_t nrows = page_table(cells, cellbuf, res, class_names);
     /* One query row per class: its first model and the K nearest others. */
     uint32_t nr = 0;
     for (uint32_t c = 0; c < nc; c++) {
         uint32_t q = 0;
         while (q < n && labels[q] != c) q++;
         if (q == n) continue;
-        uint32_t m = 0;
-        for (uint32_t i = 0; i < n; i++)
-            if (i != q) order[m++] = i;
-        /* Partial selection sort of the K nearest (ties by index). */
-        uint32_t kk = m < K ? m : K;
-        for (uint32_t a = 0; a < kk; a++)
-            for (uint32_t b = a + 1; b < m; b++) {
-                float da = dist[(size_t)q * n + order[a]], db = dist[(size_t)q * n + order[b]];
-                if (db < da || (db == da && order[b] < order[a])) {
-                    uint32_t t = order[a];
-                    order[a] = order[b];
-                    order[b] = t;
-                }
-            }
+        uint32_t kk = nearest_of(order, q, n, dist);
         fct_html_card *cq = cards + (size_t)nr * (K + 1);
         uint8_t **pq = pngs + (size_t)nr * (K + 1);
         char(*nq)[160] = notes + (size_t)nr * (K + 1);
@@ -267,6 +285,64 @@ done:
     return rc;
 }
 
+/* The leave-one-out distance matrix of the set's vectors (n x n, row =
+ * query), into a new array; NULL after printing the error. */
+static float *distance_matrix(const eval_set *s, const fct_db_vectors *v, fct_desc_kind kind)
+{
+    float *dist = malloc(sizeof(float) * (size_t)s->n * s->n);
+    if (!dist) {
+        cli_error("eval: out of memory for a %u x %u matrix", (unsigned)s->n, (unsigned)s->n);
+        return NULL;
+    }
+    for (uint32_t i = 0; i < s->n; i++) {
+        const float *a = v->data + s->row[i] * v->dim;
+        dist[(size_t)i * s->n + i] = 0;
+        for (uint32_t j = i + 1; j < s->n; j++) {
+            float d = fct_desc_distance(kind, a, v->data + s->row[j] * v->dim, v->dim);
+            dist[(size_t)i * s->n + j] = dist[(size_t)j * s->n + i] = d;
+        }
+    }
+    return dist;
+}
+
+/* One kind's scores: as a JSON object (json > 0) or a table (json 0). */
+static void print_kind(int json, int first, const char *kn, const fct_db_vectors *v,
+                       const eval_set *s, const fct_eval *r)
+{
+    uint32_t scored, queries = eval_queries(r, &scored);
+    if (json > 0) {
+        printf("%s{\"kind\":\"%s\",\"version\":%u,\"dim\":%u,\"models\":%u,\"queries\":%u,"
+               "\"classes\":%u,",
+               first ? "" : ",", kn, (unsigned)v->version, (unsigned)v->dim, (unsigned)s->n,
+               (unsigned)queries, (unsigned)s->n_classes);
+        json_scores("micro", &r->micro);
+        printf(",");
+        json_scores("macro", &r->macro);
+        printf(",\"per_class\":[");
+        for (uint32_t c = 0; c < s->n_classes; c++) {
+            printf("%s{\"class\":", c ? "," : "");
+            cli_json_string(stdout, s->names[c]);
+            printf(",\"size\":%u,", (unsigned)r->class_size[c]);
+            json_scores("scores", &r->per_class[c]);
+            printf("}");
+        }
+        printf("]}");
+    } else if (json == 0) {
+        if (!first) printf("\n");
+        printf("kind %s (version %u, dim %u): %u labelled models, %u classes", kn,
+               (unsigned)v->version, (unsigned)v->dim, (unsigned)s->n, (unsigned)s->n_classes);
+        if (scored < s->n_classes)
+            printf(" (%u of one model, not scored)", (unsigned)(s->n_classes - scored));
+        printf("\n");
+        printf("%-14s %5s  %-5s  %-5s  %-5s  %-5s  %-5s  %-5s\n", "", "size", "NN", "FT", "ST",
+               "E", "DCG", "mAP");
+        text_scores("micro", (int)queries, &r->micro);
+        text_scores("macro", -1, &r->macro);
+        for (uint32_t c = 0; c < s->n_classes; c++)
+            text_scores(s->names[c], (int)r->class_size[c], &r->per_class[c]);
+    }
+}
+
 /* Evaluate one kind; prints its table (json: as JSON; -1: not at all, the
  * HTML page has stdout).  Returns CLI_OK, CLI_FAIL, or -1 when the kind has
  * no labelled vectors (skipped with --kind all). */
@@ -296,64 +372,15 @@ static int eval_kind(fct_db *db, fct_desc_kind kind, int json, int first, const 
                        (unsigned)s.n);
         goto done;
     }
-    dist = malloc(sizeof(float) * (size_t)s.n * s.n);
-    if (!dist) {
-        rc = cli_error("eval: out of memory for a %u x %u matrix", (unsigned)s.n, (unsigned)s.n);
-        goto done;
-    }
-    for (uint32_t i = 0; i < s.n; i++) {
-        const float *a = v->data + s.row[i] * v->dim;
-        dist[(size_t)i * s.n + i] = 0;
-        for (uint32_t j = i + 1; j < s.n; j++) {
-            float d = fct_desc_distance(kind, a, v->data + s.row[j] * v->dim, v->dim);
-            dist[(size_t)i * s.n + j] = dist[(size_t)j * s.n + i] = d;
-        }
-    }
-    if (fct_eval_new(&r, dist, s.label, s.n, s.n_classes)) {
-        cli_error_last();
-        goto done;
-    }
-    if (matrix && fct_eval_write_matrix(matrix, dist, s.n)) {
-        cli_error_last();
-        goto done;
-    }
-    if (cla && fct_eval_write_cla(cla, s.label, s.n, s.n_classes, s.names, s.ids)) {
+    if (!(dist = distance_matrix(&s, v, kind))) goto done;
+    if (fct_eval_new(&r, dist, s.label, s.n, s.n_classes) ||
+        (matrix && fct_eval_write_matrix(matrix, dist, s.n)) ||
+        (cla && fct_eval_write_cla(cla, s.label, s.n, s.n_classes, s.names, s.ids))) {
         cli_error_last();
         goto done;
     }
     const char *kn = fct_desc_kind_name(kind);
-    uint32_t scored, queries = eval_queries(r, &scored);
-    if (json > 0) {
-        printf("%s{\"kind\":\"%s\",\"version\":%u,\"dim\":%u,\"models\":%u,\"queries\":%u,"
-               "\"classes\":%u,",
-               first ? "" : ",", kn, (unsigned)v->version, (unsigned)v->dim, (unsigned)s.n,
-               (unsigned)queries, (unsigned)s.n_classes);
-        json_scores("micro", &r->micro);
-        printf(",");
-        json_scores("macro", &r->macro);
-        printf(",\"per_class\":[");
-        for (uint32_t c = 0; c < s.n_classes; c++) {
-            printf("%s{\"class\":", c ? "," : "");
-            cli_json_string(stdout, s.names[c]);
-            printf(",\"size\":%u,", (unsigned)r->class_size[c]);
-            json_scores("scores", &r->per_class[c]);
-            printf("}");
-        }
-        printf("]}");
-    } else if (json == 0) {
-        if (!first) printf("\n");
-        printf("kind %s (version %u, dim %u): %u labelled models, %u classes", kn,
-               (unsigned)v->version, (unsigned)v->dim, (unsigned)s.n, (unsigned)s.n_classes);
-        if (scored < s.n_classes)
-            printf(" (%u of one model, not scored)", (unsigned)(s.n_classes - scored));
-        printf("\n");
-        printf("%-14s %5s  %-5s  %-5s  %-5s  %-5s  %-5s  %-5s\n", "", "size", "NN", "FT", "ST",
-               "E", "DCG", "mAP");
-        text_scores("micro", (int)queries, &r->micro);
-        text_scores("macro", -1, &r->macro);
-        for (uint32_t c = 0; c < s.n_classes; c++)
-            text_scores(s.names[c], (int)r->class_size[c], &r->per_class[c]);
-    }
+    print_kind(json, first, kn, v, &s, r);
     if (html && (rc = eval_html_kind(html, db, &s, dist, r, kn)) != CLI_OK) goto done;
     rc = CLI_OK;
 done:

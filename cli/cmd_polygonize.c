@@ -198,7 +198,13 @@ static void print_json(FILE *fp, const char *path, const fct_poly_report *r,
     fprintf(fp, "}}\n");
 }
 
-int cmd_polygonize(int argc, char **argv)
+typedef struct poly_args {
+    fct_poly_opts o;
+    const char *path, *outpath, *labels;
+    int tri, colors, binary, json;
+} poly_args;
+
+static int parse_args(poly_args *a, int argc, char **argv)
 {
     static const struct option lo[] = {{"eps", required_argument, NULL, 'e'},
                                        {"rule", required_argument, NULL, OPT_RULE},
@@ -217,130 +223,149 @@ int cmd_polygonize(int argc, char **argv)
                                        {"int-bytes", required_argument, NULL, OPT_IB},
                                        {"json", no_argument, NULL, OPT_JSON},
                                        {NULL, 0, NULL, 0}};
-    fct_poly_opts o;
-    fct_poly_opts_default(&o);
-    const char *outpath = NULL, *labels = NULL;
-    int tri = 0, colors = 0, binary = 0, json = 0, c;
+    memset(a, 0, sizeof *a);
+    fct_poly_opts_default(&a->o);
+    int c, one;
     long n;
     double d;
-    int one;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":e:o:", lo, NULL)) != -1) {
         switch (c) {
         case 'e':
-            if ((c = cli_parse_eps(&o.eps, &one, 1, optarg, CLI_EPS_POLYGONIZE)) != CLI_OK) return c;
+            if ((c = cli_parse_eps(&a->o.eps, &one, 1, optarg, CLI_EPS_POLYGONIZE)) != CLI_OK) return c;
             break;
         case OPT_RULE:
-            if (!strcmp(optarg, "base")) o.rule = FCT_GROW_BASE;
-            else if (!strcmp(optarg, "mean")) o.rule = FCT_GROW_MEAN;
+            if (!strcmp(optarg, "base")) a->o.rule = FCT_GROW_BASE;
+            else if (!strcmp(optarg, "mean")) a->o.rule = FCT_GROW_MEAN;
             else return cli_usage_error("polygonize", "rule '%s' is not base or mean", optarg);
             break;
         case OPT_DIST:
             if (cli_parse_doubles(optarg, &d, 1) != 1 || d < 0)
                 return cli_usage_error("polygonize", "distance '%s' is not a number >= 0", optarg);
-            o.dist = d;
+            a->o.dist = d;
             break;
-        case OPT_DISTREL: o.dist_relative = 1; break;
+        case OPT_DISTREL: a->o.dist_relative = 1; break;
         case OPT_PLACE:
-            if (!strcmp(optarg, "average")) o.place = FCT_PLACE_AVERAGE;
-            else if (!strcmp(optarg, "lsq")) o.place = FCT_PLACE_LSQ;
+            if (!strcmp(optarg, "average")) a->o.place = FCT_PLACE_AVERAGE;
+            else if (!strcmp(optarg, "lsq")) a->o.place = FCT_PLACE_LSQ;
             else return cli_usage_error("polygonize", "placement '%s' is not average or lsq", optarg);
             break;
         case OPT_LSQW:
             if (cli_parse_doubles(optarg, &d, 1) != 1 || !(d > 0))
                 return cli_usage_error("polygonize", "lsq weight '%s' is not a number > 0", optarg);
-            o.lsq_weight = d;
+            a->o.lsq_weight = d;
             break;
         case OPT_SMOOTH:
             if (cli_parse_long(optarg, 0, 1000, &n))
                 return cli_usage_error("polygonize", "smoothing '%s' is not in 0..1000", optarg);
-            o.smooth_normals = (int)n;
+            a->o.smooth_normals = (int)n;
             break;
-        case 'o': outpath = optarg; break;
-        case OPT_TRI: tri = 1; break;
-        case OPT_COLORS: colors = 1; break;
-        case OPT_BINARY: binary = 1; break;
-        case OPT_LABELS: labels = optarg; break;
+        case 'o': a->outpath = optarg; break;
+        case OPT_TRI: a->tri = 1; break;
+        case OPT_COLORS: a->colors = 1; break;
+        case OPT_BINARY: a->binary = 1; break;
+        case OPT_LABELS: a->labels = optarg; break;
         case OPT_FB:
         case OPT_IB:
             if (cli_parse_long(optarg, 1, 64, &n))
                 return cli_usage_error("polygonize", "byte size '%s' is not in 1..64", optarg);
-            if (c == OPT_FB) o.float_bytes = (int)n;
-            else o.int_bytes = (int)n;
+            if (c == OPT_FB) a->o.float_bytes = (int)n;
+            else a->o.int_bytes = (int)n;
             break;
-        case OPT_JSON: json = 1; break;
+        case OPT_JSON: a->json = 1; break;
         default: return cli_option_error("polygonize", c, argv);
         }
     }
     if (optind != argc - 1)
         return cli_usage_error("polygonize", optind >= argc ? "missing MESH" : "too many arguments");
-    if ((tri || colors || binary) && !outpath)
-        return cli_usage_error("polygonize", "--triangulate, --colors and --binary need -o");
-    if (o.dist_relative && !(o.dist > 0))
-        return cli_usage_error("polygonize", "--dist-relative needs --dist");
-    if (binary && fct_format_from_path(outpath) != FCT_FMT_PLY &&
-        fct_format_from_path(outpath) != FCT_FMT_STL)
-        return cli_usage_error("polygonize", "--binary is for PLY and STL output, not '%s'",
-                               outpath);
-    if (outpath && labels && !strcmp(outpath, "-") && !strcmp(labels, "-"))
-        return cli_usage_error("polygonize", "-o - and --labels - would both write to stdout");
-    const char *path = argv[optind];
+    a->path = argv[optind];
+    return CLI_OK;
+}
 
-    int ret = CLI_FAIL;
-    fct_mesh *m = NULL, *out = NULL;
+/* Output options need an output that takes them. */
+static int check_args(const poly_args *a)
+{
+    if ((a->tri || a->colors || a->binary) && !a->outpath)
+        return cli_usage_error("polygonize", "--triangulate, --colors and --binary need -o");
+    if (a->o.dist_relative && !(a->o.dist > 0))
+        return cli_usage_error("polygonize", "--dist-relative needs --dist");
+    if (a->binary && fct_format_from_path(a->outpath) != FCT_FMT_PLY &&
+        fct_format_from_path(a->outpath) != FCT_FMT_STL)
+        return cli_usage_error("polygonize", "--binary is for PLY and STL output, not '%s'",
+                               a->outpath);
+    if (a->outpath && a->labels && !strcmp(a->outpath, "-") && !strcmp(a->labels, "-"))
+        return cli_usage_error("polygonize", "-o - and --labels - would both write to stdout");
+    return CLI_OK;
+}
+
+/* The polygon mesh (-o) and the region labels (--labels). */
+static int write_outputs(const poly_args *a, const fct_mesh *m, const fct_polygonization *p)
+{
+    if (a->outpath) {
+        fct_write_opts wo = {FCT_FMT_AUTO, a->binary, 0, a->colors};
+        /* STL holds triangles only: it gets the ear-clipped polygons with
+         * their holes, closed where the input is (the bridged n-gons, split
+         * as an input face would be, would use every bridge edge twice and
+         * come out non-manifold). */
+        int mode = a->tri || fct_format_from_path(a->outpath) == FCT_FMT_STL
+                       ? FCT_POLYMESH_TRIANGULATE
+                       : FCT_POLYMESH_NGONS;
+        fct_mesh *out = NULL;
+        int st = fct_poly_to_mesh(&out, p, mode, a->colors);
+        if (!st) st = fct_mesh_write(a->outpath, out, &wo);
+        fct_mesh_free(out);
+        if (st) return cli_error_last();
+    }
+    if (a->labels) {
+        fct_poly_view v;
+        fct_poly_view_get(&v, p);
+        if (write_labels(a->labels, m, &v) != CLI_OK) return CLI_FAIL;
+    }
+    return CLI_OK;
+}
+
+int cmd_polygonize(int argc, char **argv)
+{
+    poly_args a;
+    int ret = parse_args(&a, argc, argv);
+    if (ret == CLI_OK) ret = check_args(&a);
+    if (ret != CLI_OK) return ret;
+    ret = CLI_FAIL;
+    fct_mesh *m = NULL;
     fct_halfedge *he = NULL;
     fct_polygonization *p = NULL;
     fct_check_report chk;
-    int have_chk = 0;
+    fct_poly_report rep;
     double t0 = fct_time_now();
-    if (fct_mesh_read(&m, path, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {
+    if (fct_mesh_read(&m, a.path, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {
         ret = cli_error_last();
         goto done;
     }
     double t_read = fct_time_now() - t0;
-    if (fct_poly_new(&p, m, he, &o) != 0) {
+    if (fct_poly_new(&p, m, he, &a.o) != 0) {
         ret = cli_error_last();
         goto done;
     }
-    have_chk = fct_mesh_check(&chk, m, he) == 0;
-    fct_poly_report rep;
+    int have_chk = fct_mesh_check(&chk, m, he) == 0;
     if (fct_poly_report_get(&rep, p) != 0) {
         ret = cli_error_last();
         goto done;
     }
     double t1 = fct_time_now();
-    if (outpath) {
-        fct_write_opts wo = {FCT_FMT_AUTO, binary, 0, colors};
-        /* STL holds triangles only: it gets the ear-clipped polygons with
-         * their holes, closed where the input is (the bridged n-gons, split
-         * as an input face would be, used every bridge edge twice and
-         * came out non-manifold). */
-        int mode = tri || fct_format_from_path(outpath) == FCT_FMT_STL ? FCT_POLYMESH_TRIANGULATE
-                                                                       : FCT_POLYMESH_NGONS;
-        if (fct_poly_to_mesh(&out, p, mode, colors) != 0 ||
-            fct_mesh_write(outpath, out, &wo) != 0) {
-            ret = cli_error_last();
-            goto done;
-        }
-    }
-    if (labels) {
-        fct_poly_view v;
-        fct_poly_view_get(&v, p);
-        if (write_labels(labels, m, &v) != CLI_OK) goto done;
-    }
+    if (write_outputs(&a, m, p) != CLI_OK) goto done;
     double t_write = fct_time_now() - t1;
     /* Standard output holds the mesh or labels when asked for with "-";
      * the report then goes to standard error (as check --orient -o -). */
-    FILE *rfp = (outpath && !strcmp(outpath, "-")) || (labels && !strcmp(labels, "-")) ? stderr
-                                                                                        : stdout;
-    if (json)
-        print_json(rfp, path, &rep, have_chk ? &chk : NULL, t_read, t_write);
+    FILE *rfp = (a.outpath && !strcmp(a.outpath, "-")) || (a.labels && !strcmp(a.labels, "-"))
+                    ? stderr
+                    : stdout;
+    if (a.json)
+        print_json(rfp, a.path, &rep, have_chk ? &chk : NULL, t_read, t_write);
     else
-        print_human(rfp, path, &rep, have_chk ? &chk : NULL, t_read, t_write);
+        print_human(rfp, a.path, &rep, have_chk ? &chk : NULL, t_read, t_write);
     ret = CLI_OK;
 done:
-    fct_mesh_free(out);
     fct_poly_free(p);
     fct_halfedge_free(he);
     fct_mesh_free(m);

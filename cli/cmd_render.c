@@ -230,84 +230,75 @@ static void write_table(FILE *fp, const fct_poly_report *r, int n)
     free(cells);
 }
 
-/* The page: a card per threshold, the measures, then the sweep plot inline. */
-static int render_html(const render_args *a, const fct_mesh *m, const fct_halfedge *he)
-{
-    int ret = CLI_FAIL, n = a->n_eps;
-    uint8_t *png[MAX_EPS + 1] = {NULL};
+/* The page's pictures and their captions: the input in grey first, then
+ * one per threshold (png[0 .. n], freed by the caller), with each
+ * polygonization's report into reps[i] and its measures into C, dA, dV. */
+typedef struct page_cards {
+    uint8_t *png[MAX_EPS + 1];
     char notes[MAX_EPS + 1][96], labels[MAX_EPS + 1][48];
     fct_html_card cards[MAX_EPS + 1];
     double eps[MAX_EPS], C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
     fct_poly_report reps[MAX_EPS];
-    char *svg = NULL;
-    size_t svg_len = 0;
-    FILE *fp = NULL;
-    memset(cards, 0, sizeof cards);
-    /* The input first, then each threshold. */
+} page_cards;
+
+static int make_cards(page_cards *pc, const render_args *a, const fct_mesh *m,
+                      const fct_halfedge *he)
+{
+    int n = a->n_eps;
     fct_render_opts ro = a->ro;
     size_t len0 = 0;
-    if (fct_render_png_memory(&png[0], &len0, m, NULL, a->w, a->h, &ro) != 0) {
-        cli_error_last();
-        goto done;
-    }
-    cards[0] = (fct_html_card){png[0], len0, 0, NAN, "input", a->mesh, NULL};
-    snprintf(notes[0], sizeof notes[0], "%u vertices, %u triangles", m->n_vertices,
+    if (fct_render_png_memory(&pc->png[0], &len0, m, NULL, a->w, a->h, &ro) != 0)
+        return cli_error_last();
+    pc->cards[0] = (fct_html_card){pc->png[0], len0, 0, NAN, "input", a->mesh, NULL};
+    snprintf(pc->notes[0], sizeof pc->notes[0], "%u vertices, %u triangles", m->n_vertices,
              m->n_triangles);
-    cards[0].note = notes[0];
+    pc->cards[0].note = pc->notes[0];
     for (int i = 0; i < n; i++) {
         poly_run run;
-        if (poly_run_make(&run, m, he, a->eps_list[i]) != CLI_OK) goto done;
+        if (poly_run_make(&run, m, he, a->eps_list[i]) != CLI_OK) return CLI_FAIL;
         size_t len = 0;
-        int rc = fct_render_png_memory(&png[i + 1], &len, m, &run.v, a->w, a->h, &ro);
-        eps[i] = a->eps_list[i];
-        reps[i] = run.rep;
-        C[i] = run.rep.compression;
-        dA[i] = run.rep.dA_pct;
-        dV[i] = run.rep.dV_pct;
+        int rc = fct_render_png_memory(&pc->png[i + 1], &len, m, &run.v, a->w, a->h, &ro);
+        pc->eps[i] = a->eps_list[i];
+        pc->reps[i] = run.rep;
+        pc->C[i] = run.rep.compression;
+        pc->dA[i] = run.rep.dA_pct;
+        pc->dV[i] = run.rep.dV_pct;
         char e[40];
-        cli_eps_text(e, sizeof e, eps[i]);
-        snprintf(labels[i + 1], sizeof labels[i + 1], "eps %s", e);
+        cli_eps_text(e, sizeof e, pc->eps[i]);
+        snprintf(pc->labels[i + 1], sizeof pc->labels[i + 1], "eps %s", e);
         /* No "-0.00%" for changes that round to zero. */
-        double pa = fabs(dA[i]) < 0.005 ? 0.0 : dA[i], pv = fabs(dV[i]) < 0.005 ? 0.0 : dV[i];
-        if (isfinite(dV[i]))
-            snprintf(notes[i + 1], sizeof notes[i + 1], "#P=%u C=%.3f dA=%.2f%% dV=%.2f%%",
-                     run.rep.n_polygons, C[i], pa, pv);
+        double pa = fabs(pc->dA[i]) < 0.005 ? 0.0 : pc->dA[i];
+        double pv = fabs(pc->dV[i]) < 0.005 ? 0.0 : pc->dV[i];
+        if (isfinite(pc->dV[i]))
+            snprintf(pc->notes[i + 1], sizeof pc->notes[i + 1], "#P=%u C=%.3f dA=%.2f%% dV=%.2f%%",
+                     run.rep.n_polygons, pc->C[i], pa, pv);
         else
-            snprintf(notes[i + 1], sizeof notes[i + 1], "#P=%u C=%.3f dA=%.2f%%",
-                     run.rep.n_polygons, C[i], pa);
-        cards[i + 1] = (fct_html_card){png[i + 1], len, 0, NAN, labels[i + 1], NULL, notes[i + 1]};
+            snprintf(pc->notes[i + 1], sizeof pc->notes[i + 1], "#P=%u C=%.3f dA=%.2f%%",
+                     run.rep.n_polygons, pc->C[i], pa);
+        pc->cards[i + 1] =
+            (fct_html_card){pc->png[i + 1], len, 0, NAN, pc->labels[i + 1], NULL, pc->notes[i + 1]};
         fct_poly_free(run.p);
-        if (rc) {
-            cli_error_last();
-            goto done;
-        }
+        if (rc) return cli_error_last();
         cli_progress("render", (size_t)i + 1, (size_t)n);
     }
-    FILE *mem = open_memstream(&svg, &svg_len);
-    if (!mem) {
-        cli_error("out of memory");
-        goto done;
-    }
-    int prc = fct_plot_sweep_svg(mem, NULL, (uint32_t)n, eps, C, dA, dV);
-    fclose(mem);
-    if (prc) {
-        cli_error_last();
-        goto done;
-    }
-    fp = strcmp(a->html, "-") ? fopen(a->html, "wb") : stdout;
-    if (!fp) {
-        cli_error("cannot write '%s': %s", a->html, strerror(errno));
-        goto done;
-    }
+    return CLI_OK;
+}
+
+/* Write the page to a->html: the cards, the measures, the plot `svg`. */
+static int write_page(const render_args *a, const page_cards *pc, const char *svg)
+{
+    int n = a->n_eps;
+    FILE *fp = strcmp(a->html, "-") ? fopen(a->html, "wb") : stdout;
+    if (!fp) return cli_error("cannot write '%s': %s", a->html, strerror(errno));
     char title[512], sub[512];
     snprintf(title, sizeof title, "facetdb render: %s", cli_file_name(a->mesh));
     snprintf(sub, sizeof sub, "Polygonization (Saha & Biswas) at %d thresholds, %s view", n,
              fct_render_view_name(a->ro.view));
     fct_html_begin(fp, title, sub);
     fct_html_heading(fp, "Pictures");
-    fct_html_cards(fp, cards, (uint32_t)n + 1, NULL);
+    fct_html_cards(fp, pc->cards, (uint32_t)n + 1, NULL);
     fct_html_heading(fp, "Measures (Table I of the paper)");
-    write_table(fp, reps, n);
+    write_table(fp, pc->reps, n);
     fct_html_heading(fp, "Compression, area and volume change against the threshold");
     fct_html_raw(fp, "<div class=\"figure\">\n");
     /* Inline the plot without its XML declaration. */
@@ -316,20 +307,39 @@ static int render_html(const render_args *a, const fct_mesh *m, const fct_halfed
     fct_html_raw(fp, "</div>\n");
     int rc = fct_html_end(fp);
     if (fp != stdout && fclose(fp) != 0 && rc == 0) rc = FCT_ERR_IO;
-    fp = NULL;
-    if (rc) {
-        cli_error("cannot write '%s': write failed", a->html);
+    if (rc) return cli_error("cannot write '%s': write failed", a->html);
+    return CLI_OK;
+}
+
+/* The page: a card per threshold, the measures, then the sweep plot inline. */
+static int render_html(const render_args *a, const fct_mesh *m, const fct_halfedge *he)
+{
+    int ret = CLI_FAIL, n = a->n_eps;
+    page_cards *pc = calloc(1, sizeof *pc);
+    char *svg = NULL;
+    size_t svg_len = 0;
+    if (!pc) return cli_error("out of memory");
+    if (make_cards(pc, a, m, he) != CLI_OK) goto done;
+    FILE *mem = open_memstream(&svg, &svg_len);
+    if (!mem) {
+        cli_error("out of memory");
         goto done;
     }
-    ret = CLI_OK;
+    int prc = fct_plot_sweep_svg(mem, NULL, (uint32_t)n, pc->eps, pc->C, pc->dA, pc->dV);
+    fclose(mem);
+    if (prc) {
+        cli_error_last();
+        goto done;
+    }
+    ret = write_page(a, pc, svg);
 done:
-    if (fp && fp != stdout) fclose(fp);
     free(svg);
-    for (int i = 0; i <= n; i++) free(png[i]);
+    for (int i = 0; i <= n; i++) free(pc->png[i]);
+    free(pc);
     return ret;
 }
 
-int cmd_render(int argc, char **argv)
+static int parse_args(render_args *a, int argc, char **argv)
 {
     static const struct option lo[] = {{"output", required_argument, NULL, 'o'},
                                        {"eps", required_argument, NULL, 'e'},
@@ -344,15 +354,14 @@ int cmd_render(int argc, char **argv)
                                        {"supersample", required_argument, NULL, OPT_SS},
                                        {"line-width", required_argument, NULL, OPT_LW},
                                        {NULL, 0, NULL, 0}};
-    render_args a;
-    memset(&a, 0, sizeof a);
-    a.eps = 0.985;
+    memset(a, 0, sizeof *a);
+    a->eps = 0.985;
     static const double paper_eps[4] = {1.0, 0.985, 0.945, 0.905};
-    memcpy(a.eps_list, paper_eps, sizeof paper_eps);
-    a.n_eps = 4;
-    a.w = 800;
-    a.h = 600;
-    fct_render_opts_default(&a.ro);
+    memcpy(a->eps_list, paper_eps, sizeof paper_eps);
+    a->n_eps = 4;
+    a->w = 800;
+    a->h = 600;
+    fct_render_opts_default(&a->ro);
     int c;
     long n;
     double d;
@@ -361,83 +370,100 @@ int cmd_render(int argc, char **argv)
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":o:e:", lo, NULL)) != -1) {
         switch (c) {
-        case 'o': a.out = optarg; break;
+        case 'o': a->out = optarg; break;
         case 'e':
-            if ((c = cli_parse_eps(&a.eps, &one, 1, optarg, CLI_EPS_RENDER)) != CLI_OK) return c;
-            a.eps_given = 1;
+            if ((c = cli_parse_eps(&a->eps, &one, 1, optarg, CLI_EPS_RENDER)) != CLI_OK) return c;
+            a->eps_given = 1;
             break;
         case OPT_VIEW:
-            if (fct_render_view_parse(&a.ro.view, optarg) != 0)
+            if (fct_render_view_parse(&a->ro.view, optarg) != 0)
                 return cli_usage_error("render", "%s", fct_last_error());
             break;
         case OPT_SIZE:
-            if (parse_size(optarg, &a.w, &a.h))
+            if (parse_size(optarg, &a->w, &a->h))
                 return cli_usage_error("render", "size '%s' is not WxH with sides 16..8192",
                                        optarg);
-            a.size_given = 1;
+            a->size_given = 1;
             break;
-        case OPT_ORIG: a.original = 1; break;
-        case OPT_SBS: a.side_by_side = 1; break;
-        case OPT_EDGES: a.ro.face_edges = 1; break;
-        case OPT_SWEEP: a.sweep = 1; break;
+        case OPT_ORIG: a->original = 1; break;
+        case OPT_SBS: a->side_by_side = 1; break;
+        case OPT_EDGES: a->ro.face_edges = 1; break;
+        case OPT_SWEEP: a->sweep = 1; break;
         case OPT_LIST:
-            if ((c = cli_parse_eps(a.eps_list, &a.n_eps, MAX_EPS, optarg, CLI_EPS_RENDER_LIST)) !=
+            if ((c = cli_parse_eps(a->eps_list, &a->n_eps, MAX_EPS, optarg, CLI_EPS_RENDER_LIST)) !=
                 CLI_OK)
                 return c;
-            a.list_given = 1;
+            a->list_given = 1;
             break;
-        case OPT_HTML: a.html = optarg; break;
+        case OPT_HTML: a->html = optarg; break;
         case OPT_SS:
             if (cli_parse_long(optarg, 1, 4, &n))
                 return cli_usage_error("render", "supersampling '%s' is not in 1..4", optarg);
-            a.ro.supersample = (int)n;
+            a->ro.supersample = (int)n;
             break;
         case OPT_LW:
             if (cli_parse_doubles(optarg, &d, 1) != 1 || d < 0 || d > 50)
                 return cli_usage_error("render", "line width '%s' is not in 0..50", optarg);
-            a.ro.line_width = d;
+            a->ro.line_width = d;
             break;
         default: return cli_option_error("render", c, argv);
         }
     }
     if (optind != argc - 1)
         return cli_usage_error("render", optind >= argc ? "missing MESH" : "too many arguments");
-    a.mesh = argv[optind];
-    if (!a.out && !a.html) return cli_usage_error("render", "missing -o OUT or --html PAGE");
-    if (a.out && !ends_with(a.out, ".png") && !ends_with(a.out, ".svg"))
-        return cli_usage_error("render", "output '%s' is neither .png nor .svg", a.out);
-    if (a.original + a.side_by_side + a.sweep > 1)
+    a->mesh = argv[optind];
+    return CLI_OK;
+}
+
+/* The options must fit together and shape some output of the run; the
+ * tile size of a sweep or page defaults smaller. */
+static int check_args(render_args *a)
+{
+    if (!a->out && !a->html) return cli_usage_error("render", "missing -o OUT or --html PAGE");
+    if (a->out && !ends_with(a->out, ".png") && !ends_with(a->out, ".svg"))
+        return cli_usage_error("render", "output '%s' is neither .png nor .svg", a->out);
+    if (a->original + a->side_by_side + a->sweep > 1)
         return cli_usage_error("render", "--original, --side-by-side and --sweep exclude each other");
-    if (a.out && ends_with(a.out, ".svg") && (a.side_by_side || a.sweep))
+    if (a->out && ends_with(a->out, ".svg") && (a->side_by_side || a->sweep))
         return cli_usage_error("render", "--side-by-side and --sweep write PNG only");
     /* An option that shapes no picture of this run is a mistake to say, not
-     * to drop: each of these used to be ignored without a word. */
-    if (a.ro.face_edges && !a.original)
+     * to drop. */
+    if (a->ro.face_edges && !a->original)
         return cli_usage_error("render", "--edges outlines the input faces: it needs --original");
-    if (a.ro.face_edges && a.out && ends_with(a.out, ".svg"))
+    if (a->ro.face_edges && a->out && ends_with(a->out, ".svg"))
         return cli_usage_error("render", "--edges draws into PNG only");
-    if (a.list_given && !a.sweep && !a.html)
+    if (a->list_given && !a->sweep && !a->html)
         return cli_usage_error("render", "--eps-list is for --sweep and --html");
-    if (!(a.out && !a.sweep) && (a.eps_given || a.original || a.side_by_side))
+    if (!(a->out && !a->sweep) && (a->eps_given || a->original || a->side_by_side))
         return cli_usage_error("render", "--eps, --original and --side-by-side are for the "
                                          "single picture (-o without --sweep)");
-    if ((a.sweep || a.html) && !a.size_given) {
-        a.w = 400;
-        a.h = 320;
+    if ((a->sweep || a->html) && !a->size_given) {
+        a->w = 400;
+        a->h = 320;
     }
-    if (a.out && a.sweep) {
+    if (a->out && a->sweep) {
         /* The grid's width is known now: say so before drawing every tile
-         * (13 tiles of 8192 pixels used to be drawn, 3 GB, and then refused). */
-        long long pad = 8 * (a.w >= 300 ? 2 : 1), n = a.n_eps;
-        long long W = n * (long long)a.w + (n + 1) * pad;
+         * (13 tiles of 8192 pixels would take 3 GB before the grid is
+         * refused). */
+        long long pad = 8 * (a->w >= 300 ? 2 : 1), n = a->n_eps;
+        long long W = n * (long long)a->w + (n + 1) * pad;
         if (W > FCT_IMAGE_MAX_SIDE)
             return cli_usage_error("render",
                                    "--sweep of %d thresholds %u pixels wide makes a grid %lld "
                                    "pixels wide (at most %u): give a smaller --size",
-                                   a.n_eps, (unsigned)a.w, W, FCT_IMAGE_MAX_SIDE);
+                                   a->n_eps, (unsigned)a->w, W, FCT_IMAGE_MAX_SIDE);
     }
 
-    int ret = CLI_FAIL;
+    return CLI_OK;
+}
+
+int cmd_render(int argc, char **argv)
+{
+    render_args a;
+    int ret = parse_args(&a, argc, argv);
+    if (ret == CLI_OK) ret = check_args(&a);
+    if (ret != CLI_OK) return ret;
+    ret = CLI_FAIL;
     fct_mesh *m = NULL;
     fct_halfedge *he = NULL;
     if (fct_mesh_read(&m, a.mesh, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {

@@ -89,6 +89,59 @@ static int db_polygon(void *ctx, int64_t model_id, double eps, const fct_sig_pol
     return 0;
 }
 
+/* The stored signatures of model `id` (0: --all) of the database. */
+static int from_db(out_ctx *o, const char *db_path, long id)
+{
+    if (cli_open_db(&o->db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
+    fct_db_models *known = NULL;
+    if (id) { /* an id not in the database is an error, not an empty list */
+        known = cli_model_get(o->db, id);
+        if (known && !known->n) cli_error("database '%s' has no model %ld", db_path, id);
+    }
+    if (id && (!known || !known->n)) {
+        fct_db_models_free(known);
+        fct_db_free(o->db);
+        return CLI_FAIL;
+    }
+    fct_db_models_free(known);
+    int rc = CLI_FAIL;
+    print_header(o);
+    if (fct_db_begin_read(o->db) || fct_db_polygons_foreach(o->db, id, db_polygon, o))
+        cli_error_last();
+    else
+        rc = CLI_OK;
+    fct_db_commit(o->db);
+    fct_db_free(o->db);
+    free(o->cur_path);
+    return rc;
+}
+
+/* The signatures of the mesh file `path` at the thresholds eps[0..n_eps)
+ * (none: the defaults). */
+static int from_mesh(out_ctx *o, const char *path, const double *eps, int n_eps)
+{
+    fct_desc_params p;
+    fct_desc_params_default(&p);
+    if (n_eps) {
+        p.n_eps = (uint32_t)n_eps;
+        memcpy(p.eps, eps, (size_t)n_eps * sizeof *eps);
+    }
+    int rc = CLI_FAIL;
+    fct_pipeline_model m;
+    o->model = path;
+    if (fct_pipeline_analyse_file(&m, path, &p, FCT_PIPELINE_NO_VECTORS, 0)) {
+        cli_error_last();
+    } else {
+        print_header(o);
+        for (uint32_t l = 0; l < m.n_levels; l++)
+            for (uint32_t i = 0; i < m.levels[l].n_polygons; i++)
+                print_polygon(o, p.eps[l], &m.levels[l].polygons[i]);
+        rc = CLI_OK;
+    }
+    fct_pipeline_release(&m);
+    return rc;
+}
+
 int cmd_signature(int argc, char **argv)
 {
     static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
@@ -124,59 +177,17 @@ int cmd_signature(int argc, char **argv)
         default: return cli_option_error("signature", c, argv);
         }
     }
+    if (db_path && (optind < argc || (!all && !id) || (all && id)))
+        return cli_usage_error("signature", "with --db give --all or --id ID");
+    /* The stored signatures are at the thresholds they were indexed at. */
+    if (db_path && n_eps)
+        return cli_usage_error("signature", "--eps is for MESH; with --db the signatures "
+                                            "are at the database's thresholds");
+    if (!db_path && optind != argc - 1)
+        return cli_usage_error("signature", "give one MESH (or --db)");
+    if (!db_path && (all || id)) return cli_usage_error("signature", "--all and --id need --db");
     out_ctx o = {.fp = stdout, .json = json, .first = 1};
-    int rc = CLI_FAIL;
-    if (db_path) {
-        if (optind < argc || (!all && !id) || (all && id))
-            return cli_usage_error("signature", "with --db give --all or --id ID");
-        /* The stored signatures are at the thresholds they were indexed at;
-         * --eps used to be dropped without a word. */
-        if (n_eps)
-            return cli_usage_error("signature", "--eps is for MESH; with --db the signatures "
-                                                "are at the database's thresholds");
-        if (cli_open_db(&o.db, db_path, FCT_DB_READONLY)) return CLI_FAIL;
-        fct_db_models *known = NULL;
-        if (!all) { /* an id not in the database is an error, not an empty list */
-            known = cli_model_get(o.db, id);
-            if (known && !known->n)
-                cli_error("database '%s' has no model %ld", db_path, id);
-        }
-        if (!all && (!known || !known->n)) {
-            fct_db_models_free(known);
-            fct_db_free(o.db);
-            return CLI_FAIL;
-        }
-        fct_db_models_free(known);
-        print_header(&o);
-        if (fct_db_begin_read(o.db) || fct_db_polygons_foreach(o.db, id, db_polygon, &o))
-            cli_error_last();
-        else
-            rc = CLI_OK;
-        fct_db_commit(o.db);
-        fct_db_free(o.db);
-        free(o.cur_path);
-    } else {
-        if (optind != argc - 1) return cli_usage_error("signature", "give one MESH (or --db)");
-        if (all || id) return cli_usage_error("signature", "--all and --id need --db");
-        fct_desc_params p;
-        fct_desc_params_default(&p);
-        if (n_eps) {
-            p.n_eps = (uint32_t)n_eps;
-            memcpy(p.eps, eps, (size_t)n_eps * sizeof *eps);
-        }
-        fct_pipeline_model m;
-        o.model = argv[optind];
-        if (fct_pipeline_analyse_file(&m, argv[optind], &p, FCT_PIPELINE_NO_VECTORS, 0)) {
-            cli_error_last();
-        } else {
-            print_header(&o);
-            for (uint32_t l = 0; l < m.n_levels; l++)
-                for (uint32_t i = 0; i < m.levels[l].n_polygons; i++)
-                    print_polygon(&o, p.eps[l], &m.levels[l].polygons[i]);
-            rc = CLI_OK;
-        }
-        fct_pipeline_release(&m);
-    }
+    int rc = db_path ? from_db(&o, db_path, id) : from_mesh(&o, argv[optind], eps, n_eps);
     /* Closed on a failure too, once opened: stdout stays one JSON value
      * (the polygons read before the error), the exit status and stderr say
      * it is not all. */

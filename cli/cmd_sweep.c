@@ -87,7 +87,14 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
     }
 }
 
-int cmd_sweep(int argc, char **argv)
+typedef struct sweep_args {
+    double eps[MAX_EPS];
+    int n_eps, fmt; /* fmt: 0 table, 1 csv, 2 json, -1 none (the plot on stdout) */
+    const char *plot, *path;
+    fct_poly_opts o;
+} sweep_args;
+
+static int parse_args(sweep_args *a, int argc, char **argv)
 {
     static const struct option lo[] = {{"eps", required_argument, NULL, 'e'},
                                        {"format", required_argument, NULL, 'f'},
@@ -96,73 +103,62 @@ int cmd_sweep(int argc, char **argv)
                                        {"smooth", required_argument, NULL, 's'},
                                        {"plot", required_argument, NULL, 'P'},
                                        {NULL, 0, NULL, 0}};
-    double eps[MAX_EPS] = {1.0, 0.985, 0.945, 0.905};
-    int n_eps = 4, fmt = 0, fmt_given = 0, c;
-    const char *plot = NULL;
-    double C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
+    static const double paper_eps[4] = {1.0, 0.985, 0.945, 0.905};
+    memset(a, 0, sizeof *a);
+    memcpy(a->eps, paper_eps, sizeof paper_eps);
+    a->n_eps = 4;
+    fct_poly_opts_default(&a->o);
+    int fmt_given = 0, c;
     long n;
-    fct_poly_opts o;
-    fct_poly_opts_default(&o);
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":e:", lo, NULL)) != -1) {
         switch (c) {
         case 'e':
-            if ((c = cli_parse_eps(eps, &n_eps, MAX_EPS, optarg, CLI_EPS_SWEEP)) != CLI_OK) return c;
+            if ((c = cli_parse_eps(a->eps, &a->n_eps, MAX_EPS, optarg, CLI_EPS_SWEEP)) != CLI_OK)
+                return c;
             break;
         case 'f':
-            if (!strcmp(optarg, "table")) fmt = 0;
-            else if (!strcmp(optarg, "csv")) fmt = 1;
-            else if (!strcmp(optarg, "json")) fmt = 2;
+            if (!strcmp(optarg, "table")) a->fmt = 0;
+            else if (!strcmp(optarg, "csv")) a->fmt = 1;
+            else if (!strcmp(optarg, "json")) a->fmt = 2;
             else return cli_usage_error("sweep", "format '%s' is not table, csv or json", optarg);
             fmt_given = 1;
             break;
         case 'r':
-            if (!strcmp(optarg, "base")) o.rule = FCT_GROW_BASE;
-            else if (!strcmp(optarg, "mean")) o.rule = FCT_GROW_MEAN;
+            if (!strcmp(optarg, "base")) a->o.rule = FCT_GROW_BASE;
+            else if (!strcmp(optarg, "mean")) a->o.rule = FCT_GROW_MEAN;
             else return cli_usage_error("sweep", "rule '%s' is not base or mean", optarg);
             break;
         case 'p':
-            if (!strcmp(optarg, "average")) o.place = FCT_PLACE_AVERAGE;
-            else if (!strcmp(optarg, "lsq")) o.place = FCT_PLACE_LSQ;
+            if (!strcmp(optarg, "average")) a->o.place = FCT_PLACE_AVERAGE;
+            else if (!strcmp(optarg, "lsq")) a->o.place = FCT_PLACE_LSQ;
             else return cli_usage_error("sweep", "placement '%s' is not average or lsq", optarg);
             break;
         case 's':
             if (cli_parse_long(optarg, 0, 1000, &n))
                 return cli_usage_error("sweep", "smoothing '%s' is not in 0..1000", optarg);
-            o.smooth_normals = (int)n;
+            a->o.smooth_normals = (int)n;
             break;
-        case 'P': plot = optarg; break;
+        case 'P': a->plot = optarg; break;
         default: return cli_option_error("sweep", c, argv);
         }
     }
     if (optind != argc - 1)
         return cli_usage_error("sweep", optind >= argc ? "missing MESH" : "too many arguments");
-    /* '-' was taken for a file name.  The SVG on stdout replaces the rows,
-     * as eval's --html - replaces its tables: two documents in one stream
-     * would be neither. */
-    int plot_stdout = plot && !strcmp(plot, "-");
+    /* The SVG on stdout replaces the rows, as eval's --html - replaces its
+     * tables: two documents in one stream would be neither. */
+    int plot_stdout = a->plot && !strcmp(a->plot, "-");
     if (plot_stdout && fmt_given)
         return cli_usage_error("sweep", "--plot - and --format would both write to stdout");
-    if (plot_stdout) fmt = -1;
-    const char *path = argv[optind];
-    char obj[256];
-    cli_base_name(obj, sizeof obj, path);
+    if (plot_stdout) a->fmt = -1;
+    a->path = argv[optind];
+    return CLI_OK;
+}
 
-    int ret = CLI_FAIL;
-    fct_mesh *m = NULL;
-    fct_halfedge *he = NULL;
-    if (fct_mesh_read(&m, path, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {
-        ret = cli_error_last();
-        goto done;
-    }
-    /* The eps column is as wide as its longest threshold, so rows stay aligned. */
-    int eps_w = 6;
-    for (int i = 0; i < n_eps; i++) {
-        char e[40];
-        cli_eps_text(e, sizeof e, eps[i]);
-        if ((int)strlen(e) > eps_w) eps_w = (int)strlen(e);
-    }
+/* The header line of the rows; eps_w is the width of the eps column. */
+static void rows_begin(int fmt, int eps_w)
+{
     if (fmt == 0)
         printf("%-16s %*s %14s %8s %16s %8s %8s %8s %8s %6s\n", "object", eps_w, "eps", "A", "%dA",
                "V", "%dV", "#v", "#P", "P_s", "C");
@@ -171,40 +167,67 @@ int cmd_sweep(int argc, char **argv)
                "compression\n");
     else if (fmt == 2)
         printf("[");
-    for (int i = 0; i < n_eps; i++) {
+}
+
+/* The paper's figures for the sweep, to a->plot ("-": stdout). */
+static int write_plot(const sweep_args *a, const char *obj, const double *C, const double *dA,
+                      const double *dV)
+{
+    int plot_stdout = !strcmp(a->plot, "-");
+    FILE *fp = plot_stdout ? stdout : fopen(a->plot, "w");
+    if (!fp) return cli_error("cannot write '%s': %s", a->plot, strerror(errno));
+    int prc = fct_plot_sweep_svg(fp, obj, (uint32_t)a->n_eps, a->eps, C, dA, dV);
+    if ((plot_stdout ? fflush(fp) : fclose(fp)) != 0 && prc == 0)
+        prc = fct_error_set(FCT_ERR_IO, "%s", strerror(errno));
+    if (prc) {
+        if (plot_stdout) return cli_error("cannot write the plot to stdout: %s", fct_last_error());
+        return cli_error("cannot write '%s': %s", a->plot, fct_last_error());
+    }
+    return CLI_OK;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+    sweep_args a;
+    int ret = parse_args(&a, argc, argv);
+    if (ret != CLI_OK) return ret;
+    char obj[256];
+    cli_base_name(obj, sizeof obj, a.path);
+    double C[MAX_EPS], dA[MAX_EPS], dV[MAX_EPS];
+    ret = CLI_FAIL;
+    fct_mesh *m = NULL;
+    fct_halfedge *he = NULL;
+    if (fct_mesh_read(&m, a.path, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {
+        ret = cli_error_last();
+        goto done;
+    }
+    /* The eps column is as wide as its longest threshold, so rows stay aligned. */
+    int eps_w = 6;
+    for (int i = 0; i < a.n_eps; i++) {
+        char e[40];
+        cli_eps_text(e, sizeof e, a.eps[i]);
+        if ((int)strlen(e) > eps_w) eps_w = (int)strlen(e);
+    }
+    rows_begin(a.fmt, eps_w);
+    for (int i = 0; i < a.n_eps; i++) {
         fct_polygonization *p = NULL;
         fct_poly_report r;
-        o.eps = eps[i];
-        if (fct_poly_new(&p, m, he, &o) != 0 || fct_poly_report_get(&r, p) != 0) {
+        a.o.eps = a.eps[i];
+        if (fct_poly_new(&p, m, he, &a.o) != 0 || fct_poly_report_get(&r, p) != 0) {
             fct_poly_free(p);
-            if (fmt == 2) printf("]\n");
+            if (a.fmt == 2) printf("]\n");
             ret = cli_error_last();
             goto done;
         }
-        row_out(fmt, obj, &r, i == 0, eps_w);
+        row_out(a.fmt, obj, &r, i == 0, eps_w);
         C[i] = r.compression;
         dA[i] = r.dA_pct;
         dV[i] = r.dV_pct;
         fct_poly_free(p);
-        cli_progress("sweep", (size_t)i + 1, (size_t)n_eps);
+        cli_progress("sweep", (size_t)i + 1, (size_t)a.n_eps);
     }
-    if (fmt == 2) printf("]\n");
-    if (plot) {
-        FILE *fp = plot_stdout ? stdout : fopen(plot, "w");
-        if (!fp) {
-            ret = cli_error("cannot write '%s': %s", plot, strerror(errno));
-            goto done;
-        }
-        int prc = fct_plot_sweep_svg(fp, obj, (uint32_t)n_eps, eps, C, dA, dV);
-        if ((plot_stdout ? fflush(fp) : fclose(fp)) != 0 && prc == 0)
-            prc = fct_error_set(FCT_ERR_IO, "%s", strerror(errno));
-        if (prc) {
-            if (plot_stdout) ret = cli_error("cannot write the plot to stdout: %s", fct_last_error());
-            else ret = cli_error("cannot write '%s': %s", plot, fct_last_error());
-            goto done;
-        }
-    }
-    ret = CLI_OK;
+    if (a.fmt == 2) printf("]\n");
+    ret = a.plot ? write_plot(&a, obj, C, dA, dV) : CLI_OK;
 done:
     fct_halfedge_free(he);
     fct_mesh_free(m);

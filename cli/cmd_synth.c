@@ -142,6 +142,54 @@ static int make_dirs(const char *dir)
     return 0;
 }
 
+/* --classes: use[i] set for each class named in the comma-separated
+ * `list`.  Returns CLI_OK, or CLI_USAGE naming an unknown class. */
+static int parse_classes(int *use, const char *list)
+{
+    for (size_t i = 0; i < N_CLASSES; i++) use[i] = 0;
+    char *copy = strdup(list), *save = NULL;
+    for (char *tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        size_t i = 0;
+        while (i < N_CLASSES && strcmp(class_names[i], tok)) i++;
+        if (i == N_CLASSES) {
+            int r = cli_usage_error("synth", "unknown class '%s'", tok);
+            free(copy);
+            return r;
+        }
+        use[i] = 1;
+    }
+    free(copy);
+    return CLI_OK;
+}
+
+/* Write `count` models of the chosen classes (model i of classes[i %
+ * n_use]) to dir, and their rows to the open labels file csv; path is
+ * scratch of plen bytes. */
+static int write_models(const char *dir, FILE *csv, char *path, size_t plen, long count,
+                        long seed, const int *classes, int n_use)
+{
+    uint64_t s = (uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345;
+    int rc = CLI_OK;
+    for (long i = 0; i < count && rc == CLI_OK; i++) {
+        int cls = classes[i % n_use];
+        fct_mesh *m = NULL;
+        char file[64];
+        snprintf(file, sizeof file, "%s_%03ld.off", class_names[cls], i);
+        snprintf(path, plen, "%s/%s", dir, file);
+        if (make_shape(&m, cls, &s) || fct_mesh_shuffle(m, fct_rand_next(&s))) {
+            rc = cli_error_last();
+        } else {
+            random_pose(m, &s);
+            if (fct_mesh_write(path, m, NULL)) rc = cli_error_last();
+        }
+        fct_mesh_free(m);
+        cli_csv_field(csv, file);
+        fprintf(csv, ",%s\n", class_names[cls]);
+        cli_progress("synth", (size_t)i + 1, (size_t)count);
+    }
+    return rc;
+}
+
 int cmd_synth(int argc, char **argv)
 {
     static const struct option longopts[] = {{"count", required_argument, NULL, 'n'},
@@ -163,22 +211,9 @@ int cmd_synth(int argc, char **argv)
             if (cli_parse_long(optarg, 0, 0x7fffffffffffffffL, &seed))
                 return cli_usage_error("synth", "--seed wants a non-negative number");
             break;
-        case 'c': {
-            for (size_t i = 0; i < N_CLASSES; i++) use[i] = 0;
-            char *list = strdup(optarg), *save = NULL;
-            for (char *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-                size_t i = 0;
-                while (i < N_CLASSES && strcmp(class_names[i], tok)) i++;
-                if (i == N_CLASSES) {
-                    int r = cli_usage_error("synth", "unknown class '%s'", tok);
-                    free(list);
-                    return r;
-                }
-                use[i] = 1;
-            }
-            free(list);
+        case 'c':
+            if ((c = parse_classes(use, optarg)) != CLI_OK) return c;
             break;
-        }
         default: return cli_option_error("synth", c, argv);
         }
     }
@@ -200,25 +235,7 @@ int cmd_synth(int argc, char **argv)
         return r;
     }
     fprintf(csv, "file,class\n");
-    uint64_t s = (uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345;
-    int rc = CLI_OK;
-    for (long i = 0; i < count && rc == CLI_OK; i++) {
-        int cls = classes[i % n_use];
-        fct_mesh *m = NULL;
-        char file[64];
-        snprintf(file, sizeof file, "%s_%03ld.off", class_names[cls], i);
-        snprintf(path, plen, "%s/%s", dir, file);
-        if (make_shape(&m, cls, &s) || fct_mesh_shuffle(m, fct_rand_next(&s))) {
-            rc = cli_error_last();
-        } else {
-            random_pose(m, &s);
-            if (fct_mesh_write(path, m, NULL)) rc = cli_error_last();
-        }
-        fct_mesh_free(m);
-        cli_csv_field(csv, file);
-        fprintf(csv, ",%s\n", class_names[cls]);
-        cli_progress("synth", (size_t)i + 1, (size_t)count);
-    }
+    int rc = write_models(dir, csv, path, plen, count, seed, classes, n_use);
     if (fclose(csv) != 0 && rc == CLI_OK) rc = cli_error("cannot write labels.csv in '%s'", dir);
     free(path);
     long n_cls = count < n_use ? count : n_use; /* model i is of class i % n_use */
