@@ -73,47 +73,19 @@ int fcti_vectors_count(int64_t *count, fct_db *db, fct_desc_kind kind)
     return rc == SQLITE_OK ? 0 : fcti_sql_fail(db, rc, "counting descriptors");
 }
 
-int fct_db_vectors_new(fct_db_vectors **out, fct_db *db, fct_desc_kind kind)
+/* Read every row of `kind` into v (room for cap rows: the count just
+ * read in the same snapshot), each row's label into row_label. */
+static int read_rows(fct_db_vectors *v, char **row_label, size_t cap, fct_db *db,
+                     const char *name)
 {
-    *out = NULL;
-    const char *name = fct_desc_kind_name(kind);
-    if (!name) return fct_error_set(FCT_ERR_INVALID, "unknown descriptor kind %d", (int)kind);
-    fct_db_vectors *v = calloc(1, sizeof *v);
-    char **row_label = NULL;
     sqlite3_stmt *s = NULL;
-    int own_read = 0, st = 0, rc;
-    int64_t count = 0;
-    size_t cap = 0;
-    if (!v) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
-    v->kind = kind;
-    v->version = fct_desc_version(kind);
-    fct_desc_params p;
-    if ((st = fct_db_params_get(&p, db))) goto done;
-    v->dim = fct_desc_dim(kind, &p);
-    if (!db->tx) {
-        if ((st = fct_db_begin_read(db))) goto done;
-        own_read = 1;
-    }
-    if ((st = fct_db_generation(&v->generation, db))) goto done;
-    if ((st = fcti_vectors_count(&count, db, kind))) goto done;
-    cap = (size_t)count ? (size_t)count : 1;
-    v->data = malloc(cap * v->dim * sizeof(float) + 1);
-    v->ids = malloc(cap * sizeof *v->ids);
-    v->labels = malloc(cap * sizeof *v->labels);
-    row_label = calloc(cap, sizeof *row_label);
-    if (!v->data || !v->ids || !v->labels || !row_label) {
-        st = fct_error_set(FCT_ERR_NOMEM, "out of memory for %lld vectors", (long long)count);
-        goto done;
-    }
-    rc = sqlite3_prepare_v2(db->h,
-                            "SELECT d.model_id, d.version, d.dim, d.data, m.label FROM descriptors "
-                            "d JOIN models m ON m.id = d.model_id WHERE d.kind = ?1 "
-                            "ORDER BY d.model_id",
-                            -1, &s, NULL);
-    if (rc != SQLITE_OK) {
-        st = fcti_sql_fail(db, rc, "reading descriptors");
-        goto done;
-    }
+    int st = 0;
+    int rc = sqlite3_prepare_v2(db->h,
+                                "SELECT d.model_id, d.version, d.dim, d.data, m.label FROM "
+                                "descriptors d JOIN models m ON m.id = d.model_id WHERE d.kind = "
+                                "?1 ORDER BY d.model_id",
+                                -1, &s, NULL);
+    if (rc != SQLITE_OK) return fcti_sql_fail(db, rc, "reading descriptors");
     sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
         int64_t id = sqlite3_column_int64(s, 0);
@@ -143,13 +115,46 @@ int fct_db_vectors_new(fct_db_vectors **out, fct_db *db, fct_desc_kind kind)
         }
         v->n++;
     }
-    if (rc != SQLITE_DONE) {
-        st = fcti_sql_fail(db, rc, "reading descriptors");
-        goto done;
-    }
-    st = index_labels(v, row_label);
+    if (rc != SQLITE_DONE) st = fcti_sql_fail(db, rc, "reading descriptors");
 done:
     sqlite3_finalize(s);
+    return st;
+}
+
+int fct_db_vectors_new(fct_db_vectors **out, fct_db *db, fct_desc_kind kind)
+{
+    *out = NULL;
+    const char *name = fct_desc_kind_name(kind);
+    if (!name) return fct_error_set(FCT_ERR_INVALID, "unknown descriptor kind %d", (int)kind);
+    fct_db_vectors *v = calloc(1, sizeof *v);
+    char **row_label = NULL;
+    int own_read = 0, st = 0;
+    int64_t count = 0;
+    size_t cap = 0;
+    if (!v) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    v->kind = kind;
+    v->version = fct_desc_version(kind);
+    fct_desc_params p;
+    if ((st = fct_db_params_get(&p, db))) goto done;
+    v->dim = fct_desc_dim(kind, &p);
+    if (!db->tx) {
+        if ((st = fct_db_begin_read(db))) goto done;
+        own_read = 1;
+    }
+    if ((st = fct_db_generation(&v->generation, db))) goto done;
+    if ((st = fcti_vectors_count(&count, db, kind))) goto done;
+    cap = (size_t)count ? (size_t)count : 1;
+    v->data = malloc(cap * v->dim * sizeof(float) + 1);
+    v->ids = malloc(cap * sizeof *v->ids);
+    v->labels = malloc(cap * sizeof *v->labels);
+    row_label = calloc(cap, sizeof *row_label);
+    if (!v->data || !v->ids || !v->labels || !row_label) {
+        st = fct_error_set(FCT_ERR_NOMEM, "out of memory for %lld vectors", (long long)count);
+        goto done;
+    }
+    if ((st = read_rows(v, row_label, cap, db, name))) goto done;
+    st = index_labels(v, row_label);
+done:
     if (own_read) fct_db_commit(db);
     if (row_label)
         for (size_t i = 0; i < cap; i++) free(row_label[i]);

@@ -241,6 +241,11 @@ int fcti_earclip(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
     return fcti_earclip_opts(tri, pts, loop_offsets, n_loops, NULL);
 }
 
+/* The clipping loop.  It is long on purpose: it is the hot loop of
+ * triangulation (every ring vertex is tested and clipped here, in the three
+ * passes the top of the file describes), kept in one body so the ring, its
+ * index and the scan position stay in locals; the ear test and the indexes
+ * are the helpers above. */
 int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_offsets,
                       uint32_t n_loops, const fcti_clip_opts *o)
 {

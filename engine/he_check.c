@@ -267,6 +267,42 @@ done:
     return loops;
 }
 
+/* Components: the orientation classes (already joined across every
+ * two-half-edge edge; oroot is a forest of depth one) joined across
+ * non-manifold edges too.  comp is scratch of nt entries. */
+static uint32_t count_components(uint32_t *comp, const uint32_t *oroot, uint32_t nt,
+                                 const fct_halfedge *he)
+{
+    memcpy(comp, oroot, nt * sizeof *comp);
+    const uint32_t *off, *hes;
+    uint32_t ng = fct_halfedge_cut_edges(&off, &hes, he);
+    for (uint32_t g = 0; g < ng; g++)
+        for (uint32_t k = off[g] + 1; k < off[g + 1]; k++)
+            uf_union(comp, hes[off[g]] / 3, hes[k] / 3);
+    uint32_t n = 0;
+    for (uint32_t t = 0; t < nt; t++) n += uf_find(comp, t) == t;
+    return n;
+}
+
+/* The facts that follow from the counts: closed, Euler characteristic,
+ * genus, bounding box, area and volume. */
+static void topology(fct_check_report *rep, const fct_mesh *m, const fct_halfedge_counts *c,
+                     uint32_t used)
+{
+    const uint32_t nt = m->n_triangles;
+    rep->closed = nt > 0 && c->border_edges == 0 && c->nonmanifold_edges == 0;
+    rep->euler = (int64_t)used - (int64_t)c->edges + (int64_t)nt;
+    rep->genus = -1;
+    if (rep->closed && rep->orientable) {
+        int64_t g2 = 2 * (int64_t)rep->components - rep->euler;
+        if (g2 >= 0 && g2 % 2 == 0) rep->genus = (int)(g2 / 2);
+    }
+    fct_mesh_bbox(rep->bbox_lo, rep->bbox_hi, m);
+    double vol = 0.0;
+    fct_mesh_area_volume(&rep->area, &vol, m);
+    rep->volume = rep->closed && c->misoriented_edges == 0 ? vol : NAN;
+}
+
 int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge *he)
 {
     int rc = FCT_OK;
@@ -319,32 +355,8 @@ int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge 
     rep->orientable = 1;
     for (uint32_t t = 0; t < nt; t++)
         if (oroot[t] == t && bad[t]) rep->orientable = 0;
-
-    /* Components: the orientation classes (already joined across every
-     * two-half-edge edge; oroot is a forest of depth one) joined across
-     * non-manifold edges too. */
-    memcpy(comp, oroot, nt * sizeof *comp);
-    {
-        const uint32_t *off, *hes;
-        uint32_t ng = fct_halfedge_cut_edges(&off, &hes, he);
-        for (uint32_t g = 0; g < ng; g++)
-            for (uint32_t k = off[g] + 1; k < off[g + 1]; k++)
-                uf_union(comp, hes[off[g]] / 3, hes[k] / 3);
-    }
-    for (uint32_t t = 0; t < nt; t++) rep->components += uf_find(comp, t) == t;
-
-    rep->closed = nt > 0 && c.border_edges == 0 && c.nonmanifold_edges == 0;
-    rep->euler = (int64_t)used - (int64_t)c.edges + (int64_t)nt;
-    rep->genus = -1;
-    if (rep->closed && rep->orientable) {
-        int64_t g2 = 2 * (int64_t)rep->components - rep->euler;
-        if (g2 >= 0 && g2 % 2 == 0) rep->genus = (int)(g2 / 2);
-    }
-    fct_mesh_bbox(rep->bbox_lo, rep->bbox_hi, m);
-    double vol = 0.0;
-    fct_mesh_area_volume(&rep->area, &vol, m);
-    rep->volume = rep->closed && c.misoriented_edges == 0 ? vol : NAN;
-
+    rep->components = count_components(comp, oroot, nt, he);
+    topology(rep, m, &c, used);
 done:
     free(fans);
     free(comp);

@@ -1,6 +1,6 @@
 /* fct_mesh_orient: consistent winding per component, outward when closed.
  *
- * The orientation classes (halfedge_internal.h) say, for each triangle,
+ * The orientation classes (he_internal.h) say, for each triangle,
  * whether it agrees with its class's root.  In each consistent class the
  * smaller side is flipped (fewest changes; a tie keeps the root's side).
  * Then a class with no border and no non-manifold edge encloses a volume;
@@ -23,6 +23,81 @@ static void reverse_face(fct_mesh *m, uint32_t f)
         v[i] = v[j];
         v[j] = t;
     }
+}
+
+/* The flips that make each consistent class agree on its smaller side:
+ * flip[t] for every triangle.  count and vol are scratch of nt entries. */
+static void smaller_side(uint8_t *flip, uint32_t *count, double *vol, uint32_t nt,
+                         const uint32_t *root, const uint8_t *parity, const uint8_t *bad)
+{
+    /* count[r]: triangles of class r; vol[r] (before it holds volumes): how
+     * many of them have parity 1. */
+    for (uint32_t t = 0; t < nt; t++) {
+        count[root[t]]++;
+        vol[root[t]] += parity[t];
+    }
+    for (uint32_t t = 0; t < nt; t++) {
+        uint32_t r = root[t];
+        if (bad[r]) continue;
+        /* Flip the parity-1 side unless it is the strict majority. */
+        int flip_ones = 2.0 * vol[r] <= (double)count[r];
+        flip[t] = (uint8_t)(flip_ones ? parity[t] : !parity[t]);
+    }
+    memset(vol, 0, nt * sizeof *vol);
+}
+
+/* Signed volume of each class after the flips, into vol[root], about the
+ * bbox centre (translation-invariant when closed; the centre keeps it
+ * accurate), and open[root] set for a class with a border or non-manifold
+ * edge. */
+static void class_volumes(double *vol, uint8_t *open, const fct_mesh *m, const fct_halfedge *he,
+                          const uint32_t *root, const uint8_t *flip)
+{
+    const uint8_t *kind = fct_halfedge_kinds(he);
+    double lo[3], hi[3], c[3];
+    fct_mesh_bbox(lo, hi, m);
+    for (int k = 0; k < 3; k++) c[k] = 0.5 * (lo[k] + hi[k]);
+    for (uint32_t t = 0; t < m->n_triangles; t++) {
+        uint32_t r = root[t];
+        const uint32_t *v = m->triangles + 3 * (size_t)t;
+        for (int k = 0; k < 3; k++)
+            if (kind[3 * (size_t)t + k] == FCT_HALFEDGE_BORDER ||
+                kind[3 * (size_t)t + k] == FCT_HALFEDGE_NONMANIFOLD)
+                open[r] = 1;
+        const double *P = m->positions + 3 * (size_t)v[0], *Q = m->positions + 3 * (size_t)v[1],
+                     *R = m->positions + 3 * (size_t)v[2];
+        double p[3] = {P[0] - c[0], P[1] - c[1], P[2] - c[2]};
+        double q[3] = {Q[0] - c[0], Q[1] - c[1], Q[2] - c[2]};
+        double s[3] = {R[0] - c[0], R[1] - c[1], R[2] - c[2]};
+        double d = p[0] * (q[1] * s[2] - q[2] * s[1]) + p[1] * (q[2] * s[0] - q[0] * s[2]) +
+                   p[2] * (q[0] * s[1] - q[1] * s[0]);
+        vol[r] += flip[t] ? -d : d;
+    }
+}
+
+/* Apply the flips: swap two corners of each flipped triangle; reverse each
+ * input polygon whose first triangle flipped.  Returns the number flipped. */
+static uint32_t apply_flips(fct_mesh *m, const uint8_t *flip)
+{
+    uint32_t flipped = 0, nt = m->n_triangles;
+    for (uint32_t t = 0; t < nt; t++) {
+        if (!flip[t]) continue;
+        uint32_t *v = m->triangles + 3 * (size_t)t;
+        uint32_t x = v[1];
+        v[1] = v[2];
+        v[2] = x;
+        flipped++;
+    }
+    if (m->face_offsets) {
+        uint32_t prev_face = FCT_NONE;
+        for (uint32_t t = 0; t < nt; t++) {
+            uint32_t f = fct_mesh_tri_face(m, t);
+            if (f == prev_face) continue;
+            prev_face = f;
+            if (flip[t]) reverse_face(m, f);
+        }
+    }
+    return flipped;
 }
 
 int fct_mesh_orient(uint32_t *n_flipped, fct_mesh *m)
@@ -50,69 +125,14 @@ int fct_mesh_orient(uint32_t *n_flipped, fct_mesh *m)
         goto done;
     }
     fcti_orientation_classes(root, parity, bad, m, he);
-
-    /* count[r]: triangles of class r; vol[r] (before it holds volumes): how
-     * many of them have parity 1. */
-    for (uint32_t t = 0; t < nt; t++) {
-        count[root[t]]++;
-        vol[root[t]] += parity[t];
-    }
-    for (uint32_t t = 0; t < nt; t++) {
-        uint32_t r = root[t];
-        if (bad[r]) continue;
-        /* Flip the parity-1 side unless it is the strict majority. */
-        int flip_ones = 2.0 * vol[r] <= (double)count[r];
-        flip[t] = (uint8_t)(flip_ones ? parity[t] : !parity[t]);
-    }
-    memset(vol, 0, nt * sizeof *vol);
-
-    /* Signed volume of each class after those flips, about the bbox centre
-     * (translation-invariant when closed; the centre keeps it accurate). */
-    const uint8_t *kind = fct_halfedge_kinds(he);
-    double lo[3], hi[3], c[3];
-    fct_mesh_bbox(lo, hi, m);
-    for (int k = 0; k < 3; k++) c[k] = 0.5 * (lo[k] + hi[k]);
-    for (uint32_t t = 0; t < nt; t++) {
-        uint32_t r = root[t];
-        const uint32_t *v = m->triangles + 3 * (size_t)t;
-        for (int k = 0; k < 3; k++)
-            if (kind[3 * (size_t)t + k] == FCT_HALFEDGE_BORDER ||
-                kind[3 * (size_t)t + k] == FCT_HALFEDGE_NONMANIFOLD)
-                open[r] = 1;
-        const double *P = m->positions + 3 * (size_t)v[0], *Q = m->positions + 3 * (size_t)v[1],
-                     *R = m->positions + 3 * (size_t)v[2];
-        double p[3] = {P[0] - c[0], P[1] - c[1], P[2] - c[2]};
-        double q[3] = {Q[0] - c[0], Q[1] - c[1], Q[2] - c[2]};
-        double s[3] = {R[0] - c[0], R[1] - c[1], R[2] - c[2]};
-        double d = p[0] * (q[1] * s[2] - q[2] * s[1]) + p[1] * (q[2] * s[0] - q[0] * s[2]) +
-                   p[2] * (q[0] * s[1] - q[1] * s[0]);
-        vol[r] += flip[t] ? -d : d;
-    }
+    smaller_side(flip, count, vol, nt, root, parity, bad);
+    class_volumes(vol, open, m, he, root, flip);
+    /* A closed class of negative volume faces inward: flip it whole. */
     for (uint32_t t = 0; t < nt; t++) {
         uint32_t r = root[t];
         if (!bad[r] && !open[r] && vol[r] < 0) flip[t] = !flip[t];
     }
-
-    /* Apply: swap two corners of each flipped triangle; reverse each input
-     * polygon whose first triangle flipped. */
-    for (uint32_t t = 0; t < nt; t++) {
-        if (!flip[t]) continue;
-        uint32_t *v = m->triangles + 3 * (size_t)t;
-        uint32_t x = v[1];
-        v[1] = v[2];
-        v[2] = x;
-        flipped++;
-    }
-    if (m->face_offsets) {
-        uint32_t prev_face = FCT_NONE;
-        for (uint32_t t = 0; t < nt; t++) {
-            uint32_t f = fct_mesh_tri_face(m, t);
-            if (f == prev_face) continue;
-            prev_face = f;
-            if (flip[t]) reverse_face(m, f);
-        }
-    }
-
+    flipped = apply_flips(m, flip);
 done:
     fct_halfedge_free(he);
     free(root);

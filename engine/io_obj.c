@@ -90,6 +90,11 @@ static void estimate_counts(const char *d, size_t size, size_t *nv, size_t *nf)
     *nf = (size_t)(f < fmax ? f : fmax);
 }
 
+/* The reader's one pass over the file.  It is long on purpose: it is the
+ * hot loop of reading (every byte of the file goes through it), kept in one
+ * body so the cursor and the face list stay in locals; what is off that
+ * path (counts, continuations, statement skipping) is in the helpers
+ * above. */
 int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
 {
     fcti_text t;

@@ -53,6 +53,10 @@ static int read_face_color(fcti_text *t, fcti_faces *fb)
     return fcti_faces_color(fb, rgba);
 }
 
+/* The reader's one pass over the file.  It is long on purpose: it is the
+ * hot loop of reading (every byte of the file goes through it), kept in one
+ * body so the cursor and the face list stay in locals; counts and colours
+ * are in the helpers above. */
 int fcti_read_off(fct_mesh **out, const char *data, size_t size)
 {
     fcti_text t;

@@ -366,46 +366,39 @@ static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
     return FCT_OK;
 }
 
-int fcti_read_ply(fct_mesh **out, const char *data, size_t size)
+/* The header must describe a mesh: a vertex element with x, y and z, and a
+ * face element (when there is one) with a vertex index list.  *iv and *ifc
+ * receive the two elements (ifc -1 when none). */
+static int find_elements(int *iv, int *ifc, const ply_header *h, uint32_t body_line)
 {
-    ply_header *h = malloc(sizeof *h);
-    fct_mesh *m = NULL;
-    fcti_faces fb;
-    memset(&fb, 0, sizeof fb);
-    int rc;
-    *out = NULL;
-    if (!h) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
-    size_t body = 0;
-    uint32_t body_line = 1;
-    if ((rc = fcti_ply_header(h, data, size, &body, &body_line))) goto done;
-    int iv = -1, ifc = -1;
+    *iv = *ifc = -1;
     for (int i = 0; i < h->ne; i++) {
-        if (iv < 0 && !strcmp(h->el[i].name, "vertex")) iv = i;
-        if (ifc < 0 && !strcmp(h->el[i].name, "face")) ifc = i;
+        if (*iv < 0 && !strcmp(h->el[i].name, "vertex")) *iv = i;
+        if (*ifc < 0 && !strcmp(h->el[i].name, "face")) *ifc = i;
     }
-    if (iv < 0) {
-        rc = fcti_ply_herr(FCT_ERR_PARSE, body_line - 1, "no vertex element in the header");
-        goto done;
-    }
+    if (*iv < 0) return fcti_ply_herr(FCT_ERR_PARSE, body_line - 1, "no vertex element in the header");
     int have[3] = {0, 0, 0};
-    for (int j = 0; j < h->el[iv].np; j++) {
-        int role = h->el[iv].props[j].role;
+    for (int j = 0; j < h->el[*iv].np; j++) {
+        int role = h->el[*iv].props[j].role;
         if (role >= R_X && role <= R_Z) have[role - R_X] = 1;
     }
-    if (!have[0] || !have[1] || !have[2]) {
-        rc = fcti_ply_herr(FCT_ERR_PARSE, body_line - 1, "vertex element lacks x, y or z");
-        goto done;
-    }
-    if (ifc >= 0) {
+    if (!have[0] || !have[1] || !have[2])
+        return fcti_ply_herr(FCT_ERR_PARSE, body_line - 1, "vertex element lacks x, y or z");
+    if (*ifc >= 0) {
         int idx = 0;
-        for (int j = 0; j < h->el[ifc].np; j++) idx |= h->el[ifc].props[j].role == R_IDX;
-        if (!idx) {
-            rc = fcti_ply_herr(FCT_ERR_PARSE, body_line - 1, "face element has no vertex_indices list");
-            goto done;
-        }
+        for (int j = 0; j < h->el[*ifc].np; j++) idx |= h->el[*ifc].props[j].role == R_IDX;
+        if (!idx)
+            return fcti_ply_herr(FCT_ERR_PARSE, body_line - 1,
+                                 "face element has no vertex_indices list");
     }
-    /* Refuse counts the file cannot hold before allocating: in binary every
-     * item takes at least min_size bytes, in ascii at least 2 per value. */
+    return FCT_OK;
+}
+
+/* Refuse counts the file cannot hold before allocating: in binary every
+ * item takes at least min_size bytes, in ascii at least 2 per value. */
+static int check_counts(const ply_header *h, int iv, int ifc, size_t size, size_t body,
+                        uint32_t body_line)
+{
     size_t left = size - body;
     for (int i = 0; i < h->ne; i++) {
         const ply_elem *el = &h->el[i];
@@ -414,17 +407,33 @@ int fcti_read_ply(fct_mesh **out, const char *data, size_t size)
         if (el->count > (left + 1) / (per ? per : 1) || (i == iv && el->count > UINT32_MAX - 1) ||
             (i == ifc && el->count > UINT32_MAX - 1)) {
             if (h->format)
-                rc = fct_error_set(FCT_ERR_LIMIT,
-                                   "offset %zu: element '%s' declares %llu items but only %zu bytes follow",
-                                   body, el->name, (unsigned long long)el->count, left);
-            else
-                rc = fcti_ply_herr(FCT_ERR_LIMIT, body_line - 1,
-                          "element '%s' declares %llu items but only %zu bytes follow", el->name,
-                          (unsigned long long)el->count, left);
-            goto done;
+                return fct_error_set(FCT_ERR_LIMIT,
+                                     "offset %zu: element '%s' declares %llu items but only %zu "
+                                     "bytes follow",
+                                     body, el->name, (unsigned long long)el->count, left);
+            return fcti_ply_herr(FCT_ERR_LIMIT, body_line - 1,
+                                 "element '%s' declares %llu items but only %zu bytes follow",
+                                 el->name, (unsigned long long)el->count, left);
         }
         left -= (size_t)(el->count * per) < left ? (size_t)(el->count * per) : left;
     }
+    return FCT_OK;
+}
+
+int fcti_read_ply(fct_mesh **out, const char *data, size_t size)
+{
+    ply_header *h = malloc(sizeof *h);
+    fct_mesh *m = NULL;
+    fcti_faces fb;
+    memset(&fb, 0, sizeof fb);
+    int rc, iv, ifc;
+    *out = NULL;
+    if (!h) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    size_t body = 0;
+    uint32_t body_line = 1;
+    if ((rc = fcti_ply_header(h, data, size, &body, &body_line))) goto done;
+    if ((rc = find_elements(&iv, &ifc, h, body_line))) goto done;
+    if ((rc = check_counts(h, iv, ifc, size, body, body_line))) goto done;
     if ((rc = fcti_mesh_alloc(&m, (uint32_t)h->el[iv].count))) goto done;
     ply_reader r = {h, data, size, {0}, body, h->format == 2};
     fcti_text_init(&r.t, data, size);

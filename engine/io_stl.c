@@ -322,6 +322,9 @@ static int kw(fcti_text *t, const char *w)
     return 1;
 }
 
+/* The ASCII reader's one pass.  It is long on purpose: it is the hot loop
+ * of reading (every byte goes through it and every vertex through the
+ * welder), kept in one body so the cursor and the welder stay in locals. */
 static int read_ascii(fct_mesh **out, const char *data, size_t size)
 {
     fcti_text t;

@@ -104,118 +104,127 @@ static uint32_t triangulate_polygon(const uint32_t *v, uint32_t n, const double 
     return k;
 }
 
-/* fcti_mesh_take_faces and, with split 0, fcti_mesh_take_ngons. */
-static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint32_t *indices,
-                      uint8_t *colors, const char *name, int split)
+/* What take_faces learns of the faces before installing them. */
+typedef struct face_counts {
+    size_t n_idx, n_tri; /* indices, and triangles once split */
+    uint32_t max_size;
+    int all_tri;
+} face_counts;
+
+/* Count the faces and check them: no face without vertices, counts within
+ * 32 bits, every index below m->n_vertices.  nm and sep prefix messages. */
+static int count_faces(face_counts *c, const fct_mesh *m, uint32_t n_faces,
+                       const uint32_t *face_sizes, const uint32_t *indices, const char *nm,
+                       const char *sep)
 {
-    const char *nm = name ? name : "";
-    const char *sep = name ? ": " : "";
-    int rc = FCT_OK;
-    void *scratch = NULL;
-    size_t n_idx = 0, n_tri = 0;
-    uint32_t max_size = 3;
-    int all_tri = 1;
+    c->n_idx = c->n_tri = 0;
+    c->max_size = 3;
+    c->all_tri = 1;
     for (uint32_t f = 0; face_sizes && f < n_faces; f++) {
         uint32_t s = face_sizes[f];
-        if (s == 0) {
-            /* No file format can hold it (OBJ has no 'f' without vertices). */
-            rc = fct_error_set(FCT_ERR_INVALID, "%s%sface %u has no vertices", nm, sep, f);
-            goto done;
-        }
-        if (s != 3) all_tri = 0;
-        if (s > max_size) max_size = s;
-        n_idx += s;
-        if (s >= 3) n_tri += s - 2;
+        if (s == 0) /* No file format can hold it (OBJ has no 'f' without vertices). */
+            return fct_error_set(FCT_ERR_INVALID, "%s%sface %u has no vertices", nm, sep, f);
+        if (s != 3) c->all_tri = 0;
+        if (s > c->max_size) c->max_size = s;
+        c->n_idx += s;
+        if (s >= 3) c->n_tri += s - 2;
     }
-    if (all_tri) {
-        free(face_sizes);
-        face_sizes = NULL;
-        n_idx = 3 * (size_t)n_faces;
-        n_tri = n_faces;
+    if (c->all_tri) {
+        c->n_idx = 3 * (size_t)n_faces;
+        c->n_tri = n_faces;
     }
-    if (n_tri > UINT32_MAX / 3 || n_idx > UINT32_MAX) {
-        rc = fct_error_set(FCT_ERR_LIMIT, "%s%stoo many faces (%zu triangles)", nm, sep, n_tri);
-        goto done;
-    }
-    for (size_t i = 0; i < n_idx; i++)
+    if (c->n_tri > UINT32_MAX / 3 || c->n_idx > UINT32_MAX)
+        return fct_error_set(FCT_ERR_LIMIT, "%s%stoo many faces (%zu triangles)", nm, sep,
+                             c->n_tri);
+    for (size_t i = 0; i < c->n_idx; i++)
         if (indices[i] >= m->n_vertices) {
             uint32_t f = 0;
-            if (face_sizes) {
+            if (face_sizes && !c->all_tri) {
                 size_t acc = 0;
                 while (f < n_faces && acc + face_sizes[f] <= i) acc += face_sizes[f++];
             } else {
                 f = (uint32_t)(i / 3);
             }
-            rc = fct_error_set(FCT_ERR_INVALID,
-                               "%s%sface %u: vertex index %u out of range (%u vertices)", nm, sep,
-                               f, indices[i], m->n_vertices);
-            goto done;
+            return fct_error_set(FCT_ERR_INVALID,
+                                 "%s%sface %u: vertex index %u out of range (%u vertices)", nm,
+                                 sep, f, indices[i], m->n_vertices);
         }
-    m->face_colors = colors;
-    colors = NULL;
-    m->n_faces = n_faces;
-    if (all_tri) {
-        uint32_t n_bad = 0;
-        for (uint32_t f = 0; f < n_faces; f++) n_bad += !tri_ok(indices + 3 * (size_t)f);
-        if (!n_bad) {
-            /* The common case: the reader's array is the triangle list. */
-            m->triangles = indices;
-            indices = NULL;
-            m->n_triangles = n_faces;
-            goto done;
-        }
-        /* Triangles that repeat a vertex have no edges to share: keep them as
-         * input faces for writing, drop them from the triangulation. */
-        m->face_offsets = fct_malloc_array((size_t)n_faces + 1, sizeof(uint32_t));
-        m->triangles = fct_malloc_array((size_t)(n_faces - n_bad), 3 * sizeof(uint32_t));
-        m->tri_face = fct_malloc_array((size_t)(n_faces - n_bad), sizeof(uint32_t));
-        if (!m->face_offsets || !m->triangles || !m->tri_face) {
-            rc = FCT_ERR_NOMEM;
-            goto done;
-        }
-        uint32_t k = 0;
-        for (uint32_t f = 0; f <= n_faces; f++) m->face_offsets[f] = 3 * f;
-        for (uint32_t f = 0; f < n_faces; f++) {
-            const uint32_t *v = indices + 3 * (size_t)f;
-            if (!tri_ok(v)) continue;
-            memcpy(m->triangles + 3 * (size_t)k, v, 3 * sizeof(uint32_t));
-            m->tri_face[k++] = f;
-        }
-        m->n_triangles = k;
-        m->n_dropped_faces = n_bad;
-        m->face_indices = indices;
-        indices = NULL;
-        goto done;
+    return FCT_OK;
+}
+
+/* All faces triangles: the reader's array is the triangle list, unless
+ * some triangle repeats a vertex.  Takes *indices. */
+static int install_triangles(fct_mesh *m, uint32_t n_faces, uint32_t **indices)
+{
+    uint32_t *idx = *indices;
+    uint32_t n_bad = 0;
+    for (uint32_t f = 0; f < n_faces; f++) n_bad += !tri_ok(idx + 3 * (size_t)f);
+    if (!n_bad) {
+        /* The common case: the reader's array is the triangle list. */
+        m->triangles = idx;
+        *indices = NULL;
+        m->n_triangles = n_faces;
+        return FCT_OK;
     }
-    if (!split) {
-        if (!(m->face_offsets = fct_malloc_array((size_t)n_faces + 1, sizeof(uint32_t)))) {
-            rc = FCT_ERR_NOMEM;
-            goto done;
-        }
-        uint32_t off = 0;
-        for (uint32_t f = 0; f < n_faces; f++) {
-            m->face_offsets[f] = off;
-            off += face_sizes[f];
-        }
-        m->face_offsets[n_faces] = off;
-        m->face_indices = indices; /* n_triangles stays 0 */
-        indices = NULL;
-        goto done;
-    }
+    /* Triangles that repeat a vertex have no edges to share: keep them as
+     * input faces for writing, drop them from the triangulation. */
     m->face_offsets = fct_malloc_array((size_t)n_faces + 1, sizeof(uint32_t));
-    m->triangles = fct_malloc_array(n_tri, 3 * sizeof(uint32_t));
-    m->tri_face = fct_malloc_array(n_tri, sizeof(uint32_t));
-    scratch = malloc(face_scratch_size(max_size));
-    if (!m->face_offsets || !m->triangles || !m->tri_face || !scratch) {
-        rc = fct_error_set(FCT_ERR_NOMEM, "out of memory");
-        goto done;
+    m->triangles = fct_malloc_array((size_t)(n_faces - n_bad), 3 * sizeof(uint32_t));
+    m->tri_face = fct_malloc_array((size_t)(n_faces - n_bad), sizeof(uint32_t));
+    if (!m->face_offsets || !m->triangles || !m->tri_face) return FCT_ERR_NOMEM;
+    uint32_t k = 0;
+    for (uint32_t f = 0; f <= n_faces; f++) m->face_offsets[f] = 3 * f;
+    for (uint32_t f = 0; f < n_faces; f++) {
+        const uint32_t *v = idx + 3 * (size_t)f;
+        if (!tri_ok(v)) continue;
+        memcpy(m->triangles + 3 * (size_t)k, v, 3 * sizeof(uint32_t));
+        m->tri_face[k++] = f;
     }
+    m->n_triangles = k;
+    m->n_dropped_faces = n_bad;
+    m->face_indices = idx;
+    *indices = NULL;
+    return FCT_OK;
+}
+
+/* The faces as they are, not triangulated (n_triangles stays 0).  Takes
+ * *indices. */
+static int install_ngons(fct_mesh *m, uint32_t n_faces, const uint32_t *face_sizes,
+                         uint32_t **indices)
+{
+    if (!(m->face_offsets = fct_malloc_array((size_t)n_faces + 1, sizeof(uint32_t))))
+        return FCT_ERR_NOMEM;
+    uint32_t off = 0;
+    for (uint32_t f = 0; f < n_faces; f++) {
+        m->face_offsets[f] = off;
+        off += face_sizes[f];
+    }
+    m->face_offsets[n_faces] = off;
+    m->face_indices = *indices;
+    *indices = NULL;
+    return FCT_OK;
+}
+
+/* Polygon faces, each split into triangles (triangulate_polygon).  Takes
+ * *indices. */
+static int install_split(fct_mesh *m, uint32_t n_faces, const uint32_t *face_sizes,
+                         uint32_t **indices, const face_counts *c)
+{
+    m->face_offsets = fct_malloc_array((size_t)n_faces + 1, sizeof(uint32_t));
+    m->triangles = fct_malloc_array(c->n_tri, 3 * sizeof(uint32_t));
+    m->tri_face = fct_malloc_array(c->n_tri, sizeof(uint32_t));
+    void *scratch = malloc(face_scratch_size(c->max_size));
+    if (!m->face_offsets || !m->triangles || !m->tri_face || !scratch) {
+        free(scratch);
+        return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    }
+    const uint32_t *idx = *indices;
     uint32_t off = 0, k = 0;
     for (uint32_t f = 0; f < n_faces; f++) {
         uint32_t s = face_sizes[f];
         m->face_offsets[f] = off;
-        uint32_t nt = triangulate_polygon(indices + off, s, m->positions,
-                                          m->triangles + 3 * (size_t)k, scratch);
+        uint32_t nt =
+            triangulate_polygon(idx + off, s, m->positions, m->triangles + 3 * (size_t)k, scratch);
         if (nt == 0) m->n_dropped_faces++;
         for (uint32_t i = 0; i < nt; i++) m->tri_face[k + i] = f;
         k += nt;
@@ -223,10 +232,35 @@ static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint3
     }
     m->face_offsets[n_faces] = off;
     m->n_triangles = k;
-    m->face_indices = indices;
-    indices = NULL;
-done:
+    m->face_indices = *indices;
+    *indices = NULL;
     free(scratch);
+    return FCT_OK;
+}
+
+/* fcti_mesh_take_faces and, with split 0, fcti_mesh_take_ngons. */
+static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint32_t *indices,
+                      uint8_t *colors, const char *name, int split)
+{
+    const char *nm = name ? name : "";
+    const char *sep = name ? ": " : "";
+    face_counts c;
+    int rc = count_faces(&c, m, n_faces, face_sizes, indices, nm, sep);
+    if (rc) goto done;
+    if (c.all_tri) {
+        free(face_sizes);
+        face_sizes = NULL;
+    }
+    m->face_colors = colors;
+    colors = NULL;
+    m->n_faces = n_faces;
+    if (c.all_tri)
+        rc = install_triangles(m, n_faces, &indices);
+    else if (!split)
+        rc = install_ngons(m, n_faces, face_sizes, &indices);
+    else
+        rc = install_split(m, n_faces, face_sizes, &indices, &c);
+done:
     free(face_sizes);
     free(indices);
     free(colors);

@@ -196,7 +196,10 @@ typedef struct grow_state {
  * the loop only tests normals and the sums are taken afterwards in the same
  * (queue) order, so the results are bit for bit those of summing inline.
  * The split halves the live state of the hot loop (the sums no longer
- * spill to the stack). */
+ * spill to the stack).
+ * It is long on purpose: it is the polygonization's hot loop (every
+ * triangle is queued, tested and summed here), kept in one body so the
+ * queue, the region's state and the angle test stay in registers. */
 static inline __attribute__((always_inline)) int
 grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr, double dmax,
      grow_state *st)

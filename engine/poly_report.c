@@ -14,6 +14,7 @@
 #include "poly_internal.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Lower median and extremes of the region sizes by a counting pass: sizes
@@ -45,6 +46,89 @@ static int region_stats(const fct_polygonization *p, fct_poly_report *rep)
     return FCT_OK;
 }
 
+/* Input vertices used by a triangle (eq. 2's v_i) into rep->v_in. */
+static int used_vertices(fct_poly_report *rep, const fct_mesh *m)
+{
+    uint8_t *used = fct_calloc_array(m->n_vertices, 1);
+    if (!used) return FCT_ERR_NOMEM;
+    for (size_t h = 0; h < 3 * (size_t)m->n_triangles; h++) used[m->triangles[h]] = 1;
+    uint32_t vi = 0;
+    for (uint32_t v = 0; v < m->n_vertices; v++) vi += used[v];
+    free(used);
+    rep->v_in = vi;
+    return FCT_OK;
+}
+
+/* Area and volume in and out and their changes (see the top of the file),
+ * and compression (eq. 2) with the options' byte sizes. */
+static void measures(fct_poly_report *rep, const fct_polygonization *p)
+{
+    const fct_poly_opts *o = &p->opts;
+    double ain = p->area_in, vin = p->volume_in;
+    double aout = 0.0, vout = 0.0;
+    for (uint32_t r = 0; r < p->n_regions; r++) {
+        const double *va = p->poly_vecarea + 3 * (size_t)r, *c = p->poly_center + 3 * (size_t)r;
+        aout += p->poly_area[r];
+        vout += (va[0] * c[0] + va[1] * c[1] + va[2] * c[2]) / 3.0;
+    }
+    rep->area_in = ain;
+    rep->area_out = aout;
+    rep->dA_pct = ain != 0 ? 100.0 * (aout - ain) / ain : NAN;
+    if (p->input_closed) {
+        rep->volume_in = vin;
+        rep->volume_out = vout;
+        rep->dV_pct = vin != 0 ? 100.0 * (vout - vin) / vin : NAN;
+    } else {
+        rep->volume_in = rep->volume_out = rep->dV_pct = NAN;
+    }
+    double fb = o->float_bytes, ib = o->int_bytes;
+    double den = (double)rep->v_in * 3 * fb + (double)p->n_triangles * 3 * ib;
+    rep->compression = den > 0 ? ((double)p->n_vout * 3 * fb + (double)p->polygon_space * ib) / den
+                               : NAN;
+}
+
+/* Largest and mean distance of the loop vertices from their region's plane. */
+static void plane_distances(fct_poly_report *rep, const fct_polygonization *p)
+{
+    double dmax = 0.0, dsum = 0.0;
+    for (uint32_t r = 0; r < p->n_regions; r++) {
+        const double *pl = p->plane + 4 * (size_t)r;
+        uint32_t a = p->loop_offsets[p->region_loops[r]];
+        uint32_t b = p->loop_offsets[p->region_loops[r + 1]];
+        for (uint32_t i = a; i < b; i++) {
+            const double *x = p->vertices + 3 * (size_t)p->loop_verts[i];
+            double d = fabs(pl[0] * x[0] + pl[1] * x[1] + pl[2] * x[2] + pl[3]);
+            if (d > dmax) dmax = d;
+            dsum += d;
+        }
+    }
+    rep->plane_dist_max = dmax;
+    rep->plane_dist_mean = p->polygon_space ? dsum / p->polygon_space : 0.0;
+}
+
+/* P_s and #v counting each polygon's outer loop only, as the paper walks
+ * one loop per polygon from its anchor edge. */
+static int outer_loops(fct_poly_report *rep, const fct_polygonization *p)
+{
+    uint8_t *on = fct_calloc_array(p->n_vout, 1);
+    if (!on) return FCT_ERR_NOMEM;
+    uint32_t ps = 0, nv = 0;
+    for (uint32_t r = 0; r < p->n_regions; r++) {
+        uint32_t l0 = p->region_loops[r];
+        if (p->region_loops[r + 1] == l0) continue;
+        for (uint32_t i = p->loop_offsets[l0]; i < p->loop_offsets[l0 + 1]; i++) {
+            uint32_t v = p->loop_verts[i];
+            nv += !on[v];
+            on[v] = 1;
+            ps++;
+        }
+    }
+    free(on);
+    rep->polygon_space_outer = ps;
+    rep->v_out_outer = nv;
+    return FCT_OK;
+}
+
 int fct_poly_report_get(fct_poly_report *rep, const fct_polygonization *p)
 {
     if (!rep) return fct_error_set(FCT_ERR_INVALID, "report: no output struct");
@@ -68,72 +152,10 @@ int fct_poly_report_get(fct_poly_report *rep, const fct_polygonization *p)
     rep->smooth_normals = o->smooth_normals;
     rep->lsq_weight = o->lsq_weight;
     rep->dist = p->dist_abs;
-
-    double ain = p->area_in, vin = p->volume_in;
-    {
-        /* Input vertices used by a triangle (eq. 2's v_i). */
-        const fct_mesh *m = p->mesh;
-        uint8_t *used = fct_calloc_array(m->n_vertices, 1);
-        if (!used) return FCT_ERR_NOMEM;
-        for (size_t h = 0; h < 3 * (size_t)m->n_triangles; h++) used[m->triangles[h]] = 1;
-        uint32_t vi = 0;
-        for (uint32_t v = 0; v < m->n_vertices; v++) vi += used[v];
-        free(used);
-        rep->v_in = vi;
-    }
-    double aout = 0.0, vout = 0.0;
-    for (uint32_t r = 0; r < p->n_regions; r++) {
-        const double *va = p->poly_vecarea + 3 * (size_t)r, *c = p->poly_center + 3 * (size_t)r;
-        aout += p->poly_area[r];
-        vout += (va[0] * c[0] + va[1] * c[1] + va[2] * c[2]) / 3.0;
-    }
-    rep->area_in = ain;
-    rep->area_out = aout;
-    rep->dA_pct = ain != 0 ? 100.0 * (aout - ain) / ain : NAN;
-    if (p->input_closed) {
-        rep->volume_in = vin;
-        rep->volume_out = vout;
-        rep->dV_pct = vin != 0 ? 100.0 * (vout - vin) / vin : NAN;
-    } else {
-        rep->volume_in = rep->volume_out = rep->dV_pct = NAN;
-    }
-    double fb = o->float_bytes, ib = o->int_bytes;
-    double den = (double)rep->v_in * 3 * fb + (double)p->n_triangles * 3 * ib;
-    rep->compression = den > 0 ? ((double)p->n_vout * 3 * fb + (double)p->polygon_space * ib) / den
-                               : NAN;
-
-    double dmax = 0.0, dsum = 0.0;
-    for (uint32_t r = 0; r < p->n_regions; r++) {
-        const double *pl = p->plane + 4 * (size_t)r;
-        uint32_t a = p->loop_offsets[p->region_loops[r]];
-        uint32_t b = p->loop_offsets[p->region_loops[r + 1]];
-        for (uint32_t i = a; i < b; i++) {
-            const double *x = p->vertices + 3 * (size_t)p->loop_verts[i];
-            double d = fabs(pl[0] * x[0] + pl[1] * x[1] + pl[2] * x[2] + pl[3]);
-            if (d > dmax) dmax = d;
-            dsum += d;
-        }
-    }
-    rep->plane_dist_max = dmax;
-    rep->plane_dist_mean = p->polygon_space ? dsum / p->polygon_space : 0.0;
-    {
-        uint8_t *on = fct_calloc_array(p->n_vout, 1);
-        if (!on) return FCT_ERR_NOMEM;
-        uint32_t ps = 0, nv = 0;
-        for (uint32_t r = 0; r < p->n_regions; r++) {
-            uint32_t l0 = p->region_loops[r];
-            if (p->region_loops[r + 1] == l0) continue;
-            for (uint32_t i = p->loop_offsets[l0]; i < p->loop_offsets[l0 + 1]; i++) {
-                uint32_t v = p->loop_verts[i];
-                nv += !on[v];
-                on[v] = 1;
-                ps++;
-            }
-        }
-        free(on);
-        rep->polygon_space_outer = ps;
-        rep->v_out_outer = nv;
-    }
+    if (used_vertices(rep, p->mesh)) return FCT_ERR_NOMEM;
+    measures(rep, p);
+    plane_distances(rep, p);
+    if (outer_loops(rep, p)) return FCT_ERR_NOMEM;
     rep->t_grow = p->t_grow;
     rep->t_boundary = p->t_boundary;
     rep->t_fit = p->t_fit;

@@ -22,8 +22,76 @@ static int chosen(uint32_t kind_mask, fct_desc_kind k)
     return !kind_mask || (kind_mask >> k & 1u);
 }
 
+/* Every polygonization of the levels, its report and its signature
+ * (levels[l]); each polygonization freed as soon as it is reported when
+ * free_poly is set (no chosen kind reads them). */
+static int make_levels(fct_pipeline_model *m, const char *name, const fct_desc_params *params,
+                       int free_poly)
+{
+    int st;
+    m->n_levels = params->n_eps;
+    for (uint32_t l = 0; l < params->n_eps; l++) {
+        fct_poly_opts o;
+        fct_poly_opts_default(&o);
+        o.eps = params->eps[l];
+        if ((st = fct_poly_new(&m->poly[l], m->mesh, m->he, &o))) return fct_error_prefix(st, name);
+        fct_db_level *lv = &m->levels[l];
+        if ((st = fct_poly_report_get(&lv->report, m->poly[l]))) return fct_error_prefix(st, name);
+        uint32_t n = fct_desc_signature(NULL, 0, m->poly[l]);
+        m->sig[l] = malloc((n ? n : 1) * sizeof *m->sig[l]);
+        if (!m->sig[l]) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+        lv->n_polygons = fct_desc_signature(m->sig[l], n, m->poly[l]);
+        lv->polygons = m->sig[l];
+        if (n && !lv->n_polygons) return fct_error_prefix(FCT_ERR_NOMEM, name); /* not "none" */
+        if (free_poly) {
+            fct_poly_free(m->poly[l]);
+            m->poly[l] = NULL;
+        }
+    }
+    return 0;
+}
+
+/* The vector of every chosen kind, from what is left of the analysis. */
+static int make_vectors(fct_pipeline_model *m, const char *name, const fct_desc_params *params,
+                        uint32_t kind_mask, int free_poly)
+{
+    fct_desc_kind kinds[FCT_PIPELINE_MAX_KINDS];
+    uint32_t nk = fct_pipeline_kinds(kinds, FCT_PIPELINE_MAX_KINDS);
+    uint32_t total = 0;
+    for (uint32_t i = 0; i < nk; i++)
+        if (chosen(kind_mask, kinds[i])) total += fct_desc_dim(kinds[i], params);
+    m->vector_data = malloc((total ? total : 1) * sizeof(float));
+    if (!m->vector_data) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
+    fct_desc_input in = {m->mesh, m->he, free_poly ? 0 : m->n_levels,
+                         free_poly ? NULL : (const fct_polygonization *const *)m->poly};
+    uint32_t off = 0;
+    for (uint32_t i = 0; i < nk; i++) {
+        if (!chosen(kind_mask, kinds[i])) continue;
+        uint32_t dim = fct_desc_dim(kinds[i], params);
+        const fct_db_vector *vp = fct_pipeline_vector(m, FCT_DESC_POLY);
+        const fct_db_vector *vd = fct_pipeline_vector(m, FCT_DESC_D2);
+        if (kinds[i] == FCT_DESC_COMBO && vp && vd && vp->dim + vd->dim == dim) {
+            /* combo is the poly vector followed by the D2 vector times
+             * d2_weight (facet_descriptor.h): assemble it rather than
+             * polygonize and sample again (a third of index time).
+             * tests/test_pipeline.c checks it equals fct_desc_compute. */
+            float *o = m->vector_data + off;
+            memcpy(o, vp->data, vp->dim * sizeof *o);
+            for (uint32_t j = 0; j < vd->dim; j++)
+                o[vp->dim + j] = (float)(vd->data[j] * params->d2_weight);
+        } else {
+            int r = fct_desc_compute(m->vector_data + off, dim, kinds[i], params, &in);
+            if (r < 0) return fct_error_prefix(r, name);
+        }
+        m->vectors[m->n_vectors++] =
+            (fct_db_vector){kinds[i], fct_desc_version(kinds[i]), dim, m->vector_data + off};
+        off += dim;
+    }
+    return 0;
+}
+
 int fct_pipeline_analyse(fct_pipeline_model *m, const char *name, void *data, size_t size,
-                     const fct_desc_params *params, uint32_t kind_mask, int keep_poly)
+                         const fct_desc_params *params, uint32_t kind_mask, int keep_poly)
 {
     memset(m, 0, sizeof *m);
     double t0 = fct_time_now();
@@ -47,25 +115,7 @@ int fct_pipeline_analyse(fct_pipeline_model *m, const char *name, void *data, si
     fct_mesh_area_volume(&m->area, &m->volume, m->mesh);
     double t1 = fct_time_now();
     m->t_read = t1 - t0;
-    m->n_levels = params->n_eps;
-    for (uint32_t l = 0; l < params->n_eps; l++) {
-        fct_poly_opts o;
-        fct_poly_opts_default(&o);
-        o.eps = params->eps[l];
-        if ((st = fct_poly_new(&m->poly[l], m->mesh, m->he, &o))) return fct_error_prefix(st, name);
-        fct_db_level *lv = &m->levels[l];
-        if ((st = fct_poly_report_get(&lv->report, m->poly[l]))) return fct_error_prefix(st, name);
-        uint32_t n = fct_desc_signature(NULL, 0, m->poly[l]);
-        m->sig[l] = malloc((n ? n : 1) * sizeof *m->sig[l]);
-        if (!m->sig[l]) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
-        lv->n_polygons = fct_desc_signature(m->sig[l], n, m->poly[l]);
-        lv->polygons = m->sig[l];
-        if (n && !lv->n_polygons) return fct_error_prefix(FCT_ERR_NOMEM, name); /* not "none" */
-        if (free_poly) {
-            fct_poly_free(m->poly[l]);
-            m->poly[l] = NULL;
-        }
-    }
+    if ((st = make_levels(m, name, params, free_poly))) return st;
     /* The input volume is meaningful only for a closed mesh: the report
      * knows (NAN otherwise). */
     if (m->n_levels) m->volume = m->levels[0].report.volume_in;
@@ -75,37 +125,7 @@ int fct_pipeline_analyse(fct_pipeline_model *m, const char *name, void *data, si
     }
     double t2 = fct_time_now();
     m->t_poly = t2 - t1;
-
-    uint32_t total = 0;
-    for (uint32_t i = 0; i < nk; i++)
-        if (chosen(kind_mask, kinds[i])) total += fct_desc_dim(kinds[i], params);
-    m->vector_data = malloc((total ? total : 1) * sizeof(float));
-    if (!m->vector_data) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
-    fct_desc_input in = {m->mesh, m->he, free_poly ? 0 : m->n_levels,
-                         free_poly ? NULL : (const fct_polygonization *const *)m->poly};
-    uint32_t off = 0;
-    for (uint32_t i = 0; i < nk; i++) {
-        if (!chosen(kind_mask, kinds[i])) continue;
-        uint32_t dim = fct_desc_dim(kinds[i], params);
-        const fct_db_vector *vp = fct_pipeline_vector(m, FCT_DESC_POLY);
-        const fct_db_vector *vd = fct_pipeline_vector(m, FCT_DESC_D2);
-        if (kinds[i] == FCT_DESC_COMBO && vp && vd && vp->dim + vd->dim == dim) {
-            /* combo is the poly vector followed by the D2 vector times
-             * d2_weight (facet_descriptor.h): assemble it rather than
-             * polygonize and sample again (a third of index time).
-             * tests/test_db_pipeline.c checks it equals fct_desc_compute. */
-            float *o = m->vector_data + off;
-            memcpy(o, vp->data, vp->dim * sizeof *o);
-            for (uint32_t j = 0; j < vd->dim; j++)
-                o[vp->dim + j] = (float)(vd->data[j] * params->d2_weight);
-        } else {
-            int r = fct_desc_compute(m->vector_data + off, dim, kinds[i], params, &in);
-            if (r < 0) return fct_error_prefix(r, name);
-        }
-        m->vectors[m->n_vectors++] =
-            (fct_db_vector){kinds[i], fct_desc_version(kinds[i]), dim, m->vector_data + off};
-        off += dim;
-    }
+    if ((st = make_vectors(m, name, params, kind_mask, free_poly))) return st;
     m->t_desc = fct_time_now() - t2;
     if (!keep_poly)
         for (uint32_t l = 0; l < m->n_levels; l++) {

@@ -65,15 +65,27 @@ static void marker(FILE *fp, int shape, double x, double y, const char *col)
     }
 }
 
-/* Draw one panel with its top-left corner at (ox, oy). */
-static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, double W,
-                      double H)
+/* A panel's axes and plot area: data (x, y) maps to (mapx, mapy). */
+typedef struct frame {
+    const fct_plot_panel *p;
+    axis ax, ay;
+    double L, R, T, B; /* plot area inside the panel */
+    double sx, sy;     /* units per data unit */
+} frame;
+
+static double mapx(const frame *f, double x)
+{
+    return f->p->x_reverse ? f->R - (x - f->ax.lo) * f->sx : f->L + (x - f->ax.lo) * f->sx;
+}
+static double mapy(const frame *f, double y) { return f->B - (y - f->ay.lo) * f->sy; }
+
+/* Axes fitted to the finite points of panel p (0..1 when none), the plot
+ * area of a W x H panel at (ox, oy). */
+static void frame_fit(frame *f, const fct_plot_panel *p, double ox, double oy, double W, double H)
 {
     double xlo = DBL_MAX, xhi = -DBL_MAX, ylo = DBL_MAX, yhi = -DBL_MAX;
-    int named = 0;
     for (uint32_t s = 0; s < p->n_series; s++) {
         const fct_plot_series *se = &p->series[s];
-        if (se->name) named = 1;
         for (uint32_t i = 0; i < se->n; i++) {
             double x = se->x[i], y = se->y[i];
             if (!isfinite(x) || !isfinite(y)) continue;
@@ -82,15 +94,20 @@ static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, d
     }
     if (xlo > xhi) xlo = 0, xhi = 1, ylo = 0, yhi = 1;
     if (p->y_from_zero) ylo = fmin(ylo, 0), yhi = fmax(yhi, 0);
-    axis ax, ay;
-    axis_fit(&ax, xlo, xhi);
-    axis_fit(&ay, ylo, yhi);
-    /* Plot area inside the panel. */
-    double L = ox + 62, R = ox + W - 22, T = oy + (p->title ? 34 : 14), B = oy + H - 46;
-    double sx = (R - L) / (ax.hi - ax.lo), sy = (B - T) / (ay.hi - ay.lo);
-#define MAPX(x) (p->x_reverse ? R - ((x) - ax.lo) * sx : L + ((x) - ax.lo) * sx)
-#define MAPY(y) (B - ((y) - ay.lo) * sy)
-    fputs("<g>\n", fp);
+    f->p = p;
+    axis_fit(&f->ax, xlo, xhi);
+    axis_fit(&f->ay, ylo, yhi);
+    f->L = ox + 62, f->R = ox + W - 22, f->T = oy + (p->title ? 34 : 14), f->B = oy + H - 46;
+    f->sx = (f->R - f->L) / (f->ax.hi - f->ax.lo), f->sy = (f->B - f->T) / (f->ay.hi - f->ay.lo);
+}
+
+/* The title, the plot area, grid lines, ticks with their values and the
+ * axis labels. */
+static void draw_axes(FILE *fp, const frame *f, double ox, double oy)
+{
+    const fct_plot_panel *p = f->p;
+    const axis ax = f->ax, ay = f->ay;
+    const double L = f->L, R = f->R, T = f->T, B = f->B;
     if (p->title) svg_text(fp, (L + R) / 2, oy + 22, "middle", 14, "font-weight=\"bold\"", p->title);
     fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fbfbfd\" "
                 "stroke=\"#333\" stroke-width=\"1\"/>\n",
@@ -98,7 +115,7 @@ static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, d
     char buf[64];
     int nx = (int)floor((ax.hi - ax.lo) / ax.step + 0.5), ny = (int)floor((ay.hi - ay.lo) / ay.step + 0.5);
     for (int i = 0; i <= nx; i++) {
-        double x = ax.lo + i * ax.step, X = MAPX(x);
+        double x = ax.lo + i * ax.step, X = mapx(f, x);
         if (i > 0 && i < nx)
             fprintf(fp, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#dde\"/>\n",
                     X, T, X, B);
@@ -108,7 +125,7 @@ static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, d
         svg_text(fp, X, B + 18, "middle", 11, NULL, buf);
     }
     for (int i = 0; i <= ny; i++) {
-        double y = ay.lo + i * ay.step, Y = MAPY(y);
+        double y = ay.lo + i * ay.step, Y = mapy(f, y);
         if (i > 0 && i < ny)
             fprintf(fp, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#dde\"/>\n",
                     L, Y, R, Y);
@@ -123,6 +140,12 @@ static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, d
         snprintf(tr, sizeof tr, "transform=\"rotate(-90 %.1f %.1f)\"", ox + 14, (T + B) / 2);
         svg_text(fp, ox + 14, (T + B) / 2, "middle", 12, tr, p->ylabel);
     }
+}
+
+/* Each series as a polyline (broken at non-finite points) with markers. */
+static void draw_series(FILE *fp, const frame *f)
+{
+    const fct_plot_panel *p = f->p;
     for (uint32_t s = 0; s < p->n_series; s++) {
         const fct_plot_series *se = &p->series[s];
         const char *col = palette[s % N_PALETTE];
@@ -138,63 +161,85 @@ static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, d
                 fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\" "
                             "stroke-linejoin=\"round\" points=\"",
                         col);
-            fprintf(fp, "%s%.1f,%.1f", open ? " " : "", MAPX(x), MAPY(y));
+            fprintf(fp, "%s%.1f,%.1f", open ? " " : "", mapx(f, x), mapy(f, y));
             open = 1;
         }
         if (open) fputs("\"/>\n", fp);
         for (uint32_t i = 0; i < se->n; i++)
             if (isfinite(se->x[i]) && isfinite(se->y[i]))
-                marker(fp, (int)s, MAPX(se->x[i]), MAPY(se->y[i]), col);
+                marker(fp, (int)s, mapx(f, se->x[i]), mapy(f, se->y[i]), col);
     }
-    if (named) {
-        /* Legend box in the top-right corner of the plot area. */
-        size_t longest = 1;
-        for (uint32_t s = 0; s < p->n_series; s++)
-            if (p->series[s].name && strlen(p->series[s].name) > longest)
-                longest = strlen(p->series[s].name);
-        double lw = 34 + 6.5 * (double)longest, lh = 8 + 18.0 * p->n_series;
-        /* The corner of the plot area where the lines pass least. */
-        double best_x = R - lw - 8, best_y = T + 8;
-        long best = -1;
-        for (int corner = 0; corner < 4; corner++) {
-            double cx = corner % 2 ? L + 8 : R - lw - 8, cy = corner < 2 ? T + 8 : B - lh - 8;
-            long hits = 0;
-            for (uint32_t s = 0; s < p->n_series; s++) {
-                const fct_plot_series *se = &p->series[s];
-                for (uint32_t i = 0; i < se->n; i++) {
-                    uint32_t j = i + 1 < se->n ? i + 1 : i;
-                    if (!isfinite(se->x[i]) || !isfinite(se->y[i]) || !isfinite(se->x[j]) ||
-                        !isfinite(se->y[j]))
-                        j = i;
-                    if (!isfinite(se->x[i]) || !isfinite(se->y[i])) continue;
-                    for (int k = 0; k <= 16; k++) {
-                        double t = k / 16.0;
-                        double X = MAPX(se->x[i] + t * (se->x[j] - se->x[i]));
-                        double Y = MAPY(se->y[i] + t * (se->y[j] - se->y[i]));
-                        if (X >= cx - 4 && X <= cx + lw + 4 && Y >= cy - 4 && Y <= cy + lh + 4)
-                            hits++;
-                    }
-                }
+}
+
+/* Samples of the lines inside a legend box lw x lh at (cx, cy). */
+static long legend_hits(const frame *f, double cx, double cy, double lw, double lh)
+{
+    const fct_plot_panel *p = f->p;
+    long hits = 0;
+    for (uint32_t s = 0; s < p->n_series; s++) {
+        const fct_plot_series *se = &p->series[s];
+        for (uint32_t i = 0; i < se->n; i++) {
+            uint32_t j = i + 1 < se->n ? i + 1 : i;
+            if (!isfinite(se->x[i]) || !isfinite(se->y[i]) || !isfinite(se->x[j]) ||
+                !isfinite(se->y[j]))
+                j = i;
+            if (!isfinite(se->x[i]) || !isfinite(se->y[i])) continue;
+            for (int k = 0; k <= 16; k++) {
+                double t = k / 16.0;
+                double X = mapx(f, se->x[i] + t * (se->x[j] - se->x[i]));
+                double Y = mapy(f, se->y[i] + t * (se->y[j] - se->y[i]));
+                if (X >= cx - 4 && X <= cx + lw + 4 && Y >= cy - 4 && Y <= cy + lh + 4) hits++;
             }
-            if (best < 0 || hits < best) best = hits, best_x = cx, best_y = cy;
-        }
-        double lx = best_x, ly = best_y;
-        fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fff\" "
-                    "fill-opacity=\"0.9\" stroke=\"#999\"/>\n",
-                lx, ly, lw, lh);
-        for (uint32_t s = 0; s < p->n_series; s++) {
-            const char *col = palette[s % N_PALETTE];
-            double y = ly + 16 + 18.0 * s;
-            fprintf(fp, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
-                        "stroke-width=\"2\"/>\n",
-                    lx + 6, y - 4, lx + 26, y - 4, col);
-            marker(fp, (int)s, lx + 16, y - 4, col);
-            svg_text(fp, lx + 30, y, "start", 11, NULL, p->series[s].name ? p->series[s].name : "");
         }
     }
+    return hits;
+}
+
+/* The legend, in the corner of the plot area where the lines pass least. */
+static void draw_legend(FILE *fp, const frame *f)
+{
+    const fct_plot_panel *p = f->p;
+    size_t longest = 1;
+    for (uint32_t s = 0; s < p->n_series; s++)
+        if (p->series[s].name && strlen(p->series[s].name) > longest)
+            longest = strlen(p->series[s].name);
+    double lw = 34 + 6.5 * (double)longest, lh = 8 + 18.0 * p->n_series;
+    double best_x = f->R - lw - 8, best_y = f->T + 8;
+    long best = -1;
+    for (int corner = 0; corner < 4; corner++) {
+        double cx = corner % 2 ? f->L + 8 : f->R - lw - 8, cy = corner < 2 ? f->T + 8 : f->B - lh - 8;
+        long hits = legend_hits(f, cx, cy, lw, lh);
+        if (best < 0 || hits < best) best = hits, best_x = cx, best_y = cy;
+    }
+    double lx = best_x, ly = best_y;
+    fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fff\" "
+                "fill-opacity=\"0.9\" stroke=\"#999\"/>\n",
+            lx, ly, lw, lh);
+    for (uint32_t s = 0; s < p->n_series; s++) {
+        const char *col = palette[s % N_PALETTE];
+        double y = ly + 16 + 18.0 * s;
+        fprintf(fp, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                    "stroke-width=\"2\"/>\n",
+                lx + 6, y - 4, lx + 26, y - 4, col);
+        marker(fp, (int)s, lx + 16, y - 4, col);
+        svg_text(fp, lx + 30, y, "start", 11, NULL, p->series[s].name ? p->series[s].name : "");
+    }
+}
+
+/* Draw one panel with its top-left corner at (ox, oy). */
+static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, double W,
+                      double H)
+{
+    frame f;
+    frame_fit(&f, p, ox, oy, W, H);
+    int named = 0;
+    for (uint32_t s = 0; s < p->n_series; s++)
+        if (p->series[s].name) named = 1;
+    fputs("<g>\n", fp);
+    draw_axes(fp, &f, ox, oy);
+    draw_series(fp, &f);
+    if (named) draw_legend(fp, &f);
     fputs("</g>\n", fp);
-#undef MAPX
-#undef MAPY
 }
 
 int fct_plot_svg(FILE *fp, const char *title, const fct_plot_panel *panels, uint32_t n_panels,

@@ -179,6 +179,10 @@ static inline float max3f(float a, float b, float c)
     return m > c ? m : c;
 }
 
+/* Fill triangle abc (canvas pixels and depth) in `col` where it is nearer
+ * than the z-buffer.  Long on purpose: it is the rasterizer's hot loop (every
+ * covered sample goes through it), with the edge functions and the depth
+ * stepped incrementally in locals. */
 static void fill_triangle(canvas *cv, const float *a, const float *b, const float *c,
                           const uint8_t col[3])
 {
@@ -309,38 +313,46 @@ typedef struct line_set {
     int face_outlines;      /* outlines of m's input faces */
 } line_set;
 
-/* Render m into the viewport [vx, vx + vw) x [0, img->height) of img. */
-static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh *m,
-                       const tri_paint *paint, const line_set *lines, const fct_render_opts *o)
+/* A canvas of vw x height pixels at ss x ss samples each, cleared to the
+ * background, with room for m's projected vertices.  ss is lowered to keep
+ * the canvas under 64 M samples (about 450 MB): large pictures get less
+ * supersampling rather than an allocation failure. */
+static int canvas_new(canvas *cv, int *ss, uint32_t vw, uint32_t height, const fct_mesh *m,
+                      const uint8_t background[3])
 {
-    int ss = o->supersample < 1 ? 1 : o->supersample > 4 ? 4 : o->supersample;
-    /* Keep the canvas under 64 M samples (about 450 MB): large pictures get
-     * less supersampling rather than an allocation failure. */
-    while (ss > 1 && (uint64_t)vw * img->height * (uint64_t)(ss * ss) > (1u << 26)) ss--;
-    canvas cv = {(int)vw * ss, (int)img->height * ss, NULL, NULL, NULL};
-    size_t npx = (size_t)cv.w * cv.h;
-    cv.z = malloc(npx * sizeof *cv.z);
-    cv.rgb = malloc(3 * npx);
-    cv.px = malloc(3 * (size_t)(m->n_vertices ? m->n_vertices : 1) * sizeof *cv.px);
-    if (!cv.z || !cv.rgb || !cv.px) {
-        free(cv.z);
-        free(cv.rgb);
-        free(cv.px);
-        return fct_error_set(FCT_ERR_NOMEM, "out of memory for a %dx%d canvas", cv.w, cv.h);
+    while (*ss > 1 && (uint64_t)vw * height * (uint64_t)(*ss * *ss) > (1u << 26)) (*ss)--;
+    *cv = (canvas){(int)vw * *ss, (int)height * *ss, NULL, NULL, NULL};
+    size_t npx = (size_t)cv->w * cv->h;
+    cv->z = malloc(npx * sizeof *cv->z);
+    cv->rgb = malloc(3 * npx);
+    cv->px = malloc(3 * (size_t)(m->n_vertices ? m->n_vertices : 1) * sizeof *cv->px);
+    if (!cv->z || !cv->rgb || !cv->px) {
+        free(cv->z);
+        free(cv->rgb);
+        free(cv->px);
+        return fct_error_set(FCT_ERR_NOMEM, "out of memory for a %dx%d canvas", cv->w, cv->h);
     }
-    for (size_t i = 0; i < npx; i++) cv.z[i] = -FLT_MAX;
-    for (int x = 0; x < cv.w; x++) memcpy(cv.rgb + 3 * (size_t)x, o->background, 3);
-    for (int y = 1; y < cv.h; y++) memcpy(cv.rgb + 3 * (size_t)y * cv.w, cv.rgb, 3 * (size_t)cv.w);
+    for (size_t i = 0; i < npx; i++) cv->z[i] = -FLT_MAX;
+    for (int x = 0; x < cv->w; x++) memcpy(cv->rgb + 3 * (size_t)x, background, 3);
+    for (int y = 1; y < cv->h; y++)
+        memcpy(cv->rgb + 3 * (size_t)y * cv->w, cv->rgb, 3 * (size_t)cv->w);
+    return FCT_OK;
+}
 
+/* Project m's vertices with a camera fitted to the canvas and fill every
+ * triangle in its paint, flat-shaded. */
+static void fill_mesh(canvas *cv, const fct_mesh *m, const tri_paint *paint,
+                      const fct_render_opts *o)
+{
     fcti_camera cam;
-    fcti_camera_fit(&cam, o->view, m, cv.w, cv.h, o->margin);
+    fcti_camera_fit(&cam, o->view, m, cv->w, cv->h, o->margin);
     fcti_camera_light(&cam, o->light);
     for (uint32_t i = 0; i < m->n_vertices; i++) {
         double q[3];
         fcti_project(q, &cam, m->positions + 3 * (size_t)i);
-        cv.px[3 * (size_t)i] = (float)q[0];
-        cv.px[3 * (size_t)i + 1] = (float)q[1];
-        cv.px[3 * (size_t)i + 2] = (float)q[2];
+        cv->px[3 * (size_t)i] = (float)q[0];
+        cv->px[3 * (size_t)i + 1] = (float)q[1];
+        cv->px[3 * (size_t)i + 2] = (float)q[2];
     }
     for (uint32_t t = 0; t < m->n_triangles; t++) {
         const uint32_t *tv = m->triangles + 3 * (size_t)t;
@@ -353,51 +365,64 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
         fcti_tri_normal(n, m, t);
         uint8_t col[3];
         fcti_scale_rgb(col, base, fcti_shade(&cam, n, o->ambient));
-        fill_triangle(&cv, cv.px + 3 * (size_t)tv[0], cv.px + 3 * (size_t)tv[1],
-                      cv.px + 3 * (size_t)tv[2], col);
+        fill_triangle(cv, cv->px + 3 * (size_t)tv[0], cv->px + 3 * (size_t)tv[1],
+                      cv->px + 3 * (size_t)tv[2], col);
     }
+}
+
+/* The half-width of the lines in canvas samples: the asked width, thinned
+ * where polygons are small so a dense polygonization is not drawn black (at
+ * most a sixth of a typical polygon's width: its share of the covered
+ * pixels, about half the polygons facing the viewer; no thinner than 0.35
+ * pixels), and none under ~2.5 pixels across (lines would only darken the
+ * picture; the colours show the polygons). */
+static float line_half_width(const canvas *cv, int ss, const fct_mesh *m, const line_set *lines,
+                             const fct_render_opts *o)
+{
     float hw = (float)(0.5 * o->line_width * ss);
-    if (lines && hw > 0) {
-        /* Thin the lines where polygons are small, so a dense polygonization
-         * is not drawn black: at most a sixth of a typical polygon's width
-         * (its share of the covered pixels; about half the polygons face
-         * the viewer), but no thinner than 0.35 pixels. */
-        size_t covered = 0;
-        for (size_t i = 0; i < npx; i++) covered += cv.z[i] > -FLT_MAX;
-        uint32_t items = lines->v ? lines->v->n_regions : m->n_faces;
-        double per = (double)covered / ((double)ss * ss) / (items > 2 ? items / 2.0 : 1.0);
-        double lw = sqrt(per) / 6;
-        if (lw < 0.35) lw = 0.35;
-        if (lw < o->line_width) hw = (float)(0.5 * lw * ss);
-        /* Polygons under ~2.5 pixels across: lines would only darken the
-         * picture; their colours show them. */
-        if (per < 6.25) hw = 0;
-    }
-    if (lines && hw > 0) {
-        float bias = 2.0f * hw + 2.0f * (float)ss;
-        if (lines->v) {
-            const fct_poly_view *v = lines->v;
-            for (uint32_t l = 0; l < v->n_loops; l++) {
-                uint32_t b = v->loop_offsets[l], e = v->loop_offsets[l + 1];
-                for (uint32_t i = b; i < e; i++) {
-                    uint32_t a = v->vertex_source[v->loop_verts[i]];
-                    uint32_t c = v->vertex_source[v->loop_verts[i + 1 < e ? i + 1 : b]];
-                    draw_segment(&cv, cv.px + 3 * (size_t)a, cv.px + 3 * (size_t)c, hw, bias,
-                                 o->line_color);
-                }
-            }
-        } else if (lines->face_outlines) {
-            for (uint32_t f = 0; f < m->n_faces; f++) {
-                uint32_t k = fct_mesh_face_size(m, f);
-                const uint32_t *fv = fct_mesh_face_verts(m, f);
-                if (!m->face_offsets && f >= m->n_triangles) break;
-                for (uint32_t i = 0; i < k; i++)
-                    draw_segment(&cv, cv.px + 3 * (size_t)fv[i],
-                                 cv.px + 3 * (size_t)fv[(i + 1) % k], hw, bias, o->line_color);
+    if (!lines || !(hw > 0)) return hw;
+    size_t covered = 0, npx = (size_t)cv->w * cv->h;
+    for (size_t i = 0; i < npx; i++) covered += cv->z[i] > -FLT_MAX;
+    uint32_t items = lines->v ? lines->v->n_regions : m->n_faces;
+    double per = (double)covered / ((double)ss * ss) / (items > 2 ? items / 2.0 : 1.0);
+    double lw = sqrt(per) / 6;
+    if (lw < 0.35) lw = 0.35;
+    if (lw < o->line_width) hw = (float)(0.5 * lw * ss);
+    if (per < 6.25) hw = 0;
+    return hw;
+}
+
+/* The polygons' loops, or the input faces' outlines, as lines. */
+static void draw_lines(canvas *cv, const fct_mesh *m, const line_set *lines, float hw, int ss,
+                       const uint8_t color[3])
+{
+    float bias = 2.0f * hw + 2.0f * (float)ss;
+    if (lines->v) {
+        const fct_poly_view *v = lines->v;
+        for (uint32_t l = 0; l < v->n_loops; l++) {
+            uint32_t b = v->loop_offsets[l], e = v->loop_offsets[l + 1];
+            for (uint32_t i = b; i < e; i++) {
+                uint32_t a = v->vertex_source[v->loop_verts[i]];
+                uint32_t c = v->vertex_source[v->loop_verts[i + 1 < e ? i + 1 : b]];
+                draw_segment(cv, cv->px + 3 * (size_t)a, cv->px + 3 * (size_t)c, hw, bias, color);
             }
         }
+    } else if (lines->face_outlines) {
+        for (uint32_t f = 0; f < m->n_faces; f++) {
+            uint32_t k = fct_mesh_face_size(m, f);
+            const uint32_t *fv = fct_mesh_face_verts(m, f);
+            if (!m->face_offsets && f >= m->n_triangles) break;
+            for (uint32_t i = 0; i < k; i++)
+                draw_segment(cv, cv->px + 3 * (size_t)fv[i], cv->px + 3 * (size_t)fv[(i + 1) % k],
+                             hw, bias, color);
+        }
     }
-    /* Box filter down to the viewport; sums divided through a table. */
+}
+
+/* Box filter the canvas down to the viewport [vx, vx + vw) of img; sums
+ * divided through a table. */
+static void downsample(fct_image *img, uint32_t vx, uint32_t vw, const canvas *cv, int ss)
+{
     uint32_t area = (uint32_t)(ss * ss);
     uint8_t div[255 * 16 + 1];
     for (uint32_t i = 0; i <= 255 * area; i++) div[i] = (uint8_t)((i + area / 2) / area);
@@ -406,7 +431,7 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
         for (uint32_t x = 0; x < vw; x++, dst += 3) {
             uint32_t acc[3] = {0, 0, 0};
             for (int j = 0; j < ss; j++) {
-                const uint8_t *s = cv.rgb + 3 * ((size_t)(y * ss + j) * cv.w + (size_t)x * ss);
+                const uint8_t *s = cv->rgb + 3 * ((size_t)(y * ss + j) * cv->w + (size_t)x * ss);
                 for (int i = 0; i < ss; i++, s += 3) {
                     acc[0] += s[0];
                     acc[1] += s[1];
@@ -416,6 +441,20 @@ static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh 
             for (int k = 0; k < 3; k++) dst[k] = div[acc[k]];
         }
     }
+}
+
+/* Render m into the viewport [vx, vx + vw) x [0, img->height) of img. */
+static int render_view(fct_image *img, uint32_t vx, uint32_t vw, const fct_mesh *m,
+                       const tri_paint *paint, const line_set *lines, const fct_render_opts *o)
+{
+    int ss = o->supersample < 1 ? 1 : o->supersample > 4 ? 4 : o->supersample;
+    canvas cv;
+    int rc = canvas_new(&cv, &ss, vw, img->height, m, o->background);
+    if (rc) return rc;
+    fill_mesh(&cv, m, paint, o);
+    float hw = line_half_width(&cv, ss, m, lines, o);
+    if (lines && hw > 0) draw_lines(&cv, m, lines, hw, ss, o->line_color);
+    downsample(img, vx, vw, &cv, ss);
     free(cv.z);
     free(cv.rgb);
     free(cv.px);

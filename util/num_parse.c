@@ -108,6 +108,10 @@ static const char *slow_path(const char *start, const char *stop, double *out)
     return used == len ? stop : NULL;
 }
 
+/* Long on purpose: it is the innermost loop of the text readers (every
+ * coordinate goes through it), written as one body so the digits, the
+ * exponent and the fast path share registers; the rare slow paths are the
+ * helpers above. */
 const char *fct_parse_double(double *out, const char *p, const char *end)
 {
     const char *start = p;
