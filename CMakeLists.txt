@@ -34,7 +34,7 @@ if(NOT FLANN_INCLUDE_DIR OR NOT FLANN_LIBRARY OR FLANN_LIBRARY MATCHES "\\.a$")
 endif()
 # db/db_index.c loads the library at run time (dlopen) by its SONAME, read
 # from the library found here, so processes that never search do not pay
-# for binding libstdc++ (5.7 ms at every start).
+# for binding libstdc++ at every start.
 set(FLANN_DUMP "")
 if(CMAKE_OBJDUMP)
   execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${FLANN_LIBRARY} OUTPUT_VARIABLE FLANN_DUMP ERROR_QUIET)

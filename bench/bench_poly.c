@@ -1,4 +1,4 @@
-/* bench_poly: speed and memory of the polygonization (issue 3 targets).
+/* bench_poly: speed and memory of the polygonization.
  *
  *   bench_poly [--sizes 100000,1000000,4000000] [--eps 0.985] [--data DIR]
  *              [--reps N] [--tmp DIR] [--fresh-memory] [--plot OUT.svg]
@@ -66,7 +66,7 @@ static int make_sphere(fct_mesh **m, size_t n, int bumpy)
 
 /* The floor under region growing: a breadth-first traversal of the regions
  * already found (each triangle's region known: no geometry, no test, no
- * sums, no boundary), branch-free like the fastest such loop measured here.
+ * sums, no boundary), branch-free, the fastest form of such a loop.
  * Growth must do at least this much on the same mesh.  region: n_triangles
  * ids; lab and queue: scratch of n_triangles + 1.  Returns seconds. */
 static double bare_bfs(const fct_mesh *m, const fct_halfedge *he, const uint32_t *region,
@@ -299,8 +299,8 @@ static int case_f2f(const void *a, result *r)
 }
 
 /* A flat plate with k x k square holes: at eps = 1 one polygon with k^2
- * holes, whose output needs every hole bridged (fcti_bridge_holes was
- * O(n h): 9 s at k = 200).  Reported: polygonize, bridge (the n-gon
+ * holes, whose output needs every hole bridged (a plain bridging is
+ * O(n h)).  Reported: polygonize, bridge (the n-gon
  * output) and triangulate times; target: linear in faces, like the rest. */
 static void case_plate(int k)
 {

@@ -142,8 +142,8 @@ static int write_job(fct_db *db, job *j, uint32_t max_poly)
 }
 
 /* The closing line.  added + updated + skipped + failed = files; paths
- * and folders that could not be read are counted apart (they used to be
- * counted as failed files: "1 failed (0 files"). */
+ * and folders that could not be read are counted apart: they are not
+ * files. */
 static void print_summary(const size_t counts[], size_t updated, int unreadable, size_t n_files,
                           double t0, long n_threads)
 {

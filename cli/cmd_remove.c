@@ -57,8 +57,8 @@ int cmd_remove(int argc, char **argv)
     int rc = CLI_FAIL, n = 0, missing = 0;
     if (cli_open_db(&db, db_path, 0)) return CLI_FAIL;
     /* Every argument is looked up under the write lock before anything is
-     * removed: one that names no model used to leave the others removed and
-     * committed, and a repeated one failed after its first removal. */
+     * removed, so one that names no model removes nothing, and a repeated
+     * one is removed once. */
     if (fct_db_begin(db)) {
         cli_error_last();
         goto done;

@@ -442,9 +442,8 @@ static int check_args(render_args *a)
         a->h = 320;
     }
     if (a->out && a->sweep) {
-        /* The grid's width is known now: say so before drawing every tile
-         * (13 tiles of 8192 pixels would take 3 GB before the grid is
-         * refused). */
+        /* The grid's width is known before any tile is drawn: refuse it here
+         * rather than draw every tile (gigabytes for big ones) first. */
         long long pad = 8 * (a->w >= 300 ? 2 : 1), n = a->n_eps;
         long long W = n * (long long)a->w + (n + 1) * pad;
         if (W > FCT_IMAGE_MAX_SIDE)

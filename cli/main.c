@@ -77,11 +77,10 @@ static int cmd_help(int argc, char **argv)
     return CLI_OK;
 }
 
-/* Back the heap with transparent huge pages.  On these VMs a first touch
- * of a 4 KiB page costs about 10 us, so the engine's arrays under 2 MiB
- * (which stay on small pages: see engine/mesh.c) faulted for longer than
- * the work on them: polygonizing the 70k-triangle bunny spent 9-19 ms of
- * its placement phase's 1 ms of work in faults.  glibc does this itself with
+/* Back the heap with transparent huge pages.  A first touch of a 4 KiB page
+ * can cost more than the work done on it, so the engine's arrays under
+ * 2 MiB (which stay on small pages: see util/alloc.c) would spend longer
+ * faulting than computing on small and medium meshes.  glibc does this itself with
  * GLIBC_TUNABLES=glibc.malloc.hugetlb=1, which can only be set before the
  * process starts; so the heap is grown once by HEAP_RESERVE (address space
  * only: pages are backed when touched, 2 MiB at a time) and advised.  Growth

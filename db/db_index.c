@@ -22,8 +22,8 @@ void fct_db_index_opts_default(fct_db_index_opts *o)
 }
 
 #if defined(__GNUC__)
-/* Four-lane float vectors (SSE2 on x86-64, NEON on arm64), two accumulators:
- * ~4x faster than the scalar loop.  The absolute value clears the sign bit.
+/* Four-lane float vectors (SSE2 on x86-64, NEON on arm64), two accumulators,
+ * for the scan's inner loop.  The absolute value clears the sign bit.
  * Every 64 components the partial sum is compared with `bound` and the scan
  * of this row stops once it exceeds it: rows far from the query (other
  * classes) cost a fraction of a full distance.  The exact distance is
@@ -204,7 +204,7 @@ int fct_db_index_search(fct_db_hit *hits, fct_db_method *used, const fct_db_inde
      * as there are vectors, so a small forest drops branches.  Its C API
      * then fills the unfound index slots from an uninitialised buffer of
      * its own (NNIndex::knnSearch's size_t copy; valgrind: "depends on
-     * uninitialised value"), which were read as answers: a model twice,
+     * uninitialised value"), which would read as answers: a model twice,
      * another missing.  The distances are written for found neighbours
      * only, so a slot whose distance keeps our mark (L1 is never negative)
      * was not found, and its index is never looked at. */

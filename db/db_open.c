@@ -205,8 +205,7 @@ static int connect_and_probe(fct_db *db, int64_t *probe)
  * new database at the same moment, each may hold the read lock the other
  * waits for, and SQLite answers BUSY at once rather than wait into a
  * deadlock (the busy handler is not called).  The other process is done
- * in milliseconds: retry within the busy timeout.  (cli_db_crash's schema
- * race failed 4 times in 40 without this once start-up got faster.) */
+ * in milliseconds: retry within the busy timeout. */
 static int exec_retry_busy(fct_db *db, const char *sql, const char *what)
 {
     double t0 = fct_time_now();

@@ -94,7 +94,7 @@ static const char *const migrations[FCT_DB_SCHEMA_VERSION] = {
     " kind TEXT NOT NULL, version INTEGER NOT NULL, dim INTEGER NOT NULL,"
     " data BLOB NOT NULL," /* dim little-endian float32 */
     /* A rowid table: WITHOUT ROWID rows this large spill to one overflow
-     * page each (7x the file size and load time, measured at 100k). */
+     * page each, which multiplies the file size and the load time. */
     " PRIMARY KEY(kind, model_id));",
 };
 

@@ -124,8 +124,8 @@ int fct_db_params_check_set(fct_db *db, const fct_desc_params *p)
 {
     char want[1024], have[1024], kinds[1024], have_kinds[1024];
     int found = 0, st;
-    /* What is stored must read back (fct_db_params_get parses it): a rule
-     * of 5 or a NaN eps was stored and left the database unsearchable.
+    /* What is stored must read back (fct_db_params_get parses it), or the
+     * database could not be searched: a rule of 5 or a NaN eps is refused.
      * Levels are told apart by eps, so a repeat is refused too (it would
      * store every polygonization twice). */
     if ((st = fct_desc_params_check(p))) return st;

@@ -202,12 +202,11 @@ int fct_desc_kind_parse(fct_desc_kind *out, const char *name)
                          name ? name : "");
 }
 
-/* Encoding versions.  poly: 1 = four blocks per eps from the paper-mode
- * polygonizations; 2 = seven weighted blocks per eps, own polygonizations
- * when smooth/rule ask for them; 3 = square roots of the histogram bins;
- * 4 = shape blocks from the 128 largest polygons only; 5 = pair blocks (ang,
- * dist) from the 12 largest instead of 32.  d2: 1 = independent pairs, 2 = all pairs of
- * sqrt(2 d2_samples) points (docs/descriptor.md has the history). */
+/* Encoding versions, bumped whenever the vectors change: a stored vector
+ * of another version is refused (re-index).  poly 5: seven weighted blocks
+ * per eps from its own polygonizations, square-rooted histogram bins, shape
+ * blocks from the 128 largest polygons, pair blocks from the 12 largest.
+ * d2 2: all pairs of sqrt(2 d2_samples) points. */
 #define POLY_VERSION 5u
 #define D2_VERSION 2u
 

@@ -1,6 +1,5 @@
 /* The "poly" descriptor: blocks built from a model's polygons sorted by area,
- * per polygonization (docs/descriptor.md describes every block and what it
- * measured). */
+ * per polygonization (docs/descriptor.md describes every block). */
 #include "desc_internal.h"
 
 #include <math.h>
@@ -20,10 +19,9 @@ enum {
 };
 static const uint32_t block_len[N_BLOCKS] = {14, 16, 12, 12, 24, 8, 8};
 /* Block weights, chosen by bench_descriptor --tune on SHREC 2007 (coordinate
- * search on FT + mAP, rounded; docs/descriptor.md).  A radial block (polygon
- * centroid distance from the centre) was tried and tuned to weight 0. */
+ * search on FT + mAP, rounded; docs/descriptor.md). */
 static const double block_w[N_BLOCKS] = {3, 0.5, 1, 1.5, 1, 0.7, 0.7};
-#define TOP_M 12      /* polygons that enter the pair blocks (8..32 measured, docs) */
+#define TOP_M 12      /* polygons that enter the pair blocks */
 #define TOP_SHAPE 128 /* polygons that enter the shape blocks */
 #define TOP_SORTED 128 /* the cumulative grid's last k; no block needs more in order */
 #define LOGA_LO (-12.0)
@@ -201,8 +199,8 @@ static int poly_blocks(float *out, const fct_polygonization *poly, const frame *
         for (uint32_t i = 0; i < block_len[b]; i++) {
             double x = blk[b][i];
             /* square roots of the histogram bins (Hellinger-style): L1 on them
-             * weighs small bins more evenly (measured: FT .633 -> .641, mAP .686
-             * -> .696); / sqrt(len) keeps a flat histogram's sum at 1 */
+             * weighs small bins more evenly; / sqrt(len) keeps a flat
+             * histogram's sum at 1 */
             if (b != B_CUM) x = sqrt(x) / sqrt((double)block_len[b]);
             *out++ = (float)(x * block_w[b]);
         }
@@ -316,8 +314,7 @@ int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input
         const fct_polygonization *pg = own ? NULL : in->poly[e];
         if (own) {
             /* One eps at a time: each level's blocks need only its own
-             * polygonization (indexing a 1M-triangle model: heap peak 269
-             * -> 238 MB, massif). */
+             * polygonization, so only one is alive at a time. */
             fct_poly_opts o;
             fct_poly_opts_default(&o);
             o.eps = p->eps[e];

@@ -45,8 +45,7 @@ static inline int fcti_coord_ok(double x)
  * or "coordinate 1e+300 is beyond +-1e+50", into buf (returned). */
 const char *fcti_coord_problem(char *buf, size_t size, double x);
 /* The extent half of fct_mesh_check_range, for the readers, which have
- * checked each coordinate as they parsed it (one pass of min / max: 0.5 ms
- * for 500k vertices). */
+ * checked each coordinate as they parsed it (one pass of min / max). */
 int fcti_check_extent(const double *positions, uint32_t n);
 
 /* |v| without overflow or underflow in the squares.  Cross products of

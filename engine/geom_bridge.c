@@ -171,14 +171,13 @@ static uint32_t hole_start(const double *pts, uint32_t o, uint32_t n, int orient
 /* ---- many holes: the same search on a linked ring indexed by cells --------
  *
  * The array version scans the whole ring twice per hole and moves its tail
- * to make room: O(n h).  A plate with 40000 holes (240k triangles) took 9 s
- * to bridge.  Here the ring is a doubly linked list of nodes and the plane
+ * to make room: O(n h), seconds for tens of thousands of holes.  Here the ring is a doubly linked list of nodes and the plane
  * is cut into square cells, about one per point: every edge is listed in
  * the cells it crosses, every node in its cell.  The ray from m walks the
  * cells of m's row rightwards and stops one cell past its best hit; the
  * points that may hide the hit lie in the cells of the triangle (m, hit, p).
- * So a hole costs a few cells' worth when holes are spread out (a first
- * version with whole rows was O(h sqrt(n)): 7.9 s for 160000 holes).  The
+ * So a hole costs a few cells' worth when holes are spread out (whole rows
+ * would make it O(h sqrt(n))).  The
  * tests are the array version's (ray_hit, hides, wedge_inside); only ties
  * between equal candidates are met in cell order instead of ring order,
  * which can choose another of several equally valid bridges. */

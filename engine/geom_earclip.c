@@ -28,8 +28,8 @@
 
 /* Rings of this length and more use a cell grid instead: a Morton span
  * between the corners of a box that straddles a high-order boundary holds
- * most of the ring, and the bridged ring of a plate with 40000 holes spent
- * most of its 0.6 s clipping in such spans.  Cells of about one vertex each
+ * most of the ring, and a bridged ring of many holes would spend most of
+ * its clipping in such spans.  Cells of about one vertex each
  * hold every remaining ring position; an ear test looks at the cells of the
  * ear's bounding box.  Either index only says which positions to try, the
  * test (blocks) decides, so the triangulation is the same. */
@@ -196,7 +196,7 @@ static int grid_build(clip_grid *g, const double *pts, const uint32_t *ring, uin
  * position inside or on the triangle?  Once the ear tests have looked at
  * r->work_max ring points, every convex corner counts as one: only a ring
  * that overlaps itself over and over gets there (a face walking the same
- * four points 30000 times took 34 s), and its triangles cannot be right
+ * four points thousands of times), and its triangles cannot be right
  * anyway; the clipping then ends in O(n). */
 static int is_ear(clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
 {
@@ -382,12 +382,10 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
         remaining--;
         /* From c each next ear shares the corner a: a fan.  On a long ring
          * its triangles grow until one spans the polygon and every ear
-         * test looks at the whole ring (a convex 160000-gon took 14 s), so
-         * there the scan goes on from the corner after c, clipping every
-         * other corner in a round, each ear small (0.1 s).  Short rings
-         * keep the fan, which finds true ears past collinear runs sooner
-         * (the SHREC models' re-triangulations: 3452 slivers left, against
-         * 81216 stepping on). */
+         * test looks at the whole ring (quadratic), so there the scan goes
+         * on from the corner after c, clipping every other corner in a
+         * round, each ear small.  Short rings keep the fan, which finds true
+         * ears past collinear runs sooner and so leaves fewer slivers. */
         cur = L >= ZIGZAG_MIN_RING ? nx[c] : c;
     }
     tri[3 * k] = P(pv[cur]);

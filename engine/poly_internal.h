@@ -119,14 +119,12 @@ int fcti_fit_planes(fct_polygonization *p);
 int fcti_place_vertices(fct_polygonization *p);
 
 /* Vector area (half the sum of p_i x p_{i+1}) of the closed loop of `n`
- * points given by vertex ids `ids` into `pos` (3 doubles per vertex),
- * computed relative to `origin` for accuracy.  When `sum` is not NULL the
- * points' coordinates are also added to it, in loop order, so a caller
+ * points given by vertex ids `ids` into `pos` (3 doubles per vertex) into
+ * va, computed relative to `origin` for accuracy.  When `sum` is not NULL
+ * the points' coordinates are also added to it, in loop order, so a caller
  * wanting their mean reads them once.  Inline because placement calls it
- * once per loop: out of line, a call per one-triangle region with `sum`
- * tested per point cost 2.6 % more instructions in the four phases on the
- * dragon than a copy of the loop in vertex_place.c (callgrind); inlined,
- * the same as the copy. */
+ * once per loop, most loops being one triangle's: out of line, the call
+ * and the per-point test of `sum` would cost more than the loop. */
 static inline void fcti_loop_vector_area(double va[3], double *sum, const double *pos, const uint32_t *ids, uint32_t n, const double origin[3])
 {
     va[0] = va[1] = va[2] = 0.0;

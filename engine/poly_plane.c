@@ -27,8 +27,8 @@
 /* Eigen-decomposition of the symmetric 3x3 matrix A (row-major; only the
  * upper triangle is read) by cyclic Jacobi rotations: eigenvalues ascending
  * in w[0..2], unit eigenvectors as the columns of V (row-major).  Out of
- * line: it is the rare path, and inlined into covariance_normal it cost the
- * common one 23 instructions per triangle on the bunny (callgrind). */
+ * line: it is the rare path, and inlined into covariance_normal it would
+ * slow the common one. */
 static __attribute__((noinline)) void sym3_eigen(const double A[9], double w[3], double V[9])
 {
     double a[3][3] = {{A[0], A[1], A[2]}, {A[1], A[4], A[5]}, {A[2], A[5], A[8]}};

@@ -371,7 +371,6 @@ typedef struct fct_poly_view {
     const double *area;            /* n_regions: area of the region's input triangles */
     const double *normal;          /* 3 * n_regions: unit area-weighted mean normal */
     const double *centroid;        /* 3 * n_regions: area-weighted centroid */
-    /* Added after the first draft (fields only ever appended): */
     const uint32_t *region_tri_offsets; /* n_regions + 1 offsets into region_tris */
     const uint32_t *region_tris;   /* n_triangles: triangles grouped by region, BFS order */
     const double *poly_area;       /* n_regions: area of the output polygon (|vector area|,
@@ -394,7 +393,6 @@ typedef struct fct_poly_report {
     uint32_t region_min, region_max, region_median; /* triangles per region */
     double region_mean;
     double t_grow, t_boundary, t_fit, t_place; /* seconds per phase */
-    /* Added after the first draft (fields only ever appended): */
     uint32_t n_regions;        /* regions; n_polygons counts those with a loop */
     uint32_t n_closed_regions; /* regions with no boundary (closed flat pieces): no polygon */
     int input_closed;          /* every input half-edge has a twin */

@@ -228,9 +228,9 @@ const char *fct_parse_i64(int64_t *out, const char *p, const char *end);
 /*
  * The shortest of printf's %.15g, %.16g and %.17g that reads back to d:
  * the text the ASCII writers print, so a written coordinate reads back to
- * the same double.  About ten times faster than snprintf + strtod (digits
+ * the same double.  Much faster than snprintf + strtod: the digits come
  * from one long double product, printf only where a rounding is too close
- * to call).
+ * to call.
  *
  * buf  receives the NUL-terminated text; at least 32 bytes.
  * Returns its length.
@@ -287,7 +287,7 @@ int fct_file_read(void **data, size_t *size, const char *path);
  * files and the checksum of index files.  Not cryptographic.
  *
  * data  may be NULL when size is 0.
- * Cost: about 10 GB/s per core.
+ * Cost: O(size), bound by memory bandwidth.
  */
 uint64_t fct_hash64(const void *data, size_t size);
 

@@ -97,8 +97,7 @@ int fct_pipeline_analyse(fct_pipeline_model *m, const char *name, void *data, si
     double t0 = fct_time_now();
     int st = fct_mesh_read_memory(&m->mesh, data, size, FCT_FMT_AUTO, name);
     /* The file's bytes are not needed past parsing: free them before the
-     * polygonizations are made (25 MB of a 1M-triangle binary PLY, more as
-     * text). */
+     * polygonizations are made (a big file is as large as the mesh). */
     free(data);
     if (st) return st;
     fct_desc_kind kinds[FCT_PIPELINE_MAX_KINDS];

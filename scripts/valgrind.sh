@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# The test suite under valgrind (issue 7: "passes under valgrind without
-# leaks").  Builds a plain RelWithDebInfo tree (no sanitizer) in
+# The test suite under valgrind: no memory error and no leak.  Builds a plain RelWithDebInfo tree (no sanitizer) in
 # build-valgrind, then runs every unit test binary (tests/test_*) under
 #   valgrind --leak-check=full --errors-for-leak-kinds=definite,indirect
 #            --error-exitcode=99 --track-fds=no

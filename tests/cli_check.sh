@@ -66,14 +66,14 @@ has "$out" '"genus": null'
 has "$out" '"volume": null'
 has "$out" '"border_loops": 1,'
 # python3 is a test dependency (scripts/deps.sh test): without it these
-# checks used to pass by being skipped.
+# checks fail rather than pass by being skipped.
 if ! command -v python3 >/dev/null; then
     bad "python3 is missing: run scripts/deps.sh test"
 else
     run 0 check --json "$TMP/tet_in.off"
     if python3 -c 'import json,sys; d=json.load(sys.stdin); sys.exit(0 if d["triangles"]==4 and d["volume"]<0 else 1)' <"$TMP/out"; then ok; else bad "json does not parse or is wrong: $out"; fi
     # A file name that is not UTF-8 still gives valid JSON (U+FFFD for each
-    # stray byte); the raw bytes used to be copied out.
+    # stray byte), never the raw bytes.
     odd=$(printf "$TMP/odd\\xff\\xfe.off")
     cp "$TMP/cube.off" "$odd"
     run 0 check --json "$odd"
@@ -172,7 +172,7 @@ has "$err" "^facetdb query: option '--db' needs a value"
 run 2 list --json=1 --db x.db
 has "$err" "^facetdb list: option '--json' takes no value"
 
-# A device is refused at once: /dev/zero used to be read until memory ran out.
+# A device is refused at once, not read until memory runs out.
 if [ -c /dev/zero ]; then
     timeout 20 "$BIN" check /dev/zero >/dev/null 2>"$TMP/err"; rc=$?
     eq "$rc" 1 "check /dev/zero: exit status"

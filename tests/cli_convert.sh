@@ -68,8 +68,8 @@ printf 'OFF\n3 1 0\n0 0 0\n1e-120 0 0\n0 1e-120 0\n3 0 1 2\n' > "$T/speck.off"
 "$B" polygonize "$T/speck.off" 2> "$T/err"; rc=$?
 check "mesh below 1e-100 across refused" '[ $rc = 1 ] && grep -q "speck.off.: the vertices span only 1e-120" "$T/err"'
 
-# A failed write leaves an existing output as it was (the file used to be
-# truncated, then removed): the bytes go to a file beside it first.
+# A failed write leaves an existing output as it was, neither truncated nor
+# removed: the bytes go to a file beside it first.
 mkdir -p "$T/keep"
 echo precious > "$T/keep/k.stl"
 printf 'OFF\n3 1 0\n0 0 0\n1e50 0 0\n0 1 0\n3 0 1 2\n' > "$T/keep/huge.off"

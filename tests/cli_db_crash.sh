@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Crash safety and concurrency of facetdb index (issue 7):
+# Crash safety and concurrency of facetdb index:
 #  - kill -9 at random points, >= 20 times: integrity ok, every model reported
 #    committed is present exactly once, the next index completes the set;
 #  - queries while index writes return consistent answers;
@@ -114,8 +114,8 @@ echo "two writers: exit codes $r1 and $r2"
 # ---- counts of an index whose snapshot another index overtook -----------
 # The second index takes its snapshot (an empty database), then its one
 # worker waits on a FIFO named first; meanwhile another index adds every
-# model.  Its writes then replace rows that exist: updates, not adds (it
-# used to say "N added", counting what the first process had added).
+# model.  Its writes then replace rows that exist: updates, not adds (not
+# "N added", counting what the first process had added).
 rm -f "$TMP/late.db"*
 mkfifo "$TMP/0late.off"
 "$BIN" index "$TMP/0late.off" "$TMP/a" --db "$TMP/late.db" --jobs 1 > "$TMP/late.out" 2> "$TMP/late.err" &

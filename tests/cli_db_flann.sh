@@ -82,7 +82,7 @@ kd_query "is the index of kind d2, not poly" "another kind"
 cp "$ix" "$TMP/before.flann"
 "$BIN" synth "$TMP/more" --count 3 --seed 77 --classes torus >/dev/null
 "$BIN" index "$TMP/more" --db "$db" >/dev/null
-# info tells a stale file from a current one (it said "present" for both).
+# info tells a stale file from a current one (not "present" for both).
 run 0 info --db "$db"
 has "$out" '^index poly +kd-forest file is stale \(generation [0-9]+, 28 vectors; the database is at [0-9]+, 31 vectors\): the next kd-tree query rebuilds it$'
 run 0 info --db "$db" --json
@@ -98,7 +98,7 @@ cp "$TMP/before.flann" "$ix"
 kd_query "stale" "older than the database"
 
 # The method reported is the one that answered: k > 250 is answered by the
-# scan even with --method kdtree (the query used to say "kd-forest").
+# scan even with --method kdtree (the query says "exact", not "kd-forest").
 big=$TMP/big
 "$BIN" synth "$big" --count 260 --seed 2 >/dev/null
 "$BIN" index "$big" --db "$TMP/big.db" --jobs 2 >/dev/null && ok || bad "index of 260 models"

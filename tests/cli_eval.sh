@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end test of `facetdb eval`: leave-one-out scores over a labelled
 # synthetic collection, as text and JSON, the PSB matrix and class files, the
-# --html page (issue 6) and the usage and failure exits.
+# --html page and the usage and failure exits.
 source "$(dirname "$0")/lib/cli_common.sh"
 
 N=28 # models: 4 in each of the 7 synth classes

@@ -24,7 +24,7 @@ top=$("$BIN" query --path "$col/box_000.off" --db "$db" -k 1 | awk 'NR == 2 { pr
 id=$("$BIN" list --db "$db" | awk -v p="$first" '$NF == p { print $1 }')
 top=$("$BIN" query --id "$id" --db "$db" -k 1 --json | grep -o '"path":"[^"]*"' | head -1)
 [ "$top" = "\"path\":\"$first\"" ] && ok || bad "query --id $id: '$top'"
-# -k out of range says the range (it said "a positive number" for 100001).
+# -k out of range says the range, for 100001 too.
 for k in 0 100001; do
   run 2 query --id "$id" --db "$db" -k $k
   has "$err" "-k wants a number from 1 to 100000$"
@@ -32,7 +32,7 @@ done
 run 0 query --id "$id" --db "$db" -k 100000
 "$BIN" query --id "$id" --db "$db" --exact --method kdtree >/dev/null 2>&1
 [ $? = 2 ] && ok || bad "query --exact --method kdtree is a usage error"
-# --html -: the page alone on stdout (the list used to come first).
+# --html -: the page alone on stdout, no list before it.
 first_line=$("$BIN" query --id "$id" --db "$db" -k 2 --html - | head -n 1)
 [ "$first_line" = "<!DOCTYPE html>" ] && ok || bad "query --html -: first line '$first_line'"
 "$BIN" query --id "$id" --db "$db" --json --html - >/dev/null 2>&1
@@ -98,7 +98,7 @@ for i in 0 1 2 3; do
   "$BIN" query --path "$odd/${names[$i]}" --db "$odb" -k 1 >/dev/null && ok || bad "query --path '${names[$i]}'"
 done
 # In the text table a newline or a quote in a name is quoted as git quotes
-# paths, one row per model (the newline used to split its row in two).
+# paths, one row per model (a newline may not split its row in two).
 rows=$("$BIN" list --db "$odb" | wc -l)
 [ "$rows" -eq 5 ] && ok || bad "list: $rows lines for 4 models"
 "$BIN" list --db "$odb" | grep -qF '"'"$(realpath "$odd")"'/new\nline.off"' && ok || bad "newline not quoted in list"
@@ -125,8 +125,8 @@ echo "$out" | grep -q "0 added, 0 updated, 21 skipped, 1 failed" && ok || bad "b
 grep -q "broken.off" "$TMP/err" && ok || bad "broken file not named: $(cat "$TMP/err")"
 rm "$col/broken.off"
 
-# A path that does not exist, alone: no database is created (an empty one
-# used to be), and the summary does not count it as a failed file ("1
+# A path that does not exist, alone: no database is created (not even an
+# empty one), and the summary does not count it as a failed file (no "1
 # failed (0 files").  Beside a good file it is counted apart.
 run 1 index "$TMP/nonexist" --db "$TMP/none.db"
 has "$err" "cannot open '$TMP/nonexist'"
@@ -144,14 +144,14 @@ has "$err" "--eps gives 0.9 twice: list each threshold once"
 out=$("$BIN" index "$col" --db "$db" --eps 0.99 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "other thresholds" && ok || bad "--eps change not refused: $out"
 
-# Remove by id; a model named twice is removed once (the second used to
-# fail with "has no model N", exit 1).
+# Remove by id; a model named twice is removed once (the second is not an
+# error "has no model N").
 run 0 remove --db "$db" "$id" "$id" "$first"
 has "$out" "^1 model removed$"
 eq "$err" "" "remove of a repeated id: stderr"
 ! "$BIN" list --db "$db" | awk '{ print $1 }' | grep -qx "$id" && ok || bad "model $id still listed"
 ! "$BIN" remove --db "$db" 99999 >/dev/null 2>&1 && ok || bad "removing a missing id succeeded"
-# One missing id removes nothing (the others used to be removed and committed).
+# One missing id removes nothing (the others are not removed either).
 id_a=$("$BIN" list --db "$db" | awk 'NR == 2 { print $1 }')
 id_b=$("$BIN" list --db "$db" | awk 'NR == 3 { print $1 }')
 n0=$("$BIN" list --db "$db" --json | grep -o '"id":' | wc -l)
@@ -183,8 +183,8 @@ echo "copies found first: $found/$total"
 
 # labels.csv: a row with an empty class, or two rows giving one file two
 # classes, stop the index before anything is written; extra columns, files
-# without a row and rows without a file are warned about (they used to pass
-# in silence, the first row winning a conflict).
+# without a row and rows without a file are warned about, none passes in
+# silence, and no row wins a conflict.
 lab=$TMP/lab
 mkdir -p "$lab"
 cp "$col/box_000.off" "$col/cone_001.off" "$col/sphere_002.off" "$lab/" 2>/dev/null ||
@@ -212,8 +212,8 @@ n_b=$("$BIN" list --db "$TMP/lab.db" | awk '$2 == "b"' | wc -l)
 [ "$n_a" = 1 ] && [ "$n_b" = 1 ] && ok || bad "labels stored: a $n_a, b $n_b"
 
 # A database the user may read but not write (another user's file, a
-# read-only mount): list, info and query read it; they used to fail with
-# "needs recovery after a crashed writer".  Needs root to play another user,
+# read-only mount): list, info and query read it (no "needs recovery after
+# a crashed writer").  Needs root to play another user,
 # and the plain binary: under valgrind (FCT_SANITIZED) the wrapper's logs are
 # root's.
 if [ "$(id -u)" = 0 ] && [ -z "${FCT_SANITIZED:-}" ] && command -v runuser >/dev/null &&

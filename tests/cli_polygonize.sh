@@ -62,9 +62,9 @@ run 0 check --json "$TMP/ring-poly.stl"
 has "$out" '"faces": 24,'
 has "$out" '"area": 12(,|\.0*[0-9]?,)'
 
-# STL from a closed input is closed and manifold.  It used to be the bridged
-# n-gons split as input faces, whose bridge edges came out non-manifold
-# (synth seed 3's sphere_001: 8 such edges).
+# STL from a closed input is closed and manifold: the ear-clipped polygons,
+# not the bridged n-gons split as input faces, whose bridge edges would be
+# non-manifold (synth seed 3's sphere_001 has 8 such edges).
 "$BIN" synth "$TMP/syn" --count 14 --seed 3 >/dev/null
 for f in "$TMP"/syn/*.off; do
     run 0 polygonize "$f" -o "$TMP/syn.stl" --binary
@@ -111,7 +111,7 @@ has "$err" "^facetdb: .*missing.off"
 run 1 polygonize "$TMP/cube.off" -o "$TMP/no/such/dir/x.off"
 has "$err" "^facetdb: "
 
-# A report that cannot be written is a failure (it used to exit 0).
+# A report that cannot be written is a failure, not exit 0.
 if [ -c /dev/full ]; then
     "$BIN" polygonize "$TMP/cube.off" >/dev/full 2>"$TMP/err"; rc=$?
     eq "$rc" 1 "polygonize to a full stdout: exit status"

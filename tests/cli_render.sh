@@ -75,8 +75,8 @@ run 2 render "$TMP/cube.off" -o "$TMP/x.svg" --sweep
 run 2 render "$TMP/cube.off" -o "$TMP/x.png" --original --sweep
 run 2 render "$TMP/cube.off" -o "$TMP/x.png" --eps 2
 run 2 render "$TMP/cube.off" -o "$TMP/x.png" --supersample 9
-# Options that no output of the run takes are usage errors naming them
-# (each was ignored): --edges without --original (or into an SVG), --eps-list
+# Options that no output of the run takes are usage errors naming them, not
+# ignored: --edges without --original (or into an SVG), --eps-list
 # without --sweep or --html, --eps / --original / --side-by-side without a
 # single picture.  Nothing is written.
 run 2 render "$TMP/cube.off" -o "$TMP/u1.png" --edges
@@ -108,7 +108,7 @@ done
 run 0 render --help
 has "$(cat "$TMP/out")" "usage: facetdb render"
 # A --sweep grid too wide is refused before any tile is drawn (13 tiles of
-# 8192 x 8192 took 20 s and 3 GB, then failed).
+# 8192 x 8192 would take seconds and gigabytes first).
 start=$(date +%s)
 run 2 render "$TMP/cube.off" -o "$TMP/wide.png" --size 8192x8192 --sweep \
     --eps-list 1,0.99,0.98,0.97,0.96,0.95,0.94,0.93,0.92,0.91,0.9,0.8,0.7

@@ -56,7 +56,7 @@ static void test_open_errors(void)
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_DB);
 
     /* An empty file is a database only for a caller that may create one
-     * (index); remove used to write the schema into it before failing. */
+     * (index); any other leaves it as it was, without a schema. */
     tmp_db(path, sizeof path, "store_empty.db");
     fp = fopen(path, "wb");
     fclose(fp);
@@ -91,8 +91,8 @@ static void test_open_errors(void)
     CHECK_STR_CONTAINS(fct_last_error(), "schema version 99");
     CHECK_EQ_INT(fct_db_open(&db, path, FCT_DB_READONLY), FCT_ERR_VERSION);
 
-    /* Versions no facetdb writes: negative (migrations[-1] was read), or
-     * ours without our tables (a raw "no such table: settings"). */
+    /* Versions no facetdb writes: negative (no migration may be looked up
+     * for it), or ours without our tables (not a raw "no such table"). */
     static const struct {
         const char *name, *sql, *expect;
     } odd[] = {
@@ -123,8 +123,8 @@ static void test_open_errors(void)
 
     /* A writer killed inside its first transaction (index killed while it
      * sets up a new database) leaves a hot rollback journal.  A read-only
-     * open used to fail with "read-only"; it replays the journal and sees
-     * the empty database the writer started from. */
+     * open replays the journal (not "read-only") and sees the empty
+     * database the writer started from. */
     tmp_db(path, sizeof path, "store_hot.db");
     pid_t pid = fork();
     if (pid == 0) {
@@ -367,7 +367,8 @@ static void test_roundtrip(void)
     CHECK_EQ_INT(fct_db_setting_set(db, "max_polygons", "64"), 0);
     CHECK_EQ_INT(fct_db_setting_get(sb, sizeof sb, NULL, db, "max_polygons"), 0); /* found NULL */
     CHECK(!strcmp(sb, "64"));
-    /* A NULL key was stored as a row (SQLite's PRIMARY KEY takes NULL). */
+    /* A NULL key or value is refused, not stored as a row (SQLite's
+     * PRIMARY KEY takes NULL). */
     CHECK_EQ_INT(fct_db_setting_set(db, NULL, "v"), FCT_ERR_INVALID);
     CHECK_EQ_INT(fct_db_setting_set(db, "k", NULL), FCT_ERR_INVALID);
     CHECK_EQ_INT(fct_db_setting_get(sb, sizeof sb, &found, db, NULL), FCT_ERR_INVALID);
@@ -627,7 +628,7 @@ static void test_index_recall(void)
 
 /* A kd-forest of few vectors: FLANN's search heap holds as many branches as
  * there are vectors, so with 8 trees it drops some and finds fewer than k;
- * the slots it did not fill used to be read as answers (garbage rows, the
+ * the slots it did not fill must not be read as answers (garbage rows, the
  * same model twice, another missing).  Every answer must list distinct
  * models, min(k, n) of them. */
 static void test_index_distinct(void)

@@ -183,8 +183,8 @@ static void test_writers(void)
     char text[256];
     read_text(cla, text, sizeof text);
     CHECK_STR_CONTAINS(text, "PSB 1\n2 3\n\nflat_thing 0 1\n8\n\nCup 0 2\n7\n9\n");
-    /* An empty name is written as class<c>, as a NULL one is: "" used to
-     * leave the line " 0 1" with no name.  Every blank becomes '_'. */
+    /* An empty name is written as class<c>, as a NULL one is, never a line
+     * " 0 1" with no name.  Every blank becomes '_'. */
     const uint32_t lab4[4] = {0, 1, 2, 3};
     const char *odd[4] = {"", NULL, "a\rb\vc\fd", " "};
     CHECK_EQ_INT(fct_eval_write_cla(cla, lab4, 4, 4, odd, NULL), 0);

@@ -168,8 +168,7 @@ static void test_poly_invariance(void)
 }
 
 /* A real model (CGAL's camel, ~20k faces) re-ordered, against the elephant,
- * another quadruped: the re-ordered copy must stay at most half as far
- * (measured with poly v5: defaults .41, filter only .3, paper .4). */
+ * another quadruped: the re-ordered copy must stay at most half as far. */
 static void test_poly_invariance_real(void)
 {
     const char *dir = fct_t_shared_data();
@@ -277,8 +276,8 @@ static void test_poly_input_checks(void)
     int dim = fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &in);
     CHECK_EQ_INT(dim, (int)fct_desc_dim(FCT_DESC_POLY, &p));
     CHECK(fct_desc_compute(out, 5, FCT_DESC_POLY, &p, &in) == FCT_ERR_LIMIT);
-    /* A polygonization at another eps, or of another mesh, is refused (it
-     * used to give a vector). */
+    /* A polygonization at another eps, or of another mesh, is refused, not
+     * turned into a vector. */
     p.eps[0] = 0.5;
     CHECK_EQ_INT(fct_desc_compute(out, 2048, FCT_DESC_POLY, &p, &in), FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "at eps 0.985, parameters expect 0.5");

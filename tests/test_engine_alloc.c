@@ -83,8 +83,8 @@ static void test_repeated_polygonization_reuses_memory(void)
     }
     for (int k = 1; k < 6; k++) CHECK_EQ_INT(n_poly[k], n_poly[0]);
     /* The first two rounds settle the heap; four more may not add to it
-     * beyond a few MB of noise (with aligned blocks: 45.4 -> 69.9 MB,
-     * about 6 MB a round, on this mesh). */
+     * beyond a few MB of noise (aligned blocks would add several MB a
+     * round on this mesh). */
     long grew = after[5] - after[1];
     CHECK_MSG(grew < 8 * 1024, "resident set grew by %ld kB over four repeated polygonizations "
                                "(after each: %ld %ld %ld %ld %ld %ld kB)",

@@ -1,4 +1,4 @@
-/* Meshes as they come (issue 7): every mesh of Debian's libcgal-demo data
+/* Meshes as they come: every mesh of Debian's libcgal-demo data
  * set (data/meshes/, 143 files: degenerate, self-intersecting, non-manifold,
  * polygon and open ones) is read, checked and polygonized at the paper's
  * three thresholds.  Each file either succeeds or is refused with a message

@@ -545,8 +545,8 @@ static void test_collinear_runs_no_slivers(void)
     CHECK_MSG(slivers(P.pts, tri, nt) == 0, "square hole: %d slivers", slivers(P.pts, tri, nt));
 }
 
-/* A ring walking the same square 2000 times (a garbage face seen in a
- * review: 120000 corners took 34 s) still gives ring length - 2 triangles;
+/* A ring walking the same square 2000 times (a garbage face) still gives
+ * ring length - 2 triangles;
  * the ear tests' work cap keeps it near linear (bench, not timed here). */
 static void test_ring_overlapping_itself(void)
 {

@@ -510,7 +510,7 @@ static void test_stl_float_range(void)
     fct_mesh_free(m);
 }
 
-/* Contracts an API review found broken (each failed before its fix). */
+/* Contracts of the reading and writing API at its edges. */
 static void test_api_contracts(void)
 {
     fct_mesh *m = rd("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "tri.off");
@@ -524,7 +524,7 @@ static void test_api_contracts(void)
     struct stat s0, s1;
     CHECK_EQ_INT(stat(a, &s0), 0);
     /* A multiply linked file is written in place: a failure known before
-     * writing (unknown format, no mesh) used to empty it first. */
+     * writing (unknown format, no mesh) leaves it as it was. */
     fct_write_opts o = {(fct_format)99, 0, 0, 1};
     CHECK_EQ_INT(fct_mesh_write(a, m, &o), FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "unknown format");

@@ -1,6 +1,5 @@
-/* Polygonization (engine/region_grow.c, boundary.c, plane_fit.c,
- * vertex_place.c, poly.c, poly_report.c): the properties issue 3 asks for,
- * on generated meshes. */
+/* Polygonization (engine/poly_*.c): the properties of the whole
+ * polygonization, on generated meshes. */
 #include "facet_engine.h"
 #include "fct_test.h"
 

@@ -296,11 +296,10 @@ static void test_triangulated_cones_are_manifold(void)
 {
     /* A wedge of a cone's (or cylinder's) side and the cap share a run of
      * rim points, which bends outwards seen on either polygon's plane.
-     * Clipped one polygon at a time, both used to cut that run off with the
+     * Clipped one polygon at a time, both could cut that run off with the
      * same diagonal (cone 15 x 2 at 0.905: rim points 14 and 2 of the
-     * output), an edge of four triangles: 39 of these 90 cases (21 cones,
-     * 18 cylinders) had one before the re-triangulation learned to avoid
-     * edges the mesh already has. */
+     * output), an edge of four triangles; the re-triangulation avoids
+     * edges the mesh already has, so none of these cases may have one. */
     const double eps[3] = {0.985, 0.945, 0.905};
     uint32_t bad = 0, runs = 0;
     for (uint32_t slices = 12; slices <= 24; slices += 3)

@@ -63,7 +63,7 @@ static void test_fill_rect_extremes(void)
                   k[1], k[2], k[3]);
         fct_image_free(img);
     }
-    /* The reviewer's case: pixel (19, 19) lies in the rectangle. */
+    /* Pixel (19, 19) lies in the rectangle. */
     fct_image *img = NULL;
     CHECK_EQ_INT(fct_image_new(&img, 20, 20, bg), 0);
     if (img) {
@@ -118,7 +118,7 @@ done:
     fct_image_free(src);
 }
 
-/* A picture blitted onto itself (the reviewer's call) reads every source
+/* A picture blitted onto itself reads every source
  * pixel before it is overwritten. */
 static void test_blit_onto_itself(void)
 {
@@ -140,7 +140,7 @@ static void test_blit_onto_itself(void)
 static void test_text_size_saturates(void)
 {
     int w = 0, h = 0;
-    /* The reviewer's case: 11 x 2^28 and 15 x 2^28 are over INT_MAX. */
+    /* 11 x 2^28 and 15 x 2^28 are over INT_MAX. */
     fct_image_text_size(&w, &h, "AB\nC", 1 << 28);
     CHECK_EQ_INT(w, INT_MAX);
     CHECK_EQ_INT(h, INT_MAX);
@@ -214,7 +214,7 @@ static void test_text_draw_extremes(void)
         const char *text;
     } cases[] = {
         /* The picture lies in the top-left unit of 'A', which has no ink;
-         * 4 x 2^30 wrapped to 0 used to paint it all. */
+         * 4 x 2^30, wrapped to 0, would paint it all. */
         {0, 0, 1 << 30, "A"},
         {0, -(1 << 30), 1 << 30, "A"}, /* row 1, column 0: all ink */
         {INT_MAX, INT_MAX, INT_MAX, "AB\nC\nWWWW\n##"},
@@ -239,7 +239,7 @@ static void test_text_draw_extremes(void)
                   cases[c].scale);
         fct_image_free(img);
     }
-    /* The reviewer's call, and a reference check of the reference. */
+    /* A case near the edge, and a reference check of the reference. */
     fct_image *img = NULL;
     CHECK_EQ_INT(fct_image_new(&img, 20, 20, bg), 0);
     if (img) {
@@ -259,7 +259,7 @@ static void test_grid_refuses_cleanly(void)
     const fct_image *ims[1] = {p};
     const char *caps[1] = {"cap"};
     fct_image *g = (fct_image *)1;
-    /* The reviewer's case: 4 x 2^29 and 7 x 2^29 pass INT_MAX. */
+    /* 4 x 2^29 and 7 x 2^29 pass INT_MAX. */
     CHECK_EQ_INT(fct_image_grid(&g, ims, caps, 1, 0, 2, 1 << 29, "t", NULL), FCT_ERR_LIMIT);
     CHECK(g == NULL);
     CHECK_STR_CONTAINS(fct_last_error(), "text at scale 536870912");

@@ -9,27 +9,26 @@
 #include <sys/mman.h>
 
 /* Page faults are the largest single cost of a big mesh on a fresh process:
- * on these VMs a 4 KiB fault costs about 10 us (2.7 ms per MiB touched), a
- * 2 MiB transparent huge page about 0.1-1 ms.  So every array of at least
- * HUGE_MIN bytes is advised as huge before it is touched (docs/architecture.md,
- * "Memory").  The threshold trades the rounding (under one huge page per
- * array) against faults: 1 MiB made a 100k-triangle run 207 B/triangle,
- * 4 MiB made the 1M-triangle file-to-file run 10 % slower.
+ * a 4 KiB page faults once per 4 KiB touched, a 2 MiB transparent huge page
+ * once per 2 MiB, at a small multiple of the cost.  So every array of at
+ * least HUGE_MIN bytes is advised as huge before it is touched
+ * (docs/architecture.md, "Memory").  The threshold trades the rounding
+ * (under one huge page per array) against faults: lower, small runs waste
+ * memory on rounding; higher, big runs fault on small pages.
  *
- * The blocks are plain malloc blocks, not posix_memalign ones: glibc 2.36's
+ * The blocks are plain malloc blocks, not posix_memalign ones: glibc's
  * memalign asks for size + alignment every time, so in a heap that keeps
  * freed memory (facetdb raises the mmap threshold) a freed aligned block
- * could never take the next one and the heap grew with every
- * polygonization: indexing six 1M-triangle models peaked at 0.8-1.3 GB of
- * RSS, 0.30 GB with malloc blocks.  The size asked is k huge pages less 24 bytes,
+ * could never take the next one and the heap would grow with every
+ * polygonization.  The size asked is k huge pages less 24 bytes,
  * so where malloc maps a block on its own (above its mmap threshold, the
  * default for big blocks) the mapping is exactly k huge pages, which Linux
  * (6.7 on) puts on a 2 MiB boundary: the block starts 16 bytes past one.
  * The advice covers every huge page the block fills but for at most 64
  * bytes of malloc's own header; the first of them was touched by that
  * header before any advice, as a small page, so it is collapsed into a huge
- * one at once (MADV_COLLAPSE, Linux 6.1; without it the 1M-triangle binary
- * PLY read took 42 ms instead of 30).  Either call failing costs only speed.
+ * one at once (MADV_COLLAPSE, Linux 6.1), or its faults would be small ones.
+ * Either call failing costs only speed.
  * free() releases the blocks. */
 #define HUGE_PAGE ((size_t)2 << 20)
 #define HUGE_MIN ((size_t)2 << 20)

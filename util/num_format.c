@@ -1,9 +1,8 @@
 /* Shortest round-trip text of a double, as the ASCII writers print it.
  *
  * The text is the first of printf's %.15g, %.16g and %.17g that reads back
- * to the same double.  snprintf and strtod cost about a microsecond per
- * number, which made writing a polygonized bunny (70k coordinates) take
- * longer than reading and polygonizing it.  Here the 17 digits come from one
+ * to the same double.  snprintf and strtod cost more per number than
+ * reading and polygonizing spend on it.  Here the 17 digits come from one
  * long double product d x 10^k (10^k exact up to k = 27, so the product is
  * off by at most 2^-64 relative: under 0.004 in units of the 17th digit);
  * the 15- and 16-digit roundings and whether they read back as d (distance
@@ -11,7 +10,7 @@
  * done by hand.  A read-back decision too close to call goes to the
  * engine's exact parser; a rounding too close to call (fraction within
  * 0.006 of one half at 17 digits), an exponent out of that range or a
- * value that is not finite goes through snprintf as before.  So the text is
+ * value that is not finite goes through snprintf.  So the text is
  * always the one printf would give. */
 #include "facet_util.h"
 
@@ -147,7 +146,7 @@ int fct_format_double(char *buf, double d)
      * (half its ulp) in these units; s17 / 10 adds half an ulp of 2^54
      * (2^-10) and s17 / 100 less.  Every decision keeps a margin of about
      * 1.5 times that error, in units of the p-th digit, or asks the exact
-     * path: then printf (about 1.5 % of mesh-like values) or the parser. */
+     * path: then printf (rare for mesh-like values) or the parser. */
     static const long double round_margin[3] = {0.0005L, 0.003L, 0.006L};
     const long double margin = 0.006L; /* read-back distances, s17 units */
     for (int p = 15; p <= 17; p++) {
