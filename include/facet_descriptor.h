@@ -8,8 +8,9 @@
  *    distance the kind is designed for (L1 for every kind here),
  * and scores retrieval with the Princeton Shape Benchmark's measures.
  * It reads only engine/'s public header; it knows nothing of SQLite or FLANN.
- * Conventions as in facet_engine.h (0 or negative fct_status, per-thread
- * message, caller-sized buffers for numeric kernels).
+ * Conventions as in facet_util.h and facet_engine.h (0 or negative
+ * fct_status, per-thread message, what is written comes first, numeric
+ * kernels write into buffers the caller sized).
  */
 #ifndef FACET_DESCRIPTOR_H
 #define FACET_DESCRIPTOR_H
@@ -41,13 +42,19 @@ typedef struct fct_sig_polygon {
     double centroid[3];   /* area-weighted centroid */
 } fct_sig_polygon;
 
-/* Write the polygons of `p` into out[0 .. min(cap, #regions)) in decreasing
- * order of area (ties by region id, so the order is deterministic) and return
- * the number of regions (which may exceed cap: call with cap 0 to size).
- * O(R log R + n), with a scratch block of min(cap, R) entries: when that
- * cannot be allocated it returns 0 with an FCT_ERR_NOMEM message, which a
- * caller tells from "no regions" by the count at cap 0 (never 0 then).
- * `p` must not be NULL; `out` may be NULL when cap is 0. */
+/*
+ * The polygon-size signature: the polygons of a polygonization in
+ * decreasing order of area (ties by region id, so the order is
+ * deterministic).
+ *
+ * out  receives out[0 .. min(cap, regions)); may be NULL when cap is 0.
+ * p    not NULL.
+ * Returns the number of regions, which may exceed cap (call with cap 0 to
+ * size).  0 with an FCT_ERR_NOMEM message when the scratch block of
+ * min(cap, regions) entries cannot be allocated, which a caller tells from
+ * "no regions" by the count at cap 0 (never 0 then).  Cost:
+ * O(R log R + n).
+ */
 uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygonization *p);
 
 /* ------------------------------------------------------------------------ */
@@ -83,38 +90,57 @@ typedef struct fct_desc_params {
                                       mesh that its own polygonizations grow on (0: none) */
 } fct_desc_params;
 
-/* Defaults: eps 0.985, 0.945, 0.905; D2 with 2^19 pairs, 64 bins and a fixed
- * seed; combo D2 weight 2; poly from its own polygonizations of a copy of the
- * mesh smoothed by 10 Taubin rounds, with 2 rounds of normal filtering and the
- * mean-normal rule (robust to noise and face order; docs/descriptor.md has
- * the measurements). */
+/*
+ * The defaults into *p (not NULL): eps 0.985, 0.945, 0.905; D2 with 2^19
+ * pairs, 64 bins and a fixed seed; combo D2 weight 2; poly from its own
+ * polygonizations of a copy of the mesh smoothed by 10 Taubin rounds, with
+ * 2 rounds of normal filtering and the mean-normal rule (robust to noise
+ * and face order; docs/descriptor.md says why).
+ */
 void fct_desc_params_default(fct_desc_params *p);
 
-/* Check every field of p against the ranges its text form accepts: 1 to
- * FCT_DESC_MAX_EPS thresholds, each finite, in [-1, 1] and given once;
- * d2_samples 2 .. 2^26; d2_bins 2 .. 4096; d2_weight finite and >= 0;
- * smooth and taubin <= 1000; rule 0 or 1.  Returns 0 or FCT_ERR_INVALID
- * naming the field.  fct_desc_compute and fct_db_params_check_set call it. */
+/*
+ * Check every field of p (not NULL) against the ranges its text form
+ * accepts: 1 to FCT_DESC_MAX_EPS thresholds, each finite, in [-1, 1] and
+ * given once; d2_samples 2 .. 2^26; d2_bins 2 .. 4096; d2_weight finite
+ * and >= 0; smooth and taubin <= 1000; rule 0 or 1.  fct_desc_compute and
+ * fct_db_params_check_set call it.
+ *
+ * Returns 0, or FCT_ERR_INVALID naming the field.
+ */
 int fct_desc_params_check(const fct_desc_params *p);
 
-/* Canonical text form ("eps=0.985,0.945,0.905;d2_samples=...;...") written
- * to `buf` (cap bytes, NUL-terminated); returns FCT_ERR_LIMIT if too small. */
+/*
+ * The canonical text form of p ("eps=0.985,0.945,0.905;d2_samples=...").
+ *
+ * buf  receives it, NUL-terminated, in cap bytes; not NULL.
+ * p    not NULL.
+ * Returns 0, or FCT_ERR_LIMIT when cap is too small.
+ */
 int fct_desc_params_format(char *buf, size_t cap, const fct_desc_params *p);
 
-/* Parse the canonical form (unknown keys are an error naming the key). */
+/*
+ * Parse the canonical text form into *p (not NULL).
+ *
+ * text  not NULL; keys in any order, missing ones at their defaults.
+ * Returns 0, or FCT_ERR_INVALID naming an unknown key or a bad value.
+ */
 int fct_desc_params_parse(fct_desc_params *p, const char *text);
 
-/* "poly", "d2", "combo"; NULL for an unknown kind. */
+/* The kind's constant name ("poly", "d2", "combo"); NULL for an unknown
+ * kind. */
 const char *fct_desc_kind_name(fct_desc_kind k);
 
-/* Kind from its name; FCT_ERR_INVALID (with message) when unknown. */
+/* The kind named `name` (not NULL) into *out (not NULL).  Returns 0, or
+ * FCT_ERR_INVALID naming the known kinds. */
 int fct_desc_kind_parse(fct_desc_kind *out, const char *name);
 
-/* Version of the kind's encoding: bumped whenever vectors change. */
+/* The version of the kind's encoding, bumped whenever its vectors change;
+ * 0 for an unknown kind. */
 uint32_t fct_desc_version(fct_desc_kind k);
 
-/* Length of the kind's vectors under `p`; 0 for an unknown kind or
- * parameters fct_desc_params_check refuses. */
+/* The length of the kind's vectors under p; 0 for an unknown kind, a NULL
+ * p, or parameters fct_desc_params_check refuses. */
 uint32_t fct_desc_dim(fct_desc_kind k, const fct_desc_params *p);
 
 /* What a descriptor is computed from.  poly[i] is the polygonization at
@@ -133,21 +159,30 @@ enum {
     FCT_DESC_READS_HE = 2u    /* in->he, when given (else the kind builds its own) */
 };
 
-/* Which parts of fct_desc_input kind k reads under params p (the mesh is
- * always read): lets a caller free the polygonizations or the half-edges
- * before computing vectors that never look at them.  0 for an unknown kind
- * or a NULL p. */
+/* Which parts of fct_desc_input kind k reads under params p (FCT_DESC_READS_*
+ * bits; the mesh is always read), so a caller can free the polygonizations
+ * or the half-edges before computing vectors that never look at them.  0
+ * for an unknown kind or a NULL p. */
 unsigned fct_desc_reads(fct_desc_kind k, const fct_desc_params *p);
 
-/* Compute the kind's vector into out[0 .. cap) and return its dimension, or
- * a negative status (FCT_ERR_LIMIT when cap < dim, FCT_ERR_INVALID when
- * params fail fct_desc_params_check or the input does not match them: a
- * polygonization of another mesh, or at another eps than params->eps[i]).
- * Deterministic for the same input. */
+/*
+ * Compute the kind's vector.  Deterministic for the same input.
+ *
+ * out     receives out[0 .. dim); cap floats.  Not NULL.
+ * k       the kind.
+ * params  not NULL; must pass fct_desc_params_check.
+ * in      not NULL; what fct_desc_reads says the kind reads must be there.
+ * Returns the dimension, or FCT_ERR_LIMIT when cap < dim, FCT_ERR_INVALID
+ * when params fail the check or the input does not match them (a
+ * polygonization of another mesh, or at another eps than params->eps[i]),
+ * FCT_ERR_NOMEM.  Cost: the kind's own polygonizations (poly, combo) and
+ * D2's sampling, O(n) each.
+ */
 int fct_desc_compute(float *out, uint32_t cap, fct_desc_kind k, const fct_desc_params *params,
                      const fct_desc_input *in);
 
-/* Distance between two vectors of kind k (L1). */
+/* The distance between two vectors a and b (dim floats each, not NULL) of
+ * kind k: L1 for every kind.  Cost: O(dim). */
 float fct_desc_distance(fct_desc_kind k, const float *a, const float *b, uint32_t dim);
 
 /* ------------------------------------------------------------------------ */
@@ -173,30 +208,50 @@ typedef struct fct_eval {
     uint32_t *nearest;            /* n_models: index of each query's top match */
 } fct_eval;
 
-/* Leave-one-out evaluation of an n x n distance matrix (row = query; the
- * diagonal is ignored) with class ids labels[i] in [0, n_classes).  Ties in
- * distance are broken by index.  Classes of one model are skipped as
- * queries: their per_class scores are NaN and neither mean counts them.
- * The caller owns *out and its arrays (one fct_eval_free); *out is NULL on
- * failure.  O(n^2 log n). */
+/*
+ * Leave-one-out evaluation of a distance matrix.  Ties in distance are
+ * broken by index.  Classes of one model are skipped as queries: their
+ * per_class scores are NaN and neither mean counts them.
+ *
+ * out        receives the scores and their arrays, to release with one
+ *            fct_eval_free; NULL on failure.  Not NULL.
+ * dist       n x n floats, row = query; the diagonal is ignored.
+ * labels     n class ids in [0, n_classes).
+ * Returns 0; FCT_ERR_INVALID for a NULL dist or labels, n < 2, a label out
+ * of range or no class of two models; FCT_ERR_NOMEM.  Cost: O(n^2 log n).
+ */
 int fct_eval_new(fct_eval **out, const float *dist, const uint32_t *labels, uint32_t n,
                  uint32_t n_classes);
 
-/* Accepts NULL. */
+/* Release an evaluation and its arrays.  r may be NULL. */
 void fct_eval_free(fct_eval *r);
 
-/* Write an n x n distance matrix (row-major float32, native byte order: the
- * binary matrix psbTable reads) to `path`. */
+/*
+ * Write an n x n distance matrix as the binary matrix psbTable reads
+ * (row-major float32, native byte order).
+ *
+ * path  the file, replaced; NULL or "" is FCT_ERR_INVALID.
+ * dist  n * n floats; not NULL.
+ * Returns 0, FCT_ERR_INVALID or FCT_ERR_IO naming the file.
+ */
 int fct_eval_write_matrix(const char *path, const float *dist, uint32_t n);
 
-/* Write a Princeton Shape Benchmark class file: "PSB 1", "numClasses
- * numModels", then per class a blank line, "name parent count" (parent "0")
- * and the ids of its models, one a line.  labels[i] in [0, n_classes) is
- * model i's class; class_names[c] is class c's name, written with every
- * blank (space, tab, newline, CR, VT, FF) as '_'; NULL or "" entries, or a
- * NULL array, give "class<c>"; ids may be NULL (model i has id i).  Names
- * that would read back alike ("a b" and "a_b", an unnamed class 1 and one
- * named "class1") stay apart: the later class gets "_<c>" appended. */
+/*
+ * Write a Princeton Shape Benchmark class file: "PSB 1", "numClasses
+ * numModels", then per class a blank line, "name parent count" (parent
+ * "0") and the ids of its models, one a line.  Names that would read back
+ * alike ("a b" and "a_b", an unnamed class 1 and one named "class1") stay
+ * apart: the later class gets "_<c>" appended.
+ *
+ * path         the file, replaced; NULL or "" is FCT_ERR_INVALID.
+ * labels       n class ids in [0, n_classes): model i's class; not NULL.
+ * class_names  n_classes names, written with every blank (space, tab,
+ *              newline, CR, VT, FF) as '_'; NULL or "" entries, or a NULL
+ *              array, give "class<c>".
+ * ids          n model ids; NULL: model i has id i.
+ * Returns 0, FCT_ERR_INVALID (a label out of range), FCT_ERR_IO or
+ * FCT_ERR_NOMEM.
+ */
 int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uint32_t n_classes,
                        const char *const *class_names, const uint32_t *ids);
 

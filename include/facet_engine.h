@@ -4,14 +4,16 @@
  * The engine reads and writes triangle/polygon meshes, builds a half-edge
  * (DCEL) view of them, checks them, and polygonizes them as in Saha & Biswas,
  * "Polygonization of 3D Objects using Norm Similarity".  It knows nothing of
- * SQLite, FLANN or the command line.
+ * SQLite, FLANN or the command line; it reads util's header (status codes,
+ * errors, allocation) only.
  *
- * Conventions (see docs/ and ../shared/STYLE.md):
+ * Conventions (facet_util.h has the shared ones):
  *  - Functions return 0 (FCT_OK) or a negative fct_status; the message of the
  *    last error is kept per thread and read with fct_last_error().
- *  - fct_x_new(&out, ...) hands the caller an object to release with
- *    fct_x_free(x); every fct_x_free accepts NULL.
- *  - Getters return borrowed pointers valid while the parent object lives.
+ *  - What a function writes comes first in its parameters.
+ *  - fct_x_new(&out, ...) (fct_mesh_read, fct_gen_*) hands the caller an
+ *    object to release with fct_x_free(x); every fct_x_free accepts NULL.
+ *  - Accessors return borrowed pointers valid while the parent object lives.
  *  - Every function is reentrant: no globals, so models can be processed on
  *    all cores at once (one object per thread, or shared read-only).
  *  - Indices are 32-bit; FCT_NONE marks "no index".
@@ -76,55 +78,87 @@ typedef struct fct_mesh {
 #define FCT_EXTENT_MIN 1e-100
 
 /*
- * Check that n vertices (3 * n doubles) are coordinates facetdb computes
- * with (FCT_COORD_MAX, FCT_EXTENT_MIN).  Returns 0, or FCT_ERR_INVALID with
- * a message naming the first vertex out of range, or the extent.  O(n),
- * one sequential pass.
+ * Check that n vertices are coordinates facetdb computes with
+ * (FCT_COORD_MAX, FCT_EXTENT_MIN).
+ *
+ * positions  3 * n doubles; may be NULL only when n is 0.
+ * Returns 0, or FCT_ERR_INVALID with a message naming the first vertex out
+ * of range, or the extent.  Cost: O(n), one sequential pass.
  */
 int fct_mesh_check_range(const double *positions, uint32_t n);
 
 /*
- * Build a mesh by copying arrays.  `face_sizes` (n_faces entries) may be NULL
- * when every face is a triangle; `indices` then holds 3 * n_faces entries,
- * otherwise sum(face_sizes).  `colors` (4 * n_faces RGBA) may be NULL.
- * Polygons are split into triangles (ear clipping in the polygon's best-fit
- * projection, so non-convex faces stay inside their outline).  Fails with
- * FCT_ERR_INVALID naming the face when an index is out of range, or the
- * vertex when a coordinate is out of range (fct_mesh_check_range).  O(n).
+ * Build a mesh by copying arrays.  Polygons are split into triangles (ear
+ * clipping in the polygon's best-fit projection, so non-convex faces stay
+ * inside their outline); a face repeating a vertex is kept for writing but
+ * not triangulated (n_dropped_faces).
+ *
+ * out         receives the mesh, to release with fct_mesh_free; NULL on
+ *             failure.  Not NULL.
+ * positions   3 * n_vertices doubles, copied; may be NULL when n_vertices is 0.
+ * face_sizes  n_faces vertex counts, copied; NULL when every face is a
+ *             triangle.
+ * indices     3 * n_faces vertex indices when face_sizes is NULL, else
+ *             sum(face_sizes); copied.
+ * colors      4 * n_faces RGBA bytes, copied; may be NULL.
+ * Returns 0; FCT_ERR_INVALID naming the face when an index is out of range,
+ * or the vertex when a coordinate is (fct_mesh_check_range); FCT_ERR_LIMIT
+ * or FCT_ERR_NOMEM.  Cost: O(n), plus ear clipping of non-convex polygons
+ * (quadratic in a polygon's size at worst).
  */
 int fct_mesh_new_copy(fct_mesh **out, uint32_t n_vertices, const double *positions,
                       uint32_t n_faces, const uint32_t *face_sizes, const uint32_t *indices,
                       const uint8_t *colors);
 
-/* Release a mesh and its arrays.  Accepts NULL. */
+/* Release a mesh and its arrays.  m may be NULL. */
 void fct_mesh_free(fct_mesh *m);
 
-/* Number of vertices of input face f and a borrowed pointer to them. */
+/* Number of vertices of input face f (< m->n_faces) of m (not NULL). */
 static inline uint32_t fct_mesh_face_size(const fct_mesh *m, uint32_t f)
 {
     return m->face_offsets ? m->face_offsets[f + 1] - m->face_offsets[f] : 3u;
 }
+/* The vertex indices of input face f (fct_mesh_face_size of them),
+ * borrowed from m. */
 static inline const uint32_t *fct_mesh_face_verts(const fct_mesh *m, uint32_t f)
 {
     return m->face_offsets ? m->face_indices + m->face_offsets[f] : m->triangles + 3u * f;
 }
-/* Input face of triangle t. */
+/* The input face triangle t (< m->n_triangles) came from. */
 static inline uint32_t fct_mesh_tri_face(const fct_mesh *m, uint32_t t)
 {
     return m->tri_face ? m->tri_face[t] : t;
 }
 
-/* Axis-aligned bounding box of the vertices that faces use (all vertices if
- * none is used).  lo and hi receive 3 doubles each. */
+/*
+ * Axis-aligned bounding box of the vertices that triangles use (all
+ * vertices when no triangle does; zeros for a mesh without vertices).
+ *
+ * lo, hi  receive 3 doubles each; not NULL.
+ * m       not NULL.
+ * Cost: O(triangles).
+ */
 void fct_mesh_bbox(double lo[3], double hi[3], const fct_mesh *m);
 
-/* Surface area (sum of triangle areas) and signed enclosed volume (divergence
- * theorem over the triangles; meaningful for closed, consistently oriented
- * meshes).  Either output may be NULL. */
+/*
+ * Surface area (sum of triangle areas) and signed enclosed volume
+ * (divergence theorem over the triangles; meaningful for closed,
+ * consistently oriented meshes).
+ *
+ * area, volume  receive them; either may be NULL.
+ * m             not NULL.
+ * Cost: O(triangles).
+ */
 void fct_mesh_area_volume(double *area, double *volume, const fct_mesh *m);
 
-/* Apply x' = s * R x + t in place (R row-major 3x3; NULL R = identity).
- * Does not check the result: keep it inside FCT_COORD_MAX. */
+/*
+ * Apply x' = s * R x + t to every vertex of m in place.  The result is not
+ * checked: keep it inside FCT_COORD_MAX.
+ *
+ * m  the mesh, changed; not NULL.
+ * R  row-major 3x3 matrix; NULL is the identity.
+ * t  translation; NULL is none.
+ */
 void fct_mesh_transform(fct_mesh *m, const double R[9], double s, const double t[3]);
 
 /* ------------------------------------------------------------------------ */
@@ -139,35 +173,56 @@ typedef enum fct_format {
     FCT_FMT_STL
 } fct_format;
 
-/* Format from a file name's extension (case-insensitive); FCT_FMT_AUTO when
- * unknown.  `path` may be NULL. */
+/*
+ * The format a file name's extension names (case-insensitive).
+ *
+ * path  may be NULL.
+ * Returns the format, FCT_FMT_AUTO when the extension is none of facetdb's.
+ */
 fct_format fct_format_from_path(const char *path);
 
-/* Format from the first bytes of a file; FCT_FMT_AUTO when unrecognised. */
+/*
+ * The format the bytes of a file show (magic words, the binary STL size
+ * rule).
+ *
+ * data  size bytes; may be NULL when size is 0.
+ * Returns the format, FCT_FMT_AUTO when unrecognised.
+ */
 fct_format fct_format_sniff(const void *data, size_t size);
 
-/* Constant lower-case name ("off", "ply", ...). */
+/* The format's constant lower-case name ("off", "ply", ..., "auto"). */
 const char *fct_format_name(fct_format f);
 
 /*
- * Read a mesh file.  `path` "-" reads standard input.  `fmt` FCT_FMT_AUTO
- * picks the format by extension and falls back to sniffing the content when
- * the extension is missing or disagrees with it.  STL vertices are welded by
- * exact position.  The caller owns *out (fct_mesh_free).  On error *out is
- * NULL and the message names the file, the line (text) or byte offset
- * (binary) and the problem: "cannot read 'PATH': line N: ...".  Counts are
- * checked against the bytes left before anything is allocated
- * (FCT_ERR_LIMIT).  A file with no faces fails with FCT_ERR_EMPTY ("N
- * vertices but no faces"); a missing file or a directory with FCT_ERR_IO
- * ("cannot open 'PATH': No such file or directory").  Regular files are
- * memory-mapped and pages already parsed are released as reading goes.
- * O(file size); what each reader accepts is in docs/formats.md.
+ * Read a mesh file.  STL vertices are welded by exact position.  Counts are
+ * checked against the bytes left before anything is allocated.  Regular
+ * files are memory-mapped and pages already parsed are released as reading
+ * goes.  What each reader accepts is in docs/formats.md.
+ *
+ * out   receives the mesh, to release with fct_mesh_free; NULL on failure.
+ *       Not NULL.
+ * path  the file; "-" reads standard input.  NULL is FCT_ERR_INVALID.
+ * fmt   FCT_FMT_AUTO picks the format by extension and falls back to
+ *       sniffing the content when the extension is missing or disagrees.
+ * Returns 0, or a status whose message names the file, the line (text) or
+ * byte offset (binary) and the problem ("cannot read 'PATH': line N: ..."):
+ * FCT_ERR_PARSE, FCT_ERR_LIMIT (a count beyond the bytes left),
+ * FCT_ERR_EMPTY ("N vertices but no faces"), FCT_ERR_IO (a missing file or
+ * a folder: "cannot open 'PATH': ..."), FCT_ERR_INVALID (coordinates out of
+ * range), FCT_ERR_NOMEM.  Cost: O(file size).
  */
 int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt);
 
-/* Same, from memory (used by fuzzers and stdin).  `name` appears in error
- * messages and selects the format by extension when fmt is AUTO; may be NULL.
- * `data` is not retained. */
+/*
+ * fct_mesh_read from memory (standard input, fuzzers).
+ *
+ * out   as for fct_mesh_read.
+ * data  size bytes, not retained; NULL only with size 0 (FCT_ERR_EMPTY).
+ * fmt   as for fct_mesh_read.
+ * name  appears in messages and gives the format by extension when fmt is
+ *       FCT_FMT_AUTO; may be NULL.
+ * Returns as fct_mesh_read.  Cost: O(size).
+ */
 int fct_mesh_read_memory(fct_mesh **out, const void *data, size_t size, fct_format fmt,
                          const char *name);
 
@@ -179,22 +234,33 @@ typedef struct fct_write_opts {
 } fct_write_opts;
 
 /*
- * Write the mesh's input faces (n-gons, not the triangulation) to `path`
- * ("-" = standard output).  `opts` may be NULL (format by extension, ASCII,
- * colours if present).  Coordinates are written so that reading them back
- * gives the same doubles (ASCII uses the shortest of 15, 16 or 17
- * significant digits that reads back exactly; binary PLY stores float64).
- * STL gets the triangulation; binary STL refuses coordinates beyond float
- * range, and a mesh whose every coordinate is below FLT_MIN
- * (FCT_ERR_INVALID), and rounds the rest to float.  OBJ has no face
- * colours.  A regular file is written beside its path and renamed over it
- * once complete, so on failure an existing file is left as it was (its
- * mode is kept; a symbolic link keeps pointing to the new file); a device,
- * FIFO or multiply linked file is written in place and never removed.
+ * Write the mesh's input faces (n-gons, not the triangulation; STL gets the
+ * triangulation).  Coordinates are written so that reading them back gives
+ * the same doubles (ASCII uses the shortest of 15, 16 or 17 significant
+ * digits that reads back exactly; binary PLY stores float64); binary STL
+ * rounds them to float.  OBJ has no face colours.  A regular file is
+ * written beside its path and renamed over it once complete, so on failure
+ * an existing file is left as it was (its mode is kept; a symbolic link
+ * keeps pointing to the new file); a device, FIFO or multiply linked file
+ * is written in place and never removed.
+ *
+ * path  the file; "-" is standard output.  NULL is FCT_ERR_INVALID.
+ * m     the mesh; NULL is FCT_ERR_INVALID.
+ * opts  may be NULL: format by extension, ASCII, colours if present.
+ * Returns 0; FCT_ERR_INVALID for an unknown format, or for binary STL with
+ * coordinates beyond float range or every coordinate below FLT_MIN;
+ * FCT_ERR_IO naming the file.  Cost: O(mesh size).
  */
 int fct_mesh_write(const char *path, const fct_mesh *m, const fct_write_opts *opts);
 
-/* Same, to an open stream; `name` is used in messages. */
+/*
+ * fct_mesh_write to an open stream, written in place.
+ *
+ * fp    the stream, not closed; not NULL.
+ * name  used in messages; not NULL.
+ * m, opts, returns: as for fct_mesh_write (opts' format FCT_FMT_AUTO is
+ * taken from name).
+ */
 int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_write_opts *opts);
 
 /* ------------------------------------------------------------------------ */
@@ -208,27 +274,38 @@ int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct
  * a non-manifold edge (more than two half-edges, or two with the same
  * direction), has twin FCT_NONE: the mesh is cut there.
  */
+
+/* The next, previous half-edge of h in its triangle, and that triangle. */
 static inline uint32_t fct_halfedge_next(uint32_t h) { return h % 3u == 2u ? h - 2u : h + 1u; }
 static inline uint32_t fct_halfedge_prev(uint32_t h) { return h % 3u == 0u ? h + 2u : h - 1u; }
 static inline uint32_t fct_halfedge_face(uint32_t h) { return h / 3u; }
 
 typedef struct fct_halfedge fct_halfedge;
 
-/* Build the half-edge structure of m's triangles in O(n) (counting sort by the
- * smaller vertex, then matching within buckets).  The mesh must outlive the
- * result and not change while it lives. */
+/*
+ * Build the half-edge structure of m's triangles: every half-edge's twin and
+ * kind, the edge counts and the cut edges.
+ *
+ * out  receives it, to release with fct_halfedge_free; NULL on failure.
+ *      NULL is FCT_ERR_INVALID.
+ * m    not NULL (FCT_ERR_INVALID); borrowed: it must outlive the result and
+ *      not change while it lives.
+ * Returns 0, FCT_ERR_INVALID or FCT_ERR_NOMEM.  Cost: O(n) (counting sort
+ * by the smaller vertex, then matching within buckets).
+ */
 int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m);
 
-/* Accepts NULL. */
+/* Release the half-edge structure.  he may be NULL. */
 void fct_halfedge_free(fct_halfedge *he);
 
-/* Borrowed array of 3 * n_triangles twins (FCT_NONE where there is none). */
+/* The twin of every half-edge (3 * n_triangles; FCT_NONE where there is
+ * none), borrowed from he (not NULL). */
 const uint32_t *fct_halfedge_twins(const fct_halfedge *he);
 
-/* The mesh the structure was built from. */
+/* The mesh he (not NULL) was built from, borrowed. */
 const fct_mesh *fct_halfedge_mesh(const fct_halfedge *he);
 
-/* Origin vertex of half-edge h. */
+/* The origin vertex of half-edge h of m (not NULL). */
 static inline uint32_t fct_halfedge_origin(const fct_mesh *m, uint32_t h) { return m->triangles[h]; }
 
 /* What lies across a half-edge.  Only FCT_HALFEDGE_PAIRED half-edges have a twin. */
@@ -239,7 +316,8 @@ enum fct_halfedge_kind {
     FCT_HALFEDGE_NONMANIFOLD = 3  /* three or more half-edges on the edge */
 };
 
-/* Borrowed array of 3 * n_triangles kinds (enum fct_halfedge_kind, one byte each). */
+/* The kind of every half-edge (3 * n_triangles bytes, enum
+ * fct_halfedge_kind), borrowed from he (not NULL). */
 const uint8_t *fct_halfedge_kinds(const fct_halfedge *he);
 
 typedef struct fct_halfedge_counts {
@@ -249,13 +327,19 @@ typedef struct fct_halfedge_counts {
     uint32_t nonmanifold_edges; /* three or more half-edges */
 } fct_halfedge_counts;
 
-/* Edge counts found while building.  O(1). */
+/* The edge counts found while building he (not NULL) into *c (not NULL).
+ * Cost: O(1). */
 void fct_halfedge_counts_get(fct_halfedge_counts *c, const fct_halfedge *he);
 
-/* The cut edges that hold more than one half-edge (misoriented pairs and
- * non-manifold edges) as groups: group g has half-edges
- * hes[offsets[g] .. offsets[g+1]), ascending.  Returns the number of groups;
- * offsets and hes (borrowed) may be NULL. */
+/*
+ * The cut edges that hold more than one half-edge (misoriented pairs and
+ * non-manifold edges), as groups: group g has half-edges
+ * hes[offsets[g] .. offsets[g+1]), ascending.
+ *
+ * offsets, hes  receive the arrays, borrowed from he; either may be NULL.
+ * he            not NULL.
+ * Returns the number of groups.
+ */
 uint32_t fct_halfedge_cut_edges(const uint32_t **offsets, const uint32_t **hes, const fct_halfedge *he);
 
 typedef struct fct_check_report {
@@ -283,17 +367,28 @@ typedef struct fct_check_report {
     double volume; /* signed, when closed with no misoriented edge; NAN otherwise */
 } fct_check_report;
 
-/* Fill `rep` with the facts about `m` (see the fields).  `he` must be built
- * from `m` (else FCT_ERR_INVALID).  O(n) time; temporary memory up to
- * about 40 bytes per triangle. */
+/*
+ * The facts and defects of a mesh (see the fields).
+ *
+ * rep  receives them; not NULL.
+ * m    not NULL.
+ * he   built from m; NULL or another mesh's is FCT_ERR_INVALID.
+ * Returns 0, FCT_ERR_INVALID or FCT_ERR_NOMEM.  Cost: O(n) time; temporary
+ * memory up to about 40 bytes per triangle.
+ */
 int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge *he);
 
-/* Flip triangles so that every orientable component is consistently
+/*
+ * Flip triangles so that every orientable component is consistently
  * oriented (the smaller side of each flips) and, when closed, outward
  * (positive volume).  Non-orientable components are left as they are.
- * Writes the number of triangles flipped to *n_flipped (may be NULL).  Any
- * fct_halfedge built from m must be rebuilt afterwards.  Input polygon faces
- * are reversed with their triangles (first vertex kept).  O(n). */
+ * Input polygon faces are reversed with their triangles (first vertex
+ * kept).  Any fct_halfedge built from m must be rebuilt afterwards.
+ *
+ * n_flipped  receives the number of triangles flipped; may be NULL.
+ * m          the mesh, changed; NULL is FCT_ERR_INVALID.
+ * Returns 0, FCT_ERR_INVALID or FCT_ERR_NOMEM.  Cost: O(n).
+ */
 int fct_mesh_orient(uint32_t *n_flipped, fct_mesh *m);
 
 /* ------------------------------------------------------------------------ */
@@ -322,9 +417,12 @@ typedef struct fct_poly_opts {
     int int_bytes;        /* bytes per index (2) */
 } fct_poly_opts;
 
-/* Paper defaults: eps 0.985, base-face rule, no distance bound, averaging,
- * no smoothing, 4-byte floats and 2-byte integers (lsq_weight 0.1 for
- * FCT_PLACE_LSQ).  See docs/polygonization.md for every option. */
+/*
+ * The paper's defaults into *o (not NULL): eps 0.985, base-face rule, no
+ * distance bound, averaging, no smoothing, 4-byte floats and 2-byte
+ * integers (lsq_weight 0.1 for FCT_PLACE_LSQ).  docs/polygonization.md
+ * describes every option.
+ */
 void fct_poly_opts_default(fct_poly_opts *o);
 
 typedef struct fct_polygonization fct_polygonization;
@@ -333,13 +431,22 @@ typedef struct fct_polygonization fct_polygonization;
  * Polygonize: grow regions breadth-first from the first face without a
  * region (face order, deterministic), find each region's boundary loops,
  * fit a total-least-squares plane per region and place the boundary
- * vertices.  `he` must be built from `m`; both must outlive the result.
- * `opts` may be NULL (defaults).  O(n) time and memory.
+ * vertices.
+ *
+ * out   receives the polygonization, to release with fct_poly_free; NULL
+ *       on failure.  NULL is FCT_ERR_INVALID.
+ * m     the mesh; borrowed, must outlive the result.  NULL is
+ *       FCT_ERR_INVALID.
+ * he    built from m; borrowed, must outlive the result.  NULL or another
+ *       mesh's is FCT_ERR_INVALID.
+ * opts  may be NULL (fct_poly_opts_default); values out of their ranges
+ *       are FCT_ERR_INVALID naming the option.
+ * Returns 0, FCT_ERR_INVALID or FCT_ERR_NOMEM.  Cost: O(n) time and memory.
  */
 int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge *he,
                  const fct_poly_opts *opts);
 
-/* Accepts NULL. */
+/* Release a polygonization.  p may be NULL. */
 void fct_poly_free(fct_polygonization *p);
 
 /*
@@ -378,7 +485,8 @@ typedef struct fct_poly_view {
     const double *poly_vecarea;    /* 3 * n_regions: vector area of the output polygon */
 } fct_poly_view;
 
-/* Fill `v` with borrowed pointers into `p`. */
+/* Fill *v (not NULL) with borrowed pointers into p (not NULL).  Cost:
+ * O(1). */
 void fct_poly_view_get(fct_poly_view *v, const fct_polygonization *p);
 
 typedef struct fct_poly_report {
@@ -405,14 +513,22 @@ typedef struct fct_poly_report {
     uint32_t v_out_outer;         /* distinct vertices on outer loops */
 } fct_poly_report;
 
-/* The mesh `p` was built from (borrowed; what fct_poly_new was given), and
- * the options it was built with, into *o.  O(1). */
+/* The mesh p (not NULL) was built from: what fct_poly_new was given,
+ * borrowed. */
 const fct_mesh *fct_poly_mesh(const fct_polygonization *p);
+
+/* The options p (not NULL) was built with into *o (not NULL). */
 void fct_poly_opts_get(fct_poly_opts *o, const fct_polygonization *p);
 
-/* The paper's measures and ours for `p`.  Area of the result is the sum of
- * the polygons' vector areas (holes subtracted); volume by the divergence
- * theorem over the polygons (docs/polygonization.md). */
+/*
+ * The paper's measures and ours for a polygonization.  The area of the
+ * result is the sum of the polygons' vector areas (holes subtracted), its
+ * volume the divergence theorem over the polygons (docs/polygonization.md).
+ *
+ * rep  receives the measures; NULL is FCT_ERR_INVALID.
+ * p    NULL is FCT_ERR_INVALID.
+ * Returns 0, FCT_ERR_INVALID or FCT_ERR_NOMEM.  Cost: O(n).
+ */
 int fct_poly_report_get(fct_poly_report *rep, const fct_polygonization *p);
 
 enum {
@@ -421,24 +537,32 @@ enum {
     FCT_POLYMESH_NGONS = 2        /* the n-gons of BRIDGE, not split into triangles */
 };
 
-/* Turn the polygonization into a mesh of output vertices for the writers.
- * `colors` non-zero gives every polygon its own deterministic colour.
- * Regions without loops give no face.  Cost: O(P_s) plus ear clipping
- * (the n-gons of BRIDGE are triangulated by fct_mesh_new_copy), which grows
- * quadratically with a polygon's size.  NGONS skips that: its mesh has the
- * faces of BRIDGE but no triangles (n_triangles 0 unless every face is a
- * triangle), which is all the OFF, OBJ and PLY writers read, and is O(P_s)
- * plus the bridging of holes.  The caller owns *out (fct_mesh_free); it is
- * NULL on failure. */
+/*
+ * The polygonization as a mesh of its output vertices, for the writers.
+ * Regions without loops give no face.  NGONS has the faces of BRIDGE but
+ * no triangles (n_triangles 0 unless every face is a triangle), which is
+ * all the OFF, OBJ and PLY writers read.
+ *
+ * out     receives the mesh, to release with fct_mesh_free; NULL on
+ *         failure.  NULL is FCT_ERR_INVALID.
+ * p       NULL is FCT_ERR_INVALID.
+ * mode    FCT_POLYMESH_*; another value is FCT_ERR_INVALID.
+ * colors  non-zero gives every polygon its own deterministic colour.
+ * Returns 0, FCT_ERR_INVALID, FCT_ERR_LIMIT or FCT_ERR_NOMEM.  Cost: O(P_s)
+ * plus the bridging of holes; BRIDGE and TRIANGULATE add ear clipping,
+ * which grows quadratically with a polygon's size at worst.
+ */
 int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int colors);
 
 /* ------------------------------------------------------------------------ */
 /* Generated meshes (tests, samples, benchmarks)                             */
 /* ------------------------------------------------------------------------ */
 
-/* Each fct_gen_* makes a new mesh the caller owns (fct_mesh_free), or
- * returns FCT_ERR_INVALID (counts out of range), FCT_ERR_LIMIT or
- * FCT_ERR_NOMEM.  `out` must not be NULL. */
+/*
+ * Every fct_gen_* makes a new mesh into *out (not NULL), to release with
+ * fct_mesh_free (NULL on failure), and returns 0, FCT_ERR_INVALID (counts
+ * out of range), FCT_ERR_LIMIT or FCT_ERR_NOMEM.  Cost: O(triangles made).
+ */
 
 /* Axis-aligned box [-sx/2,sx/2] x ... centred at the origin, each side split
  * into an n x n grid of quads, two triangles each: 12 n^2 triangles, closed
@@ -467,11 +591,17 @@ int fct_gen_plate_hole(fct_mesh **out, uint32_t n, double h);
  * raised to a smooth bump of the given height: a plane with a bump. */
 int fct_gen_plate_bump(fct_mesh **out, uint32_t n, double h, double height);
 
-/* Randomly permute vertices and faces (and rotate each face's vertex list)
- * with a seeded generator; the shape is unchanged. */
+/*
+ * Randomly permute the vertices and faces of m (not NULL; changed) and
+ * rotate each face's vertex list, from `seed` (fct_rand_next): the shape is
+ * unchanged, the same seed gives the same order.
+ *
+ * Returns 0 or FCT_ERR_NOMEM.  Cost: O(n).
+ */
 int fct_mesh_shuffle(fct_mesh *m, uint64_t seed);
 
-/* Rotation matrix (row-major) from an axis (need not be unit) and angle. */
+/* The rotation by `angle` radians about `axis` (need not be unit; zero is
+ * +z) into R (row-major, not NULL). */
 void fct_rotation_axis_angle(double R[9], const double axis[3], double angle);
 
 #ifdef __cplusplus
