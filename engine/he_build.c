@@ -283,6 +283,27 @@ done:
     return rc;
 }
 
+#if FCT_DEBUG_CHECKS_ON
+/* The structure's invariants (debug builds): twins are mutual, distinct and
+ * run the other way along the same edge; exactly the paired half-edges have
+ * one; next and face are the triangle's. */
+static void assert_consistent(const fct_halfedge *he, const fct_mesh *m)
+{
+    const uint32_t *tri = m->triangles;
+    for (size_t i = 0; i < 3 * (size_t)m->n_triangles; i++) {
+        uint32_t h = (uint32_t)i, t = he->twin[h];
+        FCT_ASSERT(fct_halfedge_next(fct_halfedge_next(fct_halfedge_next(h))) == h);
+        FCT_ASSERT(fct_halfedge_face(fct_halfedge_next(h)) == fct_halfedge_face(h));
+        FCT_ASSERT((t != FCT_NONE) == (he->kind[h] == FCT_HALFEDGE_PAIRED));
+        if (t == FCT_NONE) continue;
+        FCT_ASSERT(t != h && t < 3 * (size_t)m->n_triangles && he->twin[t] == h);
+        FCT_ASSERT(tri[t] == tri[fct_halfedge_next(h)] && tri[fct_halfedge_next(t)] == tri[h]);
+    }
+}
+#else
+#define assert_consistent(he, m) ((void)0)
+#endif
+
 int fct_halfedge_new(fct_halfedge **out, const fct_mesh *m)
 {
     int rc = FCT_OK;
@@ -353,6 +374,8 @@ done:
     if (rc) {
         fct_halfedge_free(he);
         he = NULL;
+    } else {
+        assert_consistent(he, m);
     }
     *out = he;
     return rc;

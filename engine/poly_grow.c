@@ -357,6 +357,73 @@ done:
     return rc;
 }
 
+#if FCT_DEBUG_CHECKS_ON
+/* Debug builds: every triangle is in exactly one region, listed once in
+ * that region's block of region_tris. */
+static void assert_cover(const fct_polygonization *p)
+{
+    const uint32_t nt = p->n_triangles, nr = p->n_regions;
+    uint8_t *seen = calloc(nt ? nt : 1, 1);
+    FCT_ASSERT(seen != NULL);
+    FCT_ASSERT(p->region_tri_offsets[0] == 0 && p->region_tri_offsets[nr] == nt);
+    for (uint32_t r = 0; r < nr; r++) {
+        uint32_t a = p->region_tri_offsets[r], b = p->region_tri_offsets[r + 1];
+        FCT_ASSERT(a < b && p->region_size[r] == b - a);
+        for (uint32_t i = a; i < b; i++) {
+            uint32_t t = p->region_tris[i];
+            FCT_ASSERT(t < nt && !seen[t] && p->tri_region[t] == r);
+            seen[t] = 1;
+        }
+    }
+    free(seen);
+}
+
+/* Debug builds: every loop closes on the boundary of its region.  Each
+ * pair of consecutive loop vertices, the last and the first included, is a
+ * boundary half-edge (origin, end) of the region, and the loops hold every
+ * boundary half-edge once.  Loop vertices are still input vertex ids.  A
+ * hash set of the boundary half-edges keyed by (origin, end, region). */
+static void assert_loops_closed(const fct_polygonization *p)
+{
+    const uint32_t *tris = p->mesh->triangles;
+    const size_t nh = 3 * (size_t)p->n_triangles;
+    size_t cap = 16;
+    while (cap < 2 * (size_t)p->polygon_space + 16) cap *= 2;
+    uint64_t *key = calloc(cap, sizeof *key);
+    uint32_t *reg = calloc(cap, sizeof *reg);
+    FCT_ASSERT(key && reg);
+#define EDGE_KEY(a, b) (((uint64_t)(a) << 32 | (b)) + 1) /* 0 marks an empty slot */
+    size_t n_border = 0;
+    for (size_t h = 0; h < nh; h++) {
+        if (!((p->he_border[h >> 6] >> (h & 63)) & 1u)) continue;
+        uint64_t k = EDGE_KEY(tris[h], tris[fct_halfedge_next((uint32_t)h)]);
+        uint32_t r = p->tri_region[h / 3];
+        size_t i = (size_t)(k * 0x9E3779B97F4A7C15ull) & (cap - 1);
+        while (key[i] && !(key[i] == k && reg[i] == r)) i = (i + 1) & (cap - 1);
+        key[i] = k, reg[i] = r;
+        n_border++;
+    }
+    FCT_ASSERT(p->loop_offsets[p->n_loops] == n_border && n_border == p->polygon_space);
+    for (uint32_t r = 0; r < p->n_regions; r++)
+        for (uint32_t l = p->region_loops[r]; l < p->region_loops[r + 1]; l++) {
+            uint32_t a = p->loop_offsets[l], b = p->loop_offsets[l + 1];
+            FCT_ASSERT(a < b);
+            for (uint32_t j = a; j < b; j++) {
+                uint64_t k = EDGE_KEY(p->loop_verts[j], p->loop_verts[j + 1 < b ? j + 1 : a]);
+                size_t i = (size_t)(k * 0x9E3779B97F4A7C15ull) & (cap - 1);
+                while (key[i] && !(key[i] == k && reg[i] == r)) i = (i + 1) & (cap - 1);
+                FCT_ASSERT(key[i] == k);
+            }
+        }
+#undef EDGE_KEY
+    free(key);
+    free(reg);
+}
+#else
+#define assert_cover(p) ((void)0)
+#define assert_loops_closed(p) ((void)0)
+#endif
+
 int fcti_grow_regions(fct_polygonization *p, const double *cmp)
 {
     const fct_mesh *m = p->mesh;
@@ -425,5 +492,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     SHRINK(normal, 3)
     SHRINK(centroid, 3)
 #undef SHRINK
+    assert_cover(p);
+    assert_loops_closed(p);
     return FCT_OK;
 }
