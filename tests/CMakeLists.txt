@@ -1,7 +1,8 @@
-# Every tests/test_*.c is one CTest executable (test_engine_*, test_desc_*,
-# test_render_*, test_util_* link their module only, test_db_* and others
-# link all); every tests/cli_*.sh is an end-to-end test of the facetdb
-# command.  Exit code 77 means "skipped" (for example when ../shared/data is
+# Every tests/test_*.c is one CTest executable named after the source it
+# tests (test_util_*, test_engine_*, test_desc_*, test_render_* link their
+# module only, test_db_* and test_pipeline the pipeline and all below it);
+# tests/*_test_util.h hold what a module's tests share.  Every
+# tests/cli_*.sh is an end-to-end test of the facetdb command.  Exit code 77 means "skipped" (for example when ../shared/data is
 # absent).
 set(FCT_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Shared test meshes (optional)")
 set(FCT_TEST_ENV "FCT_SHARED_DATA=${FCT_SHARED_DATA};FCT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;FCT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

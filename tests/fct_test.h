@@ -12,6 +12,7 @@
 #ifndef FCT_TEST_H
 #define FCT_TEST_H
 
+#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -82,18 +83,32 @@ typedef struct fct_t_entry {
 
 #define TEST(fn) {#fn, fn}
 
-/* Path of the shared data folder when it exists (from FCT_SHARED_DATA), else NULL. */
+/* Whether a data file can be used: 1 when it can be read; 0 when it does not
+ * exist (data not installed: the caller skips).  A file that exists but
+ * cannot be read gives 0 too, and a failed check: a broken install must
+ * fail, not pass as skipped. */
+static inline int fct_t_data_file(const char *path)
+{
+    FILE *fp = fopen(path, "rb");
+    if (fp) {
+        fclose(fp);
+        return 1;
+    }
+    int e = errno;
+    CHECK_MSG(e == ENOENT, "data file '%s' is present but cannot be read: %s", path, strerror(e));
+    return 0;
+}
+
+/* Path of the shared data folder when it exists (from FCT_SHARED_DATA, which
+ * holds README.md), else NULL.  A folder that exists but cannot be read is a
+ * failed check (fct_t_data_file), and NULL. */
 static inline const char *fct_t_shared_data(void)
 {
     const char *d = getenv("FCT_SHARED_DATA");
     if (!d || !*d) return NULL;
-    FILE *fp;
     char probe[4096];
     snprintf(probe, sizeof probe, "%s/README.md", d);
-    fp = fopen(probe, "rb");
-    if (!fp) return NULL;
-    fclose(fp);
-    return d;
+    return fct_t_data_file(probe) ? d : NULL;
 }
 
 /* A scratch path under the test build's tmp folder: "<tmp>/<name>". */

@@ -177,14 +177,16 @@ static void test_poly_invariance_real(void)
     char pa[4096], pb[4096];
     snprintf(pa, sizeof pa, "%s/cgal/camel.off", dir);
     snprintf(pb, sizeof pb, "%s/cgal/elephant.off", dir);
+    if (!fct_t_data_file(pa) || !fct_t_data_file(pb)) FCT_SKIP("camel or elephant absent");
     fct_desc_params p;
     fct_desc_params_default(&p);
     for (int mode = 0; mode < 3; mode++) {
         fct_mesh *a = NULL, *b = NULL;
         if (fct_mesh_read(&a, pa, FCT_FMT_AUTO) || fct_mesh_read(&b, pb, FCT_FMT_AUTO)) {
+            CHECK_MSG(0, "camel/elephant: %s", fct_last_error());
             fct_mesh_free(a);
             fct_mesh_free(b);
-            FCT_SKIP("camel/elephant unreadable");
+            return;
         }
         if (mode == 1) p.smooth = 10, p.rule = 1, p.taubin = 0;
         if (mode == 2) p.smooth = 0, p.rule = 0, p.taubin = 0;

@@ -1,120 +1,13 @@
-/* Polygonization (engine/poly_*.c): the properties of the whole
- * polygonization, on generated meshes. */
+/* The whole polygonization (engine/poly.c and its phases together), on
+ * generated meshes: shapes given back exactly, closed output, holes, open,
+ * non-manifold and degenerate input, extreme scales, bad arguments, and
+ * reentrancy. */
 #include "facet_engine.h"
 #include "fct_test.h"
+#include "poly_test_util.h"
 
+#include <malloc.h>
 #include <pthread.h>
-
-typedef struct run {
-    fct_mesh *m;
-    fct_halfedge *he;
-    fct_polygonization *p;
-    fct_poly_view v;
-    fct_poly_report rep;
-    int rc;
-} run;
-
-static int run_poly(run *r, fct_mesh *m, const fct_poly_opts *o)
-{
-    memset(r, 0, sizeof *r);
-    r->m = m;
-    r->rc = fct_halfedge_new(&r->he, m);
-    if (r->rc) return r->rc;
-    r->rc = fct_poly_new(&r->p, m, r->he, o);
-    if (r->rc) return r->rc;
-    fct_poly_view_get(&r->v, r->p);
-    r->rc = fct_poly_report_get(&r->rep, r->p);
-    return r->rc;
-}
-
-static void run_free(run *r)
-{
-    fct_poly_free(r->p);
-    fct_halfedge_free(r->he);
-    fct_mesh_free(r->m);
-    memset(r, 0, sizeof *r);
-}
-
-static fct_poly_opts opts_eps(double eps)
-{
-    fct_poly_opts o;
-    fct_poly_opts_default(&o);
-    o.eps = eps;
-    return o;
-}
-
-/* Every triangle in exactly one region, region arrays consistent. */
-static void check_partition(const run *r)
-{
-    const fct_poly_view *v = &r->v;
-    uint32_t *cnt = calloc(v->n_regions ? v->n_regions : 1, sizeof *cnt);
-    uint8_t *seen = calloc(v->n_triangles, 1);
-    int bad = 0;
-    for (uint32_t t = 0; t < v->n_triangles; t++) {
-        if (v->tri_region[t] >= v->n_regions) {
-            bad++;
-            continue;
-        }
-        cnt[v->tri_region[t]]++;
-    }
-    CHECK_EQ_INT(bad, 0);
-    uint64_t sum = 0;
-    for (uint32_t g = 0; g < v->n_regions; g++) {
-        CHECK_EQ_INT(cnt[g], v->region_size[g]);
-        CHECK_EQ_INT(v->tri_region[v->region_base[g]], g);
-        sum += v->region_size[g];
-        for (uint32_t i = v->region_tri_offsets[g]; i < v->region_tri_offsets[g + 1]; i++) {
-            uint32_t t = v->region_tris[i];
-            if (seen[t] || v->tri_region[t] != g) bad++;
-            seen[t] = 1;
-        }
-    }
-    CHECK_EQ_INT(sum, v->n_triangles);
-    CHECK_EQ_INT(bad, 0);
-    CHECK_EQ_INT(v->loop_offsets[v->n_loops], v->polygon_space);
-    CHECK_EQ_INT(v->region_loops[v->n_regions], v->n_loops);
-    for (uint32_t i = 0; i < v->polygon_space; i++)
-        if (v->loop_verts[i] >= v->n_vertices) bad++;
-    CHECK_EQ_INT(bad, 0);
-    free(cnt);
-    free(seen);
-}
-
-typedef struct dedge {
-    uint32_t a, b;
-} dedge;
-
-static int cmp_dedge(const void *x, const void *y)
-{
-    const dedge *p = x, *q = y;
-    if (p->a != q->a) return p->a < q->a ? -1 : 1;
-    if (p->b != q->b) return p->b < q->b ? -1 : 1;
-    return 0;
-}
-
-/* Closed output: every directed loop edge appears once and its reverse once. */
-static int output_closed(const fct_poly_view *v)
-{
-    dedge *e = malloc((v->polygon_space + 1) * sizeof *e);
-    uint32_t n = 0;
-    for (uint32_t l = 0; l < v->n_loops; l++) {
-        uint32_t a = v->loop_offsets[l], b = v->loop_offsets[l + 1];
-        for (uint32_t i = a; i < b; i++) {
-            e[n].a = v->loop_verts[i];
-            e[n].b = v->loop_verts[i + 1 < b ? i + 1 : a];
-            n++;
-        }
-    }
-    qsort(e, n, sizeof *e, cmp_dedge);
-    int ok = 1;
-    for (uint32_t i = 0; i < n && ok; i++) {
-        if (i + 1 < n && !cmp_dedge(&e[i], &e[i + 1])) ok = 0; /* directed edge twice */
-        dedge rev = {e[i].b, e[i].a};
-        if (!bsearch(&rev, e, n, sizeof *e, cmp_dedge)) ok = 0;
-    }
-    free(e);
-    return ok;
-}
 
 /* A cube [-1,1]^3 whose sides are split into many triangles by interior
  * points only (centre fan, then repeated 1-to-3 splits at centroids), so its
@@ -309,19 +202,6 @@ static void test_cube_subdivided(void)
     }
 }
 
-/* A sphere with radial noise: no two neighbours coplanar. */
-static fct_mesh *noisy_sphere(uint32_t st, uint32_t sl, double noise, uint64_t seed)
-{
-    fct_mesh *m = NULL;
-    if (fct_gen_sphere(&m, 1.0, st, sl)) return NULL;
-    uint64_t s = seed;
-    for (uint32_t v = 0; v < m->n_vertices; v++) {
-        double f = 1.0 + noise * (fct_rand_unit(&s) - 0.5);
-        for (int k = 0; k < 3; k++) m->positions[3 * v + k] *= f;
-    }
-    return m;
-}
-
 static void test_eps1_keeps_every_triangle(void)
 {
     fct_mesh *m = noisy_sphere(10, 16, 0.05, 7);
@@ -384,32 +264,6 @@ static void test_closed_output_and_invariance(void)
         for (int tr = 1; tr < 3; tr++)
             for (int k = 0; k < 5; k++) CHECK_EQ_INT(counts[tr][k], counts[0][k]);
     }
-}
-
-static void test_every_loop_edge_is_a_region_border(void)
-{
-    /* Loops consist of input edges between different regions (or borders):
-     * the vertex pair of each loop edge must be an edge of a triangle of the
-     * loop's region whose twin is elsewhere. */
-    fct_mesh *m = noisy_sphere(16, 24, 0.03, 5);
-    run r;
-    fct_poly_opts o = opts_eps(0.97);
-    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
-    const uint32_t *tw = fct_halfedge_twins(r.he);
-    int bad = 0;
-    uint32_t n_border = 0;
-    for (uint32_t h = 0; h < 3 * m->n_triangles; h++) {
-        uint32_t g = r.v.tri_region[h / 3];
-        if (tw[h] == FCT_NONE || r.v.tri_region[tw[h] / 3] != g) n_border++;
-    }
-    CHECK_EQ_INT(n_border, r.v.polygon_space);
-    for (uint32_t g = 0; g < r.v.n_regions; g++)
-        for (uint32_t l = r.v.region_loops[g]; l < r.v.region_loops[g + 1]; l++) {
-            uint32_t a = r.v.loop_offsets[l], b = r.v.loop_offsets[l + 1];
-            if (b - a < 3) bad++;
-        }
-    CHECK_EQ_INT(bad, 0);
-    run_free(&r);
 }
 
 static void test_plate_hole(void)
@@ -582,288 +436,6 @@ static void test_degenerate_triangles(void)
     run_free(&r);
 }
 
-/* Largest angle (cosine) between a triangle's normal and its region's
- * normal, and whether every triangle passes the base-face test. */
-static void region_spread(const run *r, double eps, double *min_cos_mean, int *base_ok)
-{
-    const fct_mesh *m = r->m;
-    double mc = 1.0;
-    int ok = 1;
-    for (uint32_t t = 0; t < m->n_triangles; t++) {
-        double n[3], nb[3];
-        for (int w = 0; w < 2; w++) {
-            uint32_t tt = w ? r->v.region_base[r->v.tri_region[t]] : t;
-            const double *a = m->positions + 3 * m->triangles[3 * tt];
-            const double *b = m->positions + 3 * m->triangles[3 * tt + 1];
-            const double *c = m->positions + 3 * m->triangles[3 * tt + 2];
-            double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-            double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-            double *o = w ? nb : n;
-            o[0] = u[1] * v[2] - u[2] * v[1];
-            o[1] = u[2] * v[0] - u[0] * v[2];
-            o[2] = u[0] * v[1] - u[1] * v[0];
-            double l = sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
-            for (int k = 0; k < 3; k++) o[k] /= l;
-        }
-        const double *rn = r->v.normal + 3 * r->v.tri_region[t];
-        double d = n[0] * rn[0] + n[1] * rn[1] + n[2] * rn[2];
-        if (d < mc) mc = d;
-        if (n[0] * nb[0] + n[1] * nb[1] + n[2] * nb[2] < eps) ok = 0;
-    }
-    *min_cos_mean = mc;
-    *base_ok = ok;
-}
-
-static void test_base_vs_mean_rule(void)
-{
-    double eps = 0.985;
-    run a, b;
-    fct_poly_opts o = opts_eps(eps);
-    CHECK_EQ_INT(run_poly(&a, noisy_sphere(40, 80, 0.0, 1), &o), 0);
-    o.rule = FCT_GROW_MEAN;
-    CHECK_EQ_INT(run_poly(&b, noisy_sphere(40, 80, 0.0, 1), &o), 0);
-    double ca, cb;
-    int oka, okb;
-    region_spread(&a, eps, &ca, &oka);
-    region_spread(&b, eps, &cb, &okb);
-    CHECK(oka);  /* base rule: every triangle within acos(eps) of its base */
-    CHECK(!okb); /* mean rule: the reference drifts away from the base face */
-    CHECK(a.rep.n_polygons != b.rep.n_polygons);
-    check_partition(&b);
-    CHECK(output_closed(&b.v));
-    run_free(&a);
-    run_free(&b);
-}
-
-static void test_lsq_flatter_than_average(void)
-{
-    run a, b;
-    fct_poly_opts o = opts_eps(0.945);
-    CHECK_EQ_INT(run_poly(&a, noisy_sphere(30, 50, 0.02, 3), &o), 0);
-    o.place = FCT_PLACE_LSQ;
-    o.lsq_weight = 0.01;
-    CHECK_EQ_INT(run_poly(&b, noisy_sphere(30, 50, 0.02, 3), &o), 0);
-    CHECK_EQ_INT(a.rep.n_polygons, b.rep.n_polygons);
-    CHECK_MSG(b.rep.plane_dist_mean < a.rep.plane_dist_mean, "lsq %g vs average %g",
-              b.rep.plane_dist_mean, a.rep.plane_dist_mean);
-    CHECK_MSG(b.rep.plane_dist_max < a.rep.plane_dist_max, "lsq %g vs average %g",
-              b.rep.plane_dist_max, a.rep.plane_dist_max);
-    run_free(&a);
-    run_free(&b);
-}
-
-static void test_distance_bound(void)
-{
-    /* A cylinder side at eps = 0 merges into one region without a bound;
-     * with dist the regions stay within dist of their planes. */
-    run a, b;
-    fct_mesh *m = NULL;
-    fct_poly_opts o = opts_eps(0.5);
-    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 2, 64, 4), 0);
-    CHECK_EQ_INT(run_poly(&a, m, &o), 0);
-    o.dist = 0.01;
-    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 2, 64, 4), 0);
-    CHECK_EQ_INT(run_poly(&b, m, &o), 0);
-    CHECK(b.rep.n_polygons > a.rep.n_polygons);
-    CHECK(b.rep.plane_dist_max < a.rep.plane_dist_max);
-    CHECK(b.rep.plane_dist_max < 0.03);
-    check_partition(&b);
-    CHECK(output_closed(&b.v));
-    run_free(&a);
-    run_free(&b);
-    /* Relative: a fraction of the bounding-box diagonal (sqrt(12) here). */
-    o.dist = 0.01 / sqrt(12.0);
-    o.dist_relative = 1;
-    CHECK_EQ_INT(fct_gen_cylinder(&m, 1, 2, 64, 4), 0);
-    CHECK_EQ_INT(run_poly(&a, m, &o), 0);
-    CHECK_NEAR(a.rep.dist, 0.01, 1e-12);
-    run_free(&a);
-}
-
-static void test_smoothing_resists_noise(void)
-{
-    /* A noisy flat plate: without filtering the noise splits it; filtered
-     * normals let it grow into far fewer polygons. */
-    run a, b;
-    fct_mesh *m = NULL;
-    fct_poly_opts o = opts_eps(0.995);
-    for (int k = 0; k < 2; k++) {
-        CHECK_EQ_INT(fct_gen_plate_hole(&m, 30, 0), 0);
-        uint64_t s = 99;
-        for (uint32_t v = 0; v < m->n_vertices; v++)
-            m->positions[3 * v + 2] = 0.004 * (fct_rand_unit(&s) - 0.5);
-        o.smooth_normals = k ? 5 : 0;
-        CHECK_EQ_INT(run_poly(k ? &b : &a, m, &o), 0);
-    }
-    CHECK_MSG(b.rep.n_polygons * 4 < a.rep.n_polygons, "%u vs %u", b.rep.n_polygons,
-              a.rep.n_polygons);
-    check_partition(&b);
-    run_free(&a);
-    run_free(&b);
-}
-
-/* The smallest eigenvalue of a symmetric 3x3 (upper triangle of C) and the
- * middle one, in closed form (Smith's trigonometric solution): independent of
- * the engine's iteration and Jacobi code. */
-static void sym3_low_eigs(const double C[9], double *l0, double *l1)
-{
-    double a = C[0], b = C[1], c = C[2], d = C[4], e = C[5], f = C[8];
-    double q = (a + d + f) / 3.0, p1 = b * b + c * c + e * e;
-    double p2 = (a - q) * (a - q) + (d - q) * (d - q) + (f - q) * (f - q) + 2 * p1;
-    double p = sqrt(p2 / 6.0);
-    if (!(p > 0)) {
-        *l0 = *l1 = q;
-        return;
-    }
-    double B0 = (a - q) / p, B1 = b / p, B2 = c / p, B4 = (d - q) / p, B5 = e / p, B8 = (f - q) / p;
-    double det = B0 * (B4 * B8 - B5 * B5) - B1 * (B1 * B8 - B5 * B2) + B2 * (B1 * B5 - B4 * B2);
-    double r = det / 2.0;
-    double phi = r <= -1 ? M_PI / 3.0 : r >= 1 ? 0.0 : acos(r) / 3.0;
-    double hi = q + 2 * p * cos(phi), lo = q + 2 * p * cos(phi + 2.0 * M_PI / 3.0);
-    *l0 = lo;
-    *l1 = 3 * q - hi - lo;
-}
-
-/* Every plane is the total least squares plane of its region's boundary
- * vertices (input positions): through their centroid, its normal the
- * eigenvector of the smallest eigenvalue of their covariance, facing the
- * region's mean normal.  On curved meshes at several eps, so the engine's
- * three-point, iterative and Jacobi paths are all reached. */
-static void test_planes_are_tls(void)
-{
-    const double eps[3] = {0.985, 0.945, 0.905};
-    for (int bumpy = 0; bumpy < 2; bumpy++)
-        for (int ie = 0; ie < 3; ie++) {
-            fct_mesh *m = NULL;
-            CHECK_EQ_INT(fct_gen_sphere(&m, 1.0, 40, 80), 0);
-            for (uint32_t i = 0; bumpy && i < m->n_vertices; i++) {
-                double *x = m->positions + 3 * (size_t)i;
-                double th = atan2(x[1], x[0]), ph = acos(fmax(-1.0, fmin(1.0, x[2])));
-                double g = 1.0 + 0.04 * sin(7 * th) * sin(5 * ph) + 0.02 * cos(13 * th + 3 * ph);
-                x[0] *= g, x[1] *= g, x[2] *= g;
-            }
-            run r;
-            fct_poly_opts o = opts_eps(eps[ie]);
-            CHECK_EQ_INT(run_poly(&r, m, &o), 0);
-            const fct_poly_view *v = &r.v;
-            uint32_t n_three = 0, n_more = 0, bad = 0;
-            for (uint32_t g = 0; g < v->n_regions; g++) {
-                uint32_t a = v->loop_offsets[v->region_loops[g]];
-                uint32_t b = v->loop_offsets[v->region_loops[g + 1]];
-                if (b == a) continue;
-                double c[3] = {0, 0, 0}, C[9] = {0};
-                for (uint32_t i = a; i < b; i++) {
-                    const double *x = m->positions + 3 * (size_t)v->vertex_source[v->loop_verts[i]];
-                    for (int k = 0; k < 3; k++) c[k] += x[k] / (b - a);
-                }
-                for (uint32_t i = a; i < b; i++) {
-                    const double *x = m->positions + 3 * (size_t)v->vertex_source[v->loop_verts[i]];
-                    double y[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
-                    for (int j = 0; j < 3; j++)
-                        for (int k = j; k < 3; k++) C[3 * j + k] += y[j] * y[k];
-                }
-                double tr = C[0] + C[4] + C[8];
-                const double *pl = v->plane + 4 * (size_t)g, *mn = v->normal + 3 * (size_t)g;
-                double n2 = pl[0] * pl[0] + pl[1] * pl[1] + pl[2] * pl[2];
-                double Cn[3] = {C[0] * pl[0] + C[1] * pl[1] + C[2] * pl[2],
-                                C[1] * pl[0] + C[4] * pl[1] + C[5] * pl[2],
-                                C[2] * pl[0] + C[5] * pl[1] + C[8] * pl[2]};
-                double lam = pl[0] * Cn[0] + pl[1] * Cn[1] + pl[2] * Cn[2];
-                double res = hypot(hypot(Cn[0] - lam * pl[0], Cn[1] - lam * pl[1]), Cn[2] - lam * pl[2]);
-                double l0, l1;
-                sym3_low_eigs(C, &l0, &l1);
-                int determined = l1 - l0 > 1e-6 * tr;
-                int ok = fabs(n2 - 1) < 1e-14 &&
-                         fabs(pl[0] * c[0] + pl[1] * c[1] + pl[2] * c[2] + pl[3]) < 1e-12 &&
-                         pl[0] * mn[0] + pl[1] * mn[1] + pl[2] * mn[2] > 0 &&
-                         (!determined || (res <= 1e-9 * tr && lam <= l0 + 1e-9 * tr));
-                if (!ok && bad++ < 3)
-                    CHECK_MSG(ok, "bumpy %d eps %g region %u (%u points): |n|^2-1 %g, n.c+d %g, "
-                              "residual %g, n'Cn %.17g vs lambda0 %.17g, trace %g", bumpy, eps[ie], g,
-                              b - a, n2 - 1, pl[0] * c[0] + pl[1] * c[1] + pl[2] * c[2] + pl[3], res,
-                              lam, l0, tr);
-                if (determined && b - a == 3) n_three++;
-                if (determined && b - a > 3) n_more++;
-            }
-            CHECK_EQ_INT(bad, 0);
-            CHECK_MSG(n_more > 20, "only %u regions of 4+ points checked", n_more);
-            if (ie == 0 && bumpy) CHECK_MSG(n_three > 0, "no three-point region checked");
-            run_free(&r);
-        }
-}
-
-/* Two triangles hinged on a shared edge, the second tilted so the cosine
- * between their normals is just above or just below eps: they form one
- * region exactly when the cosine is at least eps, for positive, zero and
- * negative eps, at unit size and at sizes whose squared cross products
- * leave double's normal range (growth's squared test and its exact
- * fallback), and with the second triangle seeding (order swapped). */
-static void test_angle_threshold(void)
-{
-    const double epss[5] = {0.985, 0.905, 0.3, 0.0, -0.6};
-    const double scales[3] = {1.0, 1e-80, 1e80};
-    for (int ie = 0; ie < 5; ie++)
-        for (int is = 0; is < 3; is++)
-            for (int above = 0; above < 2; above++)
-                for (int swap = 0; swap < 2; swap++) {
-                    double eps = epss[ie];
-                    /* 1e-7 in the angle moves the cosine by ~1e-7 sin: far beyond rounding. */
-                    double phi = acos(eps) + (above ? -1e-7 : 1e-7);
-                    double pos[12] = {0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -cos(phi), sin(phi)};
-                    for (int k = 0; k < 12; k++) pos[k] *= scales[is];
-                    uint32_t tri[6] = {0, 1, 2, 1, 0, 3};
-                    if (swap) {
-                        uint32_t t2[6] = {1, 0, 3, 0, 1, 2};
-                        memcpy(tri, t2, sizeof tri);
-                    }
-                    fct_mesh *m = NULL;
-                    CHECK_EQ_INT(fct_mesh_new_copy(&m, 4, pos, 2, NULL, tri, NULL), 0);
-                    run r;
-                    fct_poly_opts o = opts_eps(eps);
-                    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
-                    CHECK_MSG(r.rep.n_polygons == (above ? 1u : 2u),
-                              "eps %g scale %g cos %s eps (swap %d): %u polygons", eps,
-                              scales[is], above ? "above" : "below", swap, r.rep.n_polygons);
-                    run_free(&r);
-                }
-}
-
-/* eps = -1 accepts every neighbour: each connected piece is one region.
- * Exactly opposite normals (a two-sided "pillow", rotated many ways) have a
- * cosine that rounds to a few ulps past -1; the squared test once refused
- * them, and a closed SHREC model came out in 5 regions. */
-static void test_eps_minus_one(void)
-{
-    uint64_t rng = 5;
-    int split = 0;
-    for (int i = 0; i < 200; i++) {
-        double pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-        for (int k = 0; k < 9; k++) pos[k] += 0.5 * (fct_rand_unit(&rng) - 0.5);
-        double R[9], ax[3] = {fct_rand_unit(&rng) - 0.5, fct_rand_unit(&rng) - 0.5, 0.3};
-        fct_rotation_axis_angle(R, ax, 6.28 * fct_rand_unit(&rng));
-        const uint32_t tri[6] = {0, 1, 2, 0, 2, 1};
-        fct_mesh *m = NULL;
-        CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos, 2, NULL, tri, NULL), 0);
-        if (!m) continue;
-        fct_mesh_transform(m, R, 1.0 + 1000 * fct_rand_unit(&rng), NULL);
-        run r;
-        fct_poly_opts o = opts_eps(-1.0);
-        CHECK_EQ_INT(run_poly(&r, m, &o), 0);
-        split += r.v.n_regions != 1;
-        run_free(&r);
-    }
-    CHECK_MSG(split == 0, "%d of 200 pillows split at eps -1", split);
-    fct_mesh *m = NULL;
-    CHECK_EQ_INT(fct_gen_torus(&m, 2, 0.5, 24, 12), 0);
-    if (m) {
-        run r;
-        fct_poly_opts o = opts_eps(-1.0);
-        CHECK_EQ_INT(run_poly(&r, m, &o), 0);
-        CHECK_EQ_INT(r.v.n_regions, 1);
-        run_free(&r);
-    }
-}
-
 static void test_bad_arguments(void)
 {
     fct_mesh *m = NULL, *m2 = NULL;
@@ -896,30 +468,6 @@ static void test_bad_arguments(void)
     fct_halfedge_free(he);
     fct_mesh_free(m);
     fct_mesh_free(m2);
-}
-
-static void test_report_measures(void)
-{
-    fct_mesh *m = NULL;
-    CHECK_EQ_INT(fct_gen_box(&m, 1, 1, 1, 4), 0);
-    run r;
-    fct_poly_opts o = opts_eps(0.985);
-    o.float_bytes = 8;
-    o.int_bytes = 4;
-    CHECK_EQ_INT(run_poly(&r, m, &o), 0);
-    /* eq. 2 by hand: 8 + 12 * 3 boundary vertices, P_s 6 * 16; input 98
-     * vertices, 192 triangles. */
-    CHECK_EQ_INT(r.rep.v_in, 98);
-    CHECK_EQ_INT(r.rep.f_in, 192);
-    CHECK_EQ_INT(r.rep.v_out, 44);
-    CHECK_EQ_INT(r.rep.polygon_space, 96);
-    CHECK_NEAR(r.rep.compression, (44.0 * 3 * 8 + 96 * 4) / (98.0 * 3 * 8 + 192 * 3 * 4), 1e-15);
-    CHECK_EQ_INT(r.rep.region_min, 32);
-    CHECK_EQ_INT(r.rep.region_max, 32);
-    CHECK_EQ_INT(r.rep.region_median, 32);
-    CHECK_NEAR(r.rep.region_mean, 32, 0);
-    CHECK(r.rep.t_grow >= 0 && r.rep.t_place >= 0);
-    run_free(&r);
 }
 
 typedef struct thread_job {
@@ -977,11 +525,59 @@ static void test_reentrant_and_deterministic(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_reentrant_and_deterministic), TEST(test_cube_interior_split), TEST(test_cube_subdivided), TEST(test_eps1_keeps_every_triangle),
-          TEST(test_closed_output_and_invariance), TEST(test_every_loop_edge_is_a_region_border),
-          TEST(test_plate_hole), TEST(test_plate_bump), TEST(test_pinched_boundary),
-          TEST(test_open_and_nonmanifold), TEST(test_degenerate_triangles),
-          TEST(test_base_vs_mean_rule), TEST(test_lsq_flatter_than_average),
-          TEST(test_distance_bound), TEST(test_smoothing_resists_noise),
-          TEST(test_eps_minus_one), TEST(test_bad_arguments), TEST(test_report_measures), TEST(test_extreme_scales),
-          TEST(test_planes_are_tls), TEST(test_angle_threshold))
+/* A process that keeps freed memory in its heap (as facetdb does) can
+ * polygonize a large mesh again and again without its resident set growing:
+ * the allocator's big blocks (util/alloc.c) are plain malloc blocks that
+ * glibc reuses for the next one of the same size. */
+static long rss_kb(void)
+{
+    FILE *fp = fopen("/proc/self/status", "r");
+    char line[256];
+    long kb = -1;
+    while (fp && fgets(line, sizeof line, fp))
+        if (!strncmp(line, "VmRSS:", 6)) kb = atol(line + 6);
+    if (fp) fclose(fp);
+    return kb;
+}
+
+static void test_repeated_polygonization_reuses_memory(void)
+{
+    if (getenv("FCT_SANITIZED")) FCT_SKIP("sanitizer and valgrind allocators quarantine freed memory");
+    if (rss_kb() < 0) FCT_SKIP("no /proc/self/status");
+    /* As cli/main.c: freed memory stays in the heap for the next model. */
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    fct_mesh *m = NULL;
+    CHECK_EQ_INT(fct_gen_sphere(&m, 1.0, 300, 600), 0); /* 359,400 triangles */
+    if (!m) return;
+    fct_poly_opts o;
+    fct_poly_opts_default(&o);
+    long after[6] = {0};
+    uint32_t n_poly[6] = {0};
+    for (int k = 0; k < 6; k++) {
+        fct_halfedge *he = NULL;
+        CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
+        if (!he) break;
+        fct_polygonization *p = NULL;
+        CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), 0);
+        fct_mesh *out = NULL;
+        if (p) CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
+        fct_poly_report r;
+        if (p && fct_poly_report_get(&r, p) == 0) n_poly[k] = r.n_polygons;
+        fct_mesh_free(out);
+        fct_poly_free(p);
+        fct_halfedge_free(he);
+        after[k] = rss_kb();
+    }
+    for (int k = 1; k < 6; k++) CHECK_EQ_INT(n_poly[k], n_poly[0]);
+    /* The first two rounds settle the heap; four more may not add to it
+     * beyond a few MB of noise (aligned blocks would add several MB a
+     * round on this mesh). */
+    long grew = after[5] - after[1];
+    CHECK_MSG(grew < 8 * 1024, "resident set grew by %ld kB over four repeated polygonizations "
+                               "(after each: %ld %ld %ld %ld %ld %ld kB)",
+              grew, after[0], after[1], after[2], after[3], after[4], after[5]);
+    fct_mesh_free(m);
+}
+
+FCT_TESTS(TEST(test_repeated_polygonization_reuses_memory), TEST(test_reentrant_and_deterministic), TEST(test_cube_interior_split), TEST(test_cube_subdivided), TEST(test_eps1_keeps_every_triangle), TEST(test_closed_output_and_invariance), TEST(test_plate_hole), TEST(test_plate_bump), TEST(test_pinched_boundary), TEST(test_open_and_nonmanifold), TEST(test_degenerate_triangles), TEST(test_bad_arguments), TEST(test_extreme_scales))

@@ -30,7 +30,11 @@ static void test_bunny_table1(void)
     snprintf(path, sizeof path, "%s/paper/bunny-34834v-69664f.off", d);
     fct_mesh *m = NULL;
     fct_halfedge *he = NULL;
-    if (fct_mesh_read(&m, path, FCT_FMT_AUTO)) FCT_SKIP("bunny not readable");
+    if (!fct_t_data_file(path)) FCT_SKIP("the paper's bunny is absent");
+    if (fct_mesh_read(&m, path, FCT_FMT_AUTO)) {
+        CHECK_MSG(0, "%s", fct_last_error());
+        return;
+    }
     CHECK_EQ_INT(m->n_vertices, 34834);
     CHECK_EQ_INT(m->n_triangles, 69664);
     CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
@@ -128,7 +132,11 @@ static void test_cgal_meshes(void)
         snprintf(path, sizeof path, "%s/cgal/%s", d, meshes[i].file);
         fct_mesh *m = NULL, *out = NULL;
         fct_halfedge *he = NULL, *he2 = NULL;
-        if (fct_mesh_read(&m, path, FCT_FMT_AUTO)) continue;
+        if (!fct_t_data_file(path)) continue;
+        if (fct_mesh_read(&m, path, FCT_FMT_AUTO)) {
+            CHECK_MSG(0, "%s", fct_last_error());
+            continue;
+        }
         ran++;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         for (int e = 0; e < 3; e++) {
@@ -175,7 +183,7 @@ static void test_cgal_meshes(void)
         fct_halfedge_free(he);
         fct_mesh_free(m);
     }
-    if (!ran) FCT_SKIP("no CGAL meshes readable");
+    if (!ran) FCT_SKIP("no CGAL mesh present");
 }
 
 FCT_TESTS(TEST(test_bunny_table1), TEST(test_cgal_meshes))

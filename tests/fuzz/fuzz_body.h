@@ -12,7 +12,8 @@
 #include <string.h>
 
 /* Returns 0 when the input was handled consistently (read or refused),
- * 1 when an invariant broke (the fuzzer then aborts). */
+ * 1 when an invariant broke or the round trip could not be made (no memory
+ * stream: a check not made is not a check passed); the fuzzer then aborts. */
 static int fct_fuzz_one(const uint8_t *data, size_t size, fct_format fmt)
 {
     fct_mesh *m = NULL, *r = NULL;
@@ -35,7 +36,10 @@ static int fct_fuzz_one(const uint8_t *data, size_t size, fct_format fmt)
     char *buf = NULL;
     size_t len = 0;
     FILE *fp = open_memstream(&buf, &len);
-    if (!fp) goto done;
+    if (!fp) {
+        bad = 1;
+        goto done;
+    }
     fct_write_opts o = {FCT_FMT_PLY, 1, (int)(size & 1), 1};
     rc = fct_mesh_write_file(fp, "mem.ply", m, &o);
     fclose(fp);

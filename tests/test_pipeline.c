@@ -1,5 +1,5 @@
-/* The per-model pipeline of the database commands (cli/pipeline.c, compiled
- * into this test): levels, signatures and vectors of every kind, the
+/* The per-model pipeline of the database commands (pipeline/pipeline.c):
+ * levels, signatures and vectors of every kind, the
  * assembled combo vector equal to fct_desc_compute's, determinism, and
  * invariance of the poly vector's nearest match under a pose change. */
 #include "facet_pipeline.h"
