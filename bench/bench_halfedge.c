@@ -79,7 +79,7 @@ static int bench_mesh(const char *name, fct_mesh *m)
         fct_halfedge_free(he);
     }
     fct_halfedge *he = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     if (fct_halfedge_new(&he, m)) return 1;
     have_peak = have_peak && reset_peak() == 0;
     double c0 = cpu_now();

@@ -111,7 +111,7 @@ int main(int argc, char **argv)
     self[sl] = '\0';
     struct {
         const char *ext, *label;
-        fct_write_opts o;
+        fct_mesh_write_opts o;
     } fmts[] = {{"off", "OFF ascii", {FCT_FMT_OFF, 0, 0, 0}},
                 {"obj", "OBJ ascii", {FCT_FMT_OBJ, 0, 0, 0}},
                 {"ply", "PLY ascii", {FCT_FMT_PLY, 0, 0, 0}},

@@ -278,7 +278,7 @@ static int case_f2f(const void *a, result *r)
     r->t_cpu = cpu_now() - c1;
     fct_poly_report rep;
     fct_poly_report_get(&rep, p);
-    fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
+    fct_mesh_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
     if (fct_poly_to_mesh(&out, p, FCT_POLYMESH_BRIDGE, 0) || fct_mesh_write(f->out, out, &wo))
         return -1;
     double t2 = fct_time_now();
@@ -443,7 +443,7 @@ int main(int argc, char **argv)
         pid_t pid = fork();
         if (pid == 0) {
             fct_mesh *m = NULL;
-            fct_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
+            fct_mesh_write_opts wo = {FCT_FMT_PLY, 1, 0, 0};
             int bad = make_sphere(&m, sizes[i], 1) || fct_mesh_write(in, m, &wo);
             if (bad) fprintf(stderr, "cannot write %s: %s\n", in, fct_last_error());
             _exit(bad);

@@ -33,7 +33,7 @@ typedef struct row {
     int kind; /* 0 count, 1 bool, 2 real, 3 integer or "-" when < 0 */
 } row;
 
-static void print_human(FILE *fp, const char *path, const fct_check_report *r, const row *rows, size_t n)
+static void print_human(FILE *fp, const char *path, const fct_mesh_check_report *r, const row *rows, size_t n)
 {
     fprintf(fp, "%-22s %s\n", "mesh", path);
     for (size_t i = 0; i < n; i++) {
@@ -56,7 +56,7 @@ static void print_human(FILE *fp, const char *path, const fct_check_report *r, c
     fprintf(fp, "%-22s %.9g %.9g %.9g\n", "bbox max", r->bbox_hi[0], r->bbox_hi[1], r->bbox_hi[2]);
 }
 
-static void print_json(FILE *fp, const char *path, const fct_check_report *r, const row *rows, size_t n)
+static void print_json(FILE *fp, const char *path, const fct_mesh_check_report *r, const row *rows, size_t n)
 {
     fprintf(fp, "{\"mesh\": ");
     cli_json_string(fp, path);
@@ -101,7 +101,7 @@ static int orient_mesh(orient_result *o, fct_mesh *m, fct_halfedge **he, const c
 {
     fct_halfedge_free(*he);
     *he = NULL;
-    fct_check_report after;
+    fct_mesh_check_report after;
     o->done = 1;
     o->outpath = outpath;
     if (fct_mesh_orient(&o->flipped, m) != 0 || fct_halfedge_new(he, m) != 0 ||
@@ -113,7 +113,7 @@ static int orient_mesh(orient_result *o, fct_mesh *m, fct_halfedge **he, const c
 }
 
 /* The report (and --orient's result), human or JSON, to fp. */
-static int print_report(FILE *fp, const char *path, const fct_check_report *r,
+static int print_report(FILE *fp, const char *path, const fct_mesh_check_report *r,
                         const orient_result *o, int json)
 {
     const row rows[] = {
@@ -186,7 +186,7 @@ int cmd_check(int argc, char **argv)
     int ret = CLI_FAIL;
     fct_mesh *m = NULL;
     fct_halfedge *he = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     orient_result o = {0, 0, NAN, NULL};
     if (fct_mesh_read(&m, path, FCT_FMT_AUTO) != 0) {
         ret = cli_error_last();

@@ -41,7 +41,7 @@ int cmd_convert(int argc, char **argv)
                                          {"no-colors", no_argument, NULL, 'C'},
                                          {"help", no_argument, NULL, 'h'},
                                          {NULL, 0, NULL, 0}};
-    fct_write_opts wo = {FCT_FMT_AUTO, 0, 0, 1};
+    fct_mesh_write_opts wo = {FCT_FMT_AUTO, 0, 0, 1};
     fct_format in_fmt = FCT_FMT_AUTO;
     int c;
     optind = 1;

@@ -98,7 +98,7 @@ static const char *rule_name(int r) { return r == FCT_GROW_MEAN ? "mean" : "base
 static const char *place_name(int p) { return p == FCT_PLACE_LSQ ? "lsq" : "average"; }
 
 static void print_human(FILE *fp, const char *path, const fct_poly_report *r,
-                        const fct_check_report *c, double t_read, double t_write)
+                        const fct_mesh_check_report *c, double t_read, double t_write)
 {
     fprintf(fp, "%-24s %s\n", "mesh", path);
     fprintf(fp, "%-24s %.6g  (rule %s, place %s", "eps", r->eps, rule_name(r->rule),
@@ -142,7 +142,7 @@ static void jnum(FILE *fp, const char *key, double v)
 }
 
 static void print_json(FILE *fp, const char *path, const fct_poly_report *r,
-                       const fct_check_report *c, double t_read, double t_write)
+                       const fct_mesh_check_report *c, double t_read, double t_write)
 {
     fprintf(fp, "{\"mesh\": ");
     cli_json_string(fp, path);
@@ -303,7 +303,7 @@ static int check_args(const poly_args *a)
 static int write_outputs(const poly_args *a, const fct_mesh *m, const fct_polygonization *p)
 {
     if (a->outpath) {
-        fct_write_opts wo = {FCT_FMT_AUTO, a->binary, 0, a->colors};
+        fct_mesh_write_opts wo = {FCT_FMT_AUTO, a->binary, 0, a->colors};
         /* STL holds triangles only: it gets the ear-clipped polygons with
          * their holes, closed where the input is (the bridged n-gons, split
          * as an input face would be, would use every bridge edge twice and
@@ -335,7 +335,7 @@ int cmd_polygonize(int argc, char **argv)
     fct_mesh *m = NULL;
     fct_halfedge *he = NULL;
     fct_polygonization *p = NULL;
-    fct_check_report chk;
+    fct_mesh_check_report chk;
     fct_poly_report rep;
     double t0 = fct_time_now();
     if (fct_mesh_read(&m, a.path, FCT_FMT_AUTO) != 0 || fct_halfedge_new(&he, m) != 0) {

@@ -286,7 +286,7 @@ static uint32_t count_components(uint32_t *comp, const uint32_t *oroot, uint32_t
 
 /* The facts that follow from the counts: closed, Euler characteristic,
  * genus, bounding box, area and volume. */
-static void topology(fct_check_report *rep, const fct_mesh *m, const fct_halfedge_counts *c,
+static void topology(fct_mesh_check_report *rep, const fct_mesh *m, const fct_halfedge_counts *c,
                      uint32_t used)
 {
     const uint32_t nt = m->n_triangles;
@@ -303,7 +303,7 @@ static void topology(fct_check_report *rep, const fct_mesh *m, const fct_halfedg
     rep->volume = rep->closed && c->misoriented_edges == 0 ? vol : NAN;
 }
 
-int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge *he)
+int fct_mesh_check(fct_mesh_check_report *rep, const fct_mesh *m, const fct_halfedge *he)
 {
     int rc = FCT_OK;
     uint8_t *fans = NULL, *parity = NULL, *bad = NULL;

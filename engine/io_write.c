@@ -286,7 +286,7 @@ static int float_refused(const fct_mesh *m, fct_format fmt, int binary, const ch
 }
 
 /* fct_mesh_write_file; `checked`: the caller has run the refusals. */
-static int write_stream(const fct_mesh *m, FILE *fp, const char *name, const fct_write_opts *opts,
+static int write_stream(const fct_mesh *m, FILE *fp, const char *name, const fct_mesh_write_opts *opts,
                         int checked)
 {
     const char *nm = name ? name : "<stream>";
@@ -314,7 +314,7 @@ static int write_stream(const fct_mesh *m, FILE *fp, const char *name, const fct
     return FCT_OK;
 }
 
-int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_write_opts *opts)
+int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_mesh_write_opts *opts)
 {
     return write_stream(m, fp, name, opts, 0);
 }
@@ -369,10 +369,10 @@ static int open_target(const char *path, char *tmp, char *dest, size_t cap, FILE
     return fct_error_set(FCT_ERR_IO, "cannot write '%s': no temporary name beside it", path);
 }
 
-int fct_mesh_write(const char *path, const fct_mesh *m, const fct_write_opts *opts)
+int fct_mesh_write(const char *path, const fct_mesh *m, const fct_mesh_write_opts *opts)
 {
     if (!path) return fct_error_set(FCT_ERR_INVALID, "cannot write: no path given");
-    fct_write_opts o = {FCT_FMT_AUTO, 0, 0, 1};
+    fct_mesh_write_opts o = {FCT_FMT_AUTO, 0, 0, 1};
     if (opts) o = *opts;
     if (o.format == FCT_FMT_AUTO) o.format = fct_format_from_path(path);
     if (o.format == FCT_FMT_AUTO) o.format = FCT_FMT_OFF;

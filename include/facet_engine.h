@@ -226,12 +226,12 @@ int fct_mesh_read(fct_mesh **out, const char *path, fct_format fmt);
 int fct_mesh_read_memory(fct_mesh **out, const void *data, size_t size, fct_format fmt,
                          const char *name);
 
-typedef struct fct_write_opts {
+typedef struct fct_mesh_write_opts {
     fct_format format; /* FCT_FMT_AUTO: by the path's extension (OFF if none) */
     int binary;        /* PLY: binary (float64 coordinates); STL: binary (float32) */
     int big_endian;    /* PLY binary only */
     int colors;        /* write face_colors when present */
-} fct_write_opts;
+} fct_mesh_write_opts;
 
 /*
  * Write the mesh's input faces (n-gons, not the triangulation; STL gets the
@@ -251,7 +251,7 @@ typedef struct fct_write_opts {
  * coordinates beyond float range or every coordinate below FLT_MIN;
  * FCT_ERR_IO naming the file.  Cost: O(mesh size).
  */
-int fct_mesh_write(const char *path, const fct_mesh *m, const fct_write_opts *opts);
+int fct_mesh_write(const char *path, const fct_mesh *m, const fct_mesh_write_opts *opts);
 
 /*
  * fct_mesh_write to an open stream, written in place.
@@ -261,7 +261,7 @@ int fct_mesh_write(const char *path, const fct_mesh *m, const fct_write_opts *op
  * m, opts, returns: as for fct_mesh_write (opts' format FCT_FMT_AUTO is
  * taken from name).
  */
-int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_write_opts *opts);
+int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_mesh_write_opts *opts);
 
 /* ------------------------------------------------------------------------ */
 /* Half-edge mesh (DCEL) and checks                                          */
@@ -342,7 +342,7 @@ void fct_halfedge_counts_get(fct_halfedge_counts *c, const fct_halfedge *he);
  */
 uint32_t fct_halfedge_cut_edges(const uint32_t **offsets, const uint32_t **hes, const fct_halfedge *he);
 
-typedef struct fct_check_report {
+typedef struct fct_mesh_check_report {
     uint32_t vertices, faces, triangles;
     uint32_t edges;              /* undirected edges */
     uint32_t border_edges;       /* edges with one incident triangle */
@@ -365,7 +365,7 @@ typedef struct fct_check_report {
     double bbox_lo[3], bbox_hi[3];
     double area;
     double volume; /* signed, when closed with no misoriented edge; NAN otherwise */
-} fct_check_report;
+} fct_mesh_check_report;
 
 /*
  * The facts and defects of a mesh (see the fields).
@@ -376,7 +376,7 @@ typedef struct fct_check_report {
  * Returns 0, FCT_ERR_INVALID or FCT_ERR_NOMEM.  Cost: O(n) time; temporary
  * memory up to about 40 bytes per triangle.
  */
-int fct_mesh_check(fct_check_report *rep, const fct_mesh *m, const fct_halfedge *he);
+int fct_mesh_check(fct_mesh_check_report *rep, const fct_mesh *m, const fct_halfedge *he);
 
 /*
  * Flip triangles so that every orientable component is consistently

@@ -8,7 +8,7 @@
 
 #define PI 3.14159265358979323846
 
-static inline int run_check(const fct_mesh *m, fct_check_report *r)
+static inline int run_check(const fct_mesh *m, fct_mesh_check_report *r)
 {
     fct_halfedge *he = NULL;
     int rc = fct_halfedge_new(&he, m);

@@ -128,7 +128,7 @@ static void test_cgal_meshes(void)
             free(names[i]);
             continue;
         }
-        fct_check_report r;
+        fct_mesh_check_report r;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&r, m, he), 0);
         checked++;
@@ -160,7 +160,7 @@ static void test_cgal_meshes(void)
         /* Orienting must not break anything either. */
         uint32_t flipped = 0;
         CHECK_MSG(fct_mesh_orient(&flipped, m) == 0, "%s: orient: %s", names[i], fct_last_error());
-        fct_check_report o;
+        fct_mesh_check_report o;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&o, m, he), 0);
         if (r.orientable) CHECK_MSG(o.misoriented_edges == 0, "%s: misoriented after orient", names[i]);

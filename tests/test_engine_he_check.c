@@ -4,7 +4,7 @@
 #include "check_test_util.h"
 
 /* The invariants every closed genus-g surface satisfies. */
-static void check_closed(const fct_check_report *r, uint32_t comps, int genus)
+static void check_closed(const fct_mesh_check_report *r, uint32_t comps, int genus)
 {
     CHECK_EQ_INT(r->closed, 1);
     CHECK_EQ_INT(r->orientable, 1);
@@ -26,7 +26,7 @@ static void test_boxes(void)
 {
     for (uint32_t n = 1; n <= 5; n += 2) {
         fct_mesh *m = NULL;
-        fct_check_report r;
+        fct_mesh_check_report r;
         CHECK_EQ_INT(fct_gen_box(&m, 2, 3, 4, n), 0);
         CHECK_EQ_INT(run_check(m, &r), 0);
         CHECK_EQ_INT(r.vertices, 6 * n * n + 2);
@@ -47,7 +47,7 @@ static void test_cylinder(void)
     const uint32_t S = 24, K = 3;
     const double rad = 1.5, h = 2;
     fct_mesh *m = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_gen_cylinder(&m, rad, h, S, K), 0);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.vertices, (K + 1) * S + 2);
@@ -63,7 +63,7 @@ static void test_sphere(void)
 {
     const uint32_t A = 10, B = 16;
     fct_mesh *m = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_gen_sphere(&m, 2, A, B), 0);
     CHECK_EQ_INT(fct_mesh_shuffle(m, 7), 0);
     CHECK_EQ_INT(run_check(m, &r), 0);
@@ -77,7 +77,7 @@ static void test_sphere(void)
 static void test_torus(void)
 {
     fct_mesh *m = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_gen_torus(&m, 3, 1, 20, 12), 0);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.vertices, 240);
@@ -90,7 +90,7 @@ static void test_torus(void)
 static void test_plate_with_hole(void)
 {
     fct_mesh *m = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_gen_plate_hole(&m, 8, 0.5), 0); /* 4 x 4 of 8 x 8 cells removed */
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.triangles, 96);
@@ -119,7 +119,7 @@ static void test_nonmanifold_fan(void)
     static const double pos[] = {0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, -1, 0, 0.5, 0, 1};
     static const uint32_t tri[] = {0, 1, 2, 1, 0, 3, 0, 1, 4};
     fct_mesh *m = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 5, pos, 3, NULL, tri, NULL), 0);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.edges, 7);
@@ -155,7 +155,7 @@ static void test_book(void)
         q[0] = 1, q[1] = 0, q[2] = (uint32_t)(i + 2);
     }
     fct_mesh *m = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_mesh_new_copy(&m, PAGES + 2, pos, PAGES + REPEAT, NULL, idx, NULL), 0);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.duplicate_faces, REPEAT);
@@ -176,7 +176,7 @@ static void test_bowtie(void)
                                  -1, 0, 0, -1, -1, 0, 0, -1, 0};
     static const uint32_t tri[] = {0, 1, 2, 0, 2, 3, 0, 4, 5, 0, 5, 6};
     fct_mesh *m = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 7, pos, 4, NULL, tri, NULL), 0);
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.nonmanifold_vertices, 1);
@@ -200,7 +200,7 @@ static void test_duplicates(void)
     idx[36] = box->triangles[1], idx[37] = box->triangles[2], idx[38] = box->triangles[0];
     idx[39] = box->triangles[6], idx[40] = box->triangles[8], idx[41] = box->triangles[7];
     CHECK_EQ_INT(fct_mesh_new_copy(&m, box->n_vertices, box->positions, 14, NULL, idx, NULL), 0);
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.duplicate_faces, 2);
     CHECK_EQ_INT(r.triangles, 14);
@@ -224,7 +224,7 @@ static void test_degenerate(void)
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 6, pos, 4, NULL, tri, NULL), 0);
     CHECK_EQ_INT(m->n_triangles, 3);
     CHECK_EQ_INT(m->n_dropped_faces, 1);
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.degenerate_faces, 3);
     CHECK_EQ_INT(r.faces, 4);
@@ -284,7 +284,7 @@ static void test_unused_vertices(void)
     memcpy(pos, box->positions, 24 * sizeof(double));
     for (int i = 24; i < 33; i++) pos[i] = 100 + i; /* far away: bbox must ignore them */
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 11, pos, 12, NULL, box->triangles, NULL), 0);
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.vertices, 11);
     CHECK_EQ_INT(r.unused_vertices, 3);
@@ -324,7 +324,7 @@ static void test_two_components(void)
     CHECK_EQ_INT(fct_gen_sphere(&sphere, 1, 6, 8), 0);
     fct_mesh *bs = concat(box, sphere, 5), *bt = concat(box, torus, 10);
     CHECK(bs && bt);
-    fct_check_report r;
+    fct_mesh_check_report r;
     if (bs) {
         CHECK_EQ_INT(run_check(bs, &r), 0);
         check_closed(&r, 2, 0);
@@ -360,7 +360,7 @@ static void test_empty(void)
     fct_mesh *m = NULL;
     static const uint32_t none[1] = {0}; /* not NULL: mesh.c memcpy()s it even when empty */
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 2, pos, 0, NULL, none, NULL), 0);
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.vertices, 2);
     CHECK_EQ_INT(r.triangles, 0);
@@ -382,7 +382,7 @@ static void test_bad_arguments(void)
 {
     fct_mesh *a = NULL, *b = NULL;
     fct_halfedge *he = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_gen_box(&a, 1, 1, 1, 1), 0);
     CHECK_EQ_INT(fct_gen_box(&b, 1, 1, 1, 1), 0);
     CHECK_EQ_INT(fct_halfedge_new(&he, a), 0);

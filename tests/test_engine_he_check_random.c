@@ -146,7 +146,7 @@ static void test_random_soups(void)
         brute b;
         brute_force(m, &b);
         fct_halfedge *he = NULL;
-        fct_check_report r;
+        fct_mesh_check_report r;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&r, m, he), 0);
         int bad = r.edges != b.edges || r.border_edges != b.border ||
@@ -184,7 +184,7 @@ static void test_random_soups(void)
         uint32_t flipped = 0;
         CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
         CHECK(flipped <= m->n_triangles);
-        fct_check_report o;
+        fct_mesh_check_report o;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&o, m, he), 0);
         if (r.orientable) CHECK_EQ_INT(o.misoriented_edges, 0);
@@ -227,7 +227,7 @@ static void test_random_flips(void)
         brute b;
         brute_force(m, &b);
         fct_halfedge *he = NULL;
-        fct_check_report r;
+        fct_mesh_check_report r;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&r, m, he), 0);
         CHECK_EQ_INT(r.misoriented_edges, b.misoriented);

@@ -55,7 +55,7 @@ static void test_shared_meshes(void)
         snprintf(path, sizeof path, "%s/%s", dir, e->file);
         fct_mesh *m = NULL;
         fct_halfedge *he = NULL;
-        fct_check_report r;
+        fct_mesh_check_report r;
         int rc = fct_mesh_read(&m, path, FCT_FMT_AUTO);
         if (rc == FCT_ERR_UNSUPPORTED) {
             /* A reader still being written: say so rather than fail. */
@@ -84,7 +84,7 @@ static void test_shared_meshes(void)
         he = NULL;
         uint32_t flipped = 0;
         CHECK_EQ_INT(fct_mesh_orient(&flipped, m), 0);
-        fct_check_report o;
+        fct_mesh_check_report o;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&o, m, he), 0);
         CHECK_EQ_INT(o.edges, r.edges);

@@ -8,7 +8,7 @@
 static void test_flipped_plate(void)
 {
     fct_mesh *m = NULL;
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(fct_gen_plate_hole(&m, 8, 0.5), 0);
     for (uint32_t t = 0; t < m->n_triangles; t += 3) {
         uint32_t *v = m->triangles + 3 * t, x = v[1];
@@ -51,7 +51,7 @@ static void test_flipped_sphere(void)
         n_flip++;
     }
     fct_halfedge_free(he);
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK(expect_mis > 0);
     CHECK_EQ_INT(r.misoriented_edges, expect_mis);
@@ -96,7 +96,7 @@ static void test_inside_out(void)
         v[1] = v[2];
         v[2] = x;
     }
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.misoriented_edges, 0);
     CHECK_NEAR(r.volume, -1, 1e-12);
@@ -123,7 +123,7 @@ static void test_orient_polygons(void)
     quads[7] = 5;
     fct_mesh *m = NULL;
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 8, pos, 6, sizes, quads, NULL), 0);
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.faces, 6);
     CHECK_EQ_INT(r.triangles, 12);
@@ -180,7 +180,7 @@ static void test_moebius(void)
     }
     fct_mesh *m = NULL;
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 2 * N, pos, 2 * N, NULL, tri, NULL), 0);
-    fct_check_report r;
+    fct_mesh_check_report r;
     CHECK_EQ_INT(run_check(m, &r), 0);
     CHECK_EQ_INT(r.orientable, 0);
     CHECK_EQ_INT(r.misoriented_edges, 1);

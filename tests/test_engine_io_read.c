@@ -88,7 +88,7 @@ static void test_truncated_everywhere(void)
     const char *names[] = {"tr.off", "tr.obj", "tr.ply", "tr_b.ply", "tr_be.ply", "tr.stl", "tr_b.stl"};
     int bin[] = {0, 0, 0, 1, 1, 0, 1}, be[] = {0, 0, 0, 0, 1, 0, 0};
     for (int i = 0; i < 7; i++) {
-        fct_write_opts o = {FCT_FMT_AUTO, bin[i], be[i], 1};
+        fct_mesh_write_opts o = {FCT_FMT_AUTO, bin[i], be[i], 1};
         fct_t_tmp_path(path, sizeof path, names[i]);
         CHECK_EQ_INT(fct_mesh_write(path, i == 6 ? box : m, &o), 0);
         FILE *fp = fopen(path, "rb");

@@ -44,7 +44,7 @@ static void test_listed_counts(void)
 /* Written as OFF and as big-endian binary PLY, the mesh reads back the same. */
 static void round_trip(const fct_mesh *m, const char *name)
 {
-    const fct_write_opts opts[2] = {{FCT_FMT_OFF, 0, 0, 1}, {FCT_FMT_PLY, 1, 1, 1}};
+    const fct_mesh_write_opts opts[2] = {{FCT_FMT_OFF, 0, 0, 1}, {FCT_FMT_PLY, 1, 1, 1}};
     for (int k = 0; k < 2; k++) {
         char *buf = NULL;
         size_t len = 0;

@@ -17,7 +17,7 @@ static void test_stl_float_range(void)
     uint32_t tri[3] = {0, 1, 2};
     fct_mesh *m = NULL;
     CHECK_EQ_INT(fct_mesh_new_copy(&m, 3, pos, 1, NULL, tri, NULL), 0);
-    fct_write_opts o;
+    fct_mesh_write_opts o;
     memset(&o, 0, sizeof o);
     o.format = FCT_FMT_STL;
     o.binary = 1;
@@ -51,7 +51,7 @@ static void test_api_contracts(void)
     CHECK_EQ_INT(stat(a, &s0), 0);
     /* A multiply linked file is written in place: a failure known before
      * writing (unknown format, no mesh) leaves it as it was. */
-    fct_write_opts o = {(fct_format)99, 0, 0, 1};
+    fct_mesh_write_opts o = {(fct_format)99, 0, 0, 1};
     CHECK_EQ_INT(fct_mesh_write(a, m, &o), FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "unknown format");
     CHECK_EQ_INT(fct_mesh_write(a, NULL, NULL), FCT_ERR_INVALID);
@@ -113,7 +113,7 @@ static void test_round_trips(void)
         CHECK(gen[g] != NULL);
         if (!gen[g]) continue;
         for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
-            fct_write_opts o = {v[i].fmt, v[i].binary, v[i].be, 1};
+            fct_mesh_write_opts o = {v[i].fmt, v[i].binary, v[i].be, 1};
             fct_t_tmp_path(path, sizeof path, v[i].name);
             int rc = fct_mesh_write(path, gen[g], &o);
             CHECK_MSG(rc == 0, "%s: %s", v[i].name, fct_last_error());
@@ -126,7 +126,7 @@ static void test_round_trips(void)
             unlink(path);
         }
         /* STL keeps the triangles (welded) and float positions */
-        fct_write_opts o = {FCT_FMT_STL, 1, 0, 0};
+        fct_mesh_write_opts o = {FCT_FMT_STL, 1, 0, 0};
         fct_t_tmp_path(path, sizeof path, "rt.stl");
         fct_mesh *r = NULL;
         if (g == 0) { /* 1.8e308 does not fit a float: refused, nothing left behind */
@@ -154,7 +154,7 @@ static void test_round_trips(void)
         unlink(path);
     }
     /* no colours requested: none written */
-    fct_write_opts o = {FCT_FMT_OFF, 0, 0, 0};
+    fct_mesh_write_opts o = {FCT_FMT_OFF, 0, 0, 0};
     fct_t_tmp_path(path, sizeof path, "nocol.off");
     CHECK_EQ_INT(fct_mesh_write(path, gen[0], &o), 0);
     fct_mesh *r = NULL;

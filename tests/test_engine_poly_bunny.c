@@ -66,7 +66,7 @@ static void test_bunny_table1(void)
          * at 0.945, 6 misoriented at 0.905. */
         fct_mesh *out = NULL;
         fct_halfedge *he2 = NULL;
-        fct_check_report c;
+        fct_mesh_check_report c;
         CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
         if (out && fct_halfedge_new(&he2, out) == 0 && fct_mesh_check(&c, out, he2) == 0)
             CHECK_MSG(c.closed && c.misoriented_edges == 0 && c.nonmanifold_edges == 0,
@@ -90,7 +90,7 @@ static void test_bunny_table1(void)
         fct_polygonization *p = NULL;
         fct_mesh *out = NULL;
         fct_halfedge *he2 = NULL;
-        fct_check_report c;
+        fct_mesh_check_report c;
         CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), 0);
         CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
         if (out && fct_halfedge_new(&he2, out) == 0 && fct_mesh_check(&c, out, he2) == 0)
@@ -156,7 +156,7 @@ static void test_cgal_meshes(void)
             CHECK_EQ_INT(r.input_closed, meshes[i].closed);
             CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
             if (out) {
-                fct_check_report c;
+                fct_mesh_check_report c;
                 CHECK_EQ_INT(fct_halfedge_new(&he2, out), 0);
                 CHECK_EQ_INT(fct_mesh_check(&c, out, he2), 0);
                 /* Camel at 0.985 had 3 misoriented edges (a triangle folded

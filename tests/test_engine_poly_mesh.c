@@ -89,7 +89,7 @@ static void test_triangulated_sphere_is_closed(void)
     CHECK_EQ_INT(out->n_vertices, rep.v_out);
     CHECK_EQ_INT(out->n_triangles, rep.polygon_space + 2 * rep.n_holes - 2 * rep.n_polygons);
     CHECK_EQ_INT(fct_halfedge_new(&he2, out), 0);
-    fct_check_report cr;
+    fct_mesh_check_report cr;
     CHECK_EQ_INT(fct_mesh_check(&cr, out, he2), 0);
     CHECK(cr.closed);
     CHECK_EQ_INT(cr.nonmanifold_edges, 0);
@@ -162,7 +162,7 @@ static void test_ngons_match_bridge(void)
     for (int i = 0; i < 2; i++) {
         char path[4096];
         fct_t_tmp_path(path, sizeof path, names[i]);
-        fct_write_opts wo = {FCT_FMT_AUTO, i, 0, 1};
+        fct_mesh_write_opts wo = {FCT_FMT_AUTO, i, 0, 1};
         CHECK_EQ_INT(fct_mesh_write(path, ng, &wo), 0);
         CHECK_EQ_INT(fct_mesh_read(&back, path, FCT_FMT_AUTO), 0);
         if (!back) continue;
@@ -205,7 +205,7 @@ static void test_triangulated_box_is_closed(void)
     CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 1), 0);
     CHECK(out->n_triangles >= 12 && out->n_triangles <= 36);
     CHECK_EQ_INT(fct_halfedge_new(&he2, out), 0);
-    fct_check_report cr;
+    fct_mesh_check_report cr;
     CHECK_EQ_INT(fct_mesh_check(&cr, out, he2), 0);
     CHECK(cr.closed);
     CHECK_EQ_INT(cr.nonmanifold_edges, 0);
@@ -227,7 +227,7 @@ static void test_triangulated_box_is_closed(void)
 static void out_defects(const fct_mesh *out, uint32_t *mis, uint32_t *nm, int *closed)
 {
     fct_halfedge *he = NULL;
-    fct_check_report cr;
+    fct_mesh_check_report cr;
     *mis = *nm = UINT32_MAX;
     *closed = 0;
     if (fct_halfedge_new(&he, out) || fct_mesh_check(&cr, out, he)) {

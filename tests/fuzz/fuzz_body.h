@@ -40,7 +40,7 @@ static int fct_fuzz_one(const uint8_t *data, size_t size, fct_format fmt)
         bad = 1;
         goto done;
     }
-    fct_write_opts o = {FCT_FMT_PLY, 1, (int)(size & 1), 1};
+    fct_mesh_write_opts o = {FCT_FMT_PLY, 1, (int)(size & 1), 1};
     rc = fct_mesh_write_file(fp, "mem.ply", m, &o);
     fclose(fp);
     if (rc) {

@@ -126,7 +126,7 @@ static int fct_fuzz_poly_one(const uint8_t *data, size_t size)
     const int finite = 1;
 
     FUZZ_REQUIRE(fct_halfedge_new(&he, m) == 0, "fct_halfedge_new failed on a mesh that read");
-    fct_check_report c;
+    fct_mesh_check_report c;
     FUZZ_REQUIRE(fct_mesh_check(&c, m, he) == 0, "fct_mesh_check failed");
     FUZZ_REQUIRE(c.triangles == m->n_triangles && c.vertices == m->n_vertices, "check counts");
     if (finite) {
@@ -140,7 +140,7 @@ static int fct_fuzz_poly_one(const uint8_t *data, size_t size)
     FUZZ_REQUIRE(fct_mesh_orient(&flipped, m2) == 0, "fct_mesh_orient failed");
     FUZZ_REQUIRE(flipped <= m2->n_triangles, "flipped more triangles than there are");
     FUZZ_REQUIRE(fct_halfedge_new(&he2, m2) == 0, "fct_halfedge_new failed after orient");
-    fct_check_report c2;
+    fct_mesh_check_report c2;
     FUZZ_REQUIRE(fct_mesh_check(&c2, m2, he2) == 0, "fct_mesh_check failed after orient");
     /* orienting only flips: the edge structure stays, orientable pieces get consistent */
     FUZZ_REQUIRE(c2.edges == c.edges && c2.components == c.components &&
