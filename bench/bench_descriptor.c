@@ -224,8 +224,8 @@ static void tune(const bench *b, const float *vec, uint32_t k, float *dist)
                 double sc = tune_score((const float *const *)bd, w, nb, dist, b, &s);
                 if (sc > best + 1e-4) {
                     best = sc;
-                    printf("tune: %s x%.1f -> NN %.3f FT %.3f ST %.3f DCG %.3f mAP %.3f  w =", name[q],
-                           mult[m], s.nn, s.ft, s.st, s.dcg, s.map);
+                    printf("tune: %s x%.1f -> NN %.3f FT %.3f ST %.3f DCG %.3f mAP %.3f  w =",
+                           name[q], mult[m], s.nn, s.ft, s.st, s.dcg, s.map);
                     for (uint32_t x = 0; x < nb; x++) printf(" %.3g", w[x]);
                     printf("\n");
                 } else {
@@ -245,10 +245,8 @@ static int cmp_double(const void *x, const void *y)
  * NaN, as facetdb eval shows '-') prints as '-'. */
 static void print_score(double v)
 {
-    if (isnan(v))
-        printf("  %5s", "-");
-    else
-        printf("  %5.3f", v);
+    if (isnan(v)) printf("  %5s", "-");
+    else printf("  %5.3f", v);
 }
 
 static void print_scores(const char *name, uint32_t dim, const char *avg, const fct_eval_scores *s)
@@ -268,11 +266,9 @@ int main(int argc, char **argv)
     const char *kinds = "poly,d2,combo", *perturb = "all";
     int jobs = 2, per_class = 0, do_tune = 0;
     long limit = 0;
-    static const struct option lo[] = {{"kinds", 1, 0, 'k'}, {"perturb", 1, 0, 'p'},
-                                       {"jobs", 1, 0, 'j'},  {"params", 1, 0, 'P'},
-                                       {"limit", 1, 0, 'n'}, {"per-class", 0, 0, 'c'},
-                                       {"tune", 0, 0, 't'},
-                                       {0, 0, 0, 0}};
+    static const struct option lo[] = {
+        {"kinds", 1, 0, 'k'}, {"perturb", 1, 0, 'p'},   {"jobs", 1, 0, 'j'}, {"params", 1, 0, 'P'},
+        {"limit", 1, 0, 'n'}, {"per-class", 0, 0, 'c'}, {"tune", 0, 0, 't'}, {0, 0, 0, 0}};
     int c;
     while ((c = getopt_long(argc, argv, "", lo, NULL)) != -1) {
         switch (c) {
@@ -342,8 +338,8 @@ int main(int argc, char **argv)
     for (uint32_t i = 0; i < n; i++) tmp[i] = b.t_poly[i] * 1e3;
     qsort(tmp, n, sizeof(double), cmp_double);
     printf("median faces %.0f; paper polygonizations (%u eps, unused by the kinds when smooth or "
-           "rule are set) median %.2f ms\n", med_faces,
-           (unsigned)b.params.n_eps, tmp[n / 2]);
+           "rule are set) median %.2f ms\n",
+           med_faces, (unsigned)b.params.n_eps, tmp[n / 2]);
     for (uint32_t k = 0; k < b.n_kinds; k++) {
         double per20k = 0;
         for (uint32_t i = 0; i < n; i++) {
@@ -355,7 +351,8 @@ int main(int argc, char **argv)
                fct_desc_kind_name(b.kinds[k]), tmp[n / 2], per20k / n);
     }
 
-    printf("\nleave-one-out (%u models)\nkind    dim avg      NN     FT     ST     E      DCG    mAP\n",
+    printf("\nleave-one-out (%u models)\nkind    dim avg      NN     FT     ST     E      DCG    "
+           "mAP\n",
            (unsigned)n);
     float *dist = malloc(sizeof(float) * n * n);
     for (uint32_t k = 0; k < b.n_kinds; k++) {
@@ -394,9 +391,8 @@ int main(int argc, char **argv)
                     float best = INFINITY;
                     uint32_t bj = 0;
                     for (uint32_t j = 0; j < n; j++) {
-                        float d = fct_desc_distance(b.kinds[k], q,
-                                                    orig + (size_t)j * b.stride + b.off[k],
-                                                    b.dim[k]);
+                        float d = fct_desc_distance(
+                            b.kinds[k], q, orig + (size_t)j * b.stride + b.off[k], b.dim[k]);
                         if (d < best) best = d, bj = j;
                     }
                     ns += b.label[bj] == b.label[i];

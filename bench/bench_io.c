@@ -132,7 +132,8 @@ int main(int argc, char **argv)
             return 1;
         }
         for (size_t f = 0; f < sizeof fmts / sizeof fmts[0]; f++) {
-            if (s == 1 && fmts[f].o.format == FCT_FMT_STL && !fmts[f].o.binary) continue; /* 1.2 GB */
+            if (s == 1 && fmts[f].o.format == FCT_FMT_STL && !fmts[f].o.binary)
+                continue; /* 1.2 GB */
             char path[4200];
             snprintf(path, sizeof path, "%s/bench_io_%u.%s", dir, m->n_triangles, fmts[f].ext);
             if (fct_mesh_write(path, m, &fmts[f].o)) {
@@ -154,9 +155,9 @@ int main(int argc, char **argv)
                 if (cr < best_cpu) best_cpu = cr;
                 if (th < best_he) best_he = th;
             }
-            printf("%-14s %10u %8.1f %8.3f %7.0f %8.3f %7.0f %9.1f %6.0f+%-4.0f\n", fmts[f].label, nt,
-                   mb, best, mb / best, best_cpu, mb / best_cpu, best_he * 1e9 / (nt ? nt : 1), br,
-                   bt - br);
+            printf("%-14s %10u %8.1f %8.3f %7.0f %8.3f %7.0f %9.1f %6.0f+%-4.0f\n", fmts[f].label,
+                   nt, mb, best, mb / best, best_cpu, mb / best_cpu, best_he * 1e9 / (nt ? nt : 1),
+                   br, bt - br);
             fflush(stdout);
             unlink(path);
         }

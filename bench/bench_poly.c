@@ -131,8 +131,7 @@ static int polygonize(const fct_mesh *m, result *r)
             he = NULL;
             continue;
         }
-        if (!region && !(region = malloc(((size_t)m->n_triangles + 1) * sizeof *region)))
-            goto done;
+        if (!region && !(region = malloc(((size_t)m->n_triangles + 1) * sizeof *region))) goto done;
         fct_poly_view v;
         fct_poly_view_get(&v, p);
         memcpy(region, v.tri_region, (size_t)m->n_triangles * sizeof *region);
@@ -162,8 +161,8 @@ done:
 static void print_row(const char *name, const result *r, long rss_kb)
 {
     double ph = r->t_grow + r->t_boundary + r->t_fit + r->t_place;
-    printf("%-30s %9u %7u %7.1f %7.1f %6.1f %6.1f %6.1f %7.1f %7.1f %7.2f %7.1f\n", name,
-           r->tris, r->polys, 1e3 * r->t_he, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
+    printf("%-30s %9u %7u %7.1f %7.1f %6.1f %6.1f %6.1f %7.1f %7.1f %7.2f %7.1f\n", name, r->tris,
+           r->polys, 1e3 * r->t_he, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
            1e3 * r->t_place, 1e9 * ph / r->tris, 1e9 * r->t_cpu / r->tris, r->tris / ph / 1e6,
            rss_kb * 1024.0 / r->tris);
     if (r->t_bfs > 0 && isfinite(r->t_bfs)) /* 0: no floor pass */
@@ -342,8 +341,7 @@ static void case_plate(int k)
             printf("perforated plate %3dx%-3d %8u tris, %6d holes: polygonize %7.1f, bridge %7.1f, "
                    "triangulate %7.1f ms\n",
                    k, k, nt, k * k, 1e3 * (t1 - t0), 1e3 * (t2 - t1), 1e3 * (t3 - t2));
-        else
-            printf("perforated plate %dx%d failed: %s\n", k, k, fct_last_error());
+        else printf("perforated plate %dx%d failed: %s\n", k, k, fct_last_error());
     }
     fct_mesh_free(o1);
     fct_mesh_free(o2);
@@ -392,9 +390,10 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    printf("eps %.3f, best of %d; times in ms (wall); ns/tri and Mtri/s for grow+boundary+fit+place;\n"
-           "cpu ns: thread CPU time of the whole fct_poly_new per triangle\n",
-           eps_opt, reps);
+    printf(
+        "eps %.3f, best of %d; times in ms (wall); ns/tri and Mtri/s for grow+boundary+fit+place;\n"
+        "cpu ns: thread CPU time of the whole fct_poly_new per triangle\n",
+        eps_opt, reps);
     printf("%-30s %9s %7s %7s %7s %6s %6s %6s %7s %7s %7s %7s\n", "mesh", "tris", "#P", "hedge",
            "grow", "bound", "fit", "place", "ns/tri", "cpu ns", "Mtri/s", "RSS B/t");
     for (int i = 0; i < n_sizes; i++)
@@ -404,10 +403,14 @@ int main(int argc, char **argv)
             snprintf(name, sizeof name, "%s sphere %zuk", b ? "bumpy" : "plain", sizes[i] / 1000);
             run_case(name, case_gen, &g, 1);
         }
-    static const char *real[] = {"paper/bunny-34834v-69664f.off", "cgal/bunny00.off",
-                                 "cgal/ChineseDragon-10kv.off",   "cgal/camel.off",
-                                 "cgal/fandisk.off",              "cgal/elephant.off",
-                                 "cgal/mech-holes-shark.off",     "cgal/pig.stl"};
+    static const char *real[] = {"paper/bunny-34834v-69664f.off",
+                                 "cgal/bunny00.off",
+                                 "cgal/ChineseDragon-10kv.off",
+                                 "cgal/camel.off",
+                                 "cgal/fandisk.off",
+                                 "cgal/elephant.off",
+                                 "cgal/mech-holes-shark.off",
+                                 "cgal/pig.stl"};
     for (size_t i = 0; i < sizeof real / sizeof real[0]; i++) {
         char path[4096];
         snprintf(path, sizeof path, "%s/%s", data, real[i]);
@@ -427,7 +430,8 @@ int main(int argc, char **argv)
         snprintf(title, sizeof title, "Polygonization time, eps %.3f", eps_opt);
         FILE *fp = fopen(plot, "w");
         if (!fp || fct_plot_time_svg(fp, title, plot_n, plot_faces, plot_secs) != 0)
-            fprintf(stderr, "bench_poly: cannot write %s: %s\n", plot, fp ? fct_last_error() : "open failed");
+            fprintf(stderr, "bench_poly: cannot write %s: %s\n", plot,
+                    fp ? fct_last_error() : "open failed");
         if (fp) fclose(fp);
     }
     printf("file to file (binary PLY in and out; 'hedge' column = read time):\n");

@@ -36,12 +36,13 @@ typedef struct job {
     const fct_mesh *m;
     const fct_poly_view *v; /* NULL: the mesh in grey */
     fct_render_opts o;
-    int png;                /* also encode */
+    int png; /* also encode */
 } job;
 
 static int run(const job *j)
 {
-    int rc = j->v ? fct_render_poly(j->img, j->m, j->v, &j->o) : fct_render_mesh(j->img, j->m, &j->o);
+    int rc =
+        j->v ? fct_render_poly(j->img, j->m, j->v, &j->o) : fct_render_mesh(j->img, j->m, &j->o);
     if (!rc && j->png) {
         uint8_t *buf = NULL;
         size_t len = 0;
@@ -73,8 +74,8 @@ static void time_job(const char *name, const job *j, int repeats)
     }
     qsort(t, (size_t)repeats, sizeof *t, cmp_double);
     qsort(c, (size_t)repeats, sizeof *c, cmp_double);
-    printf("%-38s wall best %6.1f median %6.1f ms   cpu best %6.1f median %6.1f ms\n", name,
-           t[0], t[repeats / 2], c[0], c[repeats / 2]);
+    printf("%-38s wall best %6.1f median %6.1f ms   cpu best %6.1f median %6.1f ms\n", name, t[0],
+           t[repeats / 2], c[0], c[repeats / 2]);
     free(t);
     free(c);
 }
@@ -106,8 +107,8 @@ int main(int argc, char **argv)
         return 1;
     }
     fct_poly_view_get(&v, p);
-    printf("model: %u vertices, %u triangles, %u polygons at eps 0.985; 800x600\n",
-           m->n_vertices, m->n_triangles, v.n_regions);
+    printf("model: %u vertices, %u triangles, %u polygons at eps 0.985; 800x600\n", m->n_vertices,
+           m->n_triangles, v.n_regions);
     fct_image *img = NULL;
     if (fct_image_new(&img, 800, 600, NULL)) return 1;
     job j = {img, m, NULL, {0}, 0};

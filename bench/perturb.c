@@ -183,9 +183,9 @@ static int p_noise(fct_mesh **out, const fct_mesh *m, uint64_t *rng)
     fct_mesh *o = *out;
     double lo[3], hi[3];
     fct_mesh_bbox(lo, hi, m);
-    double sigma = 0.002 * sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
-                                (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    double sigma =
+        0.002 * sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                     (hi[2] - lo[2]) * (hi[2] - lo[2]));
     double *vn = calloc((size_t)m->n_vertices * 3, sizeof(double));
     if (!vn) return FCT_ERR_NOMEM;
     for (uint32_t t = 0; t < m->n_triangles; t++) {

@@ -18,23 +18,23 @@
 #define CLI_FAIL 1
 #define CLI_USAGE 2
 
-#define CLI_COMMANDS(X)                                                                        \
-    X(check, "report the facts and defects of a mesh")                                         \
-    X(convert, "convert a mesh between OFF, PLY, OBJ and STL")                                 \
-    X(polygonize, "merge quasi-coplanar triangles into polygons (Saha & Biswas)")              \
-    X(sweep, "one Table I row per threshold for a mesh")                                       \
-    X(synth, "generate a labelled sample collection of parametric shapes")                     \
-    X(index, "add a collection of models to a shape database")                                 \
-    X(query, "find the stored models most similar to a mesh")                                  \
-    X(signature, "export the polygon-size signature of a model")                               \
-    X(list, "list the models in a shape database")                                             \
-    X(info, "summarise a shape database")                                                      \
-    X(remove, "remove models from a shape database")                                           \
-    X(eval, "leave-one-out retrieval scores of a labelled database")                           \
+#define CLI_COMMANDS(X)                                                                            \
+    X(check, "report the facts and defects of a mesh")                                             \
+    X(convert, "convert a mesh between OFF, PLY, OBJ and STL")                                     \
+    X(polygonize, "merge quasi-coplanar triangles into polygons (Saha & Biswas)")                  \
+    X(sweep, "one Table I row per threshold for a mesh")                                           \
+    X(synth, "generate a labelled sample collection of parametric shapes")                         \
+    X(index, "add a collection of models to a shape database")                                     \
+    X(query, "find the stored models most similar to a mesh")                                      \
+    X(signature, "export the polygon-size signature of a model")                                   \
+    X(list, "list the models in a shape database")                                                 \
+    X(info, "summarise a shape database")                                                          \
+    X(remove, "remove models from a shape database")                                               \
+    X(eval, "leave-one-out retrieval scores of a labelled database")                               \
     X(render, "draw a polygonized model to PNG or SVG")
 
-#define CLI_DECLARE(name, summary)                                                             \
-    int cmd_##name(int argc, char **argv);                                                     \
+#define CLI_DECLARE(name, summary)                                                                 \
+    int cmd_##name(int argc, char **argv);                                                         \
     extern const char cmd_##name##_usage[];
 CLI_COMMANDS(CLI_DECLARE)
 #undef CLI_DECLARE

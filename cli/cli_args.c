@@ -84,12 +84,9 @@ static const struct {
     double lo;
     int lo_open, unique;
 } eps_rules[] = {
-    [CLI_EPS_POLYGONIZE] = {"polygonize", -1, 0, 0},
-    [CLI_EPS_RENDER] = {"render", -1, 0, 0},
-    [CLI_EPS_RENDER_LIST] = {"render", -1, 0, 0},
-    [CLI_EPS_SWEEP] = {"sweep", -1, 0, 0},
-    [CLI_EPS_SIGNATURE] = {"signature", -1, 0, 0},
-    [CLI_EPS_INDEX] = {"index", 0, 1, 1},
+    [CLI_EPS_POLYGONIZE] = {"polygonize", -1, 0, 0}, [CLI_EPS_RENDER] = {"render", -1, 0, 0},
+    [CLI_EPS_RENDER_LIST] = {"render", -1, 0, 0},    [CLI_EPS_SWEEP] = {"sweep", -1, 0, 0},
+    [CLI_EPS_SIGNATURE] = {"signature", -1, 0, 0},   [CLI_EPS_INDEX] = {"index", 0, 1, 1},
 };
 
 /* The usage error for `text`, not a list of up to cap finite numbers. */

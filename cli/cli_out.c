@@ -48,7 +48,11 @@ const char *cli_quoted(char *buf, size_t cap, const char *s)
     size_t n = 0;
     buf[n++] = '"';
     for (p = (const unsigned char *)s; *p && n + 6 < cap; p++) {
-        const char *esc = *p == '\n' ? "\\n" : *p == '\t' ? "\\t" : *p == '"' ? "\\\"" : *p == '\\' ? "\\\\" : NULL;
+        const char *esc = *p == '\n'   ? "\\n"
+                          : *p == '\t' ? "\\t"
+                          : *p == '"'  ? "\\\""
+                          : *p == '\\' ? "\\\\"
+                                       : NULL;
         if (esc) n += (size_t)snprintf(buf + n, cap - n, "%s", esc);
         else if (*p < 0x20 || *p == 0x7f) n += (size_t)snprintf(buf + n, cap - n, "\\%03o", *p);
         else buf[n++] = (char)*p;
@@ -103,10 +107,8 @@ void cli_json_string(FILE *fp, const char *s)
         case '\r': fputs("\\r", fp); break;
         case '\t': fputs("\\t", fp); break;
         default:
-            if (*p < 0x20)
-                fprintf(fp, "\\u%04x", *p);
-            else
-                fputc(*p, fp);
+            if (*p < 0x20) fprintf(fp, "\\u%04x", *p);
+            else fputc(*p, fp);
         }
     }
     fputc('"', fp);

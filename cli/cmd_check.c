@@ -33,7 +33,8 @@ typedef struct row {
     int kind; /* 0 count, 1 bool, 2 real, 3 integer or "-" when < 0 */
 } row;
 
-static void print_human(FILE *fp, const char *path, const fct_mesh_check_report *r, const row *rows, size_t n)
+static void print_human(FILE *fp, const char *path, const fct_mesh_check_report *r, const row *rows,
+                        size_t n)
 {
     fprintf(fp, "%-22s %s\n", "mesh", path);
     for (size_t i = 0; i < n; i++) {
@@ -56,7 +57,8 @@ static void print_human(FILE *fp, const char *path, const fct_mesh_check_report 
     fprintf(fp, "%-22s %.9g %.9g %.9g\n", "bbox max", r->bbox_hi[0], r->bbox_hi[1], r->bbox_hi[2]);
 }
 
-static void print_json(FILE *fp, const char *path, const fct_mesh_check_report *r, const row *rows, size_t n)
+static void print_json(FILE *fp, const char *path, const fct_mesh_check_report *r, const row *rows,
+                       size_t n)
 {
     fprintf(fp, "{\"mesh\": ");
     cli_json_string(fp, path);

@@ -40,10 +40,10 @@ const char cmd_eval_usage[] =
 /* The labelled rows of v, their classes renumbered 0..n_classes-1. */
 typedef struct eval_set {
     uint32_t n, n_classes;
-    size_t *row;          /* rows of v */
-    uint32_t *label;      /* compact class ids */
-    uint32_t *ids;        /* database ids (for the .cla) */
-    const char **names;   /* n_classes names, borrowed from v */
+    size_t *row;        /* rows of v */
+    uint32_t *label;    /* compact class ids */
+    uint32_t *ids;      /* database ids (for the .cla) */
+    const char **names; /* n_classes names, borrowed from v */
 } eval_set;
 
 static void set_free(eval_set *s)
@@ -136,11 +136,15 @@ static uint32_t page_table(const char **cells, char (*cellbuf)[32], const fct_ev
 {
     uint32_t nc = res->n_classes, nrows = 0;
     for (uint32_t c = 0; c < nc + 2; c++) {
-        const fct_eval_scores *s = c < nc ? &res->per_class[c] : c == nc ? &res->micro : &res->macro;
+        const fct_eval_scores *s = c < nc    ? &res->per_class[c]
+                                   : c == nc ? &res->micro
+                                             : &res->macro;
         char(*b)[32] = cellbuf + (size_t)nrows * PAGE_COLS;
         snprintf(b[0], 32, "%s", c < nc ? class_names[c] : c == nc ? "all (micro)" : "all (macro)");
         snprintf(b[1], 32, "%u",
-                 c < nc ? res->class_size[c] : c == nc ? eval_queries(res, NULL) : res->n_models);
+                 c < nc    ? res->class_size[c]
+                 : c == nc ? eval_queries(res, NULL)
+                           : res->n_models);
         const double v[6] = {s->nn, s->ft, s->st, s->em, s->dcg, s->map};
         for (int k = 0; k < 6; k++) score_cell(b[2 + k], 32, v[k]);
         for (int k = 0; k < PAGE_COLS; k++) cells[(size_t)nrows * PAGE_COLS + k] = b[k];
@@ -177,18 +181,17 @@ static uint32_t nearest_of(uint32_t *order, uint32_t q, uint32_t n, const float 
  * is the database's first threshold.  Returns CLI_OK or prints the error. */
 static int eval_write_html(const char *page, uint32_t n, const char *const *paths,
                            const uint32_t *labels, const char *const *class_names,
-                           const float *dist, const fct_eval *res, double eps,
-                           const char *title)
+                           const float *dist, const fct_eval *res, double eps, const char *title)
 {
-    static const char *const cols[PAGE_COLS] = {"class", "models", "NN", "FT",
+    static const char *const cols[PAGE_COLS] = {"class", "models", "NN",  "FT",
                                                 "ST",    "E",      "DCG", "mAP"};
     const uint32_t K = PAGE_K, COLS = PAGE_COLS, nc = res->n_classes;
-    char (*cellbuf)[32] = calloc((size_t)(nc + 2) * COLS, sizeof *cellbuf);
+    char(*cellbuf)[32] = calloc((size_t)(nc + 2) * COLS, sizeof *cellbuf);
     const char **cells = calloc((size_t)(nc + 2) * COLS, sizeof *cells);
     fct_html_row *rows = calloc(nc ? nc : 1, sizeof *rows);
     fct_html_card *cards = calloc((size_t)(nc ? nc : 1) * (K + 1), sizeof *cards);
     uint8_t **pngs = calloc((size_t)(nc ? nc : 1) * (K + 1), sizeof *pngs);
-    char (*notes)[160] = calloc((size_t)(nc ? nc : 1) * (K + 1), sizeof *notes);
+    char(*notes)[160] = calloc((size_t)(nc ? nc : 1) * (K + 1), sizeof *notes);
     uint32_t *order = malloc(sizeof *order * (n ? n : 1));
     int rc = CLI_FAIL;
     if (!cellbuf || !cells || !rows || !cards || !pngs || !notes || !order) {
@@ -212,10 +215,14 @@ static int eval_write_html(const char *page, uint32_t n, const char *const *path
             fct_poly_report rep;
             if (fct_render_file_png(&pq[j], &len, &rep, paths[id], eps, 240, 180, NULL) == 0)
                 snprintf(nq[j], 160, "#P=%u C=%.2f", rep.n_polygons, rep.compression);
-            else
-                snprintf(nq[j], 160, "no picture: %s", fct_last_error());
-            cq[j] = (fct_html_card){pq[j], len, (int)j, j ? dist[(size_t)q * n + id] : NAN,
-                                    class_names[labels[id]], paths[id], nq[j]};
+            else snprintf(nq[j], 160, "no picture: %s", fct_last_error());
+            cq[j] = (fct_html_card){pq[j],
+                                    len,
+                                    (int)j,
+                                    j ? dist[(size_t)q * n + id] : NAN,
+                                    class_names[labels[id]],
+                                    paths[id],
+                                    nq[j]};
         }
         rows[nr++] = (fct_html_row){class_names[c], &cq[0], &cq[1], kk};
     }
@@ -334,8 +341,8 @@ static void print_kind(int json, int first, const char *kn, const fct_db_vectors
         if (scored < s->n_classes)
             printf(" (%u of one model, not scored)", (unsigned)(s->n_classes - scored));
         printf("\n");
-        printf("%-14s %5s  %-5s  %-5s  %-5s  %-5s  %-5s  %-5s\n", "", "size", "NN", "FT", "ST",
-               "E", "DCG", "mAP");
+        printf("%-14s %5s  %-5s  %-5s  %-5s  %-5s  %-5s  %-5s\n", "", "size", "NN", "FT", "ST", "E",
+               "DCG", "mAP");
         text_scores("micro", (int)queries, &r->micro);
         text_scores("macro", -1, &r->macro);
         for (uint32_t c = 0; c < s->n_classes; c++)
@@ -393,13 +400,14 @@ done:
 
 int cmd_eval(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"db", required_argument, NULL, 'd'},     {"kind", required_argument, NULL, 'k'},
-        {"json", no_argument, NULL, 'J'},         {"matrix", required_argument, NULL, 'm'},
-        {"cla", required_argument, NULL, 'c'},    {"html", required_argument, NULL, 'H'},
-        {NULL, 0, NULL, 0}};
-    const char *db_path = NULL, *kind_name = "all", *matrix = NULL, *cla = NULL,
-               *html = NULL;
+    static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
+                                             {"kind", required_argument, NULL, 'k'},
+                                             {"json", no_argument, NULL, 'J'},
+                                             {"matrix", required_argument, NULL, 'm'},
+                                             {"cla", required_argument, NULL, 'c'},
+                                             {"html", required_argument, NULL, 'H'},
+                                             {NULL, 0, NULL, 0}};
+    const char *db_path = NULL, *kind_name = "all", *matrix = NULL, *cla = NULL, *html = NULL;
     int json = 0, c;
     optind = 1;
     opterr = 0;
@@ -422,7 +430,8 @@ int cmd_eval(int argc, char **argv)
     if (all) {
         nk = fct_pipeline_kinds(kinds, FCT_PIPELINE_MAX_KINDS);
     } else {
-        if (fct_desc_kind_parse(&kinds[0], kind_name)) return cli_usage_error("eval", "%s", fct_last_error());
+        if (fct_desc_kind_parse(&kinds[0], kind_name))
+            return cli_usage_error("eval", "%s", fct_last_error());
         nk = 1;
     }
     if (json && html && !strcmp(html, "-"))

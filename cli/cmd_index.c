@@ -46,11 +46,11 @@ typedef enum action { ACT_SKIP, ACT_LABEL, ACT_MOVE, ACT_PUT, ACT_FAIL } action;
 typedef struct job {
     const char *path;
     action act;
-    int existed;       /* the path was in the database when written (update, not add) */
-    int64_t id;        /* ACT_MOVE / ACT_LABEL: the stored model */
+    int existed; /* the path was in the database when written (update, not add) */
+    int64_t id;  /* ACT_MOVE / ACT_LABEL: the stored model */
     uint64_t hash;
     int64_t size;
-    const char *label; /* borrowed from the labels or the snapshot */
+    const char *label;     /* borrowed from the labels or the snapshot */
     const char *csv_label; /* the labels file's class for it, or NULL */
     char *error;
     fct_pipeline_model m;
@@ -165,7 +165,6 @@ static const char *act_word(const job *j)
     }
 }
 
-
 /* ---- the command ---------------------------------------------------------- */
 
 typedef struct index_args {
@@ -196,14 +195,11 @@ typedef struct index_run {
 
 static int parse_args(index_args *a, int argc, char **argv)
 {
-    static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
-                                             {"labels", required_argument, NULL, 'l'},
-                                             {"jobs", required_argument, NULL, 'j'},
-                                             {"eps", required_argument, NULL, 'e'},
-                                             {"batch", required_argument, NULL, 'b'},
-                                             {"verbose", no_argument, NULL, 'v'},
-                                             {"max-polygons", required_argument, NULL, 'P'},
-                                             {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {
+        {"db", required_argument, NULL, 'd'},           {"labels", required_argument, NULL, 'l'},
+        {"jobs", required_argument, NULL, 'j'},         {"eps", required_argument, NULL, 'e'},
+        {"batch", required_argument, NULL, 'b'},        {"verbose", no_argument, NULL, 'v'},
+        {"max-polygons", required_argument, NULL, 'P'}, {NULL, 0, NULL, 0}};
     memset(a, 0, sizeof *a);
     a->jobs = cli_cpu_count();
     a->batch = 16;
@@ -264,8 +260,7 @@ static int open_db(index_run *r)
         return cli_error_last();
     char buf[32];
     int found = 0;
-    if (fct_db_setting_get(buf, sizeof buf, &found, r->db, "max_polygons"))
-        return cli_error_last();
+    if (fct_db_setting_get(buf, sizeof buf, &found, r->db, "max_polygons")) return cli_error_last();
     long *max_poly = &r->max_poly;
     *max_poly = a->max_poly;
     if (!found) {
@@ -312,8 +307,8 @@ static void assign_labels(index_run *r)
     if (unused)
         cli_error("warning: %zu row%s of '%s' name%s no file being indexed (first: line %zu, "
                   "'%s')",
-                  unused, unused == 1 ? "" : "s", csv, unused == 1 ? "s" : "",
-                  first_unused->line, first_unused->field);
+                  unused, unused == 1 ? "" : "s", csv, unused == 1 ? "s" : "", first_unused->line,
+                  first_unused->field);
 }
 
 /* One job per file, classes assigned, and the analysis threads started. */

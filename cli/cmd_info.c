@@ -89,8 +89,7 @@ static void print_index_files(const index_files *f, int64_t n_models, int json)
     for (uint32_t k = 0; k < f->nk; k++) {
         const char *name = fct_desc_kind_name(f->kinds[k]);
         fct_db_file_state st = f->state[k];
-        if (json)
-            printf("%s\"%s\":\"%s\"", k ? "," : "", name, state_word[st]);
+        if (json) printf("%s\"%s\":\"%s\"", k ? "," : "", name, state_word[st]);
         else if (st == FCT_DB_FILE_MISSING && n_models < exact_below)
             printf("index %-7s exact scan (fewer than %u models; no index file)\n", name,
                    exact_below);

@@ -5,19 +5,17 @@
 #include <getopt.h>
 #include <string.h>
 
-const char cmd_list_usage[] =
-    "usage: facetdb list --db DB [--json]\n"
-    "\n"
-    "One line per stored model: id, label, vertices, faces, area, path.\n"
-    "\n"
-    "  --db DB     the database (required)\n"
-    "  --json      an array of objects with every stored fact\n";
+const char cmd_list_usage[] = "usage: facetdb list --db DB [--json]\n"
+                              "\n"
+                              "One line per stored model: id, label, vertices, faces, area, path.\n"
+                              "\n"
+                              "  --db DB     the database (required)\n"
+                              "  --json      an array of objects with every stored fact\n";
 
 int cmd_list(int argc, char **argv)
 {
-    static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
-                                             {"json", no_argument, NULL, 'J'},
-                                             {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {
+        {"db", required_argument, NULL, 'd'}, {"json", no_argument, NULL, 'J'}, {NULL, 0, NULL, 0}};
     const char *db_path = NULL;
     int json = 0, c;
     optind = 1;
@@ -37,7 +35,9 @@ int cmd_list(int argc, char **argv)
         return cli_error_last();
     }
     if (json) putchar('[');
-    else printf("%6s  %-12s  %8s  %8s  %12s  %s\n", "id", "label", "vertices", "faces", "area", "path");
+    else
+        printf("%6s  %-12s  %8s  %8s  %12s  %s\n", "id", "label", "vertices", "faces", "area",
+               "path");
     for (size_t i = 0; i < m->n; i++) {
         const fct_db_model *x = &m->items[i];
         if (json) {

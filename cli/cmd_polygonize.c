@@ -81,10 +81,8 @@ static int write_labels(const char *path, const fct_mesh *m, const fct_poly_view
         return cli_error("cannot write '%s': %s", path, strerror(errno));
     }
     for (uint32_t f = 0; f < m->n_faces; f++) {
-        if (first[f] == FCT_NONE)
-            fputs("-1\n", fp);
-        else
-            fprintf(fp, "%u\n", v->tri_region[first[f]]);
+        if (first[f] == FCT_NONE) fputs("-1\n", fp);
+        else fprintf(fp, "%u\n", v->tri_region[first[f]]);
     }
     int bad = ferror(fp);
     if (fp != stdout) bad |= fclose(fp) != 0;
@@ -102,37 +100,38 @@ static void print_human(FILE *fp, const char *path, const fct_poly_report *r,
 {
     fprintf(fp, "%-24s %s\n", "mesh", path);
     fprintf(fp, "%-24s %.6g  (rule %s, place %s", "eps", r->eps, rule_name(r->rule),
-           place_name(r->place));
+            place_name(r->place));
     if (r->place == FCT_PLACE_LSQ) fprintf(fp, " weight %g", r->lsq_weight);
     if (r->smooth_normals) fprintf(fp, ", smooth %d", r->smooth_normals);
     if (r->dist > 0) fprintf(fp, ", dist %.6g", r->dist);
     fprintf(fp, ")\n");
     fprintf(fp, "%-24s %14s %14s %10s\n", "", "input", "output", "change");
     fprintf(fp, "%-24s %14.6g %14.6g %9.3f%%\n", "area A", r->area_in, r->area_out, r->dA_pct);
-    if (isnan(r->volume_in))
-        fprintf(fp, "%-24s %14s %14s %10s\n", "volume V", "-", "-", "-");
+    if (isnan(r->volume_in)) fprintf(fp, "%-24s %14s %14s %10s\n", "volume V", "-", "-", "-");
     else
-        fprintf(fp, "%-24s %14.6g %14.6g %9.3f%%\n", "volume V", r->volume_in, r->volume_out, r->dV_pct);
+        fprintf(fp, "%-24s %14.6g %14.6g %9.3f%%\n", "volume V", r->volume_in, r->volume_out,
+                r->dV_pct);
     fprintf(fp, "%-24s %14u %14u\n", "vertices #v", r->v_in, r->v_out);
     fprintf(fp, "%-24s %14u %14u\n", "faces / polygons #P", r->f_in, r->n_polygons);
     fprintf(fp, "%-24s %14llu %14u\n", "polygon space P_s", 3ull * r->f_in, r->polygon_space);
     fprintf(fp, "%-24s %14s %14.4f\n", "compression C", "1", r->compression);
-    fprintf(fp, "%-24s %u loops, %u holes, %u closed regions\n", "boundaries", r->n_loops, r->n_holes,
-           r->n_closed_regions);
+    fprintf(fp, "%-24s %u loops, %u holes, %u closed regions\n", "boundaries", r->n_loops,
+            r->n_holes, r->n_closed_regions);
     fprintf(fp, "%-24s #v %u, P_s %u (the paper walks one loop per polygon)\n", "outer loops only",
-           r->v_out_outer, r->polygon_space_outer);
+            r->v_out_outer, r->polygon_space_outer);
     fprintf(fp, "%-24s max %.3g, mean %.3g\n", "plane distance", r->plane_dist_max,
-           r->plane_dist_mean);
+            r->plane_dist_mean);
     fprintf(fp, "%-24s min %u, median %u, mean %.2f, max %u (triangles)\n", "region size",
-           r->region_min, r->region_median, r->region_mean, r->region_max);
+            r->region_min, r->region_median, r->region_mean, r->region_max);
     if (c)
-        fprintf(fp, "%-24s %s, %u border edges, %u non-manifold edges, %u degenerate, %u duplicate, "
-               "%u components\n",
-               "mesh check", c->closed ? "closed" : "open", c->border_edges, c->nonmanifold_edges,
-               c->degenerate_faces, c->duplicate_faces, c->components);
+        fprintf(fp,
+                "%-24s %s, %u border edges, %u non-manifold edges, %u degenerate, %u duplicate, "
+                "%u components\n",
+                "mesh check", c->closed ? "closed" : "open", c->border_edges, c->nonmanifold_edges,
+                c->degenerate_faces, c->duplicate_faces, c->components);
     fprintf(fp, "%-24s read %.1f, grow %.1f, boundary %.1f, fit %.1f, place %.1f, write %.1f ms\n",
-           "time", 1e3 * t_read, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
-           1e3 * r->t_place, 1e3 * t_write);
+            "time", 1e3 * t_read, 1e3 * r->t_grow, 1e3 * r->t_boundary, 1e3 * r->t_fit,
+            1e3 * r->t_place, 1e3 * t_write);
 }
 
 static void jnum(FILE *fp, const char *key, double v)
@@ -233,7 +232,8 @@ static int parse_args(poly_args *a, int argc, char **argv)
     while ((c = getopt_long(argc, argv, ":e:o:", lo, NULL)) != -1) {
         switch (c) {
         case 'e':
-            if ((c = cli_parse_eps(&a->o.eps, &one, 1, optarg, CLI_EPS_POLYGONIZE)) != CLI_OK) return c;
+            if ((c = cli_parse_eps(&a->o.eps, &one, 1, optarg, CLI_EPS_POLYGONIZE)) != CLI_OK)
+                return c;
             break;
         case OPT_RULE:
             if (!strcmp(optarg, "base")) a->o.rule = FCT_GROW_BASE;
@@ -249,7 +249,9 @@ static int parse_args(poly_args *a, int argc, char **argv)
         case OPT_PLACE:
             if (!strcmp(optarg, "average")) a->o.place = FCT_PLACE_AVERAGE;
             else if (!strcmp(optarg, "lsq")) a->o.place = FCT_PLACE_LSQ;
-            else return cli_usage_error("polygonize", "placement '%s' is not average or lsq", optarg);
+            else
+                return cli_usage_error("polygonize", "placement '%s' is not average or lsq",
+                                       optarg);
             break;
         case OPT_LSQW:
             if (cli_parse_doubles(optarg, &d, 1) != 1 || !(d > 0))
@@ -278,7 +280,8 @@ static int parse_args(poly_args *a, int argc, char **argv)
         }
     }
     if (optind != argc - 1)
-        return cli_usage_error("polygonize", optind >= argc ? "missing MESH" : "too many arguments");
+        return cli_usage_error("polygonize",
+                               optind >= argc ? "missing MESH" : "too many arguments");
     a->path = argv[optind];
     return CLI_OK;
 }
@@ -360,10 +363,8 @@ int cmd_polygonize(int argc, char **argv)
     FILE *rfp = (a.outpath && !strcmp(a.outpath, "-")) || (a.labels && !strcmp(a.labels, "-"))
                     ? stderr
                     : stdout;
-    if (a.json)
-        print_json(rfp, a.path, &rep, have_chk ? &chk : NULL, t_read, t_write);
-    else
-        print_human(rfp, a.path, &rep, have_chk ? &chk : NULL, t_read, t_write);
+    if (a.json) print_json(rfp, a.path, &rep, have_chk ? &chk : NULL, t_read, t_write);
+    else print_human(rfp, a.path, &rep, have_chk ? &chk : NULL, t_read, t_write);
     ret = CLI_OK;
 done:
     fct_poly_free(p);

@@ -1,8 +1,8 @@
 /* facetdb query: the k stored models nearest to a mesh (or to a stored
  * model), by the descriptor parameters stored in the database. */
 #include "cli.h"
-#include "facet_render.h"
 #include "facet_pipeline.h"
+#include "facet_render.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -45,8 +45,7 @@ static void html_card(fct_html_card *c, uint8_t **png, char *note, size_t cap, c
     *png = NULL;
     if (path && fct_render_file_png(png, &len, &rep, path, eps, 320, 240, NULL) == 0)
         snprintf(note, cap, "#P=%u C=%.2f", rep.n_polygons, rep.compression);
-    else
-        snprintf(note, cap, "no picture: %s", path ? fct_last_error() : "no file");
+    else snprintf(note, cap, "no picture: %s", path ? fct_last_error() : "no file");
     *c = (fct_html_card){*png, len, rank, distance, label, path, note};
 }
 
@@ -58,7 +57,7 @@ static int write_html(const char *page, fct_db *db, const fct_desc_params *param
     double eps = params->n_eps ? params->eps[0] : 0.985;
     fct_html_card *cards = calloc((size_t)n + 1, sizeof *cards);
     uint8_t **pngs = calloc((size_t)n + 1, sizeof *pngs);
-    char (*notes)[160] = calloc((size_t)n + 1, sizeof *notes);
+    char(*notes)[160] = calloc((size_t)n + 1, sizeof *notes);
     fct_db_models **rows = calloc((size_t)n + 1, sizeof *rows);
     int rc = CLI_FAIL;
     FILE *fp = NULL;
@@ -66,8 +65,7 @@ static int write_html(const char *page, fct_db *db, const fct_desc_params *param
         cli_error("out of memory");
         goto done;
     }
-    html_card(&cards[0], &pngs[0], notes[0], sizeof notes[0], query_path, eps, 0, NAN,
-              query_label);
+    html_card(&cards[0], &pngs[0], notes[0], sizeof notes[0], query_path, eps, 0, NAN, query_label);
     for (int i = 0; i < n; i++) {
         rows[i] = cli_model_get(db, hits[i].id);
         if (!rows[i]) goto done;
@@ -174,8 +172,7 @@ static int parse_args(query_args *a, int argc, char **argv)
         return cli_usage_error("query", "--json and --html - would both write to stdout");
     if (a->exact && a->iopts.method == FCT_DB_METHOD_KDTREE)
         return cli_usage_error("query", "--exact and --method kdtree contradict each other");
-    if ((a->mesh_path != NULL) + (a->id != 0) + (a->stored_path != NULL) != 1 ||
-        optind + 1 < argc)
+    if ((a->mesh_path != NULL) + (a->id != 0) + (a->stored_path != NULL) != 1 || optind + 1 < argc)
         return cli_usage_error("query", "give one MESH, --id or --path");
     if (fct_desc_kind_parse(&a->kind, a->kind_name))
         return cli_usage_error("query", "%s", fct_last_error());
@@ -229,8 +226,7 @@ static int stored_id(query_run *r, const query_args *a)
     fct_db_models_free(m);
     free(abs);
     if (!r->id)
-        return cli_error("database '%s' holds no model with path '%s'", a->db_path,
-                         a->stored_path);
+        return cli_error("database '%s' holds no model with path '%s'", a->db_path, a->stored_path);
     return CLI_OK;
 }
 
@@ -243,8 +239,8 @@ static int query_vector(query_run *r, const query_args *a)
     if (r->id) {
         size_t row;
         if (find_row(r->v, r->id, &row))
-            return cli_error("database '%s' has no model %ld with a '%s' vector", a->db_path,
-                             r->id, a->kind_name);
+            return cli_error("database '%s' has no model %ld with a '%s' vector", a->db_path, r->id,
+                             a->kind_name);
         r->q = r->v->data + row * r->v->dim;
         return CLI_OK;
     }
@@ -281,10 +277,8 @@ static int print_hits(const query_run *r, const query_args *a)
     const int json = a->json, text = !json && !(a->html && !strcmp(a->html, "-"));
     if (json) {
         printf("{\"query\":");
-        if (a->mesh_path)
-            cli_json_string(stdout, a->mesh_path);
-        else
-            printf("{\"id\":%ld}", r->id);
+        if (a->mesh_path) cli_json_string(stdout, a->mesh_path);
+        else printf("{\"id\":%ld}", r->id);
         printf(",\"kind\":\"%s\",\"method\":\"%s\",\"models\":%zu,\"open_ms\":", a->kind_name,
                r->method, r->v->n);
         cli_json_number(stdout, r->t_open * 1e3);
@@ -317,8 +311,7 @@ static int print_hits(const query_run *r, const query_args *a)
         }
         fct_db_models_free(m);
     }
-    if (json)
-        printf("]}\n");
+    if (json) printf("]}\n");
     else if (text)
         printf("%d nearest of %zu models by '%s' (%s): open %.1f ms, analysis %.1f ms, "
                "search %.3f ms\n",

@@ -31,10 +31,8 @@ static int resolve(fct_db *db, const char *db_path, const char *arg, int64_t *id
     fct_db_models_free(m);
     if (st) return st;
     if (*id) return 0;
-    if (by_path)
-        cli_error("database '%s' holds no model with path '%s'", db_path, arg);
-    else
-        cli_error("database '%s' has no model %ld", db_path, n);
+    if (by_path) cli_error("database '%s' holds no model with path '%s'", db_path, arg);
+    else cli_error("database '%s' has no model %ld", db_path, n);
     return 0;
 }
 

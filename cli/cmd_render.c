@@ -47,8 +47,18 @@ const char cmd_render_usage[] =
     "Exit status: 0 ok, 1 when the mesh cannot be read, polygonized or the\n"
     "picture written, 2 on a usage error.\n";
 
-enum { OPT_VIEW = 256, OPT_SIZE, OPT_ORIG, OPT_SBS, OPT_EDGES, OPT_SWEEP, OPT_LIST, OPT_HTML,
-       OPT_SS, OPT_LW };
+enum {
+    OPT_VIEW = 256,
+    OPT_SIZE,
+    OPT_ORIG,
+    OPT_SBS,
+    OPT_EDGES,
+    OPT_SWEEP,
+    OPT_LIST,
+    OPT_HTML,
+    OPT_SS,
+    OPT_LW
+};
 
 #define MAX_EPS 64
 
@@ -199,7 +209,7 @@ done:
 static void write_table(FILE *fp, const fct_poly_report *r, int n)
 {
     static const char *const cols[9] = {"eps", "A", "%dA", "V", "%dV", "#v", "#P", "P_s", "C"};
-    char (*buf)[32] = malloc(sizeof *buf * 9 * (size_t)n);
+    char(*buf)[32] = malloc(sizeof *buf * 9 * (size_t)n);
     const char **cells = malloc(sizeof *cells * 9 * (size_t)n);
     if (!buf || !cells) {
         free(buf);
@@ -423,7 +433,8 @@ static int check_args(render_args *a)
     if (a->out && !ends_with(a->out, ".png") && !ends_with(a->out, ".svg"))
         return cli_usage_error("render", "output '%s' is neither .png nor .svg", a->out);
     if (a->original + a->side_by_side + a->sweep > 1)
-        return cli_usage_error("render", "--original, --side-by-side and --sweep exclude each other");
+        return cli_usage_error("render",
+                               "--original, --side-by-side and --sweep exclude each other");
     if (a->out && ends_with(a->out, ".svg") && (a->side_by_side || a->sweep))
         return cli_usage_error("render", "--side-by-side and --sweep write PNG only");
     /* An option that shapes no picture of this run is a mistake to say, not

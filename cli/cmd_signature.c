@@ -45,8 +45,8 @@ static void print_header(out_ctx *o)
 static void print_polygon(out_ctx *o, double eps, const fct_sig_polygon *p)
 {
     FILE *fp = o->fp;
-    const double nums[] = {p->area,        p->area_share, p->perimeter, p->compactness,
-                           p->elongation,  p->normal[0],  p->normal[1], p->normal[2],
+    const double nums[] = {p->area,        p->area_share,  p->perimeter,  p->compactness,
+                           p->elongation,  p->normal[0],   p->normal[1],  p->normal[2],
                            p->centroid[0], p->centroid[1], p->centroid[2]};
     if (o->json) {
         fprintf(fp, "%s{\"model\":", o->first ? "" : ",");
@@ -55,8 +55,9 @@ static void print_polygon(out_ctx *o, double eps, const fct_sig_polygon *p)
         cli_json_number(fp, eps);
         fprintf(fp, ",\"rank\":%u,\"n_vertices\":%u,\"n_holes\":%u,\"n_triangles\":%u", p->rank,
                 p->n_vertices, p->n_holes, p->n_triangles);
-        static const char *const names[] = {"area", "area_share", "perimeter", "compactness",
-                                            "elongation", "nx", "ny", "nz", "cx", "cy", "cz"};
+        static const char *const names[] = {"area",       "area_share", "perimeter", "compactness",
+                                            "elongation", "nx",         "ny",        "nz",
+                                            "cx",         "cy",         "cz"};
         for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++) {
             fprintf(fp, ",\"%s\":", names[i]);
             cli_json_number(fp, nums[i]);
@@ -64,7 +65,8 @@ static void print_polygon(out_ctx *o, double eps, const fct_sig_polygon *p)
         fputc('}', fp);
     } else {
         cli_csv_field(fp, o->model);
-        fprintf(fp, ",%lld,%.15g,%u,%.9g,%.9g,%.9g,%u,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+        fprintf(fp,
+                ",%lld,%.15g,%u,%.9g,%.9g,%.9g,%u,%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
                 (long long)o->id, eps, p->rank, nums[0], nums[1], nums[2], p->n_vertices,
                 p->n_holes, p->n_triangles, nums[3], nums[4], nums[5], nums[6], nums[7], nums[8],
                 nums[9], nums[10]);
@@ -108,8 +110,7 @@ static int from_db(out_ctx *o, const char *db_path, long id)
     print_header(o);
     if (fct_db_begin_read(o->db) || fct_db_polygons_foreach(o->db, id, db_polygon, o))
         cli_error_last();
-    else
-        rc = CLI_OK;
+    else rc = CLI_OK;
     fct_db_commit(o->db);
     fct_db_free(o->db);
     free(o->cur_path);
@@ -144,12 +145,10 @@ static int from_mesh(out_ctx *o, const char *path, const double *eps, int n_eps)
 
 int cmd_signature(int argc, char **argv)
 {
-    static const struct option longopts[] = {{"db", required_argument, NULL, 'd'},
-                                             {"all", no_argument, NULL, 'a'},
-                                             {"id", required_argument, NULL, 'i'},
-                                             {"eps", required_argument, NULL, 'e'},
-                                             {"format", required_argument, NULL, 'f'},
-                                             {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {
+        {"db", required_argument, NULL, 'd'},     {"all", no_argument, NULL, 'a'},
+        {"id", required_argument, NULL, 'i'},     {"eps", required_argument, NULL, 'e'},
+        {"format", required_argument, NULL, 'f'}, {NULL, 0, NULL, 0}};
     const char *db_path = NULL;
     int all = 0, json = 0, c, n_eps = 0;
     long id = 0;

@@ -54,12 +54,9 @@ static void row_out(int fmt, const char *obj, const fct_poly_report *in, int fir
         char q[1024];
         printf("%-16s %*s %14.7g %8.2f ", cli_quoted(q, sizeof q, obj), eps_w, e, r->area_out,
                r->dA_pct);
-        if (has_v)
-            printf("%16.7g %8.2f", r->volume_out, r->dV_pct);
-        else
-            printf("%16s %8s", "-", "-");
-        printf(" %8u %8u %8u %6.3f\n", r->v_out, r->n_polygons, r->polygon_space,
-               r->compression);
+        if (has_v) printf("%16.7g %8.2f", r->volume_out, r->dV_pct);
+        else printf("%16s %8s", "-", "-");
+        printf(" %8u %8u %8u %6.3f\n", r->v_out, r->n_polygons, r->polygon_space, r->compression);
     } else if (fmt == 1) {
         /* File names may hold commas, quotes and line breaks. */
         cli_csv_field(stdout, obj);
@@ -165,8 +162,7 @@ static void rows_begin(int fmt, int eps_w)
     else if (fmt == 1)
         printf("object,eps,area,dA_pct,volume,dV_pct,vertices,polygons,polygon_space,"
                "compression\n");
-    else if (fmt == 2)
-        printf("[");
+    else if (fmt == 2) printf("[");
 }
 
 /* The paper's figures for the sweep, to a->plot ("-": stdout). */

@@ -25,7 +25,7 @@ const char cmd_synth_usage[] =
     "  --classes LIST   comma-separated subset of the classes\n";
 
 static const char *const class_names[] = {"box",   "sphere", "cylinder", "cone",
-                                           "torus", "table",  "dumbbell"};
+                                          "torus", "table",  "dumbbell"};
 #define N_CLASSES (sizeof class_names / sizeof class_names[0])
 
 static double uni(uint64_t *s, double lo, double hi) { return lo + (hi - lo) * fct_rand_unit(s); }
@@ -52,7 +52,8 @@ static int merge(fct_mesh **out, fct_mesh **parts, const double (*offset)[3], in
             for (uint32_t v = 0; v < m->n_vertices; v++)
                 for (int j = 0; j < 3; j++)
                     pos[3 * (v0 + v) + j] = m->positions[3 * v + j] + offset[i][j];
-            for (uint32_t t = 0; t < 3 * m->n_triangles; t++) idx[3 * t0 + t] = m->triangles[t] + v0;
+            for (uint32_t t = 0; t < 3 * m->n_triangles; t++)
+                idx[3 * t0 + t] = m->triangles[t] + v0;
             v0 += m->n_vertices;
             t0 += m->n_triangles;
         }
@@ -165,8 +166,8 @@ static int parse_classes(int *use, const char *list)
 /* Write `count` models of the chosen classes (model i of classes[i %
  * n_use]) to dir, and their rows to the open labels file csv; path is
  * scratch of plen bytes. */
-static int write_models(const char *dir, FILE *csv, char *path, size_t plen, long count,
-                        long seed, const int *classes, int n_use)
+static int write_models(const char *dir, FILE *csv, char *path, size_t plen, long count, long seed,
+                        const int *classes, int n_use)
 {
     uint64_t s = (uint64_t)seed * 0x9E3779B97F4A7C15ull + 12345;
     int rc = CLI_OK;

@@ -29,14 +29,13 @@ void strvec_free(strvec *v);
  * is reported on stderr and counted in *n_errors; *n_failed counts the
  * paths given that gave nothing for that reason.
  */
-void index_collect_files(strvec *files, int *n_errors, int *n_failed, char *const *paths,
-                         int n);
+void index_collect_files(strvec *files, int *n_errors, int *n_failed, char *const *paths, int n);
 
 /* ---- labels.csv (index_labels.c) ----------------------------------------- */
 
 typedef struct label_row {
-    char *abs;   /* resolved path of the file, or NULL */
-    char *base;  /* last component of the file field */
+    char *abs;  /* resolved path of the file, or NULL */
+    char *base; /* last component of the file field */
     char *label;
     char *field; /* the file as the row wrote it */
     size_t line; /* in the CSV */

@@ -69,7 +69,8 @@ static int cmd_help(int argc, char **argv)
     }
     if (!strcmp(argv[1], "help")) {
         fputs("usage: facetdb help [COMMAND]\n\nWithout COMMAND, list the commands; with one, "
-              "describe it (as 'facetdb COMMAND --help').\n", stdout);
+              "describe it (as 'facetdb COMMAND --help').\n",
+              stdout);
         return CLI_OK;
     }
     if (cli_print_usage(stdout, argv[1]) != 0)
@@ -114,10 +115,7 @@ static int stdout_checked(int rc)
 
 static int run(int argc, char **argv);
 
-int main(int argc, char **argv)
-{
-    return stdout_checked(run(argc, argv));
-}
+int main(int argc, char **argv) { return stdout_checked(run(argc, argv)); }
 
 static int run(int argc, char **argv)
 {

@@ -14,8 +14,8 @@ int fcti_sql_fail(fct_db *db, int rc, const char *what)
     case SQLITE_BUSY:
     case SQLITE_LOCKED:
         return fct_error_set(FCT_ERR_BUSY,
-                             "database '%s' is locked by another process (waited %d ms): %s",
-                             path, db ? db->busy_ms : 0, what);
+                             "database '%s' is locked by another process (waited %d ms): %s", path,
+                             db ? db->busy_ms : 0, what);
     case SQLITE_NOTADB:
         return fct_error_set(FCT_ERR_DB, "database '%s' is not a facetdb database or is corrupt",
                              path);

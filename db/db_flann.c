@@ -32,14 +32,14 @@ static void flann_init(void)
     }
     /* dlsym returns data and functions alike as void *; POSIX makes the
      * conversion to a function pointer valid, ISO C does not mention it. */
-#define SYM(field, name)                                                                       \
-    do {                                                                                       \
-        void *s_ = dlsym(h, name);                                                             \
-        if (!s_) {                                                                             \
-            snprintf(fcti_fl.why, sizeof fcti_fl.why, "symbol %s missing", name);                       \
-            return;                                                                            \
-        }                                                                                      \
-        memcpy(&fcti_fl.field, &s_, sizeof s_);                                                     \
+#define SYM(field, name)                                                                           \
+    do {                                                                                           \
+        void *s_ = dlsym(h, name);                                                                 \
+        if (!s_) {                                                                                 \
+            snprintf(fcti_fl.why, sizeof fcti_fl.why, "symbol %s missing", name);                  \
+            return;                                                                                \
+        }                                                                                          \
+        memcpy(&fcti_fl.field, &s_, sizeof s_);                                                    \
     } while (0)
     SYM(set_distance_type, "flann_set_distance_type");
     SYM(build_index, "flann_build_index");

@@ -95,20 +95,21 @@ static int build(fct_db_index *ix)
     float speedup = 0;
     ix->fl = fcti_fl.build_index(ix->v->data, (int)ix->v->n, (int)ix->v->dim, &speedup, &ix->fp);
     if (!ix->fl)
-        return fct_error_set(FCT_ERR_INDEX, "cannot build the nearest-neighbour index of %zu "
-                                            "vectors", ix->v->n);
+        return fct_error_set(FCT_ERR_INDEX,
+                             "cannot build the nearest-neighbour index of %zu "
+                             "vectors",
+                             ix->v->n);
     return 0;
 }
 
-int fct_db_index_open(fct_db_index **out, char *notice, size_t notice_cap, fct_db *db, fct_desc_kind kind, const fct_db_index_opts *opts)
+int fct_db_index_open(fct_db_index **out, char *notice, size_t notice_cap, fct_db *db,
+                      fct_desc_kind kind, const fct_db_index_opts *opts)
 {
     *out = NULL;
     if (notice && notice_cap) notice[0] = '\0';
     fct_db_index_opts o;
-    if (opts)
-        o = *opts;
-    else
-        fct_db_index_opts_default(&o);
+    if (opts) o = *opts;
+    else fct_db_index_opts_default(&o);
     fct_db_index *ix = calloc(1, sizeof *ix);
     if (!ix) return fct_error_set(FCT_ERR_NOMEM, "out of memory");
     int st = fct_db_vectors_new(&ix->v, db, kind);
@@ -126,10 +127,8 @@ int fct_db_index_open(fct_db_index **out, char *notice, size_t notice_cap, fct_d
     if ((st = build(ix))) goto done;
     int saved = 0;
     if (o.save && fcti_index_dir_writable(file)) {
-        if (fcti_index_file_save(ix, db, file) == 0)
-            saved = 1;
-        else
-            snprintf(why + strlen(why), sizeof why - strlen(why), " (%s)", fct_last_error());
+        if (fcti_index_file_save(ix, db, file) == 0) saved = 1;
+        else snprintf(why + strlen(why), sizeof why - strlen(why), " (%s)", fct_last_error());
     }
     if (notice && notice_cap)
         snprintf(notice, notice_cap, "index file '%s' %s: %s", file, why,
@@ -190,7 +189,8 @@ static uint32_t scan_exact(const fct_db_vectors *v, const float *q, uint32_t k, 
     return n;
 }
 
-int fct_db_index_search(fct_db_hit *hits, fct_db_method *used, const fct_db_index *ix, const float *q, uint32_t k, int exact)
+int fct_db_index_search(fct_db_hit *hits, fct_db_method *used, const fct_db_index *ix,
+                        const float *q, uint32_t k, int exact)
 {
     const fct_db_vectors *v = ix->v;
     if (used) *used = FCT_DB_METHOD_EXACT;

@@ -123,10 +123,8 @@ static uint64_t hash_fd(int fd, uint64_t size, int *ok)
 static void file_dir(const char *file, char *dir, size_t cap)
 {
     const char *slash = strrchr(file, '/');
-    if (!slash)
-        snprintf(dir, cap, ".");
-    else
-        snprintf(dir, cap, "%.*s", (int)(slash - file + (slash == file)), file);
+    if (!slash) snprintf(dir, cap, ".");
+    else snprintf(dir, cap, "%.*s", (int)(slash - file + (slash == file)), file);
 }
 
 /* Remove "<file>.tmp.<pid>" left by processes killed while saving (each
@@ -177,9 +175,16 @@ int fcti_index_file_save(fct_db_index *ix, fct_db *db, const char *file)
         goto done;
     }
     int ok;
-    trailer t = {TRAILER_FORMAT, (uint32_t)ix->v->kind, db->uid, ix->v->generation, ix->v->n,
-                 ix->v->dim, (uint32_t)ix->fp.trees, vectors_hash(ix->v),
-                 (uint64_t)sb.st_size, hash_fd(fd, (uint64_t)sb.st_size, &ok)};
+    trailer t = {TRAILER_FORMAT,
+                 (uint32_t)ix->v->kind,
+                 db->uid,
+                 ix->v->generation,
+                 ix->v->n,
+                 ix->v->dim,
+                 (uint32_t)ix->fp.trees,
+                 vectors_hash(ix->v),
+                 (uint64_t)sb.st_size,
+                 hash_fd(fd, (uint64_t)sb.st_size, &ok)};
     unsigned char b[TRAILER_SIZE];
     trailer_encode(b, &t);
     if (!ok || pwrite(fd, b, TRAILER_SIZE, sb.st_size) != TRAILER_SIZE || fsync(fd) != 0) {
@@ -189,8 +194,8 @@ int fcti_index_file_save(fct_db_index *ix, fct_db *db, const char *file)
     close(fd);
     fd = -1;
     if (rename(tmp, file) != 0)
-        st = fct_error_set(FCT_ERR_IO, "cannot rename '%s' to '%s': %s", tmp, file,
-                           strerror(errno));
+        st =
+            fct_error_set(FCT_ERR_IO, "cannot rename '%s' to '%s': %s", tmp, file, strerror(errno));
 done:
     if (fd >= 0) close(fd);
     if (st) unlink(tmp);
@@ -234,10 +239,11 @@ static int trailer_check(trailer *t, int fd, const trailer *want, char *why, siz
     /* Stale before the checksum: a file of another state is rebuilt
      * whatever its bytes hold, so reading it all to say so is waste. */
     if (t->generation != want->generation || t->n != want->n || t->dim != want->dim) {
-        snprintf(why, cap, "is stale (generation %lld, %llu vectors; the database is at %lld, "
-                           "%llu vectors)",
-                 (long long)t->generation, (unsigned long long)t->n,
-                 (long long)want->generation, (unsigned long long)want->n);
+        snprintf(why, cap,
+                 "is stale (generation %lld, %llu vectors; the database is at %lld, "
+                 "%llu vectors)",
+                 (long long)t->generation, (unsigned long long)t->n, (long long)want->generation,
+                 (unsigned long long)want->n);
         return 2;
     }
     if (hash_fd(fd, t->payload_size, &ok) != t->payload_hash || !ok) {
@@ -257,8 +263,16 @@ int fcti_index_file_load(fct_db_index *ix, fct_db *db, const char *file, char *w
         return 1;
     }
     int r = 1;
-    trailer t, want = {TRAILER_FORMAT, (uint32_t)ix->v->kind, db->uid, ix->v->generation,
-                       ix->v->n, ix->v->dim, 0, 0, 0, 0};
+    trailer t, want = {TRAILER_FORMAT,
+                       (uint32_t)ix->v->kind,
+                       db->uid,
+                       ix->v->generation,
+                       ix->v->n,
+                       ix->v->dim,
+                       0,
+                       0,
+                       0,
+                       0};
     if (trailer_check(&t, fd, &want, why, cap)) goto done;
     if (t.trees != (uint32_t)ix->fp.trees) {
         snprintf(why, cap, "has %u trees, %d wanted", t.trees, ix->fp.trees);
@@ -272,7 +286,7 @@ int fcti_index_file_load(fct_db_index *ix, fct_db *db, const char *file, char *w
     char fdpath[64];
     snprintf(fdpath, sizeof fdpath, "/proc/self/fd/%d", fd);
     ix->fl = fcti_fl.load_index(access(fdpath, R_OK) == 0 ? fdpath : (char *)file, ix->v->data,
-                              (int)ix->v->n, (int)ix->v->dim);
+                                (int)ix->v->n, (int)ix->v->dim);
     if (!ix->fl) {
         snprintf(why, cap, "could not be read by FLANN");
         goto done;
@@ -283,7 +297,8 @@ done:
     return r;
 }
 
-int fct_db_index_file_state(fct_db_file_state *state, char *why, size_t cap, fct_db *db, fct_desc_kind kind)
+int fct_db_index_file_state(fct_db_file_state *state, char *why, size_t cap, fct_db *db,
+                            fct_desc_kind kind)
 {
     char file[4200], buf[256];
     *state = FCT_DB_FILE_MISSING;
@@ -294,12 +309,9 @@ int fct_db_index_file_state(fct_db_file_state *state, char *why, size_t cap, fct
     trailer t, want = {TRAILER_FORMAT, (uint32_t)kind, db->uid, 0, 0, 0, 0, 0, 0, 0};
     fct_desc_params p;
     int64_t n = 0;
-    if ((st = fct_db_params_get(&p, db)) == 0)
-        want.dim = fct_desc_dim(kind, &p);
-    else if (st != FCT_ERR_NOTFOUND) /* nothing indexed yet: no vectors */
-        return st;
-    if ((st = fct_db_generation(&want.generation, db)) ||
-        (st = fcti_vectors_count(&n, db, kind)))
+    if ((st = fct_db_params_get(&p, db)) == 0) want.dim = fct_desc_dim(kind, &p);
+    else if (st != FCT_ERR_NOTFOUND) /* nothing indexed yet: no vectors */ return st;
+    if ((st = fct_db_generation(&want.generation, db)) || (st = fcti_vectors_count(&n, db, kind)))
         return st;
     want.n = (uint64_t)n;
     int fd = open(file, O_RDONLY | O_CLOEXEC);

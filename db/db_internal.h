@@ -34,11 +34,11 @@ struct fct_db {
     sqlite3 *h;
     char *path;
     unsigned flags;
-    int tx;            /* FCTI_TX_* */
-    int dirty;         /* the open transaction changed descriptor rows */
-    uint64_t uid;      /* random id written at creation (settings 'uid') */
+    int tx;       /* FCTI_TX_* */
+    int dirty;    /* the open transaction changed descriptor rows */
+    uint64_t uid; /* random id written at creation (settings 'uid') */
     int busy_ms;
-    int lock_fd;       /* flock()ed descriptor of the file, or -1 (fct_db_open) */
+    int lock_fd; /* flock()ed descriptor of the file, or -1 (fct_db_open) */
     sqlite3_stmt *st[FCTI_ST_COUNT];
 };
 
@@ -79,6 +79,5 @@ int fcti_schema_upgrade(fct_db *db, int version);
 
 /* Number of stored vectors of `kind` (in the open transaction, if any). */
 int fcti_vectors_count(int64_t *count, fct_db *db, fct_desc_kind kind);
-
 
 #endif

@@ -125,12 +125,13 @@ static int handle_new(fct_db **out, const char *path, unsigned flags)
 static int connect(fct_db *db, const char *uri)
 {
     unsigned flags = db->flags;
-    int oflags = (flags & FCT_DB_READONLY) ? SQLITE_OPEN_READONLY
-                                           : SQLITE_OPEN_READWRITE |
-                                                 ((flags & FCT_DB_CREATE) ? SQLITE_OPEN_CREATE : 0);
-    int rc = uri ? sqlite3_open_v2(uri, &db->h, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI |
-                                                     SQLITE_OPEN_NOMUTEX, NULL)
-                 : sqlite3_open_v2(db->path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL);
+    int oflags = (flags & FCT_DB_READONLY)
+                     ? SQLITE_OPEN_READONLY
+                     : SQLITE_OPEN_READWRITE | ((flags & FCT_DB_CREATE) ? SQLITE_OPEN_CREATE : 0);
+    int rc =
+        uri ? sqlite3_open_v2(uri, &db->h,
+                              SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX, NULL)
+            : sqlite3_open_v2(db->path, &db->h, oflags | SQLITE_OPEN_NOMUTEX, NULL);
     if (rc != SQLITE_OK) return fcti_sql_fail(db, rc, "opening");
     sqlite3_extended_result_codes(db->h, 0);
     sqlite3_busy_timeout(db->h, db->busy_ms);
@@ -194,10 +195,8 @@ static int connect_and_probe(fct_db *db, int64_t *probe)
     int st = connect(db, NULL);
     if (st) return st;
     if (!(st = fcti_schema_probe(db, probe)) || !needs_replay(db)) return st;
-    if (replay_log(db))
-        st = connect(db, NULL);
-    else
-        st = connect_immutable(db);
+    if (replay_log(db)) st = connect(db, NULL);
+    else st = connect_immutable(db);
     return st ? st : fcti_schema_probe(db, probe);
 }
 
@@ -230,8 +229,7 @@ static int configure(fct_db *db)
         if ((st = exec_retry_busy(db, "PRAGMA journal_mode = WAL", "switching to WAL"))) return st;
         /* NORMAL in WAL mode: a killed process loses nothing committed; a
          * power cut may lose the last commits but never corrupts. */
-        if ((st = fcti_exec(db, "PRAGMA synchronous = NORMAL", "setting synchronous")))
-            return st;
+        if ((st = fcti_exec(db, "PRAGMA synchronous = NORMAL", "setting synchronous"))) return st;
     }
     if ((st = fcti_exec(db, "PRAGMA foreign_keys = ON", "enabling foreign keys"))) return st;
     /* Memory-mapped reads: loading 100k vectors without a copy per page. */

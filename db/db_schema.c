@@ -45,8 +45,8 @@ static const char *const stmt_sql[FCTI_ST_COUNT] = {
 int fcti_stmt(sqlite3_stmt **out, fct_db *db, fcti_stmt_id id)
 {
     if (!db->st[id]) {
-        int rc = sqlite3_prepare_v3(db->h, stmt_sql[id], -1, SQLITE_PREPARE_PERSISTENT,
-                                    &db->st[id], NULL);
+        int rc = sqlite3_prepare_v3(db->h, stmt_sql[id], -1, SQLITE_PREPARE_PERSISTENT, &db->st[id],
+                                    NULL);
         if (rc != SQLITE_OK) return fcti_sql_fail(db, rc, "preparing a statement");
     } else {
         sqlite3_reset(db->st[id]);
@@ -117,8 +117,8 @@ static uint64_t random_uid(void)
     if (!v) {
         struct timespec ts;
         clock_gettime(CLOCK_REALTIME, &ts);
-        uint64_t s = (uint64_t)ts.tv_sec * 1000000007ull ^ (uint64_t)ts.tv_nsec ^
-                     (uint64_t)getpid() << 32;
+        uint64_t s =
+            (uint64_t)ts.tv_sec * 1000000007ull ^ (uint64_t)ts.tv_nsec ^ (uint64_t)getpid() << 32;
         v = fct_rand_next(&s);
     }
     return v ? v : 1;
@@ -158,10 +158,12 @@ int fcti_schema_probe(fct_db *db, int64_t *probe)
 {
     /* Version and table count from one snapshot: read apart, a schema
      * another process commits in between would look foreign. */
-    return fcti_scalar(probe, db, "SELECT (SELECT user_version FROM pragma_user_version) * 4294967296 + "
+    return fcti_scalar(probe, db,
+                       "SELECT (SELECT user_version FROM pragma_user_version) * 4294967296 + "
                        "(SELECT count(*) FROM sqlite_master) * 8 + "
                        "(SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name IN "
-                       "('settings', 'models', 'polygonizations', 'polygons', 'descriptors'))", "reading the schema version");
+                       "('settings', 'models', 'polygonizations', 'polygons', 'descriptors'))",
+                       "reading the schema version");
 }
 
 int fcti_schema_check(fct_db *db, int64_t probe, int *version)

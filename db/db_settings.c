@@ -113,8 +113,8 @@ int fct_db_params_get(fct_desc_params *p, fct_db *db)
     int st = fcti_setting_get(buf, sizeof buf, &found, db, "params");
     if (st) return st;
     if (!found)
-        return fct_error_set(FCT_ERR_NOTFOUND, "database '%s' has no models yet (run facetdb index)",
-                             db->path);
+        return fct_error_set(FCT_ERR_NOTFOUND,
+                             "database '%s' has no models yet (run facetdb index)", db->path);
     st = fct_desc_params_parse(p, buf);
     if (st) return fct_error_prefix(st, "database settings");
     return 0;
@@ -142,15 +142,15 @@ int fct_db_params_check_set(fct_db *db, const fct_desc_params *p)
         size_t len = 0;
         eps[0] = '\0';
         for (uint32_t i = 0; i < p->n_eps && len < sizeof eps; i++)
-            len += (size_t)snprintf(eps + len, sizeof eps - len, "%s%.17g", i ? "," : "",
-                                    p->eps[i]);
+            len +=
+                (size_t)snprintf(eps + len, sizeof eps - len, "%s%.17g", i ? "," : "", p->eps[i]);
         st = fcti_setting_set(db, "eps", eps);
         goto done;
     }
     if (strcmp(have, want) != 0) {
         fct_desc_params hp;
-        if (!fct_desc_params_parse(&hp, have) && (hp.n_eps != p->n_eps ||
-                                                  memcmp(hp.eps, p->eps, p->n_eps * sizeof(double))))
+        if (!fct_desc_params_parse(&hp, have) &&
+            (hp.n_eps != p->n_eps || memcmp(hp.eps, p->eps, p->n_eps * sizeof(double))))
             st = fct_error_set(FCT_ERR_MISMATCH,
                                "database '%s' was indexed with other thresholds (%s); "
                                "use the same --eps, or a new database",

@@ -10,10 +10,8 @@
 /* SQLite stores NaN as NULL; read it back as NaN. */
 static void bind_real(sqlite3_stmt *s, int i, double v)
 {
-    if (isnan(v))
-        sqlite3_bind_null(s, i);
-    else
-        sqlite3_bind_double(s, i, v);
+    if (isnan(v)) sqlite3_bind_null(s, i);
+    else sqlite3_bind_double(s, i, v);
 }
 
 static double column_real(sqlite3_stmt *s, int i)
@@ -25,10 +23,8 @@ static void bind_model(sqlite3_stmt *s, const fct_db_model *m)
 {
     sqlite3_bind_text(s, 1, m->path, -1, SQLITE_STATIC);
     sqlite3_bind_text(s, 2, m->name ? m->name : "", -1, SQLITE_STATIC);
-    if (m->label)
-        sqlite3_bind_text(s, 3, m->label, -1, SQLITE_STATIC);
-    else
-        sqlite3_bind_null(s, 3);
+    if (m->label) sqlite3_bind_text(s, 3, m->label, -1, SQLITE_STATIC);
+    else sqlite3_bind_null(s, 3);
     sqlite3_bind_int64(s, 4, (sqlite3_int64)m->hash);
     sqlite3_bind_int64(s, 5, m->size);
     sqlite3_bind_int64(s, 6, m->n_vertices);
@@ -186,10 +182,8 @@ static int update_one(fct_db *db, fcti_stmt_id sid, int64_t id, const char *a, c
     if ((st = fcti_stmt(&s, db, sid))) goto done;
     int i = 1;
     if (sid != FCTI_ST_MODEL_DELETE) {
-        if (a)
-            sqlite3_bind_text(s, i, a, -1, SQLITE_STATIC);
-        else
-            sqlite3_bind_null(s, i);
+        if (a) sqlite3_bind_text(s, i, a, -1, SQLITE_STATIC);
+        else sqlite3_bind_null(s, i);
         i++;
     }
     if (sid == FCTI_ST_MODEL_MOVE) sqlite3_bind_text(s, i++, b ? b : "", -1, SQLITE_STATIC);
@@ -265,10 +259,8 @@ int fct_db_models_new(fct_db_models **out, fct_db *db, const fct_db_filter *f)
         goto done;
     }
     sqlite3_bind_int64(s, 1, f ? f->id : 0);
-    if (f && f->path)
-        sqlite3_bind_text(s, 2, f->path, -1, SQLITE_STATIC);
-    else
-        sqlite3_bind_null(s, 2);
+    if (f && f->path) sqlite3_bind_text(s, 2, f->path, -1, SQLITE_STATIC);
+    else sqlite3_bind_null(s, 2);
     sqlite3_bind_int(s, 3, f && f->by_hash);
     sqlite3_bind_int64(s, 4, f ? (sqlite3_int64)f->hash : 0);
     while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
@@ -427,8 +419,8 @@ int fct_db_check(fct_db *db)
     if (rc == SQLITE_ROW) {
         const char *t = (const char *)sqlite3_column_text(s, 0);
         if (!t || strcmp(t, "ok"))
-            st = fct_error_set(FCT_ERR_DB, "database '%s' failed its integrity check: %s",
-                               db->path, t ? t : "?");
+            st = fct_error_set(FCT_ERR_DB, "database '%s' failed its integrity check: %s", db->path,
+                               t ? t : "?");
     } else {
         st = fcti_sql_fail(db, rc, "checking integrity");
     }

@@ -62,8 +62,8 @@ int fcti_vectors_count(int64_t *count, fct_db *db, fct_desc_kind kind)
     if (!name) return fct_error_set(FCT_ERR_INVALID, "unknown descriptor kind %d", (int)kind);
     sqlite3_stmt *s = NULL;
     *count = 0;
-    int rc = sqlite3_prepare_v2(db->h, "SELECT count(*) FROM descriptors WHERE kind = ?1", -1,
-                                &s, NULL);
+    int rc =
+        sqlite3_prepare_v2(db->h, "SELECT count(*) FROM descriptors WHERE kind = ?1", -1, &s, NULL);
     if (rc == SQLITE_OK) {
         sqlite3_bind_text(s, 1, name, -1, SQLITE_STATIC);
         rc = sqlite3_step(s);
@@ -75,8 +75,7 @@ int fcti_vectors_count(int64_t *count, fct_db *db, fct_desc_kind kind)
 
 /* Read every row of `kind` into v (room for cap rows: the count just
  * read in the same snapshot), each row's label into row_label. */
-static int read_rows(fct_db_vectors *v, char **row_label, size_t cap, fct_db *db,
-                     const char *name)
+static int read_rows(fct_db_vectors *v, char **row_label, size_t cap, fct_db *db, const char *name)
 {
     sqlite3_stmt *s = NULL;
     int st = 0;

@@ -70,8 +70,8 @@ int fct_eval_new(fct_eval **out, const float *dist, const uint32_t *labels, uint
         return fct_error_set(FCT_ERR_INVALID, "eval: need at least 2 labelled models");
     for (uint32_t i = 0; i < n; i++)
         if (labels[i] >= n_classes)
-            return fct_error_set(FCT_ERR_INVALID, "eval: model %u has class %u of %u",
-                                 (unsigned)i, (unsigned)labels[i], (unsigned)n_classes);
+            return fct_error_set(FCT_ERR_INVALID, "eval: model %u has class %u of %u", (unsigned)i,
+                                 (unsigned)labels[i], (unsigned)n_classes);
     int rc = FCT_OK;
     fct_eval *r = calloc(1, sizeof *r);
     ranked *rk = malloc(sizeof *rk * n);
@@ -183,8 +183,8 @@ int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uin
     if (!path || !*path) return fct_error_set(FCT_ERR_INVALID, "cla: no path given");
     for (uint32_t i = 0; i < n; i++)
         if (labels[i] >= n_classes)
-            return fct_error_set(FCT_ERR_INVALID, "cla: model %u has class %u of %u",
-                                 (unsigned)i, (unsigned)labels[i], (unsigned)n_classes);
+            return fct_error_set(FCT_ERR_INVALID, "cla: model %u has class %u of %u", (unsigned)i,
+                                 (unsigned)labels[i], (unsigned)n_classes);
     /* Names must stay apart once written: "a b" and "a_b", or an unnamed
      * class 1 and one named class1, would read back as one name.  A later
      * class that meets an earlier name (as written, or as given) gets
@@ -204,8 +204,8 @@ int fct_eval_write_cla(const char *path, const uint32_t *labels, uint32_t n, uin
         }
     for (uint32_t c = 0; c < n_classes; c++) {
         char *nm = strdup(given[c]);
-        while (nm && (name_taken(names, c, nm) || (strcmp(nm, given[c]) &&
-                                                   name_taken(given, n_classes, nm)))) {
+        while (nm && (name_taken(names, c, nm) ||
+                      (strcmp(nm, given[c]) && name_taken(given, n_classes, nm)))) {
             size_t len = strlen(nm) + 16;
             char *longer = malloc(len);
             if (longer) snprintf(longer, len, "%s_%u", nm, (unsigned)c);

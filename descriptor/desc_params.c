@@ -73,12 +73,13 @@ int fct_desc_params_format(char *buf, size_t cap, const fct_desc_params *p)
         if (i) tmp[len++] = ',';
         len += (size_t)fmt_double(tmp + len, sizeof tmp - len, p->eps[i]);
     }
-    n = snprintf(tmp + len, sizeof tmp - len, ";d2_samples=%u;d2_bins=%u;seed=%llu;d2_weight=",
-                 (unsigned)p->d2_samples, (unsigned)p->d2_bins, (unsigned long long)p->seed);
+    n = snprintf(tmp + len, sizeof tmp - len,
+                 ";d2_samples=%u;d2_bins=%u;seed=%llu;d2_weight=", (unsigned)p->d2_samples,
+                 (unsigned)p->d2_bins, (unsigned long long)p->seed);
     len += (size_t)n;
     len += (size_t)fmt_double(tmp + len, sizeof tmp - len, p->d2_weight);
-    n = snprintf(tmp + len, sizeof tmp - len, ";smooth=%u;rule=%u;taubin=%u",
-                 (unsigned)p->smooth, (unsigned)p->rule, (unsigned)p->taubin);
+    n = snprintf(tmp + len, sizeof tmp - len, ";smooth=%u;rule=%u;taubin=%u", (unsigned)p->smooth,
+                 (unsigned)p->rule, (unsigned)p->taubin);
     len += (size_t)n;
     if (len + 1 > cap) {
         if (cap) buf[0] = '\0';
@@ -174,8 +175,9 @@ int fct_desc_params_parse(fct_desc_params *p, const char *text)
                                  (int)klen, s);
         }
         if (bad)
-            return fct_error_set(FCT_ERR_PARSE, "descriptor parameters: bad value for '%.*s': '%.*s'",
-                                 (int)klen, s, (int)vlen, v);
+            return fct_error_set(FCT_ERR_PARSE,
+                                 "descriptor parameters: bad value for '%.*s': '%.*s'", (int)klen,
+                                 s, (int)vlen, v);
         s += len + (semi ? 1 : 0);
     }
     if (fct_desc_params_check(&q)) /* what the fields cannot say alone: a repeated eps */
@@ -245,8 +247,7 @@ unsigned fct_desc_reads(fct_desc_kind k, const fct_desc_params *p)
 int fct_desc_compute(float *out, uint32_t cap, fct_desc_kind k, const fct_desc_params *params,
                      const fct_desc_input *in)
 {
-    if (!params || !in || !in->mesh)
-        return fct_error_set(FCT_ERR_INVALID, "descriptor: no mesh");
+    if (!params || !in || !in->mesh) return fct_error_set(FCT_ERR_INVALID, "descriptor: no mesh");
     int rc = fct_desc_params_check(params);
     if (rc) return rc;
     uint32_t dim = fct_desc_dim(k, params);

@@ -8,21 +8,21 @@
 
 /* Blocks per eps, in this order. */
 enum {
-    B_CUM,   /* cumulative area share of the k largest polygons */
-    B_LOGA,  /* area-weighted histogram of log(area share) */
-    B_ANG,   /* normal angles between the largest polygons, weight a_i a_j */
-    B_DIST,  /* centroid distances between them over the RMS radius */
-    B_AXIS,  /* area-weighted |n . e_k| against the surface's principal axes */
-    B_COMP,  /* area-weighted compactness of the polygons */
-    B_ELON,  /* area-weighted elongation of the polygons */
+    B_CUM,  /* cumulative area share of the k largest polygons */
+    B_LOGA, /* area-weighted histogram of log(area share) */
+    B_ANG,  /* normal angles between the largest polygons, weight a_i a_j */
+    B_DIST, /* centroid distances between them over the RMS radius */
+    B_AXIS, /* area-weighted |n . e_k| against the surface's principal axes */
+    B_COMP, /* area-weighted compactness of the polygons */
+    B_ELON, /* area-weighted elongation of the polygons */
     N_BLOCKS
 };
 static const uint32_t block_len[N_BLOCKS] = {14, 16, 12, 12, 24, 8, 8};
 /* Block weights, chosen by bench_descriptor --tune on SHREC 2007 (coordinate
  * search on FT + mAP, rounded; docs/descriptor.md). */
 static const double block_w[N_BLOCKS] = {3, 0.5, 1, 1.5, 1, 0.7, 0.7};
-#define TOP_M 12      /* polygons that enter the pair blocks */
-#define TOP_SHAPE 128 /* polygons that enter the shape blocks */
+#define TOP_M 12       /* polygons that enter the pair blocks */
+#define TOP_SHAPE 128  /* polygons that enter the shape blocks */
 #define TOP_SORTED 128 /* the cumulative grid's last k; no block needs more in order */
 #define LOGA_LO (-12.0)
 #define DIST_HI 2.5
@@ -38,7 +38,7 @@ static uint32_t per_eps(void)
 
 uint32_t fcti_poly_blocks(uint32_t *len, const char **name, uint32_t cap)
 {
-    static const char *const names[N_BLOCKS] = {"cum", "loga", "ang", "dist",
+    static const char *const names[N_BLOCKS] = {"cum",  "loga", "ang", "dist",
                                                 "axis", "comp", "elon"};
     for (uint32_t b = 0; b < N_BLOCKS && b < cap; b++) {
         len[b] = block_len[b];
@@ -131,7 +131,10 @@ static void surface_frame(const fct_mesh *m, frame *f)
     for (int k = 0; k < 3; k++) f->c[k] /= sc, f->ev[k] /= sc * sc;
 }
 
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double dot3(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 static int poly_blocks(float *out, const fct_polygonization *poly, const frame *f)
 {
@@ -290,9 +293,8 @@ int fcti_poly_compute(float *out, const fct_desc_params *p, const fct_desc_input
     for (uint32_t e = 0; !own && e < p->n_eps; e++) {
         fct_poly_opts r;
         if (!in->poly[e] || fct_poly_mesh(in->poly[e]) != in->mesh)
-            return fct_error_set(FCT_ERR_INVALID,
-                                 "poly descriptor: polygonization %u is %s", (unsigned)e,
-                                 in->poly[e] ? "of another mesh" : "missing");
+            return fct_error_set(FCT_ERR_INVALID, "poly descriptor: polygonization %u is %s",
+                                 (unsigned)e, in->poly[e] ? "of another mesh" : "missing");
         fct_poly_opts_get(&r, in->poly[e]);
         if (r.eps != p->eps[e])
             return fct_error_set(FCT_ERR_INVALID,

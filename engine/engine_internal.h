@@ -25,22 +25,19 @@ int fcti_mesh_set_faces(fct_mesh *m, uint32_t n_faces, const uint32_t *face_size
  * reader's arrays become the mesh's without a copy: an all-triangle index
  * array becomes m->triangles.  `name` may be NULL (messages then start with
  * "face N: ..."). */
-int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
-                         uint32_t *indices, uint8_t *colors, const char *name);
+int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint32_t *indices,
+                         uint8_t *colors, const char *name);
 
 /* Like fcti_mesh_take_faces but without splitting polygons into triangles:
  * the mesh gets the faces and n_triangles 0 (unless every face is a
  * triangle), for the writers only (FCT_POLYMESH_NGONS).  Takes ownership of
  * the three arrays. */
-int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
-                         uint32_t *indices, uint8_t *colors);
+int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint32_t *indices,
+                         uint8_t *colors);
 
 /* Is x a coordinate facetdb computes with (finite, |x| <= FCT_COORD_MAX;
  * false for NaN)? */
-static inline int fcti_coord_ok(double x)
-{
-    return fabs(x) <= FCT_COORD_MAX;
-}
+static inline int fcti_coord_ok(double x) { return fabs(x) <= FCT_COORD_MAX; }
 /* What is wrong with a coordinate that is not: "coordinate is not finite"
  * or "coordinate 1e+300 is beyond +-1e+50", into buf (returned). */
 const char *fcti_coord_problem(char *buf, size_t size, double x);

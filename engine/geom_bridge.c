@@ -81,7 +81,7 @@ static int hides(const double *pts, uint32_t q, uint32_t p, uint32_t m, double h
     double d1 = (hx - mx) * (qy - my) - 0 * (qx - mx);
     double d2 = (px - hx) * (qy - my) - (py - my) * (qx - hx);
     double d3 = (mx - px) * (qy - py) - (my - py) * (qx - px);
-    int neg = d1 < 0 || d2 < 0 || d3 < 0, pos = d1 > 0 || d2 > 0 || d3 > 0;
+    int neg = d1 < 0 || d2 < 0 || d3<0, pos = d1> 0 || d2 > 0 || d3 > 0;
     if (neg && pos) return 0;
     if (qx == mx && qy == my) return 0;
     *t = fabs(qy - my) / (qx - mx > 0 ? qx - mx : 1e-300);
@@ -146,7 +146,8 @@ static uint32_t find_bridge(const double *pts, const uint32_t *ring, uint32_t le
     uint32_t pt = ring[best];
     if (locally_inside(pts, ring, len, best, m)) return best;
     for (uint32_t j = 0; j < len; j++)
-        if ((ring[j] == pt || fcti_same_pos(pts, ring[j], pt)) && locally_inside(pts, ring, len, j, m))
+        if ((ring[j] == pt || fcti_same_pos(pts, ring[j], pt)) &&
+            locally_inside(pts, ring, len, j, m))
             return j;
     return best;
 }
@@ -171,15 +172,13 @@ static uint32_t hole_start(const double *pts, uint32_t o, uint32_t n, int orient
 /* ---- many holes: the same search on a linked ring indexed by cells --------
  *
  * The array version scans the whole ring twice per hole and moves its tail
- * to make room: O(n h), seconds for tens of thousands of holes.  Here the ring is a doubly linked list of nodes and the plane
- * is cut into square cells, about one per point: every edge is listed in
- * the cells it crosses, every node in its cell.  The ray from m walks the
- * cells of m's row rightwards and stops one cell past its best hit; the
- * points that may hide the hit lie in the cells of the triangle (m, hit, p).
- * So a hole costs a few cells' worth when holes are spread out (whole rows
- * would make it O(h sqrt(n))).  The
- * tests are the array version's (ray_hit, hides, wedge_inside); only ties
- * between equal candidates are met in cell order instead of ring order,
+ * to make room: O(n h), seconds for tens of thousands of holes.  Here the ring is a doubly linked
+ * list of nodes and the plane is cut into square cells, about one per point: every edge is listed
+ * in the cells it crosses, every node in its cell.  The ray from m walks the cells of m's row
+ * rightwards and stops one cell past its best hit; the points that may hide the hit lie in the
+ * cells of the triangle (m, hit, p). So a hole costs a few cells' worth when holes are spread out
+ * (whole rows would make it O(h sqrt(n))).  The tests are the array version's (ray_hit, hides,
+ * wedge_inside); only ties between equal candidates are met in cell order instead of ring order,
  * which can choose another of several equally valid bridges. */
 #define INDEX_MIN_HOLES 64u
 static uint32_t bridge_index_min = INDEX_MIN_HOLES;
@@ -197,9 +196,9 @@ static int finite_points(const double *pts, const uint32_t *loop_offsets, uint32
 }
 
 typedef struct cell_list {
-    uint32_t *head;  /* per cell: first entry, or UINT32_MAX */
-    uint32_t *id;    /* entry -> node */
-    uint32_t *next;  /* entry -> next entry of the same cell */
+    uint32_t *head; /* per cell: first entry, or UINT32_MAX */
+    uint32_t *id;   /* entry -> node */
+    uint32_t *next; /* entry -> next entry of the same cell */
     size_t n, cap;
 } cell_list;
 
@@ -208,13 +207,18 @@ typedef struct lring {
     uint32_t *pt, *nx, *pv; /* node -> point, next node, previous node */
     uint32_t n_nodes;
     cell_list edges, nodes; /* edge from node a to nx[a]; node positions */
-    uint32_t rows, cols;   /* cells: rows x cols, row-major */
-    double x0, y0, scale;  /* cell size 1 / scale */
+    uint32_t rows, cols;    /* cells: rows x cols, row-major */
+    double x0, y0, scale;   /* cell size 1 / scale */
 } lring;
 
-
-static uint32_t row_of(const lring *r, double y) { return fcti_cell_coord(y, r->y0, r->scale, r->rows); }
-static uint32_t col_of(const lring *r, double x) { return fcti_cell_coord(x, r->x0, r->scale, r->cols); }
+static uint32_t row_of(const lring *r, double y)
+{
+    return fcti_cell_coord(y, r->y0, r->scale, r->rows);
+}
+static uint32_t col_of(const lring *r, double x)
+{
+    return fcti_cell_coord(x, r->x0, r->scale, r->cols);
+}
 
 static int cell_add(cell_list *l, uint32_t cell, uint32_t id)
 {

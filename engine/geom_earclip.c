@@ -43,17 +43,17 @@ void fcti_earclip_grid_threshold(uint32_t ring_len)
 }
 
 typedef struct clip_grid {
-    uint32_t *head;          /* per cell: first remaining position, or UINT32_MAX */
-    uint32_t *cnx, *cpv;     /* per position: next / previous in its cell */
-    uint32_t *cell;          /* per position: its cell */
+    uint32_t *head;      /* per cell: first remaining position, or UINT32_MAX */
+    uint32_t *cnx, *cpv; /* per position: next / previous in its cell */
+    uint32_t *cell;      /* per position: its cell */
     uint32_t rows, cols;
     double x0, y0, scale;
 } clip_grid;
 
 typedef struct clip_ring {
     const double *pts;
-    const uint32_t *ring; /* ring position -> point */
-    uint32_t *nx, *pv;    /* ring order */
+    const uint32_t *ring;  /* ring position -> point */
+    uint32_t *nx, *pv;     /* ring order */
     uint32_t *z, *nz, *pz; /* Morton codes and z order, or NULL */
     double minx, miny, inv;
     clip_grid *g;          /* the cell grid instead of z order, or NULL */
@@ -132,10 +132,12 @@ static inline int blocks(const clip_ring *r, uint32_t a, uint32_t i, uint32_t c,
     const uint32_t *ring = r->ring;
     uint32_t pq = ring[q];
     /* cheapest rejections first: most q lie outside the triangle */
-    if (!(fcti_orient(pts, ring[a], ring[i], pq) >= 0 && fcti_orient(pts, ring[i], ring[c], pq) >= 0 &&
+    if (!(fcti_orient(pts, ring[a], ring[i], pq) >= 0 &&
+          fcti_orient(pts, ring[i], ring[c], pq) >= 0 &&
           fcti_orient(pts, ring[c], ring[a], pq) >= 0))
         return 0;
-    if (fcti_same_pos(pts, pq, ring[a]) || fcti_same_pos(pts, pq, ring[i]) || fcti_same_pos(pts, pq, ring[c]))
+    if (fcti_same_pos(pts, pq, ring[a]) || fcti_same_pos(pts, pq, ring[i]) ||
+        fcti_same_pos(pts, pq, ring[c]))
         return 0;
     return !(fcti_orient(pts, ring[r->pv[q]], pq, ring[r->nx[q]]) > 0);
 }
@@ -214,7 +216,8 @@ static int is_ear(clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
     y0 = PY(pi) < y0 ? PY(pi) : y0, y1 = PY(pi) > y1 ? PY(pi) : y1;
     y0 = PY(pc) < y0 ? PY(pc) : y0, y1 = PY(pc) > y1 ? PY(pc) : y1;
     /* the code range also holds points outside the box: skip those cheaply */
-#define IN_BOX(q) (PX(r->ring[q]) >= x0 && PX(r->ring[q]) <= x1 && PY(r->ring[q]) >= y0 && PY(r->ring[q]) <= y1)
+#define IN_BOX(q)                                                                                  \
+    (PX(r->ring[q]) >= x0 && PX(r->ring[q]) <= x1 && PY(r->ring[q]) >= y0 && PY(r->ring[q]) <= y1)
     if (r->g) {
         const clip_grid *g = r->g;
         uint32_t r0 = fcti_cell_coord(y0, g->y0, g->scale, g->rows);
@@ -223,7 +226,8 @@ static int is_ear(clip_ring *r, uint32_t a, uint32_t i, uint32_t c)
         uint32_t c1 = fcti_cell_coord(x1, g->x0, g->scale, g->cols);
         for (uint32_t k = r0; k <= r1; k++)
             for (uint32_t cc = c0; cc <= c1; cc++)
-                for (uint32_t q = g->head[k * g->cols + cc]; q != UINT32_MAX; q = g->cnx[q], r->work++)
+                for (uint32_t q = g->head[k * g->cols + cc]; q != UINT32_MAX;
+                     q = g->cnx[q], r->work++)
                     if (q != a && q != i && q != c && IN_BOX(q) && blocks(r, a, i, c, q)) return 0;
         return 1;
     }
@@ -287,8 +291,7 @@ int fcti_earclip_opts(uint32_t *tri, const double *pts, const uint32_t *loop_off
                 if (a >= loop_offsets[mid]) lo = mid;
                 else hi = mid;
             }
-            if (b >= loop_offsets[lo] && b < loop_offsets[lo + 1])
-                continue;
+            if (b >= loop_offsets[lo] && b < loop_offsets[lo + 1]) continue;
             if (a > b) continue;
             if (avoid && o->repeated && avoid(o->ctx, a, b)) o->repeated(o->ctx, a, b);
             if (o->took) o->took(o->ctx, a, b);

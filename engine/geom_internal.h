@@ -109,8 +109,8 @@ static inline uint32_t fcti_cell_coord(double v, double v0, double scale, uint32
  * the longer side gets at most 4 sqrt(count) of them (a thin box: rows or
  * columns only), so there are never many more cells than points.  scale 0
  * (one cell) when the box has no extent or is not finite. */
-static inline void fcti_grid_size(double x0, double x1, double y0, double y1, size_t count, double *scale,
-                      uint32_t *rows, uint32_t *cols)
+static inline void fcti_grid_size(double x0, double x1, double y0, double y1, size_t count,
+                                  double *scale, uint32_t *rows, uint32_t *cols)
 {
     double w = x1 - x0, hgt = y1 - y0, side = w > hgt ? w : hgt;
     double nmax = 4 * sqrt((double)count) + 1, cell = sqrt(w * hgt / (double)count);

@@ -27,8 +27,8 @@
 
 struct fct_halfedge {
     const fct_mesh *mesh;
-    uint32_t *twin;  /* 3 * n_triangles */
-    uint8_t *kind;   /* 3 * n_triangles, enum fct_halfedge_kind */
+    uint32_t *twin; /* 3 * n_triangles */
+    uint8_t *kind;  /* 3 * n_triangles, enum fct_halfedge_kind */
     fct_halfedge_counts counts;
     uint32_t n_cut;        /* groups: misoriented pairs and non-manifold edges */
     uint32_t *cut_offsets; /* n_cut + 1 */
@@ -54,7 +54,8 @@ const uint8_t *fct_halfedge_kinds(const fct_halfedge *he) { return he->kind; }
 
 void fct_halfedge_counts_get(fct_halfedge_counts *c, const fct_halfedge *he) { *c = he->counts; }
 
-uint32_t fct_halfedge_cut_edges(const uint32_t **offsets, const uint32_t **hes, const fct_halfedge *he)
+uint32_t fct_halfedge_cut_edges(const uint32_t **offsets, const uint32_t **hes,
+                                const fct_halfedge *he)
 {
     if (offsets) *offsets = he->cut_offsets;
     if (hes) *hes = he->cut_hes;
@@ -167,13 +168,13 @@ static inline uint64_t entry(uint32_t a, uint32_t b, uint32_t h, unsigned sh)
 
 static int out_of_range(size_t h)
 {
-    return fct_error_set(FCT_ERR_INVALID, "halfedge: triangle %zu: vertex index out of range", h / 3);
+    return fct_error_set(FCT_ERR_INVALID, "halfedge: triangle %zu: vertex index out of range",
+                         h / 3);
 }
 
 /* cnt[(min(a, b) >> shift) + 1]++ for every half-edge a -> b, checking the
  * vertex indices on the way. */
-static int count_smaller(const uint32_t *tri, size_t nh, uint32_t nv, unsigned shift,
-                         uint32_t *cnt)
+static int count_smaller(const uint32_t *tri, size_t nh, uint32_t nv, unsigned shift, uint32_t *cnt)
 {
     for (size_t h = 0; h < nh; h++) {
         uint32_t a = tri[h], b = tri[fct_halfedge_next((uint32_t)h)];
@@ -185,7 +186,7 @@ static int count_smaller(const uint32_t *tri, size_t nh, uint32_t nv, unsigned s
 
 #define PART_SHIFT 13u /* 8192 vertices: a partition's buckets fit in L2 */
 #define PART_VERTS (1u << PART_SHIFT)
-#define PF_AHEAD 64u   /* twin prefetch distance, in half-edges */
+#define PF_AHEAD 64u /* twin prefetch distance, in half-edges */
 
 /* Is the vertex order scattered?  Samples up to 4096 triangles spread over
  * the mesh and calls it so when more than a quarter span more than 2^16

@@ -86,7 +86,8 @@ static int puf_union(uint32_t *p, uint8_t *par, uint8_t *bad, uint32_t a, uint32
     return 0;
 }
 
-void fcti_orientation_classes(uint32_t *root, uint8_t *parity, uint8_t *bad, const fct_mesh *m, const fct_halfedge *he)
+void fcti_orientation_classes(uint32_t *root, uint8_t *parity, uint8_t *bad, const fct_mesh *m,
+                              const fct_halfedge *he)
 {
     const uint32_t nt = m->n_triangles;
     const uint32_t *tw = fct_halfedge_twins(he);
@@ -155,7 +156,8 @@ static int group_duplicates(const uint32_t *tri, const uint32_t *h, uint32_t k, 
         for (uint32_t i = 0; i < k; i++) {
             if (h[i] % 3 != 0) continue;
             for (uint32_t j = 0; j < k; j++)
-                if (h[j] / 3 < h[i] / 3 && tri[fct_halfedge_prev(h[j])] == tri[fct_halfedge_prev(h[i])]) {
+                if (h[j] / 3 < h[i] / 3 &&
+                    tri[fct_halfedge_prev(h[j])] == tri[fct_halfedge_prev(h[i])]) {
                     (*dup)++;
                     break;
                 }
@@ -183,7 +185,8 @@ static int count_duplicates(const fct_mesh *m, const fct_halfedge *he, uint32_t 
     uint32_t dup = 0;
     for (uint32_t t = 0; t < nt; t++) {
         uint32_t h = 3 * t, u = tw[h];
-        if (u != FCT_NONE && u / 3 < t && tri[fct_halfedge_prev(u)] == tri[fct_halfedge_prev(h)]) dup++;
+        if (u != FCT_NONE && u / 3 < t && tri[fct_halfedge_prev(u)] == tri[fct_halfedge_prev(h)])
+            dup++;
     }
     const uint32_t *off, *hes;
     uint32_t ng = fct_halfedge_cut_edges(&off, &hes, he);
@@ -258,8 +261,7 @@ static int64_t fans_and_loops(const fct_mesh *m, const fct_halfedge *he, uint8_t
     }
     for (size_t h = 0; h < nh; h++)
         if (kind[h] == FCT_HALFEDGE_BORDER) seen[uf_find(luf, (uint32_t)h)] |= 2;
-    for (size_t h = 0; h < nh; h++)
-        loops += mate[h] == FCT_NONE && luf[h] == h && (seen[h] & 2);
+    for (size_t h = 0; h < nh; h++) loops += mate[h] == FCT_NONE && luf[h] == h && (seen[h] & 2);
 done:
     free(mate);
     free(luf);

@@ -14,6 +14,7 @@
  * cannot be oriented consistently.  All arrays have n_triangles entries;
  * `bad` must be zeroed by the caller.  O(n alpha(n)).
  */
-void fcti_orientation_classes(uint32_t *root, uint8_t *parity, uint8_t *bad, const fct_mesh *m, const fct_halfedge *he);
+void fcti_orientation_classes(uint32_t *root, uint8_t *parity, uint8_t *bad, const fct_mesh *m,
+                              const fct_halfedge *he);
 
 #endif

@@ -82,7 +82,8 @@ int fcti_faces_color(fcti_faces *b, const uint8_t rgba[4])
     if (!b->colors) {
         b->colors = fct_malloc_array(b->cap, 4);
         if (!b->colors) return FCT_ERR_NOMEM;
-        for (uint32_t i = 0; i < b->n; i++) memcpy(b->colors + 4 * (size_t)i, "\xb4\xb4\xb4\xff", 4);
+        for (uint32_t i = 0; i < b->n; i++)
+            memcpy(b->colors + 4 * (size_t)i, "\xb4\xb4\xb4\xff", 4);
     }
     memcpy(b->colors + 4 * (size_t)(b->n - 1), rgba, 4);
     return FCT_OK;

@@ -8,7 +8,6 @@
 #include <stdarg.h>
 #include <string.h>
 
-
 /* Blanks within a statement, including "\\\n" continuations. */
 static void skip_blank_cont(fcti_text *t)
 {
@@ -85,7 +84,8 @@ static void estimate_counts(const char *d, size_t size, size_t *nv, size_t *nf)
     }
     double scale = sb > 0 ? (double)size / sb : 0;
     double v = sv * scale * 1.05 + 16, f = sf * scale * 1.05 + 16;
-    double vmax = (double)size / 8 + 16, fmax = (double)size / 6 + 16; /* "v 0 0 0\n", "f 1 2 3\n" */
+    double vmax = (double)size / 8 + 16,
+           fmax = (double)size / 6 + 16; /* "v 0 0 0\n", "f 1 2 3\n" */
     *nv = (size_t)(v < vmax ? v : vmax);
     *nf = (size_t)(f < fmax ? f : fmax);
 }
@@ -123,7 +123,8 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
         if ((nstmt & 0xffff) == 0) fcti_io_progress(t.p);
         const char *p = t.p;
         if ((unsigned char)p[0] < 0x20 || p[0] == 0x7f) {
-            rc = fcti_text_error(FCT_ERR_PARSE, &t, "binary data (byte 0x%02x) in a text file", (unsigned char)p[0]);
+            rc = fcti_text_error(FCT_ERR_PARSE, &t, "binary data (byte 0x%02x) in a text file",
+                                 (unsigned char)p[0]);
             goto done;
         }
         char c0 = p[0], c1 = p + 1 < t.end ? p[1] : '\n';
@@ -131,10 +132,12 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
         if (c0 == 'v' && blank1) {
             if (nv == cap_v) {
                 size_t nc = cap_v + cap_v / 2 + 16;
-                double *np = nv >= UINT32_MAX - 1 ? NULL : fct_realloc_array(pos, nc, 3 * sizeof(double));
+                double *np =
+                    nv >= UINT32_MAX - 1 ? NULL : fct_realloc_array(pos, nc, 3 * sizeof(double));
                 if (!np) {
-                    rc = nv >= UINT32_MAX - 1 ? fcti_text_error(FCT_ERR_LIMIT, &t, "more than 2^32 vertices")
-                                              : fct_error_set(FCT_ERR_NOMEM, "out of memory");
+                    rc = nv >= UINT32_MAX - 1
+                             ? fcti_text_error(FCT_ERR_LIMIT, &t, "more than 2^32 vertices")
+                             : fct_error_set(FCT_ERR_NOMEM, "out of memory");
                     goto done;
                 }
                 pos = np;
@@ -185,7 +188,8 @@ int fcti_read_obj(fct_mesh **out, const char *data, size_t size)
                 }
                 t.p = q;
                 if (v == 0) {
-                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "vertex index 0 (OBJ indices start at 1)");
+                    rc = fcti_text_error(FCT_ERR_PARSE, &t,
+                                         "vertex index 0 (OBJ indices start at 1)");
                     goto done;
                 }
                 int64_t idx = v < 0 ? (int64_t)nv + v : v - 1;

@@ -10,7 +10,6 @@
 
 #define ERR(st, t, ...) fcti_text_error((st), (t), __VA_ARGS__)
 
-
 /* Parse a count token: a non-negative integer below 2^32. */
 static int read_count(fcti_text *t, uint64_t *out, const char *what)
 {
@@ -20,7 +19,8 @@ static int read_count(fcti_text *t, uint64_t *out, const char *what)
     const char *q = fct_parse_i64(&v, t->p, t->end);
     if (!q || !fcti_is_sep(t, q)) return ERR(FCT_ERR_PARSE, t, "expected %s", what);
     if (v < 0) return ERR(FCT_ERR_PARSE, t, "negative %s (%lld)", what, (long long)v);
-    if (v > (int64_t)UINT32_MAX - 1) return ERR(FCT_ERR_LIMIT, t, "%s too large (%lld)", what, (long long)v);
+    if (v > (int64_t)UINT32_MAX - 1)
+        return ERR(FCT_ERR_LIMIT, t, "%s too large (%lld)", what, (long long)v);
     t->p = q;
     *out = (uint64_t)v;
     return FCT_OK;
@@ -35,7 +35,8 @@ static int read_face_color(fcti_text *t, fcti_faces *fb)
         const char *s = t->p;
         double d;
         const char *q = fct_parse_double(&d, s, t->end);
-        if (!q || !fcti_is_sep(t, q)) return ERR(FCT_ERR_PARSE, t, "expected a colour value after the face's vertices");
+        if (!q || !fcti_is_sep(t, q))
+            return ERR(FCT_ERR_PARSE, t, "expected a colour value after the face's vertices");
         for (const char *c = s; c < q; c++)
             if (*c == '.' || *c == 'e' || *c == 'E') is_float = 1;
         if (!isfinite(d)) return ERR(FCT_ERR_PARSE, t, "colour value is not finite");
@@ -158,11 +159,13 @@ int fcti_read_off(fct_mesh **out, const char *data, size_t size)
             uint64_t x = 0;
             const char *c = s;
             /* integers by hand: this loop is the hot path of big files */
-            while (c < e && (unsigned)(*c - '0') < 10 && c - s < 12) x = x * 10 + (uint64_t)(*c++ - '0');
+            while (c < e && (unsigned)(*c - '0') < 10 && c - s < 12)
+                x = x * 10 + (uint64_t)(*c++ - '0');
             if (c == s || !fcti_is_sep(&t, c) || x >= nv) {
                 if (c > s && fcti_is_sep(&t, c))
-                    rc = ERR(FCT_ERR_INVALID, &t, "face %u: vertex index %llu out of range (%llu vertices)",
-                             f, (unsigned long long)x, (unsigned long long)nv);
+                    rc = ERR(FCT_ERR_INVALID, &t,
+                             "face %u: vertex index %llu out of range (%llu vertices)", f,
+                             (unsigned long long)x, (unsigned long long)nv);
                 else if (s >= e)
                     rc = ERR(FCT_ERR_PARSE, &t, "unexpected end of file in face %u of %llu", f,
                              (unsigned long long)nf);

@@ -97,7 +97,8 @@ typedef struct ply_reader {
     int be;
 } ply_reader;
 
-static int berr(const ply_reader *r, int st, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static int berr(const ply_reader *r, int st, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
 static int berr(const ply_reader *r, int st, const char *fmt, ...)
 {
     char msg[600];
@@ -117,12 +118,14 @@ static int read_value(ply_reader *r, int t, double *d, int64_t *i, int want_int,
     if (r->h->format) {
         unsigned s = tsize[t];
         if (r->size - r->off < s)
-            return berr(r, FCT_ERR_PARSE, "unexpected end of file in %s %llu", what, (unsigned long long)item);
+            return berr(r, FCT_ERR_PARSE, "unexpected end of file in %s %llu", what,
+                        (unsigned long long)item);
         uint64_t b = load((const uint8_t *)r->data + r->off, s, r->be);
         r->off += s;
         if (want_int) {
             if (!as_int(b, t, i))
-                return berr(r, FCT_ERR_PARSE, "%s %llu: not an integer", what, (unsigned long long)item);
+                return berr(r, FCT_ERR_PARSE, "%s %llu: not an integer", what,
+                            (unsigned long long)item);
         } else {
             *d = as_double(b, t);
         }
@@ -131,7 +134,8 @@ static int read_value(ply_reader *r, int t, double *d, int64_t *i, int want_int,
     fcti_text *tx = &r->t;
     fcti_skip_space(tx, 0);
     if (tx->p >= tx->end)
-        return berr(r, FCT_ERR_PARSE, "unexpected end of file in %s %llu", what, (unsigned long long)item);
+        return berr(r, FCT_ERR_PARSE, "unexpected end of file in %s %llu", what,
+                    (unsigned long long)item);
     const char *q;
     if (want_int || !is_float_type(t)) {
         int64_t v;
@@ -142,7 +146,9 @@ static int read_value(ply_reader *r, int t, double *d, int64_t *i, int want_int,
             tx->p = q;
             return FCT_OK;
         }
-        if (want_int) return berr(r, FCT_ERR_PARSE, "%s %llu: expected an integer", what, (unsigned long long)item);
+        if (want_int)
+            return berr(r, FCT_ERR_PARSE, "%s %llu: expected an integer", what,
+                        (unsigned long long)item);
     }
     q = fct_parse_double(d, tx->p, tx->end);
     if (!q || !fcti_is_sep(tx, q))
@@ -169,10 +175,13 @@ static int skip_element(ply_reader *r, const ply_elem *el)
             int rc;
             if (pr->ctype) {
                 if ((rc = read_value(r, pr->ctype, &d, &n, 1, el->name, k))) return rc;
-                if (n < 0) return berr(r, FCT_ERR_PARSE, "%s %llu: negative list length", el->name, (unsigned long long)k);
+                if (n < 0)
+                    return berr(r, FCT_ERR_PARSE, "%s %llu: negative list length", el->name,
+                                (unsigned long long)k);
                 if (r->h->format) {
                     if ((uint64_t)n > (r->size - r->off) / tsize[pr->type])
-                        return berr(r, FCT_ERR_PARSE, "unexpected end of file in %s %llu", el->name, (unsigned long long)k);
+                        return berr(r, FCT_ERR_PARSE, "unexpected end of file in %s %llu", el->name,
+                                    (unsigned long long)k);
                     r->off += (size_t)n * tsize[pr->type];
                     continue;
                 }
@@ -227,10 +236,13 @@ static int read_vertices(ply_reader *r, const ply_elem *el, double *pos)
             int64_t n = 1;
             if (pr->ctype) {
                 if ((rc = read_value(r, pr->ctype, &d, &n, 1, "vertex", v))) return rc;
-                if (n < 0) return berr(r, FCT_ERR_PARSE, "vertex %llu: negative list length", (unsigned long long)v);
+                if (n < 0)
+                    return berr(r, FCT_ERR_PARSE, "vertex %llu: negative list length",
+                                (unsigned long long)v);
                 if (r->h->format) {
                     if ((uint64_t)n > (r->size - r->off) / tsize[pr->type])
-                        return berr(r, FCT_ERR_PARSE, "unexpected end of file in vertex %llu", (unsigned long long)v);
+                        return berr(r, FCT_ERR_PARSE, "unexpected end of file in vertex %llu",
+                                    (unsigned long long)v);
                     r->off += (size_t)n * tsize[pr->type];
                     continue;
                 }
@@ -300,7 +312,8 @@ static int read_faces_binary_fast(ply_reader *r, const ply_elem *el, fcti_faces 
 static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
 {
     int rc, has_color = 0;
-    if (r->h->format && el->np == 1 && el->props[0].role == R_IDX && !is_float_type(el->props[0].type))
+    if (r->h->format && el->np == 1 && el->props[0].role == R_IDX &&
+        !is_float_type(el->props[0].type))
         return read_faces_binary_fast(r, el, fb);
     for (int j = 0; j < el->np; j++)
         if (el->props[j].role >= R_RED) has_color = 1;
@@ -317,7 +330,9 @@ static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
                 continue;
             }
             if ((rc = read_value(r, pr->ctype, &d, &n, 1, "face", f))) return rc;
-            if (n < 0) return berr(r, FCT_ERR_PARSE, "face %llu: negative list length", (unsigned long long)f);
+            if (n < 0)
+                return berr(r, FCT_ERR_PARSE, "face %llu: negative list length",
+                            (unsigned long long)f);
             size_t left = r->h->format ? (r->size - r->off) / tsize[pr->type]
                                        : (size_t)(r->t.end - r->t.p) / 2 + 1;
             if ((uint64_t)n > left)
@@ -333,7 +348,9 @@ static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
                 continue;
             }
             got_idx = 1;
-            if (n == 0) return berr(r, FCT_ERR_PARSE, "face %llu: empty vertex list", (unsigned long long)f);
+            if (n == 0)
+                return berr(r, FCT_ERR_PARSE, "face %llu: empty vertex list",
+                            (unsigned long long)f);
             uint32_t *ix = fcti_faces_add_fast(fb, (uint32_t)n);
             if (!ix) return FCT_ERR_NOMEM;
             if (r->h->format && !is_float_type(pr->type)) {
@@ -341,7 +358,8 @@ static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
                 unsigned s = tsize[pr->type];
                 const uint8_t *b = (const uint8_t *)r->data + r->off;
                 for (int64_t i = 0; i < n; i++, b += s) {
-                    if (!as_int(load(b, s, r->be), pr->type, &iv) || iv < 0 || iv > UINT32_MAX - 1) {
+                    if (!as_int(load(b, s, r->be), pr->type, &iv) || iv < 0 ||
+                        iv > UINT32_MAX - 1) {
                         r->off = (size_t)((const char *)b - r->data);
                         return berr(r, FCT_ERR_INVALID, "face %llu: vertex index %lld out of range",
                                     (unsigned long long)f, (long long)iv);
@@ -359,7 +377,9 @@ static int read_faces(ply_reader *r, const ply_elem *el, fcti_faces *fb)
                 ix[i] = (uint32_t)iv;
             }
         }
-        if (!got_idx) return berr(r, FCT_ERR_PARSE, "face %llu: no vertex_indices list", (unsigned long long)f);
+        if (!got_idx)
+            return berr(r, FCT_ERR_PARSE, "face %llu: no vertex_indices list",
+                        (unsigned long long)f);
         if (has_color && (rc = fcti_faces_color(fb, rgba))) return rc;
         if ((f & 0xffff) == 0) fcti_io_progress(r->h->format ? r->data + r->off : r->t.p);
     }
@@ -376,7 +396,8 @@ static int find_elements(int *iv, int *ifc, const ply_header *h, uint32_t body_l
         if (*iv < 0 && !strcmp(h->el[i].name, "vertex")) *iv = i;
         if (*ifc < 0 && !strcmp(h->el[i].name, "face")) *ifc = i;
     }
-    if (*iv < 0) return fcti_ply_herr(FCT_ERR_PARSE, body_line - 1, "no vertex element in the header");
+    if (*iv < 0)
+        return fcti_ply_herr(FCT_ERR_PARSE, body_line - 1, "no vertex element in the header");
     int have[3] = {0, 0, 0};
     for (int j = 0; j < h->el[*iv].np; j++) {
         int role = h->el[*iv].props[j].role;

@@ -11,10 +11,10 @@ static int type_of(const char *s, size_t n)
     static const struct {
         const char *name;
         int t;
-    } names[] = {{"char", T_I8},    {"int8", T_I8},     {"uchar", T_U8},   {"uint8", T_U8},
-                 {"short", T_I16},  {"int16", T_I16},   {"ushort", T_U16}, {"uint16", T_U16},
-                 {"int", T_I32},    {"int32", T_I32},   {"uint", T_U32},   {"uint32", T_U32},
-                 {"float", T_F32},  {"float32", T_F32}, {"double", T_F64}, {"float64", T_F64}};
+    } names[] = {{"char", T_I8},   {"int8", T_I8},     {"uchar", T_U8},   {"uint8", T_U8},
+                 {"short", T_I16}, {"int16", T_I16},   {"ushort", T_U16}, {"uint16", T_U16},
+                 {"int", T_I32},   {"int32", T_I32},   {"uint", T_U32},   {"uint32", T_U32},
+                 {"float", T_F32}, {"float32", T_F32}, {"double", T_F64}, {"float64", T_F64}};
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
         if (strlen(names[i].name) == n && !memcmp(names[i].name, s, n)) return names[i].t;
     return T_NONE;
@@ -55,7 +55,8 @@ static int element_line(ply_header *h, const char *q, const char *nl, uint32_t l
 {
     const char *w;
     size_t n;
-    if (h->ne == MAX_ELEMS) return fcti_ply_herr(FCT_ERR_LIMIT, line, "more than %d elements", MAX_ELEMS);
+    if (h->ne == MAX_ELEMS)
+        return fcti_ply_herr(FCT_ERR_LIMIT, line, "more than %d elements", MAX_ELEMS);
     ply_elem *el = &h->el[h->ne++];
     if (!word(&q, nl, &w, &n)) return fcti_ply_herr(FCT_ERR_PARSE, line, "element without a name");
     snprintf(el->name, sizeof el->name, "%.*s", (int)n, w);
@@ -80,7 +81,8 @@ static int property_line(ply_header *h, const char *q, const char *nl, uint32_t 
     size_t n;
     if (!h->ne) return fcti_ply_herr(FCT_ERR_PARSE, line, "property before any element");
     ply_elem *el = &h->el[h->ne - 1];
-    if (el->np == MAX_PROPS) return fcti_ply_herr(FCT_ERR_LIMIT, line, "more than %d properties", MAX_PROPS);
+    if (el->np == MAX_PROPS)
+        return fcti_ply_herr(FCT_ERR_LIMIT, line, "more than %d properties", MAX_PROPS);
     ply_prop *pr = &el->props[el->np++];
     word(&q, nl, &w, &n);
     if (eq(w, n, "list")) {
@@ -92,7 +94,8 @@ static int property_line(ply_header *h, const char *q, const char *nl, uint32_t 
         el->fixed = 0;
     }
     pr->type = type_of(w, n);
-    if (!pr->type) return fcti_ply_herr(FCT_ERR_PARSE, line, "unknown property type '%.*s'", (int)n, w);
+    if (!pr->type)
+        return fcti_ply_herr(FCT_ERR_PARSE, line, "unknown property type '%.*s'", (int)n, w);
     if (!word(&q, nl, &w, &n)) return fcti_ply_herr(FCT_ERR_PARSE, line, "property without a name");
     if (pr->ctype) {
         if (eq(w, n, "vertex_indices") || eq(w, n, "vertex_index")) pr->role = R_IDX;
@@ -125,7 +128,8 @@ static int header_line(ply_header *h, int *have_format, int *end, const char *p,
         if (eq(w, n, "ascii")) h->format = 0;
         else if (eq(w, n, "binary_little_endian")) h->format = 1;
         else if (eq(w, n, "binary_big_endian")) h->format = 2;
-        else return fcti_ply_herr(FCT_ERR_UNSUPPORTED, line, "unknown PLY format '%.*s'", (int)n, w);
+        else
+            return fcti_ply_herr(FCT_ERR_UNSUPPORTED, line, "unknown PLY format '%.*s'", (int)n, w);
         *have_format = 1;
         return FCT_OK;
     }
@@ -134,8 +138,7 @@ static int header_line(ply_header *h, int *have_format, int *end, const char *p,
     return fcti_ply_herr(FCT_ERR_PARSE, line, "unknown header keyword '%.*s'", (int)n, w);
 }
 
-int fcti_ply_header(ply_header *h, const char *data, size_t size, size_t *body,
-                    uint32_t *body_line)
+int fcti_ply_header(ply_header *h, const char *data, size_t size, size_t *body, uint32_t *body_line)
 {
     const char *p = data, *e = data + size;
     uint32_t line = 1;
@@ -149,7 +152,9 @@ int fcti_ply_header(ply_header *h, const char *data, size_t size, size_t *body,
         return fcti_ply_herr(FCT_ERR_PARSE, 1, "not a PLY file (no 'ply' magic line)");
     while (!end) {
         const char *nl = memchr(p, '\n', (size_t)(e - p));
-        if (!nl) return fcti_ply_herr(FCT_ERR_PARSE, line, "unexpected end of file in the header (no end_header)");
+        if (!nl)
+            return fcti_ply_herr(FCT_ERR_PARSE, line,
+                                 "unexpected end of file in the header (no end_header)");
         if (line > 1 && (rc = header_line(h, &have_format, &end, p, nl, line))) return rc;
         p = nl + 1;
         line++;

@@ -4,8 +4,8 @@
 #include "io_internal.h"
 
 #include <errno.h>
-#include <stdarg.h>
 #include <fcntl.h>
+#include <stdarg.h>
 #include <string.h>
 #include <strings.h>
 #include <sys/mman.h>
@@ -62,8 +62,7 @@ fct_format fct_format_sniff(const void *data, size_t size)
     if (size >= 3 && (unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB &&
         (unsigned char)p[2] == 0xBF)
         p += 3;
-    if (e - p >= 4 && !memcmp(p, "ply", 3) && (p[3] == '\n' || p[3] == '\r'))
-        return FCT_FMT_PLY;
+    if (e - p >= 4 && !memcmp(p, "ply", 3) && (p[3] == '\n' || p[3] == '\r')) return FCT_FMT_PLY;
     if (size >= 84) {
         uint32_t n;
         memcpy(&n, d + 80, 4); /* little-endian on every platform we build for */
@@ -79,8 +78,8 @@ fct_format fct_format_sniff(const void *data, size_t size)
         }
         if (is_off_header(p, e)) return FCT_FMT_OFF;
         if (word_is(p, e, "solid")) return FCT_FMT_STL;
-        static const char *const obj_words[] = {"v", "vt", "vn", "vp", "f", "o", "g", "s",
-                                                "l", "p", "mtllib", "usemtl"};
+        static const char *const obj_words[] = {"v", "vt", "vn", "vp", "f",      "o",
+                                                "g", "s",  "l",  "p",  "mtllib", "usemtl"};
         for (size_t i = 0; i < sizeof obj_words / sizeof obj_words[0]; i++)
             if (word_is(p, e, obj_words[i])) return FCT_FMT_OBJ;
         break;

@@ -116,7 +116,6 @@ static uint32_t weld(welder *w, double x, double y, double z)
     return w->nv++;
 }
 
-
 /* Move the welded positions into a new mesh (trimmed to size). */
 static int weld_finish(welder *w, fct_mesh **m)
 {
@@ -281,7 +280,8 @@ static int read_binary(fct_mesh **out, const char *data, size_t size)
             uint32_t *k = key[t % AHEAD], *h = hash[t % AHEAD];
             int bad = fkeys(d, t, k, h);
             if (bad >= 0) {
-                rc = fct_error_set(FCT_ERR_PARSE, "offset %zu: triangle %u: coordinate is not finite",
+                rc = fct_error_set(FCT_ERR_PARSE,
+                                   "offset %zu: triangle %u: coordinate is not finite",
                                    84 + 50 * (size_t)t + 12 + 12 * (size_t)bad, t);
                 goto done;
             }
@@ -312,7 +312,6 @@ done:
 
 /* ---- ASCII -------------------------------------------------------------------- */
 
-
 static int kw(fcti_text *t, const char *w)
 {
     size_t n = strlen(w);
@@ -337,8 +336,7 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
     fcti_text_init(&t, data, size);
     /* ~ 250 bytes per facet in typical ASCII STL */
     size_t hint = size / 250 < (1u << 20) ? size / 250 : (1u << 20);
-    if ((rc = weld_init(&w, hint / 2 + 16)) || (rc = fcti_faces_init(&fb, hint + 16, 0)))
-        goto done;
+    if ((rc = weld_init(&w, hint / 2 + 16)) || (rc = fcti_faces_init(&fb, hint + 16, 0))) goto done;
     int in_solid = 0, in_facet = 0, in_loop = 0, nloop = 0;
     for (uint64_t k = 0;; k++) {
         fcti_skip_space(&t, 0);
@@ -354,7 +352,8 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
                 fcti_skip_blank(&t);
                 const char *q = fct_parse_double(c + j, t.p, t.end);
                 if (!q || !fcti_is_sep(&t, q)) {
-                    rc = fcti_text_error(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'vertex'");
+                    rc =
+                        fcti_text_error(FCT_ERR_PARSE, &t, "expected 3 coordinates after 'vertex'");
                     goto done;
                 }
                 if (!fcti_coord_ok(c[j])) {
@@ -366,7 +365,8 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
                 t.p = q;
             }
             if (nloop == (int)(sizeof loop / sizeof loop[0])) {
-                rc = fcti_text_error(FCT_ERR_LIMIT, &t, "more than %d vertices in one facet", nloop);
+                rc =
+                    fcti_text_error(FCT_ERR_LIMIT, &t, "more than %d vertices in one facet", nloop);
                 goto done;
             }
             uint32_t v = weld(&w, c[0], c[1], c[2]);
@@ -415,7 +415,8 @@ static int read_ascii(fct_mesh **out, const char *data, size_t size)
         } else {
             const char *s = t.p;
             while (!fcti_is_sep(&t, s) && s - t.p < 20) s++;
-            rc = fcti_text_error(FCT_ERR_PARSE, &t, "unexpected '%.*s' in ASCII STL", (int)(s - t.p), t.p);
+            rc = fcti_text_error(FCT_ERR_PARSE, &t, "unexpected '%.*s' in ASCII STL",
+                                 (int)(s - t.p), t.p);
             goto done;
         }
     }
@@ -453,5 +454,6 @@ int fcti_read_stl(fct_mesh **out, const char *data, size_t size)
     if (e - p >= 5 && !strncasecmp(p, "solid", 5) && !memchr(data, '\0', probe))
         return read_ascii(out, data, size);
     if (size >= 84) return read_binary(out, data, size);
-    return fct_error_set(FCT_ERR_PARSE, "offset 0: not an STL file (too short for binary, no 'solid')");
+    return fct_error_set(FCT_ERR_PARSE,
+                         "offset 0: not an STL file (too short for binary, no 'solid')");
 }

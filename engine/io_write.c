@@ -11,9 +11,9 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
-#include <stdatomic.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -137,14 +137,17 @@ static void write_ply(const wctx *w, int binary, int big)
     int wide_count = w->max_face > 255;
     int swap = binary && (big != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__));
     fprintf(fp, "ply\nformat %s 1.0\ncomment written by facetdb\n",
-            !binary ? "ascii" : big ? "binary_big_endian" : "binary_little_endian");
+            !binary ? "ascii"
+            : big   ? "binary_big_endian"
+                    : "binary_little_endian");
     fprintf(fp, "element vertex %u\nproperty double x\nproperty double y\nproperty double z\n",
             m->n_vertices);
     fprintf(fp, "element face %u\nproperty list %s %s vertex_indices\n", m->n_faces,
             wide_count ? "uint" : "uchar", m->n_vertices > INT32_MAX ? "uint" : "int");
     if (w->colors)
-        fputs("property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n",
-              fp);
+        fputs(
+            "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n",
+            fp);
     fputs("end_header\n", fp);
     char line[256];
     for (uint32_t v = 0; v < m->n_vertices; v++) {
@@ -221,7 +224,8 @@ static void write_stl(const wctx *w, int binary)
             for (int k = 0; k < 3; k++) f[k] = (float)nn[k];
             for (int j = 0; j < 3; j++)
                 for (int k = 0; k < 3; k++)
-                    f[3 + 3 * j + k] = (float)m->positions[3 * (size_t)m->triangles[3 * (size_t)t + j] + k];
+                    f[3 + 3 * j + k] =
+                        (float)m->positions[3 * (size_t)m->triangles[3 * (size_t)t + j] + k];
             memcpy(rec, f, 48);
             rec[48] = rec[49] = 0;
             fwrite(rec, 1, 50, fp);
@@ -255,7 +259,8 @@ static int stl_refused(const fct_mesh *m, fct_format fmt, const char *nm)
     if (fmt != FCT_FMT_STL || m->n_triangles || m->n_faces <= m->n_dropped_faces) return 0;
     return fct_error_set(FCT_ERR_INVALID,
                          "cannot write '%s': STL needs triangles and this mesh has only polygon "
-                         "faces (FCT_POLYMESH_NGONS)", nm);
+                         "faces (FCT_POLYMESH_NGONS)",
+                         nm);
 }
 
 /* Binary STL stores floats: refuse a coordinate beyond their range, and a
@@ -271,9 +276,10 @@ static int float_refused(const fct_mesh *m, fct_format fmt, int binary, const ch
     for (size_t i = 0; i < 3 * (size_t)m->n_vertices; i++) {
         double x = fabs(m->positions[i]);
         if (x > 3.4028234663852886e38)
-            return fct_error_set(FCT_ERR_INVALID,
-                                 "cannot write '%s': coordinate %g is beyond binary STL's float range",
-                                 nm, m->positions[i]);
+            return fct_error_set(
+                FCT_ERR_INVALID,
+                "cannot write '%s': coordinate %g is beyond binary STL's float range", nm,
+                m->positions[i]);
         mx = x > mx ? x : mx;
     }
     if (mx > 0 && mx < 0x1p-126)
@@ -286,11 +292,12 @@ static int float_refused(const fct_mesh *m, fct_format fmt, int binary, const ch
 }
 
 /* fct_mesh_write_file; `checked`: the caller has run the refusals. */
-static int write_stream(const fct_mesh *m, FILE *fp, const char *name, const fct_mesh_write_opts *opts,
-                        int checked)
+static int write_stream(const fct_mesh *m, FILE *fp, const char *name,
+                        const fct_mesh_write_opts *opts, int checked)
 {
     const char *nm = name ? name : "<stream>";
-    if (!m || !fp) return fct_error_set(FCT_ERR_INVALID, "cannot write '%s': no mesh or stream", nm);
+    if (!m || !fp)
+        return fct_error_set(FCT_ERR_INVALID, "cannot write '%s': no mesh or stream", nm);
     fct_format fmt = opts ? opts->format : FCT_FMT_AUTO;
     if (fmt == FCT_FMT_AUTO) fmt = fct_format_from_path(name);
     if (fmt == FCT_FMT_AUTO) fmt = FCT_FMT_OFF;
@@ -310,11 +317,13 @@ static int write_stream(const fct_mesh *m, FILE *fp, const char *name, const fct
     default: return fct_error_set(FCT_ERR_INVALID, "cannot write '%s': unknown format", nm);
     }
     if (fflush(fp) != 0 || ferror(fp))
-        return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", nm, strerror(errno ? errno : EIO));
+        return fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", nm,
+                             strerror(errno ? errno : EIO));
     return FCT_OK;
 }
 
-int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_mesh_write_opts *opts)
+int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m,
+                        const fct_mesh_write_opts *opts)
 {
     return write_stream(m, fp, name, opts, 0);
 }
@@ -396,7 +405,8 @@ int fct_mesh_write(const char *path, const fct_mesh *m, const fct_mesh_write_opt
     static const size_t bufsize = 1 << 20;
     if ((buf = malloc(bufsize))) setvbuf(fp, buf, _IOFBF, bufsize);
     rc = write_stream(m, fp, path, &o, 1);
-    if (fclose(fp) != 0 && !rc) rc = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    if (fclose(fp) != 0 && !rc)
+        rc = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
     if (tmp[0] && !rc && rename(tmp, dest) != 0)
         rc = fct_error_set(FCT_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
     if (tmp[0] && rc) unlink(tmp);

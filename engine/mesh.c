@@ -52,8 +52,7 @@ void fct_mesh_free(fct_mesh *m)
 
 const char *fcti_coord_problem(char *buf, size_t size, double x)
 {
-    if (!isfinite(x))
-        snprintf(buf, size, "coordinate is not finite");
+    if (!isfinite(x)) snprintf(buf, size, "coordinate is not finite");
     else
         snprintf(buf, size, "coordinate %g is beyond +-%g, the range facetdb computes in", x,
                  FCT_COORD_MAX);

@@ -37,8 +37,8 @@ static uint32_t fan(const uint32_t *v, uint32_t n, uint32_t *tri)
  * returns the number written.  Uses a fan for convex faces and ear clipping
  * in the Newell-normal projection otherwise.  `scratch` must hold
  * face_scratch_size(n) bytes. */
-static uint32_t triangulate_polygon(const uint32_t *v, uint32_t n, const double *pos,
-                                    uint32_t *tri, void *scratch)
+static uint32_t triangulate_polygon(const uint32_t *v, uint32_t n, const double *pos, uint32_t *tri,
+                                    void *scratch)
 {
     if (n < 3) return 0;
     if (n == 3) return fan(v, n, tri);
@@ -84,7 +84,8 @@ static uint32_t triangulate_polygon(const uint32_t *v, uint32_t n, const double 
         /* A quad turning left at every corner is convex: keep the fan. */
         int convex = 1;
         for (uint32_t i = 0; i < 4 && convex; i++) {
-            const double *a = pts + 2 * i, *b = pts + 2 * ((i + 1) & 3), *c = pts + 2 * ((i + 2) & 3);
+            const double *a = pts + 2 * i, *b = pts + 2 * ((i + 1) & 3),
+                         *c = pts + 2 * ((i + 2) & 3);
             double cr = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
             if (!(cr > 0)) convex = 0;
         }
@@ -146,8 +147,8 @@ static int count_faces(face_counts *c, const fct_mesh *m, uint32_t n_faces,
                 f = (uint32_t)(i / 3);
             }
             return fct_error_set(FCT_ERR_INVALID,
-                                 "%s%sface %u: vertex index %u out of range (%u vertices)", nm,
-                                 sep, f, indices[i], m->n_vertices);
+                                 "%s%sface %u: vertex index %u out of range (%u vertices)", nm, sep,
+                                 f, indices[i], m->n_vertices);
         }
     return FCT_OK;
 }
@@ -254,12 +255,9 @@ static int take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint3
     m->face_colors = colors;
     colors = NULL;
     m->n_faces = n_faces;
-    if (c.all_tri)
-        rc = install_triangles(m, n_faces, &indices);
-    else if (!split)
-        rc = install_ngons(m, n_faces, face_sizes, &indices);
-    else
-        rc = install_split(m, n_faces, face_sizes, &indices, &c);
+    if (c.all_tri) rc = install_triangles(m, n_faces, &indices);
+    else if (!split) rc = install_ngons(m, n_faces, face_sizes, &indices);
+    else rc = install_split(m, n_faces, face_sizes, &indices, &c);
 done:
     free(face_sizes);
     free(indices);
@@ -267,14 +265,14 @@ done:
     return rc;
 }
 
-int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
-                         uint32_t *indices, uint8_t *colors, const char *name)
+int fcti_mesh_take_faces(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint32_t *indices,
+                         uint8_t *colors, const char *name)
 {
     return take_faces(m, n_faces, face_sizes, indices, colors, name, 1);
 }
 
-int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes,
-                         uint32_t *indices, uint8_t *colors)
+int fcti_mesh_take_ngons(fct_mesh *m, uint32_t n_faces, uint32_t *face_sizes, uint32_t *indices,
+                         uint8_t *colors)
 {
     return take_faces(m, n_faces, face_sizes, indices, colors, NULL, 0);
 }

@@ -66,7 +66,8 @@ static int tb_finish(tri_builder *b, fct_mesh **out)
 int fct_gen_box(fct_mesh **out, double sx, double sy, double sz, uint32_t n)
 {
     *out = NULL;
-    if (n < 1 || n > 4096) return fct_error_set(FCT_ERR_INVALID, "box: subdivision %u out of range", n);
+    if (n < 1 || n > 4096)
+        return fct_error_set(FCT_ERR_INVALID, "box: subdivision %u out of range", n);
     size_t L = (size_t)n + 1;
     /* Vertex index of each lattice point on the surface, so sides share
      * their border vertices and the box is closed. */
@@ -131,7 +132,7 @@ int fct_gen_sphere(fct_mesh **out, double r, uint32_t stacks, uint32_t slices)
         }
     }
     uint32_t south = tb_vert(&b, 0, 0, -r);
-#define RING(i, j) (1u + ((i) - 1u) * slices + ((j) % slices))
+#define RING(i, j) (1u + ((i)-1u) * slices + ((j) % slices))
     for (uint32_t j = 0; j < slices; j++) tb_tri(&b, north, RING(1, j), RING(1, j + 1));
     for (uint32_t i = 1; i + 1 < stacks; i++)
         for (uint32_t j = 0; j < slices; j++)
@@ -143,8 +144,7 @@ int fct_gen_sphere(fct_mesh **out, double r, uint32_t stacks, uint32_t slices)
 }
 
 /* Cylinder (apex = 0) or cone (apex = 1) along z. */
-static int gen_round(fct_mesh **out, double r, double h, uint32_t slices, uint32_t stacks,
-                     int apex)
+static int gen_round(fct_mesh **out, double r, double h, uint32_t slices, uint32_t stacks, int apex)
 {
     *out = NULL;
     if (slices < 3 || stacks < 1 || slices > 1000000 || stacks > 1000000)
@@ -162,7 +162,7 @@ static int gen_round(fct_mesh **out, double r, double h, uint32_t slices, uint32
             tb_vert(&b, rr * cos(ph), rr * sin(ph), z);
         }
     }
-#define RV(k, j) ((k) * slices + ((j) % slices))
+#define RV(k, j) ((k)*slices + ((j) % slices))
     for (uint32_t k = 0; k + 1 < rings; k++)
         for (uint32_t j = 0; j < slices; j++)
             tb_quad(&b, RV(k, j), RV(k, j + 1), RV(k + 1, j + 1), RV(k + 1, j));
@@ -171,10 +171,8 @@ static int gen_round(fct_mesh **out, double r, double h, uint32_t slices, uint32
     uint32_t top = tb_vert(&b, 0, 0, h / 2);
     uint32_t k = rings - 1;
     for (uint32_t j = 0; j < slices; j++) {
-        if (apex)
-            tb_tri(&b, RV(k, j), RV(k, j + 1), top);
-        else
-            tb_tri(&b, top, RV(k, j), RV(k, j + 1));
+        if (apex) tb_tri(&b, RV(k, j), RV(k, j + 1), top);
+        else tb_tri(&b, top, RV(k, j), RV(k, j + 1));
     }
 #undef RV
     return tb_finish(&b, out);

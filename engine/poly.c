@@ -79,10 +79,8 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
         return fct_error_set(FCT_ERR_INVALID, "polygonize: half-edges built from another mesh");
     if (m->n_triangles == 0) return fct_error_set(FCT_ERR_EMPTY, "polygonize: mesh has no faces");
     fct_poly_opts o;
-    if (opts)
-        o = *opts;
-    else
-        fct_poly_opts_default(&o);
+    if (opts) o = *opts;
+    else fct_poly_opts_default(&o);
     if ((rc = check_opts(&o))) return rc;
 
     p = calloc(1, sizeof *p);

@@ -24,7 +24,7 @@
 
 #include <string.h>
 
-#define BIT(set, h) (((set)[(h) >> 6] >> ((h) & 63)) & 1u)
+#define BIT(set, h) (((set)[(h) >> 6] >> ((h)&63)) & 1u)
 
 int fcti_walk_begin(fct_polygonization *p, fcti_walk *w)
 {

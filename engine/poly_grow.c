@@ -21,11 +21,11 @@
  * the same bits as halving every term, and the normal, centroid and mean
  * direction derived from them are ratios that do not see the factor. */
 typedef struct grow_acc {
-    double va[3];  /* sum of 2 x triangle vector areas (c) */
-    double cn[3];  /* 2 x area-weighted sum of the compared normals (mean rule) */
-    double area;   /* sum of 2 x triangle areas (|c|) */
-    double ac[3];  /* 2 x area-weighted sum of triangle centroids (x 3) */
-    double vol;    /* 6 x the divergence-theorem volume of the region's triangles */
+    double va[3]; /* sum of 2 x triangle vector areas (c) */
+    double cn[3]; /* 2 x area-weighted sum of the compared normals (mean rule) */
+    double area;  /* sum of 2 x triangle areas (|c|) */
+    double ac[3]; /* 2 x area-weighted sum of triangle centroids (x 3) */
+    double vol;   /* 6 x the divergence-theorem volume of the region's triangles */
     uint32_t n;
 } grow_acc;
 
@@ -36,9 +36,9 @@ static int reserve_regions(fct_polygonization *p, uint32_t *cap, uint32_t need)
     if (nc < need) nc = need;
     if (nc > p->n_triangles) nc = p->n_triangles;
     void *a;
-#define GROW(field, per)                                                                       \
-    a = realloc(p->field, (nc + 1) * (per) * sizeof *p->field);                                \
-    if (!a) return fct_error_set(FCT_ERR_NOMEM, "out of memory growing regions");            \
+#define GROW(field, per)                                                                           \
+    a = realloc(p->field, (nc + 1) * (per) * sizeof *p->field);                                    \
+    if (!a) return fct_error_set(FCT_ERR_NOMEM, "out of memory growing regions");                  \
     p->field = a;
     GROW(region_tri_offsets, 1)
     GROW(region_base, 1)
@@ -200,9 +200,9 @@ typedef struct grow_state {
  * It is long on purpose: it is the polygonization's hot loop (every
  * triangle is queued, tested and summed here), kept in one body so the
  * queue, the region's state and the angle test stay in registers. */
-static inline __attribute__((always_inline)) int
-grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr, double dmax,
-     grow_state *st)
+static inline __attribute__((always_inline)) int grow(fct_polygonization *p, const double *cmp,
+                                                      const int inline_sums, double thr,
+                                                      double dmax, grow_state *st)
 {
     const fct_mesh *m = p->mesh;
     const uint32_t *twins = fct_halfedge_twins(p->he);
@@ -223,19 +223,19 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
         rc = FCT_ERR_NOMEM;
         goto done;
     }
-#define MARK(h)                                                                                \
-    do {                                                                                       \
-        if (n_border == cap_marks) {                                                           \
-            uint32_t *a_ = fct_realloc_array(marks, 2 * cap_marks, sizeof *marks);            \
-            if (!a_) {                                                                         \
-                rc = FCT_ERR_NOMEM;                                                            \
-                goto done;                                                                     \
-            }                                                                                  \
-            marks = a_;                                                                        \
-            cap_marks *= 2;                                                                    \
-        }                                                                                      \
-        border[(h) >> 6] |= (uint64_t)1 << ((h) & 63);                                         \
-        marks[n_border++] = (h);                                                               \
+#define MARK(h)                                                                                    \
+    do {                                                                                           \
+        if (n_border == cap_marks) {                                                               \
+            uint32_t *a_ = fct_realloc_array(marks, 2 * cap_marks, sizeof *marks);                 \
+            if (!a_) {                                                                             \
+                rc = FCT_ERR_NOMEM;                                                                \
+                goto done;                                                                         \
+            }                                                                                      \
+            marks = a_;                                                                            \
+            cap_marks *= 2;                                                                        \
+        }                                                                                          \
+        border[(h) >> 6] |= (uint64_t)1 << ((h)&63);                                               \
+        marks[n_border++] = (h);                                                                   \
     } while (0)
     size_t n_skipped = 0; /* degenerate seeds left for the second pass */
     for (int pass = 0; pass < 2 && (pass == 0 || n_skipped); pass++)
@@ -299,8 +299,9 @@ grow(fct_polygonization *p, const double *cmp, const int inline_sums, double thr
                             double d;
                             if (inline_sums && mean_rule) {
                                 double l = fcti_norm3(g.cn);
-                                d = l > 0 ? (nu[0] * g.cn[0] + nu[1] * g.cn[1] + nu[2] * g.cn[2]) / l
-                                          : 0.0;
+                                d = l > 0
+                                        ? (nu[0] * g.cn[0] + nu[1] * g.cn[1] + nu[2] * g.cn[2]) / l
+                                        : 0.0;
                             } else {
                                 d = nu[0] * nb[0] + nu[1] * nb[1] + nu[2] * nb[2];
                             }
@@ -456,10 +457,8 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
         free(st.walk.seen);
         return rc;
     }
-    if (o->rule == FCT_GROW_MEAN || dmax > 0)
-        rc = grow(p, cmp, 1, thr, dmax, &st);
-    else
-        rc = grow(p, cmp, 0, thr, 0.0, &st);
+    if (o->rule == FCT_GROW_MEAN || dmax > 0) rc = grow(p, cmp, 1, thr, dmax, &st);
+    else rc = grow(p, cmp, 0, thr, 0.0, &st);
     if (rc) {
         free(st.walk.seen);
         return rc;
@@ -481,8 +480,8 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     /* Shrink to the final count (never fails in practice; keep the old
      * block if it does). */
     void *a;
-#define SHRINK(field, per)                                                                     \
-    a = realloc(p->field, ((size_t)nr + 1) * (per) * sizeof *p->field);                       \
+#define SHRINK(field, per)                                                                         \
+    a = realloc(p->field, ((size_t)nr + 1) * (per) * sizeof *p->field);                            \
     if (a) p->field = a;
     SHRINK(region_tri_offsets, 1)
     SHRINK(region_base, 1)

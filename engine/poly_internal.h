@@ -21,8 +21,8 @@ struct fct_polygonization {
     const fct_halfedge *he;
     fct_poly_opts opts;
     uint32_t n_triangles;
-    int input_closed;      /* every half-edge has a twin */
-    double dist_abs;       /* distance bound used by growth (0 = none) */
+    int input_closed; /* every half-edge has a twin */
+    double dist_abs;  /* distance bound used by growth (0 = none) */
     uint32_t n_regions;
     uint32_t n_loops;
     uint32_t polygon_space; /* P_s */
@@ -101,8 +101,8 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp);
  * half-edges `marks` (BFS order, regions complete and in order), end
  * closes the arrays once p->n_regions is final. */
 typedef struct fcti_walk {
-    uint64_t *seen;   /* bit per half-edge: already in a loop */
-    size_t pos, nl;   /* loop vertices and loops so far */
+    uint64_t *seen; /* bit per half-edge: already in a loop */
+    size_t pos, nl; /* loop vertices and loops so far */
     size_t cap_verts, cap_loops;
     uint32_t next_region; /* regions before it have their region_loops entry */
 } fcti_walk;
@@ -125,7 +125,8 @@ int fcti_place_vertices(fct_polygonization *p);
  * wanting their mean reads them once.  Inline because placement calls it
  * once per loop, most loops being one triangle's: out of line, the call
  * and the per-point test of `sum` would cost more than the loop. */
-static inline void fcti_loop_vector_area(double va[3], double *sum, const double *pos, const uint32_t *ids, uint32_t n, const double origin[3])
+static inline void fcti_loop_vector_area(double va[3], double *sum, const double *pos,
+                                         const uint32_t *ids, uint32_t n, const double origin[3])
 {
     va[0] = va[1] = va[2] = 0.0;
     if (n < 3) {

@@ -65,7 +65,8 @@ static int64_t drop_folded_pairs(uint32_t *idx, uint8_t *col, const uint32_t *re
         uint32_t mid = c < lo ? lo : c > hi ? hi : c;
         lo = c < lo ? c : lo;
         hi = c > hi ? c : hi;
-        uint64_t h = ((uint64_t)lo * 0x9E3779B97F4A7C15ull) ^ ((uint64_t)mid * 0xC2B2AE3D27D4EB4Full) ^
+        uint64_t h = ((uint64_t)lo * 0x9E3779B97F4A7C15ull) ^
+                     ((uint64_t)mid * 0xC2B2AE3D27D4EB4Full) ^
                      ((uint64_t)hi * 0x165667B19E3779F9ull);
         h ^= h >> 29;
         for (size_t k = (size_t)h & (cap - 1);; k = (k + 1) & (cap - 1)) {
@@ -81,8 +82,8 @@ static int64_t drop_folded_pairs(uint32_t *idx, uint8_t *col, const uint32_t *re
                            (q[0] == hi || q[1] == hi || q[2] == hi);
             if (!same_set) continue;
             /* Opposite orientation: (a,b,c) is (q1,q0,..) rotated. */
-            int opposite = (q[0] == b && q[1] == a) || (q[1] == b && q[2] == a) ||
-                           (q[2] == b && q[0] == a);
+            int opposite =
+                (q[0] == b && q[1] == a) || (q[1] == b && q[2] == a) || (q[2] == b && q[0] == a);
             if (opposite && !drop[u] && region_of[u] != region_of[t]) {
                 drop[u] = drop[t] = 1;
                 slot[k] = FCT_NONE - 1; /* tombstone: keeps later probes going */
@@ -120,7 +121,7 @@ typedef struct edge_set {
     uint32_t *head, *deg;   /* per vertex: first node (UINT32_MAX: none), edges */
     uint32_t *other, *next; /* per node: the other end, next node of the chain */
     size_t n, cap;
-    int nomem;              /* a node could not be added (the caller fails) */
+    int nomem; /* a node could not be added (the caller fails) */
 } edge_set;
 
 static uint64_t edge_key(uint32_t a, uint32_t b)
@@ -260,8 +261,8 @@ static int faces_along(const double *pos, uint32_t a, uint32_t b, uint32_t c, co
  * for their 3 n edge uses.  One pass; *n_flips says whether it did
  * anything.  Returns the number of edges still repeated. */
 static size_t flip_pass(uint32_t *idx, const uint32_t *region_of, const uint32_t *cand, size_t n,
-                        const fct_polygonization *p, edge_set *es, const edge_set *rep,
-                        edge_use *e, int strict, size_t *n_flips)
+                        const fct_polygonization *p, edge_set *es, const edge_set *rep, edge_use *e,
+                        int strict, size_t *n_flips)
 {
     size_t ne = 0, left = 0;
     *n_flips = 0;
@@ -388,10 +389,10 @@ static void note_repeated(void *ctx, uint32_t a, uint32_t b)
 
 /* The faces fct_poly_to_mesh builds, with the scratch of one region. */
 typedef struct out_faces {
-    double *pts;    /* 2 (max ring + 1): the region's loop points in its plane */
-    uint32_t *buf;  /* 3 max ring + 3: one region's ring or triangles */
-    uint32_t *loff; /* max loops + 1: loop offsets into pts */
-    uint32_t *idx;  /* the faces' output vertex ids */
+    double *pts;         /* 2 (max ring + 1): the region's loop points in its plane */
+    uint32_t *buf;       /* 3 max ring + 3: one region's ring or triangles */
+    uint32_t *loff;      /* max loops + 1: loop offsets into pts */
+    uint32_t *idx;       /* the faces' output vertex ids */
     uint32_t *sizes;     /* per face (n-gon modes), else NULL */
     uint8_t *col;        /* 4 per face, or NULL */
     uint32_t *region_of; /* per face (triangulate mode), else NULL */
@@ -514,8 +515,7 @@ static int loop_edges(edge_set *es, const fct_polygonization *p, size_t n_faces)
 /* Triangulate mode: flip the diagonals that repeat an edge of the mesh
  * where a neighbour allows, then drop folded pairs (a folded pair repeats
  * its diagonal too, so only then). */
-static int fix_repeats(out_faces *o, const fct_polygonization *p, edge_set *es,
-                       const avoid_ctx *ac)
+static int fix_repeats(out_faces *o, const fct_polygonization *p, edge_set *es, const avoid_ctx *ac)
 {
     int64_t left = flip_repeated_diagonals(o->idx, o->region_of, o->f, p, es, ac->rep, ac->n_rep);
     if (left < 0 || es->nomem) return left < 0 ? (int)left : FCT_ERR_NOMEM;

@@ -88,10 +88,8 @@ static void gather(const fct_polygonization *p, uint32_t *last, uint32_t *inc_of
             uint32_t v = p->loop_verts[i];
             if (last[v] == r) continue;
             last[v] = r;
-            if (inc)
-                inc[inc_off[v]++] = r;
-            else
-                inc_off[v + 1]++;
+            if (inc) inc[inc_off[v]++] = r;
+            else inc_off[v + 1]++;
         }
     }
 }

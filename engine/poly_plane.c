@@ -155,8 +155,9 @@ static int fast_normal(const double C[9], const double n0[3], double x[3], doubl
     if (!(tr > 0) || !isfinite(tr) || !(n0[0] != 0 || n0[1] != 0 || n0[2] != 0)) return 0;
     double s = 1.0 / tr;
     double a = C[0] * s, b = C[1] * s, c = C[2] * s, d = C[4] * s, e = C[5] * s, f = C[8] * s;
-#define QF(p, q)                                                                                \
-    ((p)[0] * (a * (q)[0] + b * (q)[1] + c * (q)[2]) + (p)[1] * (b * (q)[0] + d * (q)[1] + e * (q)[2]) + \
+#define QF(p, q)                                                                                   \
+    ((p)[0] * (a * (q)[0] + b * (q)[1] + c * (q)[2]) +                                             \
+     (p)[1] * (b * (q)[0] + d * (q)[1] + e * (q)[2]) +                                             \
      (p)[2] * (c * (q)[0] + e * (q)[1] + f * (q)[2]))
     x[0] = n0[0], x[1] = n0[1], x[2] = n0[2];
     int conv = 0;
@@ -201,8 +202,8 @@ static int fast_normal(const double C[9], const double n0[3], double x[3], doubl
  * the covariance's two nonzero eigenvalues have product |cross|^2 / 3 and
  * sum T (the squared distances to c), so lambda1 / lambda2 >= D / T^2 and
  * the test below keeps this path far from the general path's 1e-9 cut. */
-static int three_point_normal(const double *a, const double *b, const double *e,
-                              const double c[3], double x[3])
+static int three_point_normal(const double *a, const double *b, const double *e, const double c[3],
+                              double x[3])
 {
     double T = 0.0;
     for (int k = 0; k < 3; k++) {
@@ -285,7 +286,8 @@ static void fit_one(fct_polygonization *p, uint32_t r)
         c[0] = s[0] / n, c[1] = s[1] / n, c[2] = s[2] / n;
         covariance_normal(p, r, c, mn, nr);
     }
-    if (nr[0] * mn[0] + nr[1] * mn[1] + nr[2] * mn[2] < 0) nr[0] = -nr[0], nr[1] = -nr[1], nr[2] = -nr[2];
+    if (nr[0] * mn[0] + nr[1] * mn[1] + nr[2] * mn[2] < 0)
+        nr[0] = -nr[0], nr[1] = -nr[1], nr[2] = -nr[2];
     double *pl = p->plane + 4 * (size_t)r;
     pl[0] = nr[0], pl[1] = nr[1], pl[2] = nr[2];
     pl[3] = -(nr[0] * c[0] + nr[1] * c[1] + nr[2] * c[2]);
@@ -321,8 +323,7 @@ static void outer_first(fct_polygonization *p, uint32_t r, uint32_t *scratch)
     }
     memcpy(p->loop_verts + base, scratch, k * sizeof(uint32_t));
     /* Offsets: loops l0 .. best-1 shift right by len_best; best becomes l0. */
-    for (uint32_t l = best; l > l0; l--)
-        p->loop_offsets[l] = p->loop_offsets[l - 1] + len_best;
+    for (uint32_t l = best; l > l0; l--) p->loop_offsets[l] = p->loop_offsets[l - 1] + len_best;
     p->loop_offsets[l0] = base;
 }
 

@@ -83,8 +83,8 @@ static void measures(fct_poly_report *rep, const fct_polygonization *p)
     }
     double fb = o->float_bytes, ib = o->int_bytes;
     double den = (double)rep->v_in * 3 * fb + (double)p->n_triangles * 3 * ib;
-    rep->compression = den > 0 ? ((double)p->n_vout * 3 * fb + (double)p->polygon_space * ib) / den
-                               : NAN;
+    rep->compression =
+        den > 0 ? ((double)p->n_vout * 3 * fb + (double)p->polygon_space * ib) / den : NAN;
 }
 
 /* Largest and mean distance of the loop vertices from their region's plane. */
@@ -142,7 +142,8 @@ int fct_poly_report_get(fct_poly_report *rep, const fct_polygonization *p)
     rep->n_loops = p->n_loops;
     rep->n_regions = p->n_regions;
     uint32_t npoly = 0;
-    for (uint32_t r = 0; r < p->n_regions; r++) npoly += p->region_loops[r + 1] > p->region_loops[r];
+    for (uint32_t r = 0; r < p->n_regions; r++)
+        npoly += p->region_loops[r + 1] > p->region_loops[r];
     rep->n_polygons = npoly;
     rep->n_closed_regions = p->n_regions - npoly;
     rep->n_holes = p->n_loops - npoly;

@@ -156,12 +156,12 @@ typedef struct fct_db_model {
     uint32_t n_vertices, n_faces, n_triangles;
     double area, volume; /* input surface area; volume NAN when not closed */
     double bbox_lo[3], bbox_hi[3];
-    double added;        /* Unix time it was (re)indexed */
+    double added; /* Unix time it was (re)indexed */
 } fct_db_model;
 
 /* One polygonization of a model: the report and its area-sorted polygons. */
 typedef struct fct_db_level {
-    fct_poly_report report;          /* report.eps is the threshold */
+    fct_poly_report report; /* report.eps is the threshold */
     uint32_t n_polygons;
     const fct_sig_polygon *polygons; /* n_polygons, decreasing area */
 } fct_db_level;
@@ -303,9 +303,9 @@ typedef struct fct_db_vectors {
     fct_desc_kind kind;
     uint32_t version, dim;
     size_t n;
-    float *data;        /* n * dim */
-    int64_t *ids;       /* n model ids */
-    uint32_t *labels;   /* n class indices into label_names; FCT_NONE unlabelled */
+    float *data;      /* n * dim */
+    int64_t *ids;     /* n model ids */
+    uint32_t *labels; /* n class indices into label_names; FCT_NONE unlabelled */
     uint32_t n_labels;
     char **label_names; /* n_labels, sorted by strcmp */
     int64_t generation; /* of the snapshot the vectors were read from */
@@ -372,7 +372,8 @@ typedef struct fct_db_index fct_db_index;
  * cannot be loaded or build the forest, FCT_ERR_NOMEM.  Cost: O(n * dim)
  * to load; a rebuild builds the forest, O(n log n * trees).
  */
-int fct_db_index_open(fct_db_index **out, char *notice, size_t notice_cap, fct_db *db, fct_desc_kind kind, const fct_db_index_opts *opts);
+int fct_db_index_open(fct_db_index **out, char *notice, size_t notice_cap, fct_db *db,
+                      fct_desc_kind kind, const fct_db_index_opts *opts);
 
 /* Release an index.  ix may be NULL. */
 void fct_db_index_free(fct_db_index *ix);
@@ -408,7 +409,8 @@ typedef struct fct_db_hit {
  * scan (rows far from the query stop early), about O(checks * dim) for
  * the forest.
  */
-int fct_db_index_search(fct_db_hit *hits, fct_db_method *used, const fct_db_index *ix, const float *q, uint32_t k, int exact);
+int fct_db_index_search(fct_db_hit *hits, fct_db_method *used, const fct_db_index *ix,
+                        const float *q, uint32_t k, int exact);
 
 typedef enum fct_db_file_state {
     FCT_DB_FILE_MISSING = 0, /* no file: the next kd-tree search builds one */
@@ -433,7 +435,8 @@ typedef enum fct_db_file_state {
  * reads a current file once, a stale one's trailer only (its payload is
  * never used, so it is not checksummed).
  */
-int fct_db_index_file_state(fct_db_file_state *state, char *why, size_t cap, fct_db *db, fct_desc_kind kind);
+int fct_db_index_file_state(fct_db_file_state *state, char *why, size_t cap, fct_db *db,
+                            fct_desc_kind kind);
 
 /* The path of the index file of `kind` for the database at db_path into buf
  * (cap bytes, not NULL).  Returns 0; FCT_ERR_INVALID for an unknown kind or

@@ -75,19 +75,19 @@ typedef enum fct_desc_kind {
 /* Parameters that shape a descriptor; stored with every vector so a query
  * can use the same ones and a change is detected. */
 typedef struct fct_desc_params {
-    uint32_t n_eps;                /* polygonizations the descriptor expects */
-    double eps[FCT_DESC_MAX_EPS];  /* their thresholds, in this order */
-    uint32_t d2_samples;           /* D2: point pairs */
-    uint32_t d2_bins;              /* D2: histogram bins */
-    uint64_t seed;                 /* D2: sampler seed (fixed: deterministic vectors) */
-    double d2_weight;              /* combo: weight of the D2 block against the poly blocks */
-    uint32_t smooth;               /* poly: normal-filter rounds before growth; with rule,
-                                      smooth and taubin 0 the vectors use in->poly, otherwise
-                                      the descriptor polygonizes in->mesh itself at each eps */
-    uint32_t rule;                 /* poly: growth rule of its own polygonizations
-                                      (fct_grow_rule: 0 base face, 1 mean normal) */
-    uint32_t taubin;               /* poly: rounds of Taubin smoothing of a copy of the
-                                      mesh that its own polygonizations grow on (0: none) */
+    uint32_t n_eps;               /* polygonizations the descriptor expects */
+    double eps[FCT_DESC_MAX_EPS]; /* their thresholds, in this order */
+    uint32_t d2_samples;          /* D2: point pairs */
+    uint32_t d2_bins;             /* D2: histogram bins */
+    uint64_t seed;                /* D2: sampler seed (fixed: deterministic vectors) */
+    double d2_weight;             /* combo: weight of the D2 block against the poly blocks */
+    uint32_t smooth;              /* poly: normal-filter rounds before growth; with rule,
+                                     smooth and taubin 0 the vectors use in->poly, otherwise
+                                     the descriptor polygonizes in->mesh itself at each eps */
+    uint32_t rule;                /* poly: growth rule of its own polygonizations
+                                     (fct_grow_rule: 0 base face, 1 mean normal) */
+    uint32_t taubin;              /* poly: rounds of Taubin smoothing of a copy of the
+                                     mesh that its own polygonizations grow on (0: none) */
 } fct_desc_params;
 
 /*
@@ -190,22 +190,22 @@ float fct_desc_distance(fct_desc_kind k, const float *a, const float *b, uint32_
 /* ------------------------------------------------------------------------ */
 
 typedef struct fct_eval_scores {
-    double nn;   /* nearest neighbour: top match in the query's class */
-    double ft;   /* first tier: hits in the top |C|-1, over |C|-1 */
-    double st;   /* second tier: hits in the top 2(|C|-1), over |C|-1 */
-    double em;   /* E-measure over the top min(32, n - 1) (psbTable) */
-    double dcg;  /* discounted cumulative gain, normalised by the ideal */
-    double map;  /* mean average precision */
+    double nn;  /* nearest neighbour: top match in the query's class */
+    double ft;  /* first tier: hits in the top |C|-1, over |C|-1 */
+    double st;  /* second tier: hits in the top 2(|C|-1), over |C|-1 */
+    double em;  /* E-measure over the top min(32, n - 1) (psbTable) */
+    double dcg; /* discounted cumulative gain, normalised by the ideal */
+    double map; /* mean average precision */
 } fct_eval_scores;
 
 typedef struct fct_eval {
     uint32_t n_models;
     uint32_t n_classes;
-    fct_eval_scores micro;        /* mean over queries (models of classes of two or more) */
-    fct_eval_scores macro;        /* mean over classes of two or more of the per-class means */
-    fct_eval_scores *per_class;   /* n_classes entries; all NaN for a class of one model */
-    uint32_t *class_size;         /* n_classes entries */
-    uint32_t *nearest;            /* n_models: index of each query's top match */
+    fct_eval_scores micro;      /* mean over queries (models of classes of two or more) */
+    fct_eval_scores macro;      /* mean over classes of two or more of the per-class means */
+    fct_eval_scores *per_class; /* n_classes entries; all NaN for a class of one model */
+    uint32_t *class_size;       /* n_classes entries */
+    uint32_t *nearest;          /* n_models: index of each query's top match */
 } fct_eval;
 
 /*

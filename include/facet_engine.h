@@ -50,14 +50,14 @@ extern "C" {
  */
 typedef struct fct_mesh {
     uint32_t n_vertices;
-    uint32_t n_faces;     /* input faces (polygons) */
-    uint32_t n_triangles; /* triangles after splitting polygons */
-    double *positions;    /* 3 * n_vertices: x, y, z */
-    uint32_t *triangles;  /* 3 * n_triangles vertex indices, counter-clockwise */
-    uint32_t *tri_face;   /* n_triangles, or NULL (identity) */
-    uint32_t *face_offsets; /* n_faces + 1, or NULL (all triangles) */
-    uint32_t *face_indices; /* face_offsets[n_faces], or NULL */
-    uint8_t *face_colors;   /* 4 * n_faces RGBA, or NULL */
+    uint32_t n_faces;         /* input faces (polygons) */
+    uint32_t n_triangles;     /* triangles after splitting polygons */
+    double *positions;        /* 3 * n_vertices: x, y, z */
+    uint32_t *triangles;      /* 3 * n_triangles vertex indices, counter-clockwise */
+    uint32_t *tri_face;       /* n_triangles, or NULL (identity) */
+    uint32_t *face_offsets;   /* n_faces + 1, or NULL (all triangles) */
+    uint32_t *face_indices;   /* face_offsets[n_faces], or NULL */
+    uint8_t *face_colors;     /* 4 * n_faces RGBA, or NULL */
     uint32_t n_dropped_faces; /* input faces with < 3 distinct vertices, not triangulated */
 } fct_mesh;
 
@@ -261,7 +261,8 @@ int fct_mesh_write(const char *path, const fct_mesh *m, const fct_mesh_write_opt
  * m, opts, returns: as for fct_mesh_write (opts' format FCT_FMT_AUTO is
  * taken from name).
  */
-int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m, const fct_mesh_write_opts *opts);
+int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m,
+                        const fct_mesh_write_opts *opts);
 
 /* ------------------------------------------------------------------------ */
 /* Half-edge mesh (DCEL) and checks                                          */
@@ -306,7 +307,10 @@ const uint32_t *fct_halfedge_twins(const fct_halfedge *he);
 const fct_mesh *fct_halfedge_mesh(const fct_halfedge *he);
 
 /* The origin vertex of half-edge h of m (not NULL). */
-static inline uint32_t fct_halfedge_origin(const fct_mesh *m, uint32_t h) { return m->triangles[h]; }
+static inline uint32_t fct_halfedge_origin(const fct_mesh *m, uint32_t h)
+{
+    return m->triangles[h];
+}
 
 /* What lies across a half-edge.  Only FCT_HALFEDGE_PAIRED half-edges have a twin. */
 enum fct_halfedge_kind {
@@ -340,28 +344,29 @@ void fct_halfedge_counts_get(fct_halfedge_counts *c, const fct_halfedge *he);
  * he            not NULL.
  * Returns the number of groups.
  */
-uint32_t fct_halfedge_cut_edges(const uint32_t **offsets, const uint32_t **hes, const fct_halfedge *he);
+uint32_t fct_halfedge_cut_edges(const uint32_t **offsets, const uint32_t **hes,
+                                const fct_halfedge *he);
 
 typedef struct fct_mesh_check_report {
     uint32_t vertices, faces, triangles;
-    uint32_t edges;              /* undirected edges */
-    uint32_t border_edges;       /* edges with one incident triangle */
-    uint32_t border_loops;       /* boundary cycles holding a border edge (per fan where
-                                    loops touch at a vertex; docs/halfedge.md) */
-    uint32_t nonmanifold_edges;  /* edges with more than two incident triangles */
+    uint32_t edges;                /* undirected edges */
+    uint32_t border_edges;         /* edges with one incident triangle */
+    uint32_t border_loops;         /* boundary cycles holding a border edge (per fan where
+                                      loops touch at a vertex; docs/halfedge.md) */
+    uint32_t nonmanifold_edges;    /* edges with more than two incident triangles */
     uint32_t nonmanifold_vertices; /* vertices whose incident triangles form > 1 fan
                                       through edges with two triangles */
-    uint32_t degenerate_faces;   /* triangles of (relatively) zero area, plus input faces
-                                    dropped for repeating a vertex (n_dropped_faces) */
-    uint32_t duplicate_faces;    /* triangles with the same vertex set as an earlier one */
+    uint32_t degenerate_faces;     /* triangles of (relatively) zero area, plus input faces
+                                      dropped for repeating a vertex (n_dropped_faces) */
+    uint32_t duplicate_faces;      /* triangles with the same vertex set as an earlier one */
     uint32_t unused_vertices;
-    uint32_t misoriented_edges;  /* manifold edges whose two triangles traverse it the same way */
-    uint32_t components;         /* triangles connected through shared edges (any) */
-    int closed;                  /* no border, no non-manifold edge */
-    int orientable;              /* consistent orientation exists for every component */
-    int64_t euler;               /* V - E + F over used vertices */
-    int genus;                   /* (2C - euler) / 2 when closed and orientable, else -1
-                                    (summed over the components) */
+    uint32_t misoriented_edges; /* manifold edges whose two triangles traverse it the same way */
+    uint32_t components;        /* triangles connected through shared edges (any) */
+    int closed;                 /* no border, no non-manifold edge */
+    int orientable;             /* consistent orientation exists for every component */
+    int64_t euler;              /* V - E + F over used vertices */
+    int genus;                  /* (2C - euler) / 2 when closed and orientable, else -1
+                                   (summed over the components) */
     double bbox_lo[3], bbox_hi[3];
     double area;
     double volume; /* signed, when closed with no misoriented edge; NAN otherwise */
@@ -406,15 +411,15 @@ typedef enum fct_place_rule {
 } fct_place_rule;
 
 typedef struct fct_poly_opts {
-    double eps;           /* merge when cos(angle) >= eps; 1.0 = exactly coplanar (few ulps) */
+    double eps; /* merge when cos(angle) >= eps; 1.0 = exactly coplanar (few ulps) */
     fct_grow_rule rule;
-    double dist;          /* > 0: every region vertex within dist of the region's plane */
-    int dist_relative;    /* dist is a fraction of the bounding-box diagonal */
+    double dist;       /* > 0: every region vertex within dist of the region's plane */
+    int dist_relative; /* dist is a fraction of the bounding-box diagonal */
     fct_place_rule place;
-    double lsq_weight;    /* FCT_PLACE_LSQ: weight of the pull toward the average */
-    int smooth_normals;   /* iterations of normal filtering before growth (0 = paper) */
-    int float_bytes;      /* eq. 2 sizes: bytes per coordinate (4) */
-    int int_bytes;        /* bytes per index (2) */
+    double lsq_weight;  /* FCT_PLACE_LSQ: weight of the pull toward the average */
+    int smooth_normals; /* iterations of normal filtering before growth (0 = paper) */
+    int float_bytes;    /* eq. 2 sizes: bytes per coordinate (4) */
+    int int_bytes;      /* bytes per index (2) */
 } fct_poly_opts;
 
 /*
@@ -463,26 +468,26 @@ void fct_poly_free(fct_polygonization *p);
 typedef struct fct_poly_view {
     uint32_t n_regions;
     uint32_t n_loops;
-    uint32_t polygon_space;        /* P_s: loop_offsets[n_loops] */
-    uint32_t n_vertices;           /* output vertices (#v) */
-    uint32_t n_triangles;          /* input triangles */
-    const uint32_t *tri_region;    /* n_triangles: region of each input triangle */
-    const uint32_t *region_base;   /* n_regions: base (first) triangle of each region */
-    const uint32_t *region_size;   /* n_regions: triangles in each region */
-    const uint32_t *region_loops;  /* n_regions + 1 offsets into loops */
-    const uint32_t *loop_offsets;  /* n_loops + 1 offsets into loop_verts */
-    const uint32_t *loop_verts;    /* polygon_space output vertex ids */
-    const double *vertices;        /* 3 * n_vertices final positions */
-    const uint32_t *vertex_source; /* n_vertices: input vertex of each output vertex */
-    const double *plane;           /* 4 * n_regions: unit n and d with n.x + d = 0 */
-    const double *area;            /* n_regions: area of the region's input triangles */
-    const double *normal;          /* 3 * n_regions: unit area-weighted mean normal */
-    const double *centroid;        /* 3 * n_regions: area-weighted centroid */
+    uint32_t polygon_space;             /* P_s: loop_offsets[n_loops] */
+    uint32_t n_vertices;                /* output vertices (#v) */
+    uint32_t n_triangles;               /* input triangles */
+    const uint32_t *tri_region;         /* n_triangles: region of each input triangle */
+    const uint32_t *region_base;        /* n_regions: base (first) triangle of each region */
+    const uint32_t *region_size;        /* n_regions: triangles in each region */
+    const uint32_t *region_loops;       /* n_regions + 1 offsets into loops */
+    const uint32_t *loop_offsets;       /* n_loops + 1 offsets into loop_verts */
+    const uint32_t *loop_verts;         /* polygon_space output vertex ids */
+    const double *vertices;             /* 3 * n_vertices final positions */
+    const uint32_t *vertex_source;      /* n_vertices: input vertex of each output vertex */
+    const double *plane;                /* 4 * n_regions: unit n and d with n.x + d = 0 */
+    const double *area;                 /* n_regions: area of the region's input triangles */
+    const double *normal;               /* 3 * n_regions: unit area-weighted mean normal */
+    const double *centroid;             /* 3 * n_regions: area-weighted centroid */
     const uint32_t *region_tri_offsets; /* n_regions + 1 offsets into region_tris */
-    const uint32_t *region_tris;   /* n_triangles: triangles grouped by region, BFS order */
-    const double *poly_area;       /* n_regions: area of the output polygon (|vector area|,
-                                      holes subtracted, final vertices; 0 without loops) */
-    const double *poly_vecarea;    /* 3 * n_regions: vector area of the output polygon */
+    const uint32_t *region_tris;        /* n_triangles: triangles grouped by region, BFS order */
+    const double *poly_area;            /* n_regions: area of the output polygon (|vector area|,
+                                           holes subtracted, final vertices; 0 without loops) */
+    const double *poly_vecarea;         /* 3 * n_regions: vector area of the output polygon */
 } fct_poly_view;
 
 /* Fill *v (not NULL) with borrowed pointers into p (not NULL).  Cost:
@@ -491,22 +496,22 @@ void fct_poly_view_get(fct_poly_view *v, const fct_polygonization *p);
 
 typedef struct fct_poly_report {
     double eps;
-    uint32_t v_in, f_in;                  /* input vertices (used) and triangles */
+    uint32_t v_in, f_in; /* input vertices (used) and triangles */
     uint32_t v_out, n_polygons, polygon_space;
     uint32_t n_loops, n_holes;
-    double area_in, area_out, dA_pct;     /* dA_pct signed: 100 (out - in) / in */
-    double volume_in, volume_out, dV_pct; /* volumes NAN when the input is not closed */
-    double compression;                   /* eq. 2 with opts' float/int sizes */
+    double area_in, area_out, dA_pct;       /* dA_pct signed: 100 (out - in) / in */
+    double volume_in, volume_out, dV_pct;   /* volumes NAN when the input is not closed */
+    double compression;                     /* eq. 2 with opts' float/int sizes */
     double plane_dist_max, plane_dist_mean; /* output vertices from their polygons' planes */
     uint32_t region_min, region_max, region_median; /* triangles per region */
     double region_mean;
     double t_grow, t_boundary, t_fit, t_place; /* seconds per phase */
-    uint32_t n_regions;        /* regions; n_polygons counts those with a loop */
+    uint32_t n_regions;                        /* regions; n_polygons counts those with a loop */
     uint32_t n_closed_regions; /* regions with no boundary (closed flat pieces): no polygon */
     int input_closed;          /* every input half-edge has a twin */
     double lsq_weight;         /* opts used */
     int rule, place, smooth_normals;
-    double dist;               /* absolute distance bound used (0 = none) */
+    double dist; /* absolute distance bound used (0 = none) */
     /* The paper walks one loop per polygon from its anchor edge; counting
      * only each polygon's outer loop gives its P_s and #v more closely: */
     uint32_t polygon_space_outer; /* sum of outer-loop sizes */

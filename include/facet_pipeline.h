@@ -27,16 +27,16 @@ extern "C" {
  * and emptied by fct_pipeline_release; every pointer belongs to it. */
 typedef struct fct_pipeline_model {
     fct_mesh *mesh;
-    fct_halfedge *he;                          /* NULL once no kind needs it */
-    uint32_t n_levels;                         /* = params->n_eps */
+    fct_halfedge *he;                           /* NULL once no kind needs it */
+    uint32_t n_levels;                          /* = params->n_eps */
     fct_polygonization *poly[FCT_DESC_MAX_EPS]; /* NULL unless kept (keep_poly) */
-    fct_sig_polygon *sig[FCT_DESC_MAX_EPS];    /* area-sorted polygons per level */
-    fct_db_level levels[FCT_DESC_MAX_EPS];     /* report + signature, ready for fct_db_put */
+    fct_sig_polygon *sig[FCT_DESC_MAX_EPS];     /* area-sorted polygons per level */
+    fct_db_level levels[FCT_DESC_MAX_EPS];      /* report + signature, ready for fct_db_put */
     uint32_t n_vectors;
     fct_db_vector vectors[FCT_PIPELINE_MAX_KINDS]; /* one per computed kind */
-    float *vector_data;                        /* backing store of vectors[] */
+    float *vector_data;                            /* backing store of vectors[] */
     double area, volume, bbox_lo[3], bbox_hi[3];
-    double t_read, t_poly, t_desc;             /* seconds */
+    double t_read, t_poly, t_desc; /* seconds */
 } fct_pipeline_model;
 
 /*

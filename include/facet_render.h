@@ -122,7 +122,8 @@ void fct_image_text_size(int *w, int *h, const char *text, int scale);
  * (x, y) in colour rgb (3 bytes), clipped to the image (any int x, y and
  * scale; positions are computed without overflow).  Characters outside
  * printable ASCII are drawn as '?'. */
-void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int scale, const uint8_t rgb[3]);
+void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int scale,
+                         const uint8_t rgb[3]);
 
 /* ------------------------------------------------------------------------ */
 /* Rendering meshes and polygonizations                                      */
@@ -135,7 +136,12 @@ void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int sca
  *   top:   seen from +y (screen right = +x, screen up = -z)
  *   iso:   seen from (1, 1, 1) (right = (1, 0, -1) / sqrt 2)
  */
-typedef enum fct_render_view { FCT_RENDER_VIEW_ISO = 0, FCT_RENDER_VIEW_FRONT, FCT_RENDER_VIEW_SIDE, FCT_RENDER_VIEW_TOP } fct_render_view;
+typedef enum fct_render_view {
+    FCT_RENDER_VIEW_ISO = 0,
+    FCT_RENDER_VIEW_FRONT,
+    FCT_RENDER_VIEW_SIDE,
+    FCT_RENDER_VIEW_TOP
+} fct_render_view;
 
 /* The view named "iso", "front", "side" or "top" (name not NULL) into *out
  * (not NULL).  Returns 0, or FCT_ERR_INVALID naming the views. */
@@ -152,22 +158,22 @@ typedef enum fct_render_show {
 
 typedef struct fct_render_opts {
     fct_render_view view;
-    fct_render_show show;   /* fct_render_poly only */
-    int supersample;        /* 1 .. 4: render at s x s and box-filter (anti-aliasing);
-                               lowered for pictures over 64 M samples */
-    double margin;          /* blank border, fraction of the smaller side (0.05) */
-    double line_width;      /* boundary lines, output pixels (1.5); 0 = none.  Thinned
-                               (to 0.35 at least) where polygons are small, left out
-                               where they are under ~2.5 pixels across */
-    double ambient;         /* ambient share of the shading, 0 .. 1 (0.35) */
-    double light[3];        /* direction toward the light in camera terms: x right,
-                               y up, z toward the viewer (-0.4, 0.6, 0.7); need not
-                               be unit */
-    uint8_t background[3];  /* (255, 255, 255) */
-    uint8_t base_color[3];  /* the input mesh (190, 190, 190) */
-    uint8_t line_color[3];  /* boundaries (25, 25, 25) */
-    int face_colors;        /* fct_render_mesh: use mesh->face_colors when present (1) */
-    int face_edges;         /* fct_render_mesh: outline every input face (0) */
+    fct_render_show show;  /* fct_render_poly only */
+    int supersample;       /* 1 .. 4: render at s x s and box-filter (anti-aliasing);
+                              lowered for pictures over 64 M samples */
+    double margin;         /* blank border, fraction of the smaller side (0.05) */
+    double line_width;     /* boundary lines, output pixels (1.5); 0 = none.  Thinned
+                              (to 0.35 at least) where polygons are small, left out
+                              where they are under ~2.5 pixels across */
+    double ambient;        /* ambient share of the shading, 0 .. 1 (0.35) */
+    double light[3];       /* direction toward the light in camera terms: x right,
+                              y up, z toward the viewer (-0.4, 0.6, 0.7); need not
+                              be unit */
+    uint8_t background[3]; /* (255, 255, 255) */
+    uint8_t base_color[3]; /* the input mesh (190, 190, 190) */
+    uint8_t line_color[3]; /* boundaries (25, 25, 25) */
+    int face_colors;       /* fct_render_mesh: use mesh->face_colors when present (1) */
+    int face_edges;        /* fct_render_mesh: outline every input face (0) */
 } fct_render_opts;
 
 /* The defaults in the comments above (iso view) into *o (not NULL). */
@@ -225,7 +231,8 @@ int fct_render_poly(fct_image *img, const fct_mesh *m, const fct_poly_view *v,
  * m, v, opts as for fct_render_poly (v NULL: fct_render_mesh).
  * Returns 0, FCT_ERR_INVALID or FCT_ERR_NOMEM.
  */
-int fct_render_png_memory(uint8_t **png, size_t *len, const fct_mesh *m, const fct_poly_view *v, uint32_t width, uint32_t height, const fct_render_opts *opts);
+int fct_render_png_memory(uint8_t **png, size_t *len, const fct_mesh *m, const fct_poly_view *v,
+                          uint32_t width, uint32_t height, const fct_render_opts *opts);
 
 /*
  * Read a mesh file, polygonize it and draw it as a PNG in memory, for the
@@ -242,7 +249,8 @@ int fct_render_png_memory(uint8_t **png, size_t *len, const fct_mesh *m, const f
  * Returns 0, or the errors of fct_mesh_read, fct_poly_new and the drawing.
  * Cost: reading, an O(n) polygonization and a render.
  */
-int fct_render_file_png(uint8_t **png, size_t *len, fct_poly_report *rep, const char *path, double eps, uint32_t width, uint32_t height, const fct_render_opts *opts);
+int fct_render_file_png(uint8_t **png, size_t *len, fct_poly_report *rep, const char *path,
+                        double eps, uint32_t width, uint32_t height, const fct_render_opts *opts);
 
 /*
  * Compose pictures into a grid with a caption under each and an optional
@@ -302,7 +310,7 @@ typedef struct fct_plot_panel {
     const char *title, *xlabel, *ylabel; /* each may be NULL */
     const fct_plot_series *series;
     uint32_t n_series;
-    int x_reverse;  /* x grows to the left (eps from 1 down, as in the paper) */
+    int x_reverse;   /* x grows to the left (eps from 1 down, as in the paper) */
     int y_from_zero; /* include 0 in the y range */
 } fct_plot_panel;
 
@@ -355,7 +363,7 @@ typedef struct fct_html_card {
     double distance;
     const char *label;
     const char *path;
-    const char *note;   /* one extra line (e.g. "#P=52 C=0.61") */
+    const char *note; /* one extra line (e.g. "#P=52 C=0.61") */
 } fct_html_card;
 
 /*
@@ -372,8 +380,7 @@ void fct_html_heading(FILE *fp, const char *text);
 /* A row of n cards (cards may be NULL when n is 0); highlight_label
  * non-NULL marks cards whose label equals it as hits (green) and others as
  * misses (red). */
-void fct_html_cards(FILE *fp, const fct_html_card *cards, uint32_t n,
-                    const char *highlight_label);
+void fct_html_cards(FILE *fp, const fct_html_card *cards, uint32_t n, const char *highlight_label);
 /* A table: n_cols column names, n_rows * n_cols cell texts (row-major;
  * NULL cells are empty). */
 void fct_html_table(FILE *fp, uint32_t n_cols, const char *const *col_names, uint32_t n_rows,
@@ -403,9 +410,9 @@ typedef struct fct_html_row {
 /* The eval page, whole, to fp (not NULL): a table (see fct_html_table) then
  * n_rows query rows (rows NULL only with n_rows 0: FCT_ERR_INVALID).
  * Returns 0, FCT_ERR_INVALID or FCT_ERR_IO. */
-int fct_html_eval_write(FILE *fp, const char *title, uint32_t n_cols,
-                        const char *const *col_names, uint32_t n_table_rows,
-                        const char *const *cells, const fct_html_row *rows, uint32_t n_rows);
+int fct_html_eval_write(FILE *fp, const char *title, uint32_t n_cols, const char *const *col_names,
+                        uint32_t n_table_rows, const char *const *cells, const fct_html_row *rows,
+                        uint32_t n_rows);
 
 #ifdef __cplusplus
 }

@@ -320,10 +320,7 @@ static inline void fct_csv_init(fct_csv *c, const void *data, size_t size)
 }
 
 /* Non-zero while bytes are left to read. */
-static inline int fct_csv_more(const fct_csv *c)
-{
-    return c->p < c->end;
-}
+static inline int fct_csv_more(const fct_csv *c) { return c->p < c->end; }
 
 /*
  * Read the next field and move past its separator.  An unterminated quote

@@ -134,8 +134,8 @@ int fct_pipeline_analyse(fct_pipeline_model *m, const char *name, void *data, si
     return 0;
 }
 
-int fct_pipeline_analyse_file(fct_pipeline_model *m, const char *path, const fct_desc_params *params,
-                          uint32_t kind_mask, int keep_poly)
+int fct_pipeline_analyse_file(fct_pipeline_model *m, const char *path,
+                              const fct_desc_params *params, uint32_t kind_mask, int keep_poly)
 {
     void *data;
     size_t size;

@@ -118,8 +118,7 @@ static void card(FILE *fp, const fct_html_card *c, const char *cls)
     fputs("</div></div>\n", fp);
 }
 
-void fct_html_cards(FILE *fp, const fct_html_card *cards, uint32_t n,
-                    const char *highlight_label)
+void fct_html_cards(FILE *fp, const fct_html_card *cards, uint32_t n, const char *highlight_label)
 {
     fputs("<div class=\"cards\">\n", fp);
     for (uint32_t i = 0; i < n; i++) {
@@ -181,19 +180,17 @@ int fct_html_results_write(FILE *fp, const char *title, const fct_html_card *que
 {
     if (n && !results) return fct_error_set(FCT_ERR_INVALID, "html: no result cards");
     char sub[1200];
-    if (query && query->path)
-        snprintf(sub, sizeof sub, "%u nearest models to %s", n, query->path);
-    else
-        snprintf(sub, sizeof sub, "%u nearest models", n);
+    if (query && query->path) snprintf(sub, sizeof sub, "%u nearest models to %s", n, query->path);
+    else snprintf(sub, sizeof sub, "%u nearest models", n);
     fct_html_begin(fp, title ? title : "facetdb query", sub);
     fct_html_heading(fp, "Query and nearest models");
     query_row(fp, query, results, n);
     return fct_html_end(fp);
 }
 
-int fct_html_eval_write(FILE *fp, const char *title, uint32_t n_cols,
-                        const char *const *col_names, uint32_t n_table_rows,
-                        const char *const *cells, const fct_html_row *rows, uint32_t n_rows)
+int fct_html_eval_write(FILE *fp, const char *title, uint32_t n_cols, const char *const *col_names,
+                        uint32_t n_table_rows, const char *const *cells, const fct_html_row *rows,
+                        uint32_t n_rows)
 {
     if (n_rows && !rows) return fct_error_set(FCT_ERR_INVALID, "html: no rows");
     /* Checked before the page starts, as results_write checks its cards. */

@@ -11,8 +11,8 @@ int fct_image_new(fct_image **out, uint32_t width, uint32_t height, const uint8_
 {
     *out = NULL;
     if (width < 1 || height < 1 || width > FCT_IMAGE_MAX_SIDE || height > FCT_IMAGE_MAX_SIDE)
-        return fct_error_set(FCT_ERR_INVALID, "image size %ux%u out of range 1..%u", width,
-                             height, FCT_IMAGE_MAX_SIDE);
+        return fct_error_set(FCT_ERR_INVALID, "image size %ux%u out of range 1..%u", width, height,
+                             FCT_IMAGE_MAX_SIDE);
     fct_image *img = malloc(sizeof *img);
     uint8_t *rgb = malloc(3 * (size_t)width * height);
     if (!img || !rgb) {
@@ -78,8 +78,8 @@ void fct_image_blit(fct_image *dst, const fct_image *src, int x, int y)
 /* ---- PNG writing ---------------------------------------------------------- */
 
 typedef struct png_sink {
-    FILE *fp;      /* file output, or */
-    uint8_t *buf;  /* memory output */
+    FILE *fp;     /* file output, or */
+    uint8_t *buf; /* memory output */
     size_t len, cap;
     int failed;
 } png_sink;

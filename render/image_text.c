@@ -133,7 +133,8 @@ void fct_image_text_size(int *w, int *h, const char *text, int scale)
     if (h) *h = cells_px(lines, 8, scale);
 }
 
-void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int scale, const uint8_t rgb[3])
+void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int scale,
+                         const uint8_t rgb[3])
 {
     if (scale < 1) scale = 1;
     /* Positions in 64 bits: x + 6 * scale per glyph passes INT_MAX for large
@@ -162,8 +163,7 @@ void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int sca
                 if (x1 > W) x1 = W;
                 if (y1 > H) y1 = H;
                 if (x0 < x1 && y0 < y1)
-                    fct_image_fill_rect(img, (int)x0, (int)y0, (int)(x1 - x0), (int)(y1 - y0),
-                                        rgb);
+                    fct_image_fill_rect(img, (int)x0, (int)y0, (int)(x1 - x0), (int)(y1 - y0), rgb);
             }
         cx += 6 * s;
     }
@@ -200,8 +200,8 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
     int64_t gap = 4 * (int64_t)text_scale; /* between a picture and its caption */
     int64_t cell_h = (int64_t)ch + (caption_h ? gap + caption_h : 0);
     if (pad > (int)FCT_IMAGE_MAX_SIDE)
-        return fct_error_set(FCT_ERR_LIMIT, "grid: padding of %d pixels is over the %u-pixel limit", pad,
-                             FCT_IMAGE_MAX_SIDE);
+        return fct_error_set(FCT_ERR_LIMIT, "grid: padding of %d pixels is over the %u-pixel limit",
+                             pad, FCT_IMAGE_MAX_SIDE);
     if (cell_h > FCT_IMAGE_MAX_SIDE || title_h > (int)FCT_IMAGE_MAX_SIDE)
         return fct_error_set(FCT_ERR_LIMIT, "grid: text at scale %d is over the %u-pixel limit",
                              text_scale, FCT_IMAGE_MAX_SIDE);

@@ -38,8 +38,8 @@ static void axis_fit(axis *a, double lo, double hi)
     a->decimals = d < 0 ? 0 : d > 8 ? 8 : d;
 }
 
-static void svg_text(FILE *fp, double x, double y, const char *anchor, int size,
-                     const char *extra, const char *s)
+static void svg_text(FILE *fp, double x, double y, const char *anchor, int size, const char *extra,
+                     const char *s)
 {
     fprintf(fp, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\" font-size=\"%d\"%s%s>", x, y,
             anchor, size, extra ? " " : "", extra ? extra : "");
@@ -50,14 +50,16 @@ static void svg_text(FILE *fp, double x, double y, const char *anchor, int size,
 static void marker(FILE *fp, int shape, double x, double y, const char *col)
 {
     switch (shape % 4) {
-    case 0: fprintf(fp, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.2\" fill=\"%s\"/>\n", x, y, col); break;
+    case 0:
+        fprintf(fp, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.2\" fill=\"%s\"/>\n", x, y, col);
+        break;
     case 1:
         fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"6\" height=\"6\" fill=\"%s\"/>\n", x - 3,
                 y - 3, col);
         break;
     case 2:
-        fprintf(fp, "<path d=\"M%.1f %.1fL%.1f %.1fL%.1f %.1fZ\" fill=\"%s\"/>\n", x, y - 4, x + 3.6,
-                y + 2.6, x - 3.6, y + 2.6, col);
+        fprintf(fp, "<path d=\"M%.1f %.1fL%.1f %.1fL%.1f %.1fZ\" fill=\"%s\"/>\n", x, y - 4,
+                x + 3.6, y + 2.6, x - 3.6, y + 2.6, col);
         break;
     default:
         fprintf(fp, "<path d=\"M%.1f %.1fL%.1f %.1fL%.1f %.1fL%.1f %.1fZ\" fill=\"%s\"/>\n", x,
@@ -108,12 +110,15 @@ static void draw_axes(FILE *fp, const frame *f, double ox, double oy)
     const fct_plot_panel *p = f->p;
     const axis ax = f->ax, ay = f->ay;
     const double L = f->L, R = f->R, T = f->T, B = f->B;
-    if (p->title) svg_text(fp, (L + R) / 2, oy + 22, "middle", 14, "font-weight=\"bold\"", p->title);
-    fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fbfbfd\" "
-                "stroke=\"#333\" stroke-width=\"1\"/>\n",
+    if (p->title)
+        svg_text(fp, (L + R) / 2, oy + 22, "middle", 14, "font-weight=\"bold\"", p->title);
+    fprintf(fp,
+            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fbfbfd\" "
+            "stroke=\"#333\" stroke-width=\"1\"/>\n",
             L, T, R - L, B - T);
     char buf[64];
-    int nx = (int)floor((ax.hi - ax.lo) / ax.step + 0.5), ny = (int)floor((ay.hi - ay.lo) / ay.step + 0.5);
+    int nx = (int)floor((ax.hi - ax.lo) / ax.step + 0.5),
+        ny = (int)floor((ay.hi - ay.lo) / ay.step + 0.5);
     for (int i = 0; i <= nx; i++) {
         double x = ax.lo + i * ax.step, X = mapx(f, x);
         if (i > 0 && i < nx)
@@ -158,8 +163,9 @@ static void draw_series(FILE *fp, const frame *f)
                 continue;
             }
             if (!open)
-                fprintf(fp, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\" "
-                            "stroke-linejoin=\"round\" points=\"",
+                fprintf(fp,
+                        "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"2\" "
+                        "stroke-linejoin=\"round\" points=\"",
                         col);
             fprintf(fp, "%s%.1f,%.1f", open ? " " : "", mapx(f, x), mapy(f, y));
             open = 1;
@@ -207,19 +213,22 @@ static void draw_legend(FILE *fp, const frame *f)
     double best_x = f->R - lw - 8, best_y = f->T + 8;
     long best = -1;
     for (int corner = 0; corner < 4; corner++) {
-        double cx = corner % 2 ? f->L + 8 : f->R - lw - 8, cy = corner < 2 ? f->T + 8 : f->B - lh - 8;
+        double cx = corner % 2 ? f->L + 8 : f->R - lw - 8,
+               cy = corner < 2 ? f->T + 8 : f->B - lh - 8;
         long hits = legend_hits(f, cx, cy, lw, lh);
         if (best < 0 || hits < best) best = hits, best_x = cx, best_y = cy;
     }
     double lx = best_x, ly = best_y;
-    fprintf(fp, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fff\" "
-                "fill-opacity=\"0.9\" stroke=\"#999\"/>\n",
+    fprintf(fp,
+            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fff\" "
+            "fill-opacity=\"0.9\" stroke=\"#999\"/>\n",
             lx, ly, lw, lh);
     for (uint32_t s = 0; s < p->n_series; s++) {
         const char *col = palette[s % N_PALETTE];
         double y = ly + 16 + 18.0 * s;
-        fprintf(fp, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
-                    "stroke-width=\"2\"/>\n",
+        fprintf(fp,
+                "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                "stroke-width=\"2\"/>\n",
                 lx + 6, y - 4, lx + 26, y - 4, col);
         marker(fp, (int)s, lx + 16, y - 4, col);
         svg_text(fp, lx + 30, y, "start", 11, NULL, p->series[s].name ? p->series[s].name : "");
@@ -227,8 +236,7 @@ static void draw_legend(FILE *fp, const frame *f)
 }
 
 /* Draw one panel with its top-left corner at (ox, oy). */
-static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, double W,
-                      double H)
+static void panel_svg(FILE *fp, const fct_plot_panel *p, double ox, double oy, double W, double H)
 {
     frame f;
     frame_fit(&f, p, ox, oy, W, H);

@@ -154,18 +154,18 @@ void fcti_tri_normal(double n[3], const fct_mesh *m, uint32_t t)
 /* ---- the canvas ------------------------------------------------------------ */
 
 typedef struct canvas {
-    int w, h;      /* supersampled size */
-    float *z;      /* depth, -FLT_MAX = empty */
-    uint8_t *rgb;  /* 3 * w * h */
-    float *px;     /* 3 * n_vertices projected x, y, depth (canvas pixels) */
+    int w, h;     /* supersampled size */
+    float *z;     /* depth, -FLT_MAX = empty */
+    uint8_t *rgb; /* 3 * w * h */
+    float *px;    /* 3 * n_vertices projected x, y, depth (canvas pixels) */
 } canvas;
 
 /* How each triangle gets its colour. */
 typedef struct tri_paint {
-    const uint8_t *base;     /* one colour for all, or */
-    const uint8_t *palette;  /* palette[stride * index(t)] */
+    const uint8_t *base;    /* one colour for all, or */
+    const uint8_t *palette; /* palette[stride * index(t)] */
     size_t stride;
-    const uint32_t *index;   /* per triangle, NULL = mesh input face */
+    const uint32_t *index; /* per triangle, NULL = mesh input face */
 } tri_paint;
 
 static inline float min3f(float a, float b, float c)
@@ -530,7 +530,8 @@ int fct_render_poly(fct_image *img, const fct_mesh *m, const fct_poly_view *v,
     return rc;
 }
 
-int fct_render_png_memory(uint8_t **png, size_t *len, const fct_mesh *m, const fct_poly_view *v, uint32_t width, uint32_t height, const fct_render_opts *opts)
+int fct_render_png_memory(uint8_t **png, size_t *len, const fct_mesh *m, const fct_poly_view *v,
+                          uint32_t width, uint32_t height, const fct_render_opts *opts)
 {
     *png = NULL;
     *len = 0;

@@ -57,8 +57,7 @@ static void rgb_attr(FILE *fp, const char *name, const uint8_t c[3])
     fprintf(fp, " %s=\"#%02x%02x%02x\"", name, c[0], c[1], c[2]);
 }
 
-static int svg_mesh(FILE *fp, const fct_mesh *m, const fcti_camera *cam,
-                    const fct_render_opts *o)
+static int svg_mesh(FILE *fp, const fct_mesh *m, const fcti_camera *cam, const fct_render_opts *o)
 {
     depth_item *items = malloc(sizeof *items * (m->n_triangles ? m->n_triangles : 1));
     if (!items) return fct_error_set(FCT_ERR_NOMEM, "out of memory for the svg");
@@ -76,13 +75,15 @@ static int svg_mesh(FILE *fp, const fct_mesh *m, const fcti_camera *cam,
         uint32_t t = items[i].id;
         const uint32_t *v = m->triangles + 3 * (size_t)t;
         const uint8_t *base = o->base_color;
-        if (o->face_colors && m->face_colors) base = m->face_colors + 4 * (size_t)fct_mesh_tri_face(m, t);
+        if (o->face_colors && m->face_colors)
+            base = m->face_colors + 4 * (size_t)fct_mesh_tri_face(m, t);
         double n[3];
         fcti_tri_normal(n, m, t);
         uint8_t col[3];
         fcti_scale_rgb(col, base, fcti_shade(cam, n, o->ambient));
         fputs("<path d=\"", fp);
-        for (int k = 0; k < 3; k++) svg_point(fp, cam, m->positions + 3 * (size_t)v[k], k ? 'L' : 'M');
+        for (int k = 0; k < 3; k++)
+            svg_point(fp, cam, m->positions + 3 * (size_t)v[k], k ? 'L' : 'M');
         fputs("Z\"", fp);
         rgb_attr(fp, "fill", col);
         /* A hairline in the fill colour hides the seams that anti-aliasing

@@ -4,7 +4,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-int fct_render_file_png(uint8_t **png, size_t *len, fct_poly_report *rep, const char *path, double eps, uint32_t width, uint32_t height, const fct_render_opts *opts)
+int fct_render_file_png(uint8_t **png, size_t *len, fct_poly_report *rep, const char *path,
+                        double eps, uint32_t width, uint32_t height, const fct_render_opts *opts)
 {
     *png = NULL;
     *len = 0;

@@ -4,8 +4,8 @@
 #ifndef GEOM_TEST_UTIL_H
 #define GEOM_TEST_UTIL_H
 
-#include "geom_internal.h"
 #include "fct_test.h"
+#include "geom_internal.h"
 
 typedef struct poly {
     double pts[2 * 8192];
@@ -65,7 +65,8 @@ static inline int inside(const poly *p, double x, double y)
     for (uint32_t l = 0; l < p->n_loops; l++)
         for (uint32_t i = p->off[l]; i < p->off[l + 1]; i++) {
             uint32_t j = i + 1 == p->off[l + 1] ? p->off[l] : i + 1;
-            double xi = p->pts[2 * i], yi = p->pts[2 * i + 1], xj = p->pts[2 * j], yj = p->pts[2 * j + 1];
+            double xi = p->pts[2 * i], yi = p->pts[2 * i + 1], xj = p->pts[2 * j],
+                   yj = p->pts[2 * j + 1];
             if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
         }
     return in;
@@ -99,7 +100,8 @@ static inline void check_clip(const poly *p, int simple, const char *what)
     }
     if (simple) {
         double want = poly_area(p);
-        CHECK_MSG(fabs(sum - want) <= 1e-9 * (fabs(want) + scale * scale), "%s: area %.17g, want %.17g", what, sum, want);
+        CHECK_MSG(fabs(sum - want) <= 1e-9 * (fabs(want) + scale * scale),
+                  "%s: area %.17g, want %.17g", what, sum, want);
         CHECK_MSG(bad == 0, "%s: clockwise triangles of total area %g", what, bad);
         CHECK_MSG(outside == 0, "%s: %d triangles outside", what, outside);
     }
@@ -123,7 +125,8 @@ static inline int random_holes_poly(poly *p, uint64_t *s)
     for (int gx = -3; gx <= 3 && p->n_loops < 60; gx++)
         for (int gy = -3; gy <= 3 && p->n_loops < 60; gy++) {
             if (gx * gx + gy * gy > 8 || fct_rand_unit(s) < 0.3) continue;
-            double cx = 1.9 * gx + 0.3 * (fct_rand_unit(s) - 0.5), cy = 1.9 * gy + 0.3 * (fct_rand_unit(s) - 0.5);
+            double cx = 1.9 * gx + 0.3 * (fct_rand_unit(s) - 0.5),
+                   cy = 1.9 * gy + 0.3 * (fct_rand_unit(s) - 0.5);
             double h = 0.3 + 0.4 * fct_rand_unit(s);
             int cw = (int)(fct_rand_next(s) & 1), diamond = (int)(fct_rand_next(s) & 1);
             begin_loop(p);

@@ -18,7 +18,8 @@ static inline fct_mesh *rd(const char *text, const char *name)
 }
 
 /* Expect failure with status st (0 = any) and a message containing `want`. */
-static inline void rd_fail(const void *data, size_t size, const char *name, int st, const char *want)
+static inline void rd_fail(const void *data, size_t size, const char *name, int st,
+                           const char *want)
 {
     fct_mesh *m = NULL;
     int rc = fct_mesh_read_memory(&m, data, size, FCT_FMT_AUTO, name);
@@ -53,13 +54,22 @@ static inline fct_mesh *awkward_mesh(int colors)
 {
     /* 1e100 is FCT_COORD_MAX, the largest coordinate a reader accepts
      * (DBL_MAX's digits are checked in test_format_double). */
-    static const double special[] = {5e-324, -0.0, 1e100, 0.1, 1.0 / 3, -2.5e-300,
-                                     123456789.123456789, 1e22, 1e23, 2.2250738585072014e-308};
+    static const double special[] = {5e-324,
+                                     -0.0,
+                                     1e100,
+                                     0.1,
+                                     1.0 / 3,
+                                     -2.5e-300,
+                                     123456789.123456789,
+                                     1e22,
+                                     1e23,
+                                     2.2250738585072014e-308};
     enum { NV = 40 };
     double pos[3 * NV];
     uint64_t s = 99;
     for (int i = 0; i < 3 * NV; i++)
-        pos[i] = i < 10 ? special[i] : (fct_rand_unit(&s) - 0.5) * pow(10, (int)(fct_rand_next(&s) % 30) - 15);
+        pos[i] = i < 10 ? special[i]
+                        : (fct_rand_unit(&s) - 0.5) * pow(10, (int)(fct_rand_next(&s) % 30) - 15);
     uint32_t sizes[12], idx[200], ni = 0;
     uint8_t col[48];
     for (int f = 0; f < 12; f++) {

@@ -1,9 +1,9 @@
 /* The nearest-neighbour index (db/db_index.c, db_index_file.c) with
  * synthetic vectors: recall of the forest, its file's fault detection, and
  * distinct answers from a small forest. */
+#include "db_test_util.h"
 #include "facet_db.h"
 #include "fct_test.h"
-#include "db_test_util.h"
 
 #include <sqlite3.h>
 #include <sys/stat.h>
@@ -38,7 +38,8 @@ static void test_index_recall(void)
         size_t r = (size_t)(fct_rand_next(&s) % v->n);
         for (uint32_t j = 0; j < v->dim; j++)
             q[j] = v->data[r * v->dim + j] + (float)(0.05 * (fct_rand_unit(&s) - 0.5));
-        int na = fct_db_index_search(a, NULL, ix, q, 10, 1), nb = fct_db_index_search(b, NULL, ix, q, 10, 0);
+        int na = fct_db_index_search(a, NULL, ix, q, 10, 1),
+            nb = fct_db_index_search(b, NULL, ix, q, 10, 0);
         CHECK_EQ_INT(na, 10);
         CHECK_EQ_INT(nb, 10);
         for (int i = 0; i < na; i++)
@@ -73,8 +74,8 @@ static void test_index_recall(void)
         }
     }
     double recall = (double)hits / total;
-    printf("recall@10 (kd-forest vs exact, %u vectors of dim %u): %.3f, top-1 agreement %d/%d\n",
-           n, v->dim, recall, top_ok, nq);
+    printf("recall@10 (kd-forest vs exact, %u vectors of dim %u): %.3f, top-1 agreement %d/%d\n", n,
+           v->dim, recall, top_ok, nq);
     CHECK(recall >= 0.95);
     /* Stored vector queried exactly: itself at distance 0. */
     CHECK_EQ_INT(fct_db_index_search(a, NULL, ix, v->data + 17 * v->dim, 3, 0), 3);
@@ -111,8 +112,10 @@ static void test_index_recall(void)
 
     struct {
         const char *what, *expect;
-    } faults[] = {{"truncate", "truncated"},   {"flip", "corrupt"},
-                  {"delete", "missing"},       {"garbage", "trailer"},
+    } faults[] = {{"truncate", "truncated"},
+                  {"flip", "corrupt"},
+                  {"delete", "missing"},
+                  {"garbage", "trailer"},
                   {"payload-trunc", "trailer"}};
     for (size_t fi = 0; fi < sizeof faults / sizeof faults[0]; fi++) {
         snprintf(cmd, sizeof cmd, "cp '%s' '%s'", copy, file);
@@ -136,8 +139,8 @@ static void test_index_recall(void)
             fclose(fp);
         }
         CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
-        CHECK_MSG(strstr(notice, faults[fi].expect) && strstr(notice, "rebuilt"),
-                  "%s: notice '%s'", faults[fi].what, notice);
+        CHECK_MSG(strstr(notice, faults[fi].expect) && strstr(notice, "rebuilt"), "%s: notice '%s'",
+                  faults[fi].what, notice);
         fct_db_index_free(ix);
         /* The rebuilt file is good again. */
         CHECK_EQ_INT(fct_db_index_open(&ix, notice, sizeof notice, db, kind, NULL), 0);
@@ -244,8 +247,8 @@ static void test_index_distinct(void)
                 for (int i = 1; distinct && i < got; i++)
                     if (hits[i - 1].distance > hits[i].distance) distinct = 0;
                 if (!distinct && bad++ < 3)
-                    CHECK_MSG(distinct, "%u vectors, row %u, k %u: %d answers, not %u distinct",
-                              n, r, k, got, want);
+                    CHECK_MSG(distinct, "%u vectors, row %u, k %u: %d answers, not %u distinct", n,
+                              r, k, got, want);
             }
         }
         CHECK_EQ_INT(bad, 0);

@@ -2,9 +2,9 @@
  * db_tx.c) without the engine: open errors, models put and read back (odd
  * paths included), replacement, generations, settings mismatch, schema
  * version refusal, corrupt files, and readers without write access. */
+#include "db_test_util.h"
 #include "facet_db.h"
 #include "fct_test.h"
-#include "db_test_util.h"
 
 #include <sqlite3.h>
 #include <sys/stat.h>
@@ -166,8 +166,8 @@ static void fake_init(fake *f, const char *path, const char *label, uint64_t see
         uint32_t dim = fct_desc_dim((fct_desc_kind)k, p);
         if (dim > 512) dim = 512;
         for (uint32_t j = 0; j < dim; j++) f->data[nk][j] = (float)fct_rand_unit(&s);
-        f->vec[nk] = (fct_db_vector){(fct_desc_kind)k, fct_desc_version((fct_desc_kind)k), dim,
-                                     f->data[nk]};
+        f->vec[nk] =
+            (fct_db_vector){(fct_desc_kind)k, fct_desc_version((fct_desc_kind)k), dim, f->data[nk]};
     }
     f->e.n_vectors = nk;
     f->e.vectors = f->vec;
@@ -216,9 +216,9 @@ static void test_roundtrip(void)
     CHECK_EQ_INT(fct_db_params_check_set(db, &q), FCT_ERR_MISMATCH);
     CHECK_STR_CONTAINS(fct_last_error(), "other thresholds");
 
-    static const char *const paths[] = {"/tmp/it's a \"quoted\" name.off",
-                                        "/tmp/spaces  and\ttabs.ply", "/tmp/ünïcödé-形状.obj",
-                                        "/tmp/new\nline.stl", "/tmp/semi;colon'); DROP TABLE models;--"};
+    static const char *const paths[] = {
+        "/tmp/it's a \"quoted\" name.off", "/tmp/spaces  and\ttabs.ply", "/tmp/ünïcödé-形状.obj",
+        "/tmp/new\nline.stl", "/tmp/semi;colon'); DROP TABLE models;--"};
     const size_t n = sizeof paths / sizeof paths[0];
     static fake f[5];
     int64_t ids[5], g0 = -1, g1 = -1;
@@ -351,8 +351,8 @@ static void test_roundtrip(void)
     /* A damaged generation counter is named, not read as 0. */
     sqlite3 *h = NULL;
     CHECK_EQ_INT(sqlite3_open(path, &h), SQLITE_OK);
-    CHECK_EQ_INT(sqlite3_exec(h, "UPDATE settings SET value = '12x' WHERE key = 'generation'",
-                              NULL, NULL, NULL),
+    CHECK_EQ_INT(sqlite3_exec(h, "UPDATE settings SET value = '12x' WHERE key = 'generation'", NULL,
+                              NULL, NULL),
                  SQLITE_OK);
     CHECK_EQ_INT(sqlite3_changes(h), 1);
     sqlite3_close(h);

@@ -53,8 +53,8 @@ static void test_four_models(void)
 static void test_ties_singletons_nan(void)
 {
     const float x = 0;
-    const float d[25] = {x, 1, 1, 1, 0.5f, 5, x, 4, 3, 2, 0, 3, x, 2, 3,
-                         NAN, 0.1f, 0.2f, x, 0.3f, 1, 1, 1, 1, x};
+    const float d[25] = {x, 1, 1,   1,    0.5f, 5, x,    4, 3, 2, 0, 3, x,
+                         2, 3, NAN, 0.1f, 0.2f, x, 0.3f, 1, 1, 1, 1, x};
     const uint32_t lab[5] = {0, 1, 0, 0, 2};
     fct_eval *r = NULL;
     CHECK_EQ_INT(fct_eval_new(&r, d, lab, 5, 3), 0);

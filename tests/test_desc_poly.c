@@ -123,7 +123,8 @@ static void check_invariance(const fct_desc_params *prm, fct_desc_kind k, fct_me
     CHECK_EQ_INT(describe(d, k, prm, other), dim);
     double same = fct_desc_distance(k, a, c, (uint32_t)dim);
     double diff = fct_desc_distance(k, a, d, (uint32_t)dim);
-    CHECK_MSG(same < ratio * diff, "%s smooth %u rule %u taubin %u shuffle %d: moved copy %g, other %g",
+    CHECK_MSG(same < ratio * diff,
+              "%s smooth %u rule %u taubin %u shuffle %d: moved copy %g, other %g",
               fct_desc_kind_name(k), (unsigned)prm->smooth, (unsigned)prm->rule,
               (unsigned)prm->taubin, shuffle, same, diff);
 done:
@@ -207,8 +208,8 @@ static void scaled_case(const fct_desc_params *prm, const fct_mesh *orig, const 
     const double scales[4] = {0x1p150, 0x1p-150, 0x1p320, 0x1p-320};
     for (int is = 0; is < 4; is++) {
         fct_mesh *m = NULL;
-        CHECK_EQ_INT(fct_mesh_new_copy(&m, orig->n_vertices, orig->positions, orig->n_triangles, NULL,
-                                       orig->triangles, NULL),
+        CHECK_EQ_INT(fct_mesh_new_copy(&m, orig->n_vertices, orig->positions, orig->n_triangles,
+                                       NULL, orig->triangles, NULL),
                      0);
         if (!m) return;
         fct_mesh_transform(m, NULL, scales[is], NULL);
@@ -303,7 +304,9 @@ static void test_poly_input_checks(void)
     bad.d2_bins = 0u - 282u + 10u;
     CHECK_EQ_INT(fct_desc_dim(FCT_DESC_COMBO, &bad), 0);
     float *small = malloc(10 * sizeof *small);
-    CHECK_EQ_INT(fct_desc_compute(small, 10, FCT_DESC_COMBO, &bad, &(fct_desc_input){m, NULL, 0, NULL}), FCT_ERR_INVALID);
+    CHECK_EQ_INT(
+        fct_desc_compute(small, 10, FCT_DESC_COMBO, &bad, &(fct_desc_input){m, NULL, 0, NULL}),
+        FCT_ERR_INVALID);
     CHECK_STR_CONTAINS(fct_last_error(), "d2_bins");
     free(small);
     fct_desc_params_default(&bad);
@@ -335,5 +338,6 @@ static void test_poly_input_checks(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_signature_box), TEST(test_signature_partial), TEST(test_poly_invariance), TEST(test_poly_invariance_real),
-          TEST(test_power_of_two_scales), TEST(test_poly_input_checks))
+FCT_TESTS(TEST(test_signature_box), TEST(test_signature_partial), TEST(test_poly_invariance),
+          TEST(test_poly_invariance_real), TEST(test_power_of_two_scales),
+          TEST(test_poly_input_checks))

@@ -38,8 +38,9 @@ static const char *meshes_dir(char *buf, size_t cap, const char **why)
         *why = "libcgal-demo data tarball absent (apt-get install libcgal-demo)";
         return NULL;
     }
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s' && tar xzf '%s' -C '%s' data/meshes && touch '%s/.extracted'",
-             root, tar, root, root);
+    snprintf(cmd, sizeof cmd,
+             "mkdir -p '%s' && tar xzf '%s' -C '%s' data/meshes && touch '%s/.extracted'", root,
+             tar, root, root);
     if (system(cmd) != 0) {
         *why = "cannot extract data/meshes from the libcgal-demo tarball";
         return NULL;
@@ -147,9 +148,9 @@ static void test_cgal_meshes(void)
                 "%-36s V %7u F %7u T %7u border %5u loops %4u nm-e %4u nm-v %4u degen %4u dup "
                 "%4u unused %5u misor %4u comp %4u %s genus %d\n",
                 names[i], r.vertices, r.faces, r.triangles, r.border_edges, r.border_loops,
-                r.nonmanifold_edges, r.nonmanifold_vertices, r.degenerate_faces,
-                r.duplicate_faces, r.unused_vertices, r.misoriented_edges, r.components,
-                r.closed ? "closed" : "open", r.genus);
+                r.nonmanifold_edges, r.nonmanifold_vertices, r.degenerate_faces, r.duplicate_faces,
+                r.unused_vertices, r.misoriented_edges, r.components, r.closed ? "closed" : "open",
+                r.genus);
         /* Under sanitizers the biggest files take too long three times over. */
         int poly = !(sanitized && r.triangles > 60000);
         for (int k = 0; k < 3 && poly && r.triangles > 0; k++)
@@ -163,7 +164,8 @@ static void test_cgal_meshes(void)
         fct_mesh_check_report o;
         CHECK_EQ_INT(fct_halfedge_new(&he, m), 0);
         CHECK_EQ_INT(fct_mesh_check(&o, m, he), 0);
-        if (r.orientable) CHECK_MSG(o.misoriented_edges == 0, "%s: misoriented after orient", names[i]);
+        if (r.orientable)
+            CHECK_MSG(o.misoriented_edges == 0, "%s: misoriented after orient", names[i]);
         if (r.orientable && r.closed)
             CHECK_MSG(o.volume > 0, "%s: volume %g after orient", names[i], o.volume);
         CHECK_EQ_INT(o.edges, r.edges);
@@ -172,8 +174,9 @@ static void test_cgal_meshes(void)
         fct_mesh_free(m);
         free(names[i]);
     }
-    fprintf(stderr, "%zu files: %zu read and checked (%zu closed), %zu refused, %zu "
-                    "polygonizations refused, %.1f s\n",
+    fprintf(stderr,
+            "%zu files: %zu read and checked (%zu closed), %zu refused, %zu "
+            "polygonizations refused, %.1f s\n",
             n, checked, closed, refused, poly_refused, fct_time_now() - t0);
     CHECK(checked > 0);
 }

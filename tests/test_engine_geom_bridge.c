@@ -1,8 +1,8 @@
 /* Bridging holes (engine/geom_bridge.c): many holes, random holes, and the
  * cell-indexed search against the plain one.  Every case is then clipped:
  * ring length - 2 triangles covering exactly the polygon's area. */
-#include "geom_internal.h"
 #include "fct_test.h"
+#include "geom_internal.h"
 #include "geom_test_util.h"
 
 static poly P;
@@ -12,7 +12,8 @@ static void test_many_holes(void)
     memset(&P, 0, sizeof P);
     rect(&P, 0, 0, 10, 10, 1);
     for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++) rect(&P, 1 + 2.2 * i, 1 + 2.2 * j, 2 + 2.2 * i, 2.5 + 2.2 * j, (i + j) & 1);
+        for (int j = 0; j < 4; j++)
+            rect(&P, 1 + 2.2 * i, 1 + 2.2 * j, 2 + 2.2 * i, 2.5 + 2.2 * j, (i + j) & 1);
     check_clip(&P, 1, "grid of 16 holes");
     /* holes sharing an x coordinate with the outer's vertices and each other */
     memset(&P, 0, sizeof P);
@@ -62,7 +63,8 @@ static void test_bridge_index(void)
         /* every point once per loop visit, holes' points each n + 1 times in all */
         CHECK_EQ_INT(nt, (int)L - 2);
         double a = 0, want = 0;
-        for (int t = 0; t < nt; t++) a += area2(pts, tri[3 * t], tri[3 * t + 1], tri[3 * t + 2]) / 2;
+        for (int t = 0; t < nt; t++)
+            a += area2(pts, tri[3 * t], tri[3 * t + 1], tri[3 * t + 2]) / 2;
         for (uint32_t l = 0; l < nl; l++) {
             double sl = 0;
             for (uint32_t i = off[l]; i < off[l + 1]; i++) {
@@ -94,7 +96,8 @@ static void test_bridge_index(void)
         CHECK(n1 == (int)L && n2 == (int)L);
         same += n1 == n2 && !memcmp(r1, r2, sizeof(uint32_t) * L);
     }
-    CHECK_MSG(same == 40, "cells ring equal to the plain one in %d of 40 discs (all 40 with this seed)", same);
+    CHECK_MSG(same == 40,
+              "cells ring equal to the plain one in %d of 40 discs (all 40 with this seed)", same);
     /* Garbage through the cells path: 65-164 loops of 0-6 points on a coarse
      * lattice (ties, repeats, empty and crossing loops, holes outside):
      * indices in range, ring length n + 2 (non-empty holes), len - 2

@@ -1,8 +1,8 @@
 /* Ear clipping of polygons with holes (engine/geom_earclip.c): every case
  * gives ring length - 2 triangles, counter-clockwise, covering exactly the
  * polygon's area, with every non-degenerate triangle inside the polygon. */
-#include "geom_internal.h"
 #include "fct_test.h"
+#include "geom_internal.h"
 #include "geom_test_util.h"
 
 static poly P;
@@ -35,7 +35,8 @@ static void test_l_and_comb(void)
 {
     memset(&P, 0, sizeof P);
     begin_loop(&P);
-    add_pt(&P, 0, 0), add_pt(&P, 2, 0), add_pt(&P, 2, 1), add_pt(&P, 1, 1), add_pt(&P, 1, 2), add_pt(&P, 0, 2);
+    add_pt(&P, 0, 0), add_pt(&P, 2, 0), add_pt(&P, 2, 1), add_pt(&P, 1, 1), add_pt(&P, 1, 2),
+        add_pt(&P, 0, 2);
     check_clip(&P, 1, "L shape");
     memset(&P, 0, sizeof P);
     begin_loop(&P);
@@ -96,7 +97,8 @@ static void test_self_intersecting_terminates(void)
     check_clip(&P, 0, "bow tie");
     memset(&P, 0, sizeof P);
     begin_loop(&P);
-    for (int i = 0; i < 5; i++) add_pt(&P, cos(i * 4 * M_PI / 5), sin(i * 4 * M_PI / 5)); /* pentagram */
+    for (int i = 0; i < 5; i++)
+        add_pt(&P, cos(i * 4 * M_PI / 5), sin(i * 4 * M_PI / 5)); /* pentagram */
     check_clip(&P, 0, "pentagram");
 }
 
@@ -194,7 +196,8 @@ static void test_collinear_runs_no_slivers(void)
             uint64_t s = 5;
             for (int side = 0; side < 4; side++)
                 for (int i = 0; i <= k; i++) {
-                    double t = (double)i / (k + 1), e = noisy ? 1e-15 * (fct_rand_unit(&s) - 0.5) : 0;
+                    double t = (double)i / (k + 1),
+                           e = noisy ? 1e-15 * (fct_rand_unit(&s) - 0.5) : 0;
                     double x = side == 0 ? t : side == 1 ? 1 + e : side == 2 ? 1 - t : e;
                     double y = side == 0 ? e : side == 1 ? t : side == 2 ? 1 + e : 1 - t;
                     add_pt(&P, x, y);
@@ -204,7 +207,8 @@ static void test_collinear_runs_no_slivers(void)
             check_clip(&P, 1, what);
             uint32_t tri[3 * 512];
             int nt = fcti_earclip(tri, P.pts, P.off, P.n_loops);
-            CHECK_MSG(slivers(P.pts, tri, nt) == 0, "%s: %d slivers", what, slivers(P.pts, tri, nt));
+            CHECK_MSG(slivers(P.pts, tri, nt) == 0, "%s: %d slivers", what,
+                      slivers(P.pts, tri, nt));
         }
     memset(&P, 0, sizeof P);
     begin_loop(&P);
@@ -241,8 +245,12 @@ static void test_ring_overlapping_itself(void)
 {
     memset(&P, 0, sizeof P);
     begin_loop(&P);
-    for (int k = 0; k < 2000; k++) add_pt(&P, 0, 0), add_pt(&P, 1, 0), add_pt(&P, 1, 1), add_pt(&P, 0, 1);
+    for (int k = 0; k < 2000; k++)
+        add_pt(&P, 0, 0), add_pt(&P, 1, 0), add_pt(&P, 1, 1), add_pt(&P, 0, 1);
     check_clip(&P, 0, "square walked 2000 times");
 }
 
-FCT_TESTS(TEST(test_square_and_hole), TEST(test_l_and_comb), TEST(test_collinear_repeated), TEST(test_pinched), TEST(test_self_intersecting_terminates), TEST(test_clip_grid_same), TEST(test_large_star), TEST(test_collinear_runs_no_slivers), TEST(test_ring_overlapping_itself))
+FCT_TESTS(TEST(test_square_and_hole), TEST(test_l_and_comb), TEST(test_collinear_repeated),
+          TEST(test_pinched), TEST(test_self_intersecting_terminates), TEST(test_clip_grid_same),
+          TEST(test_large_star), TEST(test_collinear_runs_no_slivers),
+          TEST(test_ring_overlapping_itself))

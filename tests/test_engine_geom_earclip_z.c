@@ -4,8 +4,8 @@
  * it must give exactly the triangles of the plain rule (every remaining ring
  * position checked), written out here as the reference, and always ring
  * length - 2 of them. */
-#include "geom_internal.h"
 #include "fct_test.h"
+#include "geom_internal.h"
 
 static double orient(const double *p, uint32_t a, uint32_t b, uint32_t c)
 {

@@ -191,9 +191,11 @@ static void test_partitioned_matches_ordered(void)
     size_t bad = 0;
     for (uint32_t g = 0; g < gb; g++) {
         uint32_t h0 = eb[ob[g]];
-        uint32_t lo0 = fct_halfedge_origin(b, h0), hi0 = fct_halfedge_origin(b, fct_halfedge_next(h0));
+        uint32_t lo0 = fct_halfedge_origin(b, h0),
+                 hi0 = fct_halfedge_origin(b, fct_halfedge_next(h0));
         for (uint32_t i = ob[g]; i < ob[g + 1]; i++) {
-            uint32_t x = fct_halfedge_origin(b, eb[i]), y = fct_halfedge_origin(b, fct_halfedge_next(eb[i]));
+            uint32_t x = fct_halfedge_origin(b, eb[i]),
+                     y = fct_halfedge_origin(b, fct_halfedge_next(eb[i]));
             bad += !((x == lo0 && y == hi0) || (x == hi0 && y == lo0));
         }
     }

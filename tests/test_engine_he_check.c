@@ -1,7 +1,7 @@
 /* fct_mesh_check (engine/he_check.c) on generated meshes with known counts. */
+#include "check_test_util.h"
 #include "facet_engine.h"
 #include "fct_test.h"
-#include "check_test_util.h"
 
 /* The invariants every closed genus-g surface satisfies. */
 static void check_closed(const fct_mesh_check_report *r, uint32_t comps, int genus)
@@ -127,7 +127,7 @@ static void test_nonmanifold_fan(void)
     CHECK_EQ_INT(r.border_edges, 6);
     CHECK_EQ_INT(r.nonmanifold_vertices, 2); /* both ends of the shared edge */
     CHECK_EQ_INT(r.misoriented_edges, 0);
-    CHECK_EQ_INT(r.components, 1); /* joined through the non-manifold edge */
+    CHECK_EQ_INT(r.components, 1);   /* joined through the non-manifold edge */
     CHECK_EQ_INT(r.border_loops, 3); /* each triangle's rim, cut at the edge */
     CHECK_EQ_INT(r.closed, 0);
     CHECK_EQ_INT(r.genus, -1);
@@ -172,8 +172,7 @@ static void test_book(void)
 
 static void test_bowtie(void)
 {
-    static const double pos[] = {0, 0, 0,  1, 0, 0,  1, 1, 0,  0, 1, 0,
-                                 -1, 0, 0, -1, -1, 0, 0, -1, 0};
+    static const double pos[] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 0, 0, -1, -1, 0, 0, -1, 0};
     static const uint32_t tri[] = {0, 1, 2, 0, 2, 3, 0, 4, 5, 0, 5, 6};
     fct_mesh *m = NULL;
     fct_mesh_check_report r;
@@ -394,4 +393,8 @@ static void test_bad_arguments(void)
     fct_mesh_free(b);
 }
 
-FCT_TESTS(TEST(test_boxes), TEST(test_cylinder), TEST(test_sphere), TEST(test_torus), TEST(test_plate_with_hole), TEST(test_nonmanifold_fan), TEST(test_book), TEST(test_bowtie), TEST(test_duplicates), TEST(test_degenerate), TEST(test_unused_vertices), TEST(test_two_components), TEST(test_empty), TEST(test_bad_arguments))
+FCT_TESTS(TEST(test_boxes), TEST(test_cylinder), TEST(test_sphere), TEST(test_torus),
+          TEST(test_plate_with_hole), TEST(test_nonmanifold_fan), TEST(test_book),
+          TEST(test_bowtie), TEST(test_duplicates), TEST(test_degenerate),
+          TEST(test_unused_vertices), TEST(test_two_components), TEST(test_empty),
+          TEST(test_bad_arguments))

@@ -153,8 +153,7 @@ static void test_random_soups(void)
                   r.nonmanifold_edges != b.nonmanifold || r.misoriented_edges != b.misoriented ||
                   r.duplicate_faces != b.duplicates || r.unused_vertices != b.unused ||
                   r.components != b.components ||
-                  r.nonmanifold_vertices != b.nonmanifold_vertices ||
-                  r.orientable != b.orientable;
+                  r.nonmanifold_vertices != b.nonmanifold_vertices || r.orientable != b.orientable;
         CHECK_MSG(!bad,
                   "iteration %d (%u v, %u t): edges %u/%u border %u/%u nm %u/%u mis %u/%u dup "
                   "%u/%u unused %u/%u comp %u/%u nmv %u/%u orientable %d/%d",
@@ -196,10 +195,12 @@ static void test_random_soups(void)
         fct_halfedge_free(he);
         fct_mesh_free(m);
     }
-    fprintf(stderr, "%d soups: misoriented %d, non-manifold %d, nm vertices %d, duplicates %d, "
-                    "unused %d, non-orientable %d, clean %d\n",
+    fprintf(stderr,
+            "%d soups: misoriented %d, non-manifold %d, nm vertices %d, duplicates %d, "
+            "unused %d, non-orientable %d, clean %d\n",
             iters, seen_mis, seen_nm, seen_nmv, seen_dup, seen_unused, seen_nonor, seen_clean);
-    CHECK_MSG(seen_mis && seen_nm && seen_nmv && seen_dup && seen_unused && seen_nonor && seen_clean,
+    CHECK_MSG(seen_mis && seen_nm && seen_nmv && seen_dup && seen_unused && seen_nonor &&
+                  seen_clean,
               "coverage: misoriented %d, non-manifold %d, nm vertices %d, duplicates %d, "
               "unused %d, non-orientable %d, clean %d",
               seen_mis, seen_nm, seen_nmv, seen_dup, seen_unused, seen_nonor, seen_clean);

@@ -14,9 +14,9 @@
 
 typedef struct expect {
     const char *file;
-    uint32_t v, f;   /* 0: not listed */
+    uint32_t v, f; /* 0: not listed */
     int closed;
-    int genus;       /* -1: not closed */
+    int genus; /* -1: not closed */
     uint32_t loops;
     uint32_t components;
 } expect;

@@ -1,8 +1,8 @@
 /* fct_mesh_orient (engine/he_orient.c): consistent winding, outward when
  * closed, polygon faces with their triangles, non-orientable left alone. */
+#include "check_test_util.h"
 #include "facet_engine.h"
 #include "fct_test.h"
-#include "check_test_util.h"
 
 /* Flipped triangles next to the holes do not split the loops. */
 static void test_flipped_plate(void)
@@ -194,4 +194,5 @@ static void test_moebius(void)
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_flipped_plate), TEST(test_flipped_sphere), TEST(test_inside_out), TEST(test_orient_polygons), TEST(test_moebius))
+FCT_TESTS(TEST(test_flipped_plate), TEST(test_flipped_sphere), TEST(test_inside_out),
+          TEST(test_orient_polygons), TEST(test_moebius))

@@ -16,9 +16,9 @@
 
 static int expect_refused(const char *name)
 {
-    static const char *const broken[] = {"bad_", "nan", "inf", "huge", "negative", "truncated", "cut",
-                                         "no_faces", "list255", "zero_", "binary.obj", "wrong_count",
-                                         "garbage"};
+    static const char *const broken[] = {
+        "bad_",     "nan",     "inf",   "huge",       "negative",    "truncated", "cut",
+        "no_faces", "list255", "zero_", "binary.obj", "wrong_count", "garbage"};
     for (size_t i = 0; i < sizeof broken / sizeof broken[0]; i++)
         if (strstr(name, broken[i])) return 1;
     return 0;
@@ -57,13 +57,14 @@ static void run_dir(const char *sub, fct_format fmt, int poly)
         size_t got = fread(data, 1, (size_t)(len > 0 ? len : 0), fp);
         fclose(fp);
         if (poly)
-            CHECK_MSG(fct_fuzz_poly_one(data, got) == 0, "%s/%s: %s", sub, e->d_name, fct_fuzz_poly_why);
-        else
-            CHECK_MSG(fct_fuzz_one(data, got, fmt) == 0, "%s/%s: inconsistent", sub, e->d_name);
+            CHECK_MSG(fct_fuzz_poly_one(data, got) == 0, "%s/%s: %s", sub, e->d_name,
+                      fct_fuzz_poly_why);
+        else CHECK_MSG(fct_fuzz_one(data, got, fmt) == 0, "%s/%s: inconsistent", sub, e->d_name);
         if (is_seed(e->d_name)) {
             fct_mesh *m = NULL;
             int rc = fct_mesh_read_memory(&m, data, got, fmt, e->d_name);
-            if (expect_refused(e->d_name)) CHECK_MSG(rc < 0, "%s/%s should be refused", sub, e->d_name);
+            if (expect_refused(e->d_name))
+                CHECK_MSG(rc < 0, "%s/%s should be refused", sub, e->d_name);
             else CHECK_MSG(rc == 0, "%s/%s: %s", sub, e->d_name, fct_last_error());
             fct_mesh_free(m);
         }
@@ -80,5 +81,5 @@ static void test_corpus_obj(void) { run_dir("obj", FCT_FMT_OBJ, 0); }
 static void test_corpus_stl(void) { run_dir("stl", FCT_FMT_STL, 0); }
 static void test_corpus_poly(void) { run_dir("poly", FCT_FMT_AUTO, 1); }
 
-FCT_TESTS(TEST(test_corpus_off), TEST(test_corpus_ply), TEST(test_corpus_obj), TEST(test_corpus_stl),
-          TEST(test_corpus_poly))
+FCT_TESTS(TEST(test_corpus_off), TEST(test_corpus_ply), TEST(test_corpus_obj),
+          TEST(test_corpus_stl), TEST(test_corpus_poly))

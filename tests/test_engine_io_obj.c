@@ -10,11 +10,12 @@
 
 static void test_obj(void)
 {
-    fct_mesh *m = rd("# c\nmtllib x.mtl\no thing\nv 0 0 0\nv 1 0 0 1.0\nv 1 1 0 0.5 0.5 0.5\nv 0 1 0\n"
-                     "vt 0 0\nvn 0 0 1\ng grp\nusemtl m\ns off\n"
-                     "f 1 2 3\nf 1/1 3/1 4/1\nf 1//1 2//1 3//1\nf 1/1/1 3/1/1 4/1/1\n"
-                     "f -4 -3 -2 -1\nl 1 2\nf 1 2 \\\n 3 4\n",
-                     "a.obj");
+    fct_mesh *m =
+        rd("# c\nmtllib x.mtl\no thing\nv 0 0 0\nv 1 0 0 1.0\nv 1 1 0 0.5 0.5 0.5\nv 0 1 0\n"
+           "vt 0 0\nvn 0 0 1\ng grp\nusemtl m\ns off\n"
+           "f 1 2 3\nf 1/1 3/1 4/1\nf 1//1 2//1 3//1\nf 1/1/1 3/1/1 4/1/1\n"
+           "f -4 -3 -2 -1\nl 1 2\nf 1 2 \\\n 3 4\n",
+           "a.obj");
     CHECK(m != NULL);
     if (!m) return;
     CHECK_EQ_INT(m->n_vertices, 4);
@@ -28,8 +29,8 @@ static void test_obj(void)
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "idx.obj", FCT_ERR_INVALID, "line 4");
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", "neg.obj", FCT_ERR_INVALID, "line 4");
     /* An index too long for 64 bits is named as written, not saturated. */
-    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n", "sat.obj",
-            FCT_ERR_INVALID, "index 99999999999999999999 out of range");
+    RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n", "sat.obj", FCT_ERR_INVALID,
+            "index 99999999999999999999 out of range");
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -99999999999999999999/1\n", "sat2.obj",
             FCT_ERR_INVALID, "index -99999999999999999999 out of range");
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "zero.obj", FCT_ERR_PARSE, "line 4");

@@ -9,7 +9,8 @@
 
 static void test_off_variants(void)
 {
-    fct_mesh *m = rd("OFF\n# comment\n\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n", "a.off");
+    fct_mesh *m =
+        rd("OFF\n# comment\n\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n", "a.off");
     CHECK(m && m->n_vertices == 4 && m->n_faces == 2 && m->n_triangles == 2 && !m->face_offsets);
     CHECK(m && m->positions[6] == 1 && m->positions[7] == 1);
     fct_mesh_free(m);
@@ -18,13 +19,15 @@ static void test_off_variants(void)
     CHECK(m && m->n_vertices == 3 && m->n_faces == 1);
     fct_mesh_free(m);
     /* COFF / NOFF / CNOFF: per-vertex extras skipped */
-    m = rd("COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n", "c.off");
+    m = rd("COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n",
+           "c.off");
     CHECK(m && m->n_vertices == 3 && m->positions[3] == 1 && m->positions[4] == 0);
     fct_mesh_free(m);
     m = rd("NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n", "n.off");
     CHECK(m && m->n_faces == 1 && m->positions[7] == 1);
     fct_mesh_free(m);
-    m = rd("CNOFF\n3 1 0\n0 0 0 0 0 1 .5 .5 .5 1\n1 0 0 0 0 1 .5 .5 .5 1\n0 1 0 0 0 1 .5 .5 .5 1\n3 0 1 2\n",
+    m = rd("CNOFF\n3 1 0\n0 0 0 0 0 1 .5 .5 .5 1\n1 0 0 0 0 1 .5 .5 .5 1\n0 1 0 0 0 1 .5 .5 .5 "
+           "1\n3 0 1 2\n",
            "cn.off");
     CHECK(m && m->n_faces == 1);
     fct_mesh_free(m);
@@ -74,7 +77,8 @@ static void test_off_errors(void)
     RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 1e999\n3 0 1 2\n", "huge.off", FCT_ERR_PARSE, "line 5");
     RD_FAIL("OFF\n-3 1 0\n", "neg.off", FCT_ERR_PARSE, "negative");
     RD_FAIL("OFF\n3 -1 0\n", "negf.off", FCT_ERR_PARSE, "negative");
-    RD_FAIL("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "short.off", FCT_ERR_PARSE, "end of file");
+    RD_FAIL("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "short.off", FCT_ERR_PARSE,
+            "end of file");
     RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n", "coords.off", FCT_ERR_PARSE, "line 4");
     RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "few.off", FCT_ERR_PARSE, "face 0");
     RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 x 2\n", "tok.off", FCT_ERR_PARSE, "line 6");
@@ -101,7 +105,8 @@ static void test_off_errors(void)
     }
     RD_FAIL("4OFF\n3 1 0\n", "four.off", FCT_ERR_UNSUPPORTED, "line 1");
     RD_FAIL("OFF\nx y z\n", "garb.off", FCT_ERR_PARSE, "line 2");
-    RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n", "bigface.off", FCT_ERR_LIMIT, "line 6");
+    RD_FAIL("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n", "bigface.off", FCT_ERR_LIMIT,
+            "line 6");
     /* 2^31 vertices declared: refused at once, nothing allocated */
     double t0 = fct_time_now();
     RD_FAIL("OFF\n2147483648 1 0\n0 0 0\n", "big.off", FCT_ERR_LIMIT, "line 2");

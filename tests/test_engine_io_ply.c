@@ -13,13 +13,16 @@
 static void make_binary_ply(buf *b, int be)
 {
     b->n = 0;
-    puts_b(b, be ? "ply\nformat binary_big_endian 1.0\n" : "ply\nformat binary_little_endian 1.0\n");
-    puts_b(b, "comment odd layout\nelement camera 1\nproperty list uchar short junk\nproperty double f\n"
-              "element vertex 4\nproperty uchar quality\nproperty float z\nproperty float y\n"
-              "property float x\nproperty list ushort uchar tags\n"
-              "element face 2\nproperty uchar red\nproperty list uint ushort vertex_index\n"
-              "property list uchar int other\nproperty uchar green\nproperty uchar blue\n"
-              "element tail 2\nproperty int t\nend_header\n");
+    puts_b(b,
+           be ? "ply\nformat binary_big_endian 1.0\n" : "ply\nformat binary_little_endian 1.0\n");
+    puts_b(
+        b,
+        "comment odd layout\nelement camera 1\nproperty list uchar short junk\nproperty double f\n"
+        "element vertex 4\nproperty uchar quality\nproperty float z\nproperty float y\n"
+        "property float x\nproperty list ushort uchar tags\n"
+        "element face 2\nproperty uchar red\nproperty list uint ushort vertex_index\n"
+        "property list uchar int other\nproperty uchar green\nproperty uchar blue\n"
+        "element tail 2\nproperty int t\nend_header\n");
     unsigned char c2 = 2;
     int16_t j[2] = {7, 8};
     double f = 1.5;
@@ -53,7 +56,8 @@ static void check_odd_ply(const fct_mesh *m)
     CHECK_EQ_INT(m->n_vertices, 4);
     CHECK_EQ_INT(m->n_faces, 2);
     CHECK_EQ_INT(m->n_triangles, 3);
-    CHECK(m->positions[3 * 2 + 0] == 1 && m->positions[3 * 2 + 1] == 1 && m->positions[3 * 2 + 2] == 0.5);
+    CHECK(m->positions[3 * 2 + 0] == 1 && m->positions[3 * 2 + 1] == 1 &&
+          m->positions[3 * 2 + 2] == 0.5);
     CHECK(m->positions[3 * 3 + 0] == 0 && m->positions[3 * 3 + 1] == 1);
     CHECK_EQ_INT(fct_mesh_face_size(m, 1), 4);
     CHECK(m->face_colors && m->face_colors[0] == 10 && m->face_colors[4] == 11 &&
@@ -110,8 +114,9 @@ static void test_ply_ascii(void)
 
 static void test_ply_errors(void)
 {
-    const char *hdr = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const char *hdr =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
     char t[1024];
     snprintf(t, sizeof t, "%s0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", hdr);
     RD_FAIL(t, "idx.ply", FCT_ERR_INVALID, "out of range");
@@ -126,12 +131,13 @@ static void test_ply_errors(void)
     RD_FAIL("ply\nformat binary_little_endian 1.0\nelement vertex 4294967296\nproperty float x\n"
             "property float y\nproperty float z\nend_header\n",
             "big2.ply", FCT_ERR_LIMIT, NULL);
-    RD_FAIL("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n", "nohdr.ply", FCT_ERR_PARSE,
-            "end_header");
+    RD_FAIL("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n", "nohdr.ply",
+            FCT_ERR_PARSE, "end_header");
     RD_FAIL("ply\nformat ascii 2.0 x\nelement vertex 1\nproperty float x\nproperty float y\n"
             "property float z\nproperty wibble w\nend_header\n0 0 0\n",
             "type.ply", FCT_ERR_PARSE, "line 7");
-    RD_FAIL("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n",
+    RD_FAIL("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float "
+            "y\nend_header\n0 0\n",
             "noz.ply", FCT_ERR_PARSE, "x, y or z");
     RD_FAIL("ply\nformat ebcdic 1.0\nend_header\n", "fmt.ply", FCT_ERR_UNSUPPORTED, "line 2");
     /* a binary face list of 255 on every face, in a file far too short */
@@ -146,10 +152,11 @@ static void test_ply_errors(void)
     b.n += 1000;
     rd_fail(b.d, b.n, "list255.ply", FCT_ERR_PARSE, "offset 208");
     /* vertices only (like b9.ply) */
-    snprintf(t, sizeof t,
-             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-             "property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"
-             "0 0 0\n1 0 0\n0 1 0\n");
+    snprintf(
+        t, sizeof t,
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n1 0 0\n0 1 0\n");
     RD_FAIL(t, "b9like.ply", FCT_ERR_EMPTY, "no faces");
 }
 

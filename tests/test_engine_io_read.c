@@ -24,11 +24,13 @@ static void test_coordinate_range(void)
     fct_mesh_free(m);
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 -2e100\nf 1 2 3\n", "big.obj", FCT_ERR_PARSE, "line 3");
     RD_FAIL("v 0 0 0\nv 1 0 0\nv 0 1 -2e100\nf 1 2 3\n", "big2.obj", FCT_ERR_PARSE, "beyond");
-    RD_FAIL("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e200 0 0\nvertex 0 1 0\n"
-            "endloop\nendfacet\nendsolid x\n",
-            "big.stl", FCT_ERR_PARSE, "line 5");
-    const char *hdr = "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
-                      "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    RD_FAIL(
+        "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e200 0 0\nvertex 0 1 0\n"
+        "endloop\nendfacet\nendsolid x\n",
+        "big.stl", FCT_ERR_PARSE, "line 5");
+    const char *hdr =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+        "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
     char t[1024];
     snprintf(t, sizeof t, "%s0 0 0\n1 0 0\n0 1e150 0\n3 0 1 2\n", hdr);
     RD_FAIL(t, "big.ply", FCT_ERR_PARSE, "line 12");
@@ -85,7 +87,8 @@ static void test_truncated_everywhere(void)
     fct_mesh *m = awkward_mesh(1), *box = NULL;
     fct_gen_box(&box, 1, 1, 1, 1); /* binary STL cannot hold the awkward doubles */
     char path[4096];
-    const char *names[] = {"tr.off", "tr.obj", "tr.ply", "tr_b.ply", "tr_be.ply", "tr.stl", "tr_b.stl"};
+    const char *names[] = {"tr.off",    "tr.obj", "tr.ply",  "tr_b.ply",
+                           "tr_be.ply", "tr.stl", "tr_b.stl"};
     int bin[] = {0, 0, 0, 1, 1, 0, 1}, be[] = {0, 0, 0, 0, 1, 0, 0};
     for (int i = 0; i < 7; i++) {
         fct_mesh_write_opts o = {FCT_FMT_AUTO, bin[i], be[i], 1};
@@ -203,4 +206,5 @@ static void test_format_names(void)
     CHECK(!strcmp(fct_format_name(FCT_FMT_STL), "stl"));
 }
 
-FCT_TESTS(TEST(test_coordinate_range), TEST(test_truncated_everywhere), TEST(test_files_and_garbage), TEST(test_big_garbage_file), TEST(test_format_names))
+FCT_TESTS(TEST(test_coordinate_range), TEST(test_truncated_everywhere),
+          TEST(test_files_and_garbage), TEST(test_big_garbage_file), TEST(test_format_names))

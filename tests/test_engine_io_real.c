@@ -90,7 +90,8 @@ static void test_every_file(void)
                 CHECK_STR_CONTAINS(fct_last_error(), "b9.ply");
                 CHECK_STR_CONTAINS(fct_last_error(), "22300 vertices but no faces");
             } else {
-                CHECK_MSG(rc == 0 && m && m->n_triangles > 0, "%s: %s", e->d_name, fct_last_error());
+                CHECK_MSG(rc == 0 && m && m->n_triangles > 0, "%s: %s", e->d_name,
+                          fct_last_error());
                 if (m) round_trip(m, e->d_name);
             }
             fct_mesh_free(m);
@@ -120,8 +121,8 @@ static void test_stl_welded(void)
         fct_mesh *m = NULL;
         CHECK_MSG(fct_mesh_read(&m, path, FCT_FMT_AUTO) == 0, "%s", fct_last_error());
         if (!m) continue;
-        CHECK_MSG(m->n_vertices * 4 < 3 * m->n_triangles, "%s: %u vertices for %u triangles", files[i],
-                  m->n_vertices, m->n_triangles);
+        CHECK_MSG(m->n_vertices * 4 < 3 * m->n_triangles, "%s: %u vertices for %u triangles",
+                  files[i], m->n_vertices, m->n_triangles);
         /* no two vertices at the same position */
         double *p = malloc(24 * (size_t)m->n_vertices);
         memcpy(p, m->positions, 24 * (size_t)m->n_vertices);
@@ -150,8 +151,12 @@ static void test_stl_welded(void)
         /* sphere.stl is closed.  pig.stl is not: 1296 of its edges have one
          * triangle even after exact welding (its border vertices have no
          * other vertex within 0.3), so only check it is mostly paired. */
-        if (i == 0) CHECK_MSG(once == 0 && more == 0, "%s: %zu border, %zu non-manifold edges", files[i], once, more);
-        else CHECK_MSG(more == 0 && once * 10 < twice, "%s: %zu border, %zu non-manifold, %zu paired", files[i], once, more, twice);
+        if (i == 0)
+            CHECK_MSG(once == 0 && more == 0, "%s: %zu border, %zu non-manifold edges", files[i],
+                      once, more);
+        else
+            CHECK_MSG(more == 0 && once * 10 < twice,
+                      "%s: %zu border, %zu non-manifold, %zu paired", files[i], once, more, twice);
         free(e);
         fct_mesh_free(m);
     }

@@ -10,9 +10,10 @@
 
 static void test_stl(void)
 {
-    const char *t = "solid s\n facet normal 0 0 -1\n  outer loop\n   vertex 0 0 0\n   vertex 0 1 0\n"
-                    "   vertex 1 0 0\n  endloop\n endfacet\n facet normal 0 0 1\n outer loop\n"
-                    "vertex 0 0 -0.0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid s\n";
+    const char *t =
+        "solid s\n facet normal 0 0 -1\n  outer loop\n   vertex 0 0 0\n   vertex 0 1 0\n"
+        "   vertex 1 0 0\n  endloop\n endfacet\n facet normal 0 0 1\n outer loop\n"
+        "vertex 0 0 -0.0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid s\n";
     fct_mesh *m = rd(t, "a.stl");
     CHECK(m && m->n_vertices == 3 && m->n_faces == 2); /* -0.0 welded with 0.0 */
     fct_mesh_free(m);
@@ -42,8 +43,8 @@ static void test_stl(void)
     float nanv = NAN;
     memcpy(b + 84 + 50 + 12 + 16, &nanv, 4);
     rd_fail(b, sizeof b, "nan.stl", FCT_ERR_PARSE, "offset 158");
-    RD_FAIL("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n", "two.stl",
-            FCT_ERR_PARSE, "line 6");
+    RD_FAIL("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n",
+            "two.stl", FCT_ERR_PARSE, "line 6");
     RD_FAIL("solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvortex 0 1 0\n",
             "word.stl", FCT_ERR_PARSE, "vortex");
 }

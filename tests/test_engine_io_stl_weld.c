@@ -19,7 +19,8 @@ static stl_buf make_stl(const float *corners, uint32_t n_tri)
     b.d = calloc(b.n, 1);
     memcpy(b.d, "binary weld test", 16);
     memcpy(b.d + 80, &n_tri, 4); /* little-endian machine: the tests run on x86-64 */
-    for (uint32_t t = 0; t < n_tri; t++) memcpy(b.d + 84 + 50 * (size_t)t + 12, corners + 9 * (size_t)t, 36);
+    for (uint32_t t = 0; t < n_tri; t++)
+        memcpy(b.d + 84 + 50 * (size_t)t + 12, corners + 9 * (size_t)t, 36);
     return b;
 }
 
@@ -48,7 +49,8 @@ static void reference_weld(const float *c, uint32_t n_corner, uint32_t *idx, uin
     }
     qsort(k, n_corner, sizeof *k, cmp_key);
     for (uint32_t i = 0; i < n_corner; i++) {
-        int same = i > 0 && k[i].p[0] == k[i - 1].p[0] && k[i].p[1] == k[i - 1].p[1] && k[i].p[2] == k[i - 1].p[2];
+        int same = i > 0 && k[i].p[0] == k[i - 1].p[0] && k[i].p[1] == k[i - 1].p[1] &&
+                   k[i].p[2] == k[i - 1].p[2];
         first[k[i].corner] = same ? first[k[i - 1].corner] : k[i].corner;
     }
     uint32_t n = 0;
@@ -81,7 +83,8 @@ static void check_weld(const float *c, uint32_t n_tri, const char *what)
             bad_idx += v != want[i];
             for (int k = 0; k < 3; k++) {
                 double p = m->positions[3 * (size_t)v + k];
-                bad_pos += p != (double)c[3 * (size_t)i + k] || (p == 0 && signbit(p)); /* -0.0 stored as +0.0 */
+                bad_pos += p != (double)c[3 * (size_t)i + k] ||
+                           (p == 0 && signbit(p)); /* -0.0 stored as +0.0 */
             }
         }
         CHECK_MSG(bad_idx == 0, "%s: %d corners numbered unlike first occurrence", what, bad_idx);
@@ -130,7 +133,8 @@ static void test_all_distinct_grows(void)
     float *q = malloc(sizeof *q * 9 * nt);
     for (uint32_t y = 0, t = 0; y < g; y++)
         for (uint32_t x = 0; x < g; x++, t += 2) {
-            float x0 = (float)x, x1 = (float)((x + 1) % g), y0 = (float)y, y1 = (float)((y + 1) % g);
+            float x0 = (float)x, x1 = (float)((x + 1) % g), y0 = (float)y,
+                  y1 = (float)((y + 1) % g);
             float tri[18] = {x0, y0, 0, x1, y0, 0, x1, y1, 0, x0, y0, 0, x1, y1, 0, x0, y1, 0};
             memcpy(q + 9 * (size_t)t, tri, sizeof tri);
         }
@@ -162,8 +166,10 @@ static void test_not_finite_anywhere(void)
             fct_mesh *m = NULL;
             int rc = fct_mesh_read_memory(&m, b.d, b.n, FCT_FMT_STL, "nf.stl");
             char want[64];
-            snprintf(want, sizeof want, "offset %zu: triangle %u:", 84 + 50 * (size_t)t + 12 + 12 * (size_t)corner, t);
-            CHECK_MSG(rc == FCT_ERR_PARSE && m == NULL, "triangle %u corner %u: rc %d", t, corner, rc);
+            snprintf(want, sizeof want,
+                     "offset %zu: triangle %u:", 84 + 50 * (size_t)t + 12 + 12 * (size_t)corner, t);
+            CHECK_MSG(rc == FCT_ERR_PARSE && m == NULL, "triangle %u corner %u: rc %d", t, corner,
+                      rc);
             CHECK_STR_CONTAINS(fct_last_error(), want);
             fct_mesh_free(m);
             free(b.d);

@@ -79,7 +79,8 @@ static void test_api_contracts(void)
     memcpy(stl + 80, &n, 4);
     rd_fail(stl, sizeof stl, "short.stl", 0, "declares 1000 triangles");
     fct_mesh *x = NULL;
-    CHECK_EQ_INT(fct_mesh_read_memory(&x, stl, sizeof stl, FCT_FMT_STL, "short.stl"), FCT_ERR_LIMIT);
+    CHECK_EQ_INT(fct_mesh_read_memory(&x, stl, sizeof stl, FCT_FMT_STL, "short.stl"),
+                 FCT_ERR_LIMIT);
 }
 
 static int same_mesh(const fct_mesh *a, const fct_mesh *b, int colors)
@@ -88,9 +89,12 @@ static int same_mesh(const fct_mesh *a, const fct_mesh *b, int colors)
     if (memcmp(a->positions, b->positions, 24 * (size_t)a->n_vertices)) return 0;
     for (uint32_t f = 0; f < a->n_faces; f++) {
         uint32_t n = fct_mesh_face_size(a, f);
-        if (n != fct_mesh_face_size(b, f) || memcmp(fct_mesh_face_verts(a, f), fct_mesh_face_verts(b, f), 4 * n))
+        if (n != fct_mesh_face_size(b, f) ||
+            memcmp(fct_mesh_face_verts(a, f), fct_mesh_face_verts(b, f), 4 * n))
             return 0;
-        if (colors && (!b->face_colors || memcmp(a->face_colors + 4 * f, b->face_colors + 4 * f, 4))) return 0;
+        if (colors &&
+            (!b->face_colors || memcmp(a->face_colors + 4 * f, b->face_colors + 4 * f, 4)))
+            return 0;
     }
     return 1;
 }
@@ -101,8 +105,10 @@ static void test_round_trips(void)
         const char *name;
         fct_format fmt;
         int binary, be, colors;
-    } v[] = {{"rt.off", FCT_FMT_OFF, 0, 0, 1}, {"rt.obj", FCT_FMT_OBJ, 0, 0, 0},
-             {"rt.ply", FCT_FMT_PLY, 0, 0, 1}, {"rt_le.ply", FCT_FMT_PLY, 1, 0, 1},
+    } v[] = {{"rt.off", FCT_FMT_OFF, 0, 0, 1},
+             {"rt.obj", FCT_FMT_OBJ, 0, 0, 0},
+             {"rt.ply", FCT_FMT_PLY, 0, 0, 1},
+             {"rt_le.ply", FCT_FMT_PLY, 1, 0, 1},
              {"rt_be.ply", FCT_FMT_PLY, 1, 1, 1}};
     fct_mesh *gen[3] = {awkward_mesh(1), NULL, NULL};
     fct_gen_sphere(&gen[1], 1.3, 9, 17);
@@ -120,7 +126,8 @@ static void test_round_trips(void)
             fct_mesh *r = NULL;
             rc = fct_mesh_read(&r, path, FCT_FMT_AUTO);
             CHECK_MSG(rc == 0, "%s: %s", v[i].name, fct_last_error());
-            CHECK_MSG(same_mesh(gen[g], r, v[i].colors && gen[g]->face_colors), "mesh %d via %s", g, v[i].name);
+            CHECK_MSG(same_mesh(gen[g], r, v[i].colors && gen[g]->face_colors), "mesh %d via %s", g,
+                      v[i].name);
             if (r) CHECK_EQ_INT(r->n_triangles, gen[g]->n_triangles);
             fct_mesh_free(r);
             unlink(path);
@@ -146,7 +153,8 @@ static void test_round_trips(void)
         CHECK_EQ_INT(fct_mesh_read(&r, path, FCT_FMT_AUTO), 0);
         if (g > 0 && r)
             for (uint32_t t = 0; t < r->n_triangles * 3; t++)
-                if (memcmp(r->positions + 3 * r->triangles[t], gen[g]->positions + 3 * gen[g]->triangles[t], 24)) {
+                if (memcmp(r->positions + 3 * r->triangles[t],
+                           gen[g]->positions + 3 * gen[g]->triangles[t], 24)) {
                     CHECK_MSG(0, "ascii stl position differs at %u", t);
                     break;
                 }

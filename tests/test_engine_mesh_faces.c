@@ -1,7 +1,7 @@
 /* Polygon faces of a mesh (engine/mesh_faces.c): non-convex faces are
  * triangulated inside their outline. */
-#include "geom_internal.h"
 #include "fct_test.h"
+#include "geom_internal.h"
 #include "geom_test_util.h"
 
 static void test_mesh_polygon_faces(void)

@@ -130,8 +130,10 @@ static void test_extreme_scales(void)
         fct_poly_opts o = opts_eps(0.999);
         CHECK_EQ_INT(run_poly(&r, m, &o), 0);
         CHECK_EQ_INT(r.rep.n_polygons, 6);
-        CHECK_MSG(fabs(r.rep.area_in / s2 - 22) < 1e-9, "scale %g: area_in %g", scales[i], r.rep.area_in);
-        CHECK_MSG(fabs(r.rep.area_out / s2 - 22) < 1e-9, "scale %g: area_out %g", scales[i], r.rep.area_out);
+        CHECK_MSG(fabs(r.rep.area_in / s2 - 22) < 1e-9, "scale %g: area_in %g", scales[i],
+                  r.rep.area_in);
+        CHECK_MSG(fabs(r.rep.area_out / s2 - 22) < 1e-9, "scale %g: area_out %g", scales[i],
+                  r.rep.area_out);
         for (uint32_t k = 0; k < 4 * r.v.n_regions; k++) CHECK(isfinite(r.v.plane[k]));
         fct_poly_free(r.p);
         fct_halfedge_free(r.he);
@@ -383,8 +385,7 @@ static void test_open_and_nonmanifold(void)
      * edges misoriented).  Either way some half-edge has no twin, so the
      * volume is not defined. */
     const double tpos[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1};
-    const uint32_t two[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3,
-                            0, 4, 1, 0, 1, 5, 0, 5, 4, 1, 4, 5};
+    const uint32_t two[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 0, 4, 1, 0, 1, 5, 0, 5, 4, 1, 4, 5};
     const uint32_t flip[] = {0, 1, 2, 0, 1, 3, 0, 3, 2, 1, 2, 3};
     struct {
         const uint32_t *idx;
@@ -542,7 +543,8 @@ static long rss_kb(void)
 
 static void test_repeated_polygonization_reuses_memory(void)
 {
-    if (getenv("FCT_SANITIZED")) FCT_SKIP("sanitizer and valgrind allocators quarantine freed memory");
+    if (getenv("FCT_SANITIZED"))
+        FCT_SKIP("sanitizer and valgrind allocators quarantine freed memory");
     if (rss_kb() < 0) FCT_SKIP("no /proc/self/status");
     /* As cli/main.c: freed memory stays in the heap for the next model. */
     mallopt(M_MMAP_THRESHOLD, 1 << 30);
@@ -574,10 +576,16 @@ static void test_repeated_polygonization_reuses_memory(void)
      * beyond a few MB of noise (aligned blocks would add several MB a
      * round on this mesh). */
     long grew = after[5] - after[1];
-    CHECK_MSG(grew < 8 * 1024, "resident set grew by %ld kB over four repeated polygonizations "
-                               "(after each: %ld %ld %ld %ld %ld %ld kB)",
+    CHECK_MSG(grew < 8 * 1024,
+              "resident set grew by %ld kB over four repeated polygonizations "
+              "(after each: %ld %ld %ld %ld %ld %ld kB)",
               grew, after[0], after[1], after[2], after[3], after[4], after[5]);
     fct_mesh_free(m);
 }
 
-FCT_TESTS(TEST(test_repeated_polygonization_reuses_memory), TEST(test_reentrant_and_deterministic), TEST(test_cube_interior_split), TEST(test_cube_subdivided), TEST(test_eps1_keeps_every_triangle), TEST(test_closed_output_and_invariance), TEST(test_plate_hole), TEST(test_plate_bump), TEST(test_pinched_boundary), TEST(test_open_and_nonmanifold), TEST(test_degenerate_triangles), TEST(test_bad_arguments), TEST(test_extreme_scales))
+FCT_TESTS(TEST(test_repeated_polygonization_reuses_memory), TEST(test_reentrant_and_deterministic),
+          TEST(test_cube_interior_split), TEST(test_cube_subdivided),
+          TEST(test_eps1_keeps_every_triangle), TEST(test_closed_output_and_invariance),
+          TEST(test_plate_hole), TEST(test_plate_bump), TEST(test_pinched_boundary),
+          TEST(test_open_and_nonmanifold), TEST(test_degenerate_triangles),
+          TEST(test_bad_arguments), TEST(test_extreme_scales))

@@ -46,19 +46,18 @@ static void test_bunny_table1(void)
         fct_poly_report r;
         CHECK_EQ_INT(fct_poly_new(&p, m, he, &o), 0);
         CHECK_EQ_INT(fct_poly_report_get(&r, p), 0);
-        fprintf(stderr, "bunny eps %.3f: #P %u (%u)  #v %u (%u)  P_s %u (%u)  C %.3f (%.2f)  "
-                        "dA %.2f%% (%.2f)  dV %.2f%% (%.2f)  outer loops only: #v %u P_s %u\n",
-                o.eps, r.n_polygons, paper[i].P, r.v_out, paper[i].v, r.polygon_space,
-                paper[i].Ps, r.compression, paper[i].C, r.dA_pct, paper[i].dA, r.dV_pct,
-                paper[i].dV, r.v_out_outer, r.polygon_space_outer);
+        fprintf(stderr,
+                "bunny eps %.3f: #P %u (%u)  #v %u (%u)  P_s %u (%u)  C %.3f (%.2f)  "
+                "dA %.2f%% (%.2f)  dV %.2f%% (%.2f)  outer loops only: #v %u P_s %u\n",
+                o.eps, r.n_polygons, paper[i].P, r.v_out, paper[i].v, r.polygon_space, paper[i].Ps,
+                r.compression, paper[i].C, r.dA_pct, paper[i].dA, r.dV_pct, paper[i].dV,
+                r.v_out_outer, r.polygon_space_outer);
         CHECK(r.polygon_space_outer <= r.polygon_space && r.v_out_outer <= r.v_out);
-        CHECK_MSG(within(r.n_polygons, paper[i].P, 0.15), "#P %u vs %u", r.n_polygons,
-                  paper[i].P);
+        CHECK_MSG(within(r.n_polygons, paper[i].P, 0.15), "#P %u vs %u", r.n_polygons, paper[i].P);
         CHECK_MSG(within(r.v_out, paper[i].v, 0.15), "#v %u vs %u", r.v_out, paper[i].v);
         CHECK_MSG(within(r.polygon_space, paper[i].Ps, 0.15), "P_s %u vs %u", r.polygon_space,
                   paper[i].Ps);
-        CHECK_MSG(within(r.compression, paper[i].C, 0.15), "C %g vs %g", r.compression,
-                  paper[i].C);
+        CHECK_MSG(within(r.compression, paper[i].C, 0.15), "C %g vs %g", r.compression, paper[i].C);
         CHECK(fabs(r.dA_pct) < 10);
         CHECK(fabs(r.dV_pct) < 10);
         /* Before the re-triangulation kept folded polygons' orientation and
@@ -70,10 +69,9 @@ static void test_bunny_table1(void)
         CHECK_EQ_INT(fct_poly_to_mesh(&out, p, FCT_POLYMESH_TRIANGULATE, 0), 0);
         if (out && fct_halfedge_new(&he2, out) == 0 && fct_mesh_check(&c, out, he2) == 0)
             CHECK_MSG(c.closed && c.misoriented_edges == 0 && c.nonmanifold_edges == 0,
-                      "re-triangulated at %g: %u misoriented, %u non-manifold, %u border",
-                      o.eps, c.misoriented_edges, c.nonmanifold_edges, c.border_edges);
-        else
-            CHECK_MSG(0, "re-triangulated at %g: %s", o.eps, fct_last_error());
+                      "re-triangulated at %g: %u misoriented, %u non-manifold, %u border", o.eps,
+                      c.misoriented_edges, c.nonmanifold_edges, c.border_edges);
+        else CHECK_MSG(0, "re-triangulated at %g: %s", o.eps, fct_last_error());
         fct_halfedge_free(he2);
         fct_mesh_free(out);
         fct_poly_free(p);
@@ -98,8 +96,7 @@ static void test_bunny_table1(void)
                           c.degenerate_faces == 0,
                       "lsq at 0.905: %u misoriented, %u non-manifold, %u degenerate",
                       c.misoriented_edges, c.nonmanifold_edges, c.degenerate_faces);
-        else
-            CHECK_MSG(0, "lsq at 0.905: %s", fct_last_error());
+        else CHECK_MSG(0, "lsq at 0.905: %s", fct_last_error());
         fct_halfedge_free(he2);
         fct_mesh_free(out);
         fct_poly_free(p);
@@ -116,15 +113,24 @@ static void test_cgal_meshes(void)
         const char *file;
         int closed;
         uint32_t p1; /* polygons at eps 1 when known (no coplanar neighbours), else 0 */
-    } meshes[] = {{"cube.off", 1, 6},          {"cube_quad.off", 1, 6},
-                  {"tetrahedron.off", 1, 4},   {"icosahedron.off", 1, 20},
-                  {"camel.off", 1, 0},         {"elephant.off", 1, 0},
-                  {"fandisk.off", 1, 0},       {"elephant-with-holes.off", 0, 0},
-                  {"mech-holes-shark.off", 0, 0}, {"pig.stl", 0, 0},
-                  {"torus_quad.off", 1, 0},    {"bunny00.off", 1, 0},
-                  {"blobby.off", 1, 0},        {"cow.off", 1, 0},
-                  {"hedra.off", 1, 0},         {"knot1.off", 1, 0},
-                  {"sphere.stl", 1, 0},        {"cylinder.off", 0, 0},
+    } meshes[] = {{"cube.off", 1, 6},
+                  {"cube_quad.off", 1, 6},
+                  {"tetrahedron.off", 1, 4},
+                  {"icosahedron.off", 1, 20},
+                  {"camel.off", 1, 0},
+                  {"elephant.off", 1, 0},
+                  {"fandisk.off", 1, 0},
+                  {"elephant-with-holes.off", 0, 0},
+                  {"mech-holes-shark.off", 0, 0},
+                  {"pig.stl", 0, 0},
+                  {"torus_quad.off", 1, 0},
+                  {"bunny00.off", 1, 0},
+                  {"blobby.off", 1, 0},
+                  {"cow.off", 1, 0},
+                  {"hedra.off", 1, 0},
+                  {"knot1.off", 1, 0},
+                  {"sphere.stl", 1, 0},
+                  {"cylinder.off", 0, 0},
                   {"mushroom.off", 0, 0}};
     int ran = 0;
     for (size_t i = 0; i < sizeof meshes / sizeof meshes[0]; i++) {
@@ -149,8 +155,7 @@ static void test_cgal_meshes(void)
             if (!p) continue;
             CHECK_EQ_INT(fct_poly_report_get(&r, p), 0);
             if (!e && meshes[i].p1) CHECK_EQ_INT(r.n_polygons, meshes[i].p1);
-            if (!e && meshes[i].p1 && m->n_faces == m->n_triangles)
-                CHECK_EQ_INT(r.v_out, r.v_in);
+            if (!e && meshes[i].p1 && m->n_faces == m->n_triangles) CHECK_EQ_INT(r.v_out, r.v_in);
             CHECK(r.n_polygons >= 1 && r.polygon_space >= 3 * r.n_polygons);
             CHECK_MSG(fabs(r.dA_pct) < 5, "%s: dA %g", meshes[i].file, r.dA_pct);
             CHECK_EQ_INT(r.input_closed, meshes[i].closed);

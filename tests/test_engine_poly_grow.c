@@ -115,8 +115,8 @@ static void test_angle_threshold(void)
                     fct_poly_opts o = opts_eps(eps);
                     CHECK_EQ_INT(run_poly(&r, m, &o), 0);
                     CHECK_MSG(r.rep.n_polygons == (above ? 1u : 2u),
-                              "eps %g scale %g cos %s eps (swap %d): %u polygons", eps,
-                              scales[is], above ? "above" : "below", swap, r.rep.n_polygons);
+                              "eps %g scale %g cos %s eps (swap %d): %u polygons", eps, scales[is],
+                              above ? "above" : "below", swap, r.rep.n_polygons);
                     run_free(&r);
                 }
 }
@@ -157,4 +157,5 @@ static void test_eps_minus_one(void)
     }
 }
 
-FCT_TESTS(TEST(test_base_vs_mean_rule), TEST(test_distance_bound), TEST(test_eps_minus_one), TEST(test_angle_threshold))
+FCT_TESTS(TEST(test_base_vs_mean_rule), TEST(test_distance_bound), TEST(test_eps_minus_one),
+          TEST(test_angle_threshold))

@@ -1,8 +1,8 @@
 /* fct_poly_to_mesh (engine/poly_mesh.c): bridged n-gons and re-triangulated
  * polygons, written and read back.  One test reaches into the
  * polygonization (poly_internal.h) to fold a polygon over on its plane. */
-#include "poly_internal.h"
 #include "fct_test.h"
+#include "poly_internal.h"
 
 static fct_polygonization *poly_of(fct_mesh *m, fct_halfedge **he, double eps)
 {
@@ -334,5 +334,5 @@ static void test_triangulated_cones_are_manifold(void)
 
 FCT_TESTS(TEST(test_plate_hole_bridge_and_triangulate), TEST(test_folded_polygon_keeps_orientation),
           TEST(test_triangulated_cones_are_manifold), TEST(test_triangulated_box_is_closed),
-          TEST(test_triangulated_sphere_is_closed),
-          TEST(test_bridge_on_cube), TEST(test_ngons_match_bridge))
+          TEST(test_triangulated_sphere_is_closed), TEST(test_bridge_on_cube),
+          TEST(test_ngons_match_bridge))

@@ -71,7 +71,8 @@ static void test_planes_are_tls(void)
                                 C[1] * pl[0] + C[4] * pl[1] + C[5] * pl[2],
                                 C[2] * pl[0] + C[5] * pl[1] + C[8] * pl[2]};
                 double lam = pl[0] * Cn[0] + pl[1] * Cn[1] + pl[2] * Cn[2];
-                double res = hypot(hypot(Cn[0] - lam * pl[0], Cn[1] - lam * pl[1]), Cn[2] - lam * pl[2]);
+                double res =
+                    hypot(hypot(Cn[0] - lam * pl[0], Cn[1] - lam * pl[1]), Cn[2] - lam * pl[2]);
                 double l0, l1;
                 sym3_low_eigs(C, &l0, &l1);
                 int determined = l1 - l0 > 1e-6 * tr;
@@ -80,10 +81,11 @@ static void test_planes_are_tls(void)
                          pl[0] * mn[0] + pl[1] * mn[1] + pl[2] * mn[2] > 0 &&
                          (!determined || (res <= 1e-9 * tr && lam <= l0 + 1e-9 * tr));
                 if (!ok && bad++ < 3)
-                    CHECK_MSG(ok, "bumpy %d eps %g region %u (%u points): |n|^2-1 %g, n.c+d %g, "
-                              "residual %g, n'Cn %.17g vs lambda0 %.17g, trace %g", bumpy, eps[ie], g,
-                              b - a, n2 - 1, pl[0] * c[0] + pl[1] * c[1] + pl[2] * c[2] + pl[3], res,
-                              lam, l0, tr);
+                    CHECK_MSG(ok,
+                              "bumpy %d eps %g region %u (%u points): |n|^2-1 %g, n.c+d %g, "
+                              "residual %g, n'Cn %.17g vs lambda0 %.17g, trace %g",
+                              bumpy, eps[ie], g, b - a, n2 - 1,
+                              pl[0] * c[0] + pl[1] * c[1] + pl[2] * c[2] + pl[3], res, lam, l0, tr);
                 if (determined && b - a == 3) n_three++;
                 if (determined && b - a > 3) n_more++;
             }

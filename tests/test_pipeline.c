@@ -60,7 +60,8 @@ static void test_pipeline_kinds(void)
     fct_pipeline_model c;
     CHECK_EQ_INT(fct_pipeline_analyse_file(&c, path, &p, 1u << FCT_DESC_D2, 0), 0);
     CHECK_EQ_INT(c.n_vectors, 1);
-    CHECK(fct_pipeline_vector(&c, FCT_DESC_D2) != NULL && fct_pipeline_vector(&c, FCT_DESC_POLY) == NULL);
+    CHECK(fct_pipeline_vector(&c, FCT_DESC_D2) != NULL &&
+          fct_pipeline_vector(&c, FCT_DESC_POLY) == NULL);
     fct_pipeline_release(&c);
     CHECK_EQ_INT(fct_pipeline_analyse_file(&c, path, &p, FCT_PIPELINE_NO_VECTORS, 0), 0);
     CHECK_EQ_INT(c.n_vectors, 0);

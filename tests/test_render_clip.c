@@ -46,9 +46,9 @@ static void test_fill_rect_extremes(void)
         {INT_MAX - 5, 0, 10, 20},
         {INT_MIN, INT_MIN, INT_MAX, INT_MAX}, /* ends at -1: nothing */
         {INT_MIN, 0, INT_MAX, 20},
-        {-1, -1, INT_MAX, INT_MAX},           /* the whole image */
+        {-1, -1, INT_MAX, INT_MAX}, /* the whole image */
         {INT_MIN, INT_MIN, 0, 0},
-        {5, 5, INT_MIN, INT_MIN},             /* negative sizes: nothing */
+        {5, 5, INT_MIN, INT_MIN}, /* negative sizes: nothing */
         {-5, -5, 10, 10},
         {15, 12, 10, 10},
         {0, 0, 20, 20},
@@ -76,8 +76,8 @@ static void test_fill_rect_extremes(void)
 
 /* Count the pixels of dst that are not what `before` with src's pixels
  * written at (x, y) should be. */
-static int blit_errors(const fct_image *dst, const fct_image *before, const fct_image *src,
-                       int x, int y)
+static int blit_errors(const fct_image *dst, const fct_image *before, const fct_image *src, int x,
+                       int y)
 {
     int bad = 0;
     for (uint32_t j = 0; j < dst->height; j++)
@@ -92,10 +92,22 @@ static int blit_errors(const fct_image *dst, const fct_image *before, const fct_
 }
 
 static const int offsets[][2] = {
-    {INT_MAX - 5, 0}, {INT_MIN, 0},       {0, INT_MAX - 5}, {0, INT_MIN},
-    {INT_MAX, INT_MAX}, {INT_MIN, INT_MIN}, {INT_MIN, INT_MAX}, {-6, -4},
-    {-2, -1},          {18, 19},           {-7, 3},            {0, 0},
-    {5, 6},            {20, 0},            {0, 20},            {-1, 1},
+    {INT_MAX - 5, 0},
+    {INT_MIN, 0},
+    {0, INT_MAX - 5},
+    {0, INT_MIN},
+    {INT_MAX, INT_MAX},
+    {INT_MIN, INT_MIN},
+    {INT_MIN, INT_MAX},
+    {-6, -4},
+    {-2, -1},
+    {18, 19},
+    {-7, 3},
+    {0, 0},
+    {5, 6},
+    {20, 0},
+    {0, 20},
+    {-1, 1},
 };
 
 static void test_blit_extremes(void)

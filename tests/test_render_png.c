@@ -256,5 +256,4 @@ static void test_file_png(void)
 }
 
 FCT_TESTS(TEST(test_png_file_roundtrip), TEST(test_png_memory), TEST(test_png_read_other_formats),
-          TEST(test_png_errors),
-          TEST(test_text), TEST(test_grid), TEST(test_file_png))
+          TEST(test_png_errors), TEST(test_text), TEST(test_grid), TEST(test_file_png))

@@ -11,7 +11,10 @@
 
 /* ---- a strict little XML well-formedness checker ------------------------ */
 
-static int is_name_char(int c) { return isalnum(c) || c == '-' || c == '_' || c == ':' || c == '.'; }
+static int is_name_char(int c)
+{
+    return isalnum(c) || c == '-' || c == '_' || c == ':' || c == '.';
+}
 
 /* Entities: the five predefined ones and numeric references. */
 static const char *check_entity(const char *p)
@@ -213,8 +216,8 @@ static void test_mesh_svg(void)
 static void test_poly_svg_order_and_holes(void)
 {
     static const double pos[] = {
-        0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1,            /* near square, x 0..1 */
-        0.5, 0, 0, 1.5, 0, 0, 1.5, 1, 0, 0.5, 1, 0,    /* far square, x .5..1.5 */
+        0,   0,   1, 1,   0,   1, 1,   1,   1, 0,   1,   1, /* near square, x 0..1 */
+        0.5, 0,   0, 1.5, 0,   0, 1.5, 1,   0, 0.5, 1,   0, /* far square, x .5..1.5 */
         0.8, 0.3, 0, 1.2, 0.3, 0, 1.2, 0.7, 0, 0.8, 0.7, 0, /* hole corners */
     };
     static const uint32_t idx[] = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
@@ -227,10 +230,20 @@ static void test_poly_svg_order_and_holes(void)
     for (uint32_t i = 0; i < 12; i++) vsrc[i] = i;
     double plane[8] = {0, 0, 1, -1, 0, 0, 1, 0}, area[2] = {1, 0.84};
     double normal[6] = {0, 0, 1, 0, 0, 1}, centroid[6] = {0.5, 0.5, 1, 1, 0.5, 0};
-    fct_poly_view v = {.n_regions = 2, .n_loops = 3, .polygon_space = 12, .n_vertices = 12,
-                       .n_triangles = 4, .tri_region = tri_region, .region_loops = region_loops,
-                       .loop_offsets = loop_offsets, .loop_verts = loop_verts, .vertices = pos,
-                       .vertex_source = vsrc, .plane = plane, .area = area, .normal = normal,
+    fct_poly_view v = {.n_regions = 2,
+                       .n_loops = 3,
+                       .polygon_space = 12,
+                       .n_vertices = 12,
+                       .n_triangles = 4,
+                       .tri_region = tri_region,
+                       .region_loops = region_loops,
+                       .loop_offsets = loop_offsets,
+                       .loop_verts = loop_verts,
+                       .vertices = pos,
+                       .vertex_source = vsrc,
+                       .plane = plane,
+                       .area = area,
+                       .normal = normal,
                        .centroid = centroid};
     fct_render_opts o;
     fct_render_opts_default(&o);
@@ -255,8 +268,8 @@ static void test_poly_svg_order_and_holes(void)
             uint8_t c1[3];
             fct_render_region_color(c1, 1);
             /* Facing the viewer, the shade is ambient + (1 - ambient) L.z. */
-            double L = sqrt(o.light[0] * o.light[0] + o.light[1] * o.light[1] +
-                            o.light[2] * o.light[2]);
+            double L =
+                sqrt(o.light[0] * o.light[0] + o.light[1] * o.light[1] + o.light[2] * o.light[2]);
             double sh = o.ambient + (1 - o.ambient) * o.light[2] / L;
             char want[32];
             snprintf(want, sizeof want, "fill=\"#%02x%02x%02x\"", (int)(c1[0] * sh + 0.5),
@@ -311,7 +324,8 @@ static void test_plot_svg(void)
             CHECK(strstr(s, "Change in volume") == NULL); /* no volume panel */
             const char *pl = strstr(s, "points=\"");
             double x0 = 0, y0, x3 = 0, y3;
-            if (pl) CHECK(sscanf(pl + 8, "%lf,%lf %*f,%*f %*f,%*f %lf,%lf", &x0, &y0, &x3, &y3) == 4);
+            if (pl)
+                CHECK(sscanf(pl + 8, "%lf,%lf %*f,%*f %*f,%*f %lf,%lf", &x0, &y0, &x3, &y3) == 4);
             CHECK(x0 < x3);
             free(s);
         }
@@ -391,8 +405,8 @@ static void test_base64_vectors(void)
 {
     /* RFC 4648, section 10. */
     static const char *const in[] = {"", "f", "fo", "foo", "foob", "fooba", "foobar"};
-    static const char *const out[] = {"", "Zg==", "Zm8=", "Zm9v", "Zm9vYg==", "Zm9vYmE=",
-                                      "Zm9vYmFy"};
+    static const char *const out[] = {"",         "Zg==",     "Zm8=",    "Zm9v",
+                                      "Zm9vYg==", "Zm9vYmE=", "Zm9vYmFy"};
     for (int i = 0; i < 7; i++) {
         char *s = fct_base64_encode((const uint8_t *)in[i], strlen(in[i]));
         CHECK_MSG(s && !strcmp(s, out[i]), "'%s' -> '%s'", in[i], s ? s : "(null)");
@@ -486,7 +500,8 @@ static void test_results_page(void)
             size_t n = 0;
             uint8_t *d = b64_decode(p + 22, &n);
             CHECK(d != NULL);
-            if (d && ((n == len[0] && !memcmp(d, png[0], n)) || (n == len[1] && !memcmp(d, png[1], n))))
+            if (d &&
+                ((n == len[0] && !memcmp(d, png[0], n)) || (n == len[1] && !memcmp(d, png[1], n))))
                 matched++;
             free(d);
         }
@@ -539,6 +554,6 @@ static void test_write_error(void)
 }
 
 FCT_TESTS(TEST(test_checker_catches_errors), TEST(test_mesh_svg),
-          TEST(test_poly_svg_order_and_holes), TEST(test_plot_svg),
-          TEST(test_sweep_several_models), TEST(test_time_plot_and_general), TEST(test_base64_vectors), TEST(test_results_page),
+          TEST(test_poly_svg_order_and_holes), TEST(test_plot_svg), TEST(test_sweep_several_models),
+          TEST(test_time_plot_and_general), TEST(test_base64_vectors), TEST(test_results_page),
           TEST(test_eval_page), TEST(test_write_error))

@@ -10,7 +10,8 @@ static void test_hash(void)
     /* Every tail length path differs from its neighbours. */
     char buf[100];
     for (int i = 0; i < 100; i++) buf[i] = (char)i;
-    for (int n = 1; n < 100; n++) CHECK(fct_hash64(buf, (size_t)n) != fct_hash64(buf, (size_t)n - 1));
+    for (int n = 1; n < 100; n++)
+        CHECK(fct_hash64(buf, (size_t)n) != fct_hash64(buf, (size_t)n - 1));
 }
 
 FCT_TESTS(TEST(test_hash))

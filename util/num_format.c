@@ -21,10 +21,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const long double pow10_ld[28] = {
-    1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,  1e7L,  1e8L,  1e9L,
-    1e10L, 1e11L, 1e12L, 1e13L, 1e14L, 1e15L, 1e16L, 1e17L, 1e18L, 1e19L,
-    1e20L, 1e21L, 1e22L, 1e23L, 1e24L, 1e25L, 1e26L, 1e27L};
+static const long double pow10_ld[28] = {1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,
+                                         1e7L,  1e8L,  1e9L,  1e10L, 1e11L, 1e12L, 1e13L,
+                                         1e14L, 1e15L, 1e16L, 1e17L, 1e18L, 1e19L, 1e20L,
+                                         1e21L, 1e22L, 1e23L, 1e24L, 1e25L, 1e26L, 1e27L};
 
 static const uint64_t pow10_u[18] = {1ull,
                                      10ull,
@@ -133,10 +133,8 @@ int fct_format_double(char *buf, double d)
         k = 16 - e10; /* a x 10^k has 17 digits before the point */
         if (k > 27 || k < -27 || e2 < -1021) return fct_format_double_printf(buf, d);
         s17 = k >= 0 ? (long double)a * pow10_ld[k] : (long double)a / pow10_ld[-k];
-        if (s17 >= 1e17L)
-            e10++;
-        else
-            ok = 1;
+        if (s17 >= 1e17L) e10++;
+        else ok = 1;
     }
     if (!ok || s17 < 1e16L) return fct_format_double_printf(buf, d);
     /* Half an ulp of d in the same units: a decimal rounds to d when it is
@@ -161,8 +159,8 @@ int fct_format_double(char *buf, double d)
             x++;
         }
         if (p < 17) {
-            if (dist > h + margin) continue;         /* does not read back as d */
-            if (dist >= h - margin) {                /* too close to call here */
+            if (dist > h + margin) continue; /* does not read back as d */
+            if (dist >= h - margin) {        /* too close to call here */
                 int n = layout(buf, d < 0, m, p, x);
                 double back;
                 if (fct_parse_double(&back, buf, buf + n) == buf + n && back == d) return n;

@@ -56,7 +56,7 @@ static int exact_div(uint64_t w, int k, double *out)
         memcpy(&bits, &d, 8);
         int be = (int)((bits >> 52) & 0x7ff);
         uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
-        int q = be - 1075; /* d = m * 2^q */
+        int q = be - 1075;                                    /* d = m * 2^q */
         if (be == 0 || m == (1ull << 52) || q >= 0) return 0; /* uneven gaps or too big */
         int up = cmp_mid(w, p10, 2 * m + 1, q);
         if (up == 2) return 0;
@@ -132,8 +132,8 @@ const char *fct_parse_double(double *out, const char *p, const char *end)
         return NULL;
     }
     uint64_t w = 0;
-    int ndig = 0;      /* significant digits accumulated into w */
-    int dropped = 0;   /* digits beyond 19 (w would overflow) */
+    int ndig = 0;    /* significant digits accumulated into w */
+    int dropped = 0; /* digits beyond 19 (w would overflow) */
     int exp10 = 0;
     int any = 0;
     while (p < end && *p == '0') {

@@ -65,18 +65,20 @@ static int fct_fuzz_poly_run(const fct_mesh *m, const fct_halfedge *he, const fc
     FUZZ_REQUIRE(fct_poly_report_get(&r, p) == 0, "fct_poly_report_get failed");
     FUZZ_REQUIRE(r.n_polygons <= r.n_regions && r.n_regions <= m->n_triangles, "region counts");
     if (finite) {
-        FUZZ_REQUIRE(fct_fuzz_all_finite(v.vertices, 3 * (size_t)v.n_vertices), "output vertex not finite");
+        FUZZ_REQUIRE(fct_fuzz_all_finite(v.vertices, 3 * (size_t)v.n_vertices),
+                     "output vertex not finite");
         FUZZ_REQUIRE(fct_fuzz_all_finite(v.plane, 4 * (size_t)v.n_regions), "plane not finite");
         FUZZ_REQUIRE(fct_fuzz_all_finite(v.poly_area, v.n_regions), "polygon area not finite");
         double f[] = {r.area_in, r.area_out, r.plane_dist_max, r.plane_dist_mean, r.region_mean,
-                      r.dist, r.t_grow, r.t_boundary, r.t_fit, r.t_place};
+                      r.dist,    r.t_grow,   r.t_boundary,     r.t_fit,           r.t_place};
         FUZZ_REQUIRE(fct_fuzz_all_finite(f, sizeof f / sizeof f[0]), "report field not finite");
         /* dA_pct is NAN only for zero input area; compression only without input */
         FUZZ_REQUIRE(r.area_in == 0 || isfinite(r.dA_pct), "dA_pct not finite");
         FUZZ_REQUIRE(r.f_in == 0 || isfinite(r.compression), "compression not finite");
         /* volumes: NAN when the input is not closed, finite when it is */
         if (r.input_closed)
-            FUZZ_REQUIRE(isfinite(r.volume_in) && isfinite(r.volume_out), "closed volume not finite");
+            FUZZ_REQUIRE(isfinite(r.volume_in) && isfinite(r.volume_out),
+                         "closed volume not finite");
     }
     for (int mode = FCT_POLYMESH_BRIDGE; mode <= FCT_POLYMESH_TRIANGULATE; mode++) {
         rc = fct_poly_to_mesh(&out, p, mode, mode);
@@ -86,8 +88,8 @@ static int fct_fuzz_poly_run(const fct_mesh *m, const fct_halfedge *he, const fc
              * must have (an input just wide enough whose output collapses
              * below FCT_EXTENT_MIN: writing it would give a file facetdb
              * refuses to read; found by fuzz_poly). */
-            int out_of_range = rc == FCT_ERR_INVALID &&
-                               fct_mesh_check_range(v.vertices, v.n_vertices) != 0;
+            int out_of_range =
+                rc == FCT_ERR_INVALID && fct_mesh_check_range(v.vertices, v.n_vertices) != 0;
             FUZZ_REQUIRE(out == NULL && (r.n_polygons == 0 || out_of_range),
                          "fct_poly_to_mesh failed with polygons");
             continue;
@@ -131,11 +133,13 @@ static int fct_fuzz_poly_one(const uint8_t *data, size_t size)
     FUZZ_REQUIRE(c.triangles == m->n_triangles && c.vertices == m->n_vertices, "check counts");
     if (finite) {
         FUZZ_REQUIRE(isfinite(c.area), "check area not finite");
-        if (c.closed && c.misoriented_edges == 0) FUZZ_REQUIRE(isfinite(c.volume), "check volume not finite");
+        if (c.closed && c.misoriented_edges == 0)
+            FUZZ_REQUIRE(isfinite(c.volume), "check volume not finite");
     }
 
     /* orient a second copy (reading 64 kB again is cheaper than copying by hand) */
-    FUZZ_REQUIRE(fct_mesh_read_memory(&m2, data, size, FCT_FMT_AUTO, "fuzz") == 0, "second read failed");
+    FUZZ_REQUIRE(fct_mesh_read_memory(&m2, data, size, FCT_FMT_AUTO, "fuzz") == 0,
+                 "second read failed");
     uint32_t flipped = 0;
     FUZZ_REQUIRE(fct_mesh_orient(&flipped, m2) == 0, "fct_mesh_orient failed");
     FUZZ_REQUIRE(flipped <= m2->n_triangles, "flipped more triangles than there are");
