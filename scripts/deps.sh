@@ -7,11 +7,13 @@
 #                           valgrind (leak check), xmllint (SVG well-formedness),
 #                           python3 (the CLI tests' JSON, CSV and SQLite checks),
 #                           python3-websocket (the web page's test drives
-#                           Chromium over the DevTools protocol)
+#                           Chromium over the DevTools protocol),
+#                           clang-format 14 (the format check)
 set -euo pipefail
 want=(gcc make cmake libsqlite3-dev libflann-dev libpng-dev)
 if [ "${1:-build}" = test ]; then
-  want+=(chromium libcgal-demo clang libclang-rt-14-dev valgrind libxml2-utils python3 python3-websocket)
+  want+=(chromium libcgal-demo clang libclang-rt-14-dev valgrind libxml2-utils python3
+         python3-websocket clang-format-14)
 fi
 missing=()
 for p in "${want[@]}"; do

@@ -12,6 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh test
+export FCT_REQUIRE_FORMAT=1 # deps.sh installed clang-format: the format test may not skip
 jobs=$(nproc)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFCT_WERROR=ON >/dev/null
 cmake --build build -j"$jobs"

@@ -44,6 +44,12 @@ add_test(NAME web_page COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/browser_t
          --facetdb $<TARGET_FILE:facetdb>)
 set_tests_properties(web_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# The sources are laid out as .clang-format says (clang-format 14): fails
+# when a file differs; skipped without clang-format 14 unless
+# FCT_REQUIRE_FORMAT is set (scripts/test.sh sets it).
+add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
+
 if(FCT_FUZZ)
   add_subdirectory(fuzz)
 endif()
