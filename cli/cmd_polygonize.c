@@ -203,25 +203,27 @@ typedef struct poly_args {
     int tri, colors, binary, json;
 } poly_args;
 
+/* The long options, for getopt_long. */
+static const struct option lo[] = {{"eps", required_argument, NULL, 'e'},
+                                   {"rule", required_argument, NULL, OPT_RULE},
+                                   {"dist", required_argument, NULL, OPT_DIST},
+                                   {"dist-relative", no_argument, NULL, OPT_DISTREL},
+                                   {"place", required_argument, NULL, OPT_PLACE},
+                                   {"lsq-weight", required_argument, NULL, OPT_LSQW},
+                                   {"smooth", required_argument, NULL, OPT_SMOOTH},
+                                   {"output", required_argument, NULL, 'o'},
+                                   {"triangulate", no_argument, NULL, OPT_TRI},
+                                   {"colors", no_argument, NULL, OPT_COLORS},
+                                   {"colours", no_argument, NULL, OPT_COLORS},
+                                   {"binary", no_argument, NULL, OPT_BINARY},
+                                   {"labels", required_argument, NULL, OPT_LABELS},
+                                   {"float-bytes", required_argument, NULL, OPT_FB},
+                                   {"int-bytes", required_argument, NULL, OPT_IB},
+                                   {"json", no_argument, NULL, OPT_JSON},
+                                   {NULL, 0, NULL, 0}};
+
 static int parse_args(poly_args *a, int argc, char **argv)
 {
-    static const struct option lo[] = {{"eps", required_argument, NULL, 'e'},
-                                       {"rule", required_argument, NULL, OPT_RULE},
-                                       {"dist", required_argument, NULL, OPT_DIST},
-                                       {"dist-relative", no_argument, NULL, OPT_DISTREL},
-                                       {"place", required_argument, NULL, OPT_PLACE},
-                                       {"lsq-weight", required_argument, NULL, OPT_LSQW},
-                                       {"smooth", required_argument, NULL, OPT_SMOOTH},
-                                       {"output", required_argument, NULL, 'o'},
-                                       {"triangulate", no_argument, NULL, OPT_TRI},
-                                       {"colors", no_argument, NULL, OPT_COLORS},
-                                       {"colours", no_argument, NULL, OPT_COLORS},
-                                       {"binary", no_argument, NULL, OPT_BINARY},
-                                       {"labels", required_argument, NULL, OPT_LABELS},
-                                       {"float-bytes", required_argument, NULL, OPT_FB},
-                                       {"int-bytes", required_argument, NULL, OPT_IB},
-                                       {"json", no_argument, NULL, OPT_JSON},
-                                       {NULL, 0, NULL, 0}};
     memset(a, 0, sizeof *a);
     fct_poly_opts_default(&a->o);
     int c, one;

@@ -31,9 +31,7 @@ extern "C" {
  * (unless read-only). */
 #define FCT_DB_SCHEMA_VERSION 1
 
-/* ------------------------------------------------------------------------ */
-/* Opening                                                                   */
-/* ------------------------------------------------------------------------ */
+/* ---- Opening ------------------------------------------------------------- */
 
 typedef struct fct_db fct_db;
 
@@ -74,9 +72,7 @@ const char *fct_db_path(const fct_db *db);
  * (10000 from fct_db_open), before FCT_ERR_BUSY. */
 void fct_db_set_busy_timeout(fct_db *db, int ms);
 
-/* ------------------------------------------------------------------------ */
-/* Transactions                                                              */
-/* ------------------------------------------------------------------------ */
+/* ---- Transactions -------------------------------------------------------- */
 
 /* Start a write transaction (BEGIN IMMEDIATE: takes the write lock now,
  * waiting up to the busy timeout).  Writes outside a transaction run in
@@ -98,9 +94,7 @@ int fct_db_commit(fct_db *db);
  * FCT_ERR_DB. */
 int fct_db_rollback(fct_db *db);
 
-/* ------------------------------------------------------------------------ */
-/* Settings                                                                  */
-/* ------------------------------------------------------------------------ */
+/* ---- Settings ------------------------------------------------------------ */
 
 /* The descriptor parameters fixed by the first index into *p (not NULL).
  * Returns 0, FCT_ERR_NOTFOUND when none are stored yet, FCT_ERR_DB. */
@@ -142,9 +136,7 @@ int fct_db_setting_set(fct_db *db, const char *key, const char *value);
  * into *gen (not NULL).  Returns 0 or FCT_ERR_DB. */
 int fct_db_generation(int64_t *gen, fct_db *db);
 
-/* ------------------------------------------------------------------------ */
-/* Models                                                                    */
-/* ------------------------------------------------------------------------ */
+/* ---- Models -------------------------------------------------------------- */
 
 typedef struct fct_db_model {
     int64_t id;        /* > 0, assigned by fct_db_put */
@@ -293,9 +285,7 @@ typedef struct fct_db_info {
  * in the database), and a stat of the file and its write-ahead log. */
 int fct_db_info_get(fct_db_info *out, fct_db *db);
 
-/* ------------------------------------------------------------------------ */
-/* Vectors                                                                   */
-/* ------------------------------------------------------------------------ */
+/* ---- Vectors ------------------------------------------------------------- */
 
 /* Every stored vector of one kind, with model ids and labels.  All arrays
  * belong to the struct.  Rows are ordered by model id. */
@@ -329,9 +319,7 @@ int fct_db_vectors_new(fct_db_vectors **out, fct_db *db, fct_desc_kind kind);
 /* Release vectors and their arrays.  v may be NULL. */
 void fct_db_vectors_free(fct_db_vectors *v);
 
-/* ------------------------------------------------------------------------ */
-/* Nearest-neighbour index                                                   */
-/* ------------------------------------------------------------------------ */
+/* ---- Nearest-neighbour index --------------------------------------------- */
 
 typedef enum fct_db_method {
     FCT_DB_METHOD_AUTO = 0,  /* exact below opts.exact_below vectors, kd-forest above */

@@ -21,9 +21,7 @@
 extern "C" {
 #endif
 
-/* ------------------------------------------------------------------------ */
-/* Signature                                                                 */
-/* ------------------------------------------------------------------------ */
+/* ---- Signature ----------------------------------------------------------- */
 
 typedef struct fct_sig_polygon {
     uint32_t rank;        /* 0 = largest */
@@ -57,9 +55,7 @@ typedef struct fct_sig_polygon {
  */
 uint32_t fct_desc_signature(fct_sig_polygon *out, uint32_t cap, const fct_polygonization *p);
 
-/* ------------------------------------------------------------------------ */
-/* Descriptor vectors                                                        */
-/* ------------------------------------------------------------------------ */
+/* ---- Descriptor vectors -------------------------------------------------- */
 
 typedef enum fct_desc_kind {
     FCT_DESC_POLY = 1, /* blocks built from the area-sorted polygons (see docs/descriptor.md) */
@@ -185,9 +181,7 @@ int fct_desc_compute(float *out, uint32_t cap, fct_desc_kind k, const fct_desc_p
  * kind k: L1 for every kind.  Cost: O(dim). */
 float fct_desc_distance(fct_desc_kind k, const float *a, const float *b, uint32_t dim);
 
-/* ------------------------------------------------------------------------ */
-/* Retrieval evaluation (Princeton Shape Benchmark, psbTable definitions)    */
-/* ------------------------------------------------------------------------ */
+/* ---- Retrieval evaluation (Princeton Shape Benchmark, psbTable definitions) --- */
 
 typedef struct fct_eval_scores {
     double nn;  /* nearest neighbour: top match in the query's class */

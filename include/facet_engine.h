@@ -7,16 +7,11 @@
  * SQLite, FLANN or the command line; it reads util's header (status codes,
  * errors, allocation) only.
  *
- * Conventions (facet_util.h has the shared ones):
- *  - Functions return 0 (FCT_OK) or a negative fct_status; the message of the
- *    last error is kept per thread and read with fct_last_error().
- *  - What a function writes comes first in its parameters.
- *  - fct_x_new(&out, ...) (fct_mesh_read, fct_gen_*) hands the caller an
- *    object to release with fct_x_free(x); every fct_x_free accepts NULL.
- *  - Accessors return borrowed pointers valid while the parent object lives.
- *  - Every function is reentrant: no globals, so models can be processed on
- *    all cores at once (one object per thread, or shared read-only).
- *  - Indices are 32-bit; FCT_NONE marks "no index".
+ * Conventions are facet_util.h's (0 or a negative fct_status, what is
+ * written first, _new/_free, borrowed accessors), and every function is
+ * reentrant: no globals, so models can be processed on all cores at once
+ * (one object per thread, or shared read-only).  Indices are 32-bit;
+ * FCT_NONE marks "no index".
  */
 #ifndef FACET_ENGINE_H
 #define FACET_ENGINE_H
@@ -33,9 +28,7 @@ extern "C" {
 
 #define FCT_NONE UINT32_MAX
 
-/* ------------------------------------------------------------------------ */
-/* Meshes                                                                    */
-/* ------------------------------------------------------------------------ */
+/* ---- Meshes -------------------------------------------------------------- */
 
 /*
  * A mesh as read from a file: vertex positions, the input faces (polygons of
@@ -161,9 +154,7 @@ void fct_mesh_area_volume(double *area, double *volume, const fct_mesh *m);
  */
 void fct_mesh_transform(fct_mesh *m, const double R[9], double s, const double t[3]);
 
-/* ------------------------------------------------------------------------ */
-/* Reading and writing mesh files                                            */
-/* ------------------------------------------------------------------------ */
+/* ---- Reading and writing mesh files -------------------------------------- */
 
 typedef enum fct_format {
     FCT_FMT_AUTO = 0, /* by extension, then by content sniff */
@@ -264,9 +255,7 @@ int fct_mesh_write(const char *path, const fct_mesh *m, const fct_mesh_write_opt
 int fct_mesh_write_file(FILE *fp, const char *name, const fct_mesh *m,
                         const fct_mesh_write_opts *opts);
 
-/* ------------------------------------------------------------------------ */
-/* Half-edge mesh (DCEL) and checks                                          */
-/* ------------------------------------------------------------------------ */
+/* ---- Half-edge mesh (DCEL) and checks ------------------------------------ */
 
 /*
  * Half-edges of triangle t are 3t, 3t+1, 3t+2; half-edge h runs from
@@ -396,9 +385,7 @@ int fct_mesh_check(fct_mesh_check_report *rep, const fct_mesh *m, const fct_half
  */
 int fct_mesh_orient(uint32_t *n_flipped, fct_mesh *m);
 
-/* ------------------------------------------------------------------------ */
-/* Polygonization (Saha & Biswas, Algorithm 1, and better)                   */
-/* ------------------------------------------------------------------------ */
+/* ---- Polygonization (Saha & Biswas, Algorithm 1, and better) ------------- */
 
 typedef enum fct_grow_rule {
     FCT_GROW_BASE = 0, /* compare with the region's base face (paper) */
@@ -559,15 +546,11 @@ enum {
  */
 int fct_poly_to_mesh(fct_mesh **out, const fct_polygonization *p, int mode, int colors);
 
-/* ------------------------------------------------------------------------ */
-/* Generated meshes (tests, samples, benchmarks)                             */
-/* ------------------------------------------------------------------------ */
+/* ---- Generated meshes (tests, samples, benchmarks) ----------------------- */
 
-/*
- * Every fct_gen_* makes a new mesh into *out (not NULL), to release with
+/* Every fct_gen_* makes a new mesh into *out (not NULL), to release with
  * fct_mesh_free (NULL on failure), and returns 0, FCT_ERR_INVALID (counts
- * out of range), FCT_ERR_LIMIT or FCT_ERR_NOMEM.  Cost: O(triangles made).
- */
+ * out of range), FCT_ERR_LIMIT or FCT_ERR_NOMEM.  Cost: O(triangles made). */
 
 /* Axis-aligned box [-sx/2,sx/2] x ... centred at the origin, each side split
  * into an n x n grid of quads, two triangles each: 12 n^2 triangles, closed

@@ -33,9 +33,7 @@
 extern "C" {
 #endif
 
-/* ------------------------------------------------------------------------ */
-/* Images                                                                    */
-/* ------------------------------------------------------------------------ */
+/* ---- Images -------------------------------------------------------------- */
 
 /* An 8-bit RGB picture, rows top to bottom, 3 * width * height bytes. */
 typedef struct fct_image {
@@ -107,9 +105,7 @@ int fct_image_png_memory(uint8_t **buf, size_t *len, const fct_image *img);
  */
 int fct_image_read_png(fct_image **out, const char *path);
 
-/* ------------------------------------------------------------------------ */
-/* Text: a built-in 5x7 bitmap font (printable ASCII)                        */
-/* ------------------------------------------------------------------------ */
+/* ---- Text: a built-in 5x7 bitmap font (printable ASCII) ------------------ */
 
 /* The width and height in pixels of `text` (not NULL) drawn at integer
  * `scale` (>= 1): every glyph cell is 6 x 8 units (5 x 7 ink, one unit of
@@ -125,9 +121,7 @@ void fct_image_text_size(int *w, int *h, const char *text, int scale);
 void fct_image_text_draw(fct_image *img, int x, int y, const char *text, int scale,
                          const uint8_t rgb[3]);
 
-/* ------------------------------------------------------------------------ */
-/* Rendering meshes and polygonizations                                      */
-/* ------------------------------------------------------------------------ */
+/* ---- Rendering meshes and polygonizations -------------------------------- */
 
 /*
  * Orthographic views.  The model's +y is up in front, side and iso views.
@@ -293,9 +287,7 @@ int fct_image_grid(fct_image **out, const fct_image *const *imgs, const char *co
 int fct_render_svg(FILE *fp, const fct_mesh *m, const fct_poly_view *v, uint32_t width,
                    uint32_t height, const fct_render_opts *opts);
 
-/* ------------------------------------------------------------------------ */
-/* Line plots (SVG)                                                          */
-/* ------------------------------------------------------------------------ */
+/* ---- Line plots (SVG) ---------------------------------------------------- */
 
 /* One line of a plot: n points (x[i], y[i]); points with a non-finite
  * coordinate are skipped and break the line. */
@@ -350,9 +342,7 @@ int fct_plot_sweep_models_svg(FILE *fp, const char *title, uint32_t n_models,
 int fct_plot_time_svg(FILE *fp, const char *title, uint32_t n, const double *faces,
                       const double *seconds);
 
-/* ------------------------------------------------------------------------ */
-/* HTML pages (self-contained: CSS inline, images as data URIs)             */
-/* ------------------------------------------------------------------------ */
+/* ---- HTML pages (self-contained: CSS inline, images as data URIs) -------- */
 
 /* One picture with its facts.  Every pointer may be NULL (then the field is
  * not shown); rank <= 0 and a NaN distance are not shown either. */

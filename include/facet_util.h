@@ -32,9 +32,7 @@
 extern "C" {
 #endif
 
-/* ------------------------------------------------------------------------ */
-/* Version                                                                   */
-/* ------------------------------------------------------------------------ */
+/* ---- Version ------------------------------------------------------------- */
 
 /*
  * The version of the library, "MAJOR.MINOR.PATCH" (FCT_VERSION_STRING of
@@ -44,9 +42,7 @@ extern "C" {
  */
 const char *fct_version(void);
 
-/* ------------------------------------------------------------------------ */
-/* Status and errors                                                         */
-/* ------------------------------------------------------------------------ */
+/* ---- Status and errors --------------------------------------------------- */
 
 typedef enum fct_status {
     FCT_OK = 0,
@@ -110,9 +106,7 @@ void fct_error_clear(void);
  */
 const char *fct_status_name(int status);
 
-/* ------------------------------------------------------------------------ */
-/* Debug assertions                                                          */
-/* ------------------------------------------------------------------------ */
+/* ---- Debug assertions ---------------------------------------------------- */
 
 /*
  * FCT_ASSERT(cond): in a build with FCT_DEBUG_CHECKS defined (CMake: Debug
@@ -139,9 +133,7 @@ void fct_assert_fail(const char *expr, const char *file, int line)
 #endif
     ;
 
-/* ------------------------------------------------------------------------ */
-/* Clock and random numbers                                                  */
-/* ------------------------------------------------------------------------ */
+/* ---- Clock and random numbers -------------------------------------------- */
 
 /* Monotonic wall clock in seconds (CLOCK_MONOTONIC), for phase timings. */
 double fct_time_now(void);
@@ -168,9 +160,7 @@ static inline double fct_rand_unit(uint64_t *state)
     return (double)(fct_rand_next(state) >> 11) * (1.0 / 9007199254740992.0);
 }
 
-/* ------------------------------------------------------------------------ */
-/* Array allocation                                                          */
-/* ------------------------------------------------------------------------ */
+/* ---- Array allocation ---------------------------------------------------- */
 
 /*
  * malloc of n * size bytes with an overflow check.  Blocks of 2 MiB and more
@@ -198,9 +188,7 @@ void *fct_calloc_array(size_t n, size_t size);
  */
 void *fct_realloc_array(void *old, size_t n, size_t size);
 
-/* ------------------------------------------------------------------------ */
-/* Numbers                                                                   */
-/* ------------------------------------------------------------------------ */
+/* ---- Numbers ------------------------------------------------------------- */
 
 /*
  * Parse one decimal floating-point token starting exactly at p (no leading
@@ -262,9 +250,7 @@ static inline double fct_pow2_scale(double x, int root)
     return ldexp(1.0, -e);
 }
 
-/* ------------------------------------------------------------------------ */
-/* Files                                                                     */
-/* ------------------------------------------------------------------------ */
+/* ---- Files --------------------------------------------------------------- */
 
 /*
  * Read a whole file into memory.  A device (/dev/zero) is refused rather
@@ -278,9 +264,7 @@ static inline double fct_pow2_scale(double x, int root)
  */
 int fct_file_read(void **data, size_t *size, const char *path);
 
-/* ------------------------------------------------------------------------ */
-/* Hash and base64                                                           */
-/* ------------------------------------------------------------------------ */
+/* ---- Hash and base64 ----------------------------------------------------- */
 
 /*
  * XXH64 (seed 0) of data[0..size): the content hash that identifies model
@@ -300,9 +284,7 @@ uint64_t fct_hash64(const void *data, size_t size);
  */
 char *fct_base64_encode(const uint8_t *data, size_t len);
 
-/* ------------------------------------------------------------------------ */
-/* CSV fields                                                                */
-/* ------------------------------------------------------------------------ */
+/* ---- CSV fields ---------------------------------------------------------- */
 
 /* A cursor over CSV text (RFC 4180): fields separated by commas, rows by
  * LF or CRLF, a field in double quotes may hold commas, line breaks and
@@ -334,9 +316,7 @@ static inline int fct_csv_more(const fct_csv *c) { return c->p < c->end; }
  */
 char *fct_csv_field(int *eol, fct_csv *c);
 
-/* ------------------------------------------------------------------------ */
-/* Thread pool                                                               */
-/* ------------------------------------------------------------------------ */
+/* ---- Thread pool --------------------------------------------------------- */
 
 /*
  * A fixed set of items 0 .. n-1 worked on by a few threads, taken in order
