@@ -12,7 +12,7 @@
 #include <math.h>
 
 /*
- * Polygons with holes in 2D (engine/earclip.c), shared by the triangulation
+ * Polygons with holes in 2D (geom_bridge.c, geom_earclip.c), shared by the triangulation
  * of input polygon faces and by the polygonization's output.
  *
  * pts: 2 * n points (x, y); loop l is points loop_offsets[l] ..

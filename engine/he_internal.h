@@ -1,4 +1,4 @@
-/* halfedge_internal.h - pieces shared by engine/check.c and engine/orient.c
+/* he_internal.h - pieces shared by engine/he_check.c and engine/he_orient.c
  * only (private to engine/). */
 #ifndef FACET_HALFEDGE_INTERNAL_H
 #define FACET_HALFEDGE_INTERNAL_H

@@ -97,7 +97,7 @@ static inline int fcti_is_sep(const fcti_text *t, const char *q)
            *q == '\v';
 }
 
-/* Growing face lists for the readers (engine/mesh_io.c): sizes stay NULL
+/* Growing face lists for the readers (engine/io_faces.c): sizes stay NULL
  * while every face is a triangle, colours NULL until a face has one. */
 typedef struct fcti_faces {
     uint32_t n, cap;

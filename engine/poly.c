@@ -119,7 +119,7 @@ int fct_poly_new(fct_polygonization **out, const fct_mesh *m, const fct_halfedge
     free(p->he_border);
     p->he_border = NULL;
     double t2 = fct_time_now();
-    /* Growth walked the loops as it went (engine/boundary.c) and timed that. */
+    /* Growth walked the loops as it went (engine/poly_boundary.c) and timed that. */
     double t1 = t2 - p->t_boundary;
     if ((rc = fcti_fit_planes(p))) goto done;
     double t3 = fct_time_now();

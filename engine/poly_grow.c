@@ -467,7 +467,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp)
     const size_t n_border = st.n_border;
     const double area_in = st.area_in, vol_in = st.vol_in;
     p->polygon_space = (uint32_t)n_border;
-    /* Twinless half-edges are exactly these three kinds (halfedge.c). */
+    /* Twinless half-edges are exactly these three kinds (he_build.c). */
     fct_halfedge_counts hc;
     fct_halfedge_counts_get(&hc, p->he);
     p->input_closed = !hc.border_edges && !hc.misoriented_edges && !hc.nonmanifold_edges;

@@ -1,6 +1,6 @@
 /* poly_internal.h - the polygonization object and its phases, private to
- * engine/ (region_grow.c, normal_filter.c, boundary.c, plane_fit.c,
- * vertex_place.c, poly.c, poly_report.c, poly_mesh.c).
+ * engine/ (poly.c, poly_normals.c, poly_grow.c, poly_boundary.c,
+ * poly_plane.c, poly_place.c, poly_report.c, poly_mesh.c).
  *
  * Everything is a flat array sized once from the mesh; no phase allocates per
  * face, none recurses, none uses globals.  See docs/polygonization.md. */
@@ -95,7 +95,7 @@ int fcti_grow_regions(fct_polygonization *p, const double *cmp);
 
 /* Phase 2: the boundary loops of every region (loop_offsets, loop_verts as
  * input vertex ids, region_loops, n_loops), walked by growth in batches of
- * finished regions while their half-edges are in cache (engine/boundary.c).
+ * finished regions while their half-edges are in cache (engine/poly_boundary.c).
  * begin allocates (FCT_ERR_NOMEM on failure; end or the polygonization's
  * destructor frees), walk_loops walks the loops through the boundary
  * half-edges `marks` (BFS order, regions complete and in order), end

@@ -1,4 +1,4 @@
-/* The per-model analysis shared by the database commands (see pipeline.h). */
+/* The per-model analysis shared by the database commands (facet_pipeline.h). */
 #include "facet_pipeline.h"
 
 #include <errno.h>

@@ -28,7 +28,7 @@ static int straight(const double *p, uint32_t a, uint32_t i, uint32_t c, double 
     return ux * vx + uy * vy > 0 && cr * cr <= 1e-18 * (wx * wx + wy * wy) * (wx * wx + wy * wy);
 }
 
-/* The clipping rule of engine/earclip.c with a full scan per ear test:
+/* The clipping rule of engine/geom_earclip.c with a full scan per ear test:
  * first corner from `cur` (the last clip's successor; on rings of 4096 or
  * more the corner after it) that is zero-area or a convex ear no non-convex
  * ring point lies inside or on (points at a corner's position excepted) and

@@ -1,4 +1,4 @@
-/* Binary STL welding (engine/mesh_io_stl.c): vertices are merged by exact
+/* Binary STL welding (engine/io_stl.c): vertices are merged by exact
  * float position (-0.0 == +0.0) and numbered in order of first occurrence.
  * Checked against a reference that welds by sorting the corners, on
  * random soups with many repeats, on a soup of all-distinct points that
